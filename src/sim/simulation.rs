@@ -1,0 +1,215 @@
+//! One running sleigh: the model, how its mass moves, and the stepper that advances
+//! it. The command line's whole runs and the app's frames both go through
+//! [`Simulation::advance_to`], so they integrate identically.
+//!
+//! The stepper is allowed to run ahead of the time asked for, up to one step; the
+//! state at that time comes from the dense output. Steps are cut only where the
+//! right-hand side changes (a switch of the actuator target), so the step size
+//! survives from frame to frame and sample to sample.
+
+use super::actuator::Schedule;
+use super::dop853::{Dop853, Stats, StepError, Tolerance};
+use super::dynamics::{Drive, Model, N, Observables, Vector};
+use super::params::Params;
+use super::scenario::{Initial, Mode};
+
+/// Which way time runs for this simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    Forward,
+    Backward,
+}
+
+impl Direction {
+    fn sign(self) -> f64 {
+        match self {
+            Direction::Forward => 1.0,
+            Direction::Backward => -1.0,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    model: Model,
+    drive: Drive,
+    /// Remaining target switches (driven mode, forward only).
+    schedule: Option<Schedule>,
+    stepper: Dop853<N>,
+    direction: Direction,
+    /// Free mode (the spring moves the mass whenever m > 0).
+    free: bool,
+    /// Farthest time the stepper may reach (t_end or t_start; infinite for the app).
+    horizon: f64,
+    /// The time last asked for and the state there.
+    t_now: f64,
+    y_now: Vector,
+}
+
+/// Why [`Simulation::advance_to`] could not deliver a state.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AdvanceError {
+    #[error(transparent)]
+    Step(#[from] StepError),
+    #[error("time {t} lies behind the simulation's current time {now}")]
+    Behind { t: f64, now: f64 },
+    #[error("time {t} lies beyond the simulation's horizon {horizon}")]
+    BeyondHorizon { t: f64, horizon: f64 },
+}
+
+impl Simulation {
+    /// A simulation from t = 0 with the scenario's initial conditions, running
+    /// `direction`, up to `horizon` (use an infinite one for open-ended runs).
+    ///
+    /// Free mode: the spring moves the mass (held when m = 0). Driven mode: the
+    /// actuator follows the schedule forward; backward the mass is held at r(0),
+    /// since a damped actuator run backward in time would be unstable.
+    pub fn new(params: Params, initial: &Initial, mode: &Mode, direction: Direction, horizon: f64, tol: Tolerance) -> Self {
+        let model = Model::new(params);
+        let (drive, schedule) = match (mode, direction) {
+            (Mode::Free, _) if params.m > 0.0 => (Drive::Spring, None),
+            (Mode::Free, _) | (Mode::Driven(_), Direction::Backward) => (Drive::Held, None),
+            (Mode::Driven(d), Direction::Forward) => (
+                Drive::Actuated {
+                    wn: d.wn,
+                    r_target: d.schedule.target_at(0.0),
+                },
+                Some(d.schedule.clone()),
+            ),
+        };
+        let y = model.state_from_momenta(&drive, (initial.x, initial.y, initial.theta), initial.r, initial.r_dot, initial.p1, initial.p2);
+        Self {
+            model,
+            drive,
+            schedule,
+            stepper: Dop853::new(0.0, y, tol),
+            direction,
+            free: matches!(mode, Mode::Free),
+            horizon,
+            t_now: 0.0,
+            y_now: y,
+        }
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    pub fn drive(&self) -> &Drive {
+        &self.drive
+    }
+
+    pub fn t(&self) -> f64 {
+        self.t_now
+    }
+
+    pub fn state(&self) -> &Vector {
+        &self.y_now
+    }
+
+    pub fn stats(&self) -> Stats {
+        self.stepper.stats()
+    }
+
+    pub fn observe(&self) -> Observables {
+        self.model.observe(&self.y_now, &self.drive)
+    }
+
+    /// The actuator's target now, if the mass is actuated.
+    pub fn r_target(&self) -> Option<f64> {
+        match self.drive {
+            Drive::Actuated { r_target, .. } => Some(r_target),
+            _ => None,
+        }
+    }
+
+    /// The next time at which the right-hand side changes, in the run's direction.
+    fn next_switch(&self) -> Option<f64> {
+        match self.direction {
+            Direction::Forward => self.schedule.as_ref()?.next_switch_after(self.stepper.t()),
+            Direction::Backward => None,
+        }
+    }
+
+    /// Advances to time `t` (not behind the current time) and returns the state there.
+    pub fn advance_to(&mut self, t: f64) -> Result<&Vector, AdvanceError> {
+        self.advance(t, false)
+    }
+
+    /// Like [`Simulation::advance_to`] but cuts a step at `t` instead of interpolating:
+    /// exact to the step's accuracy, at the cost of shorter steps. Kept to measure
+    /// what dense output costs in accuracy.
+    pub fn advance_to_exactly(&mut self, t: f64) -> Result<&Vector, AdvanceError> {
+        self.advance(t, true)
+    }
+
+    fn advance(&mut self, t: f64, stop_there: bool) -> Result<&Vector, AdvanceError> {
+        let dir = self.direction.sign();
+        if (t - self.t_now) * dir < 0.0 {
+            return Err(AdvanceError::Behind { t, now: self.t_now });
+        }
+        if (t - self.horizon) * dir > 0.0 {
+            return Err(AdvanceError::BeyondHorizon { t, horizon: self.horizon });
+        }
+        // The stepper may already be past t (it runs up to a step ahead).
+        while (t - self.stepper.t()) * dir > 0.0 {
+            let switch = self.next_switch().filter(|s| (s - self.horizon) * dir < 0.0);
+            let mut bound = switch.unwrap_or(self.horizon);
+            if stop_there && (t - bound) * dir < 0.0 {
+                bound = t;
+            }
+            let (model, drive) = (&self.model, &self.drive);
+            self.stepper.step(&mut |_t: f64, y: &Vector| model.rhs(y, drive), bound)?;
+            if switch == Some(self.stepper.t()) {
+                // The target switches here (intervals closed on the left): the state
+                // is continuous, its derivative is not, so the stepper restarts.
+                if let (Drive::Actuated { r_target, .. }, Some(s)) = (&mut self.drive, &self.schedule) {
+                    *r_target = s.target_at(self.stepper.t());
+                }
+                let y = *self.stepper.y();
+                self.stepper.reset(self.stepper.t(), y);
+            }
+        }
+        let y = if t == self.stepper.t() {
+            *self.stepper.y()
+        } else {
+            let (model, drive) = (&self.model, &self.drive);
+            self.stepper.dense(&mut |_t: f64, y: &Vector| model.rhs(y, drive), t).unwrap_or(*self.stepper.y())
+        };
+        self.t_now = t;
+        self.y_now = y;
+        Ok(&self.y_now)
+    }
+
+    /// Moves the actuator's target now (the app's slider, keys and controller).
+    /// The rest of the schedule is dropped: the user has taken over.
+    pub fn set_target(&mut self, r: f64) {
+        if let Drive::Actuated { r_target, .. } = &mut self.drive {
+            *r_target = r;
+            self.schedule = None;
+            self.stepper.reset(self.t_now, self.y_now);
+        }
+    }
+
+    /// Changes the parameters now, keeping the pose and the velocities
+    /// (omega, u, r'); the momenta are recomputed for the new inertia, so the energy
+    /// jumps.
+    pub fn set_params(&mut self, params: Params) {
+        let o = self.observe();
+        let drive = match self.drive {
+            Drive::Actuated { .. } => self.drive,
+            Drive::Spring | Drive::Held if self.free && params.m > 0.0 => Drive::Spring,
+            Drive::Spring | Drive::Held => Drive::Held,
+        };
+        let model = Model::new(params);
+        self.y_now = model.state_from_velocities(&drive, (o.x, o.y, o.theta), o.r, o.omega, o.u, o.r_dot, o.work);
+        self.model = model;
+        self.drive = drive;
+        self.stepper.reset(self.t_now, self.y_now);
+    }
+
+    pub fn set_tolerance(&mut self, tol: Tolerance) {
+        self.stepper.set_tolerance(tol);
+    }
+}
+
