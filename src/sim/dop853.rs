@@ -262,7 +262,10 @@ impl<const N: usize> Dop853<N> {
                     factor = factor.min(1.0);
                 }
                 self.stats.accepted += 1;
-                self.h_abs = h_abs * factor;
+                // A step cut short by t_bound says nothing against the longer step
+                // that was planned: keep that one if the error allows no more.
+                let truncated = h_used < h_abs;
+                self.h_abs = if truncated { (h_used * factor).max(h_abs) } else { h_used * factor };
                 self.last = Some(LastStep {
                     t_old: self.t,
                     y_old: self.y,
@@ -405,6 +408,35 @@ mod tests {
             b.step(&mut f, -1.0).unwrap();
         }
         assert!((b.y()[0] - (-1f64).exp()).abs() < 1e-12);
+    }
+
+    /// The interpolant's own error, against the exact solution from each step's
+    /// start, in units of the step's error scale: measured 1.81 here, the same as
+    /// SciPy's DOP853 on this problem, so it is *not* below the tolerance.
+    #[test]
+    fn dense_output_error_is_near_the_tolerance() {
+        let mut f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+        let tol = Tolerance::new(1e-8, 1e-10);
+        let mut s = Dop853::new(0.0, [1.0, 0.0], tol);
+        let mut worst: f64 = 0.0;
+        while s.t() < 50.0 {
+            let y_old = *s.y();
+            s.step(&mut f, 50.0).unwrap();
+            let (a, b) = s.last_step().unwrap();
+            for k in 1..10 {
+                let t = a + (b - a) * k as f64 / 10.0;
+                let (sn, cs) = (t - a).sin_cos();
+                let exact = [cs * y_old[0] + sn * y_old[1], -sn * y_old[0] + cs * y_old[1]];
+                let y = s.dense(&mut f, t).unwrap();
+                for i in 0..2 {
+                    // The stepper's own error scale for this step.
+                    let scale = tol.atol + tol.rtol * y_old[i].abs().max(s.y()[i].abs());
+                    worst = worst.max((y[i] - exact[i]).abs() / scale);
+                }
+            }
+        }
+        println!("dense output error: {worst:.3} of the tolerance");
+        assert!(worst < 2.0, "interpolation error {worst} tolerances");
     }
 
     /// A right-hand side that blows up in finite time ends in an error, not a hang.

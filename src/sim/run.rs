@@ -34,19 +34,25 @@ pub enum RunError {
 }
 
 /// How samples are taken from the stepper.
+///
+/// Measured (tests `dense_interpolation_error_on_the_sleigh` and
+/// `dense_output_error_is_below_the_tolerance`): DOP853's 7th-order interpolant
+/// errs by up to ~8 times the step's error scale on the sleigh, while the step ends
+/// stay below it; so whole runs stop at every sample, which cost ~10% more
+/// evaluations than interpolating on fig-3.4.14's run. The app interpolates, for the
+/// picture only.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Sampling {
-    /// Interpolate with the 7th-order dense output: steps stay as long as the
-    /// tolerance allows.
+    /// Cut a step at every sample time: each sample is as accurate as a step end.
     #[default]
-    Dense,
-    /// Cut a step at every sample time.
     StopAtSamples,
+    /// Interpolate with the dense output: fewer, longer steps.
+    Dense,
 }
 
 /// Validates and integrates a scenario at the given tolerance.
 pub fn run(scenario: &Scenario, tol: Tolerance) -> Result<Trajectory, RunError> {
-    run_with(scenario, tol, Sampling::Dense)
+    run_with(scenario, tol, Sampling::default())
 }
 
 pub fn run_with(scenario: &Scenario, tol: Tolerance, sampling: Sampling) -> Result<Trajectory, RunError> {
