@@ -1,1 +1,149 @@
-fn main() {}
+//! Integration benchmark: prints figures, asserts nothing about time.
+//!
+//! 1. Right-hand-side evaluations per second (native).
+//! 2. fig-3.4.14's parameters over t in [0, 2000] at rtol 1e-10: time and evaluations.
+//! 3. The same run under SciPy's DOP853, when python3 with scipy is at hand.
+//! 4. The same core compiled to wasm32 and run under Node, when the target and node
+//!    are at hand.
+//!
+//! Run: `cargo bench --bench integrate` (or `make bench`).
+
+use std::hint::black_box;
+use std::io::Write;
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+use chaplygin_sleigh::sim::dynamics::slot;
+use chaplygin_sleigh::sim::run::integrate_forward;
+use chaplygin_sleigh::sim::{Drive, Model, Simulation, Tolerance, presets, simulation::Direction};
+
+const T_END: f64 = 2000.0;
+const TOL: Tolerance = Tolerance::new(1e-10, 1e-12);
+
+fn best_of<T>(reps: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..reps {
+        let t0 = Instant::now();
+        let v = f();
+        best = best.min(t0.elapsed().as_secs_f64());
+        out = Some(v);
+    }
+    (best, out.expect("reps > 0"))
+}
+
+fn main() {
+    let preset = presets::find("fig-3.4.14").expect("preset exists");
+    let s = &preset.scenario;
+    let model = Model::new(s.params);
+
+    let n = 20_000_000u32;
+    let (secs, _) = best_of(3, || {
+        let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0];
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let d = model.rhs(black_box(&y), &Drive::Spring);
+            sum += d[slot::P1];
+            y[slot::THETA] += 1e-9;
+        }
+        black_box(sum)
+    });
+    let native_rhs = n as f64 / secs;
+    println!("native: {:.1} M right-hand-side evaluations/s ({:.1} ns each)", native_rhs / 1e6, 1e9 / native_rhs);
+
+    let (native_secs, (y_end, stats)) = best_of(20, || integrate_forward(s, T_END, TOL).expect("integrates"));
+    println!(
+        "native: fig-3.4.14 over [0, {T_END}] at rtol {:e}: {:.3} ms, {} evaluations ({} steps, {} rejected)",
+        TOL.rtol,
+        native_secs * 1e3,
+        stats.evaluations,
+        stats.accepted,
+        stats.rejected
+    );
+
+    scipy(s, &y_end, native_secs, stats.evaluations);
+    wasm(native_secs, native_rhs);
+}
+
+fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64, native_evals: u64) {
+    let sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, T_END, TOL);
+    let y0 = &sim.state()[..7];
+    let job = serde_json::json!({"params": s.params, "y0": y0, "t_end": T_END, "rtol": TOL.rtol, "atol": TOL.atol, "reps": 3});
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_dop853.py");
+    let child =
+        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
+    let Ok(mut child) = child else {
+        println!("scipy: skipped (no python3)");
+        return;
+    };
+    if let Some(mut stdin) = child.stdin.take() {
+        let _ = stdin.write_all(job.to_string().as_bytes());
+    }
+    let out = match child.wait_with_output() {
+        Ok(o) if o.status.success() => o,
+        Ok(o) => {
+            println!(
+                "scipy: skipped ({})",
+                String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("python3 failed")
+            );
+            return;
+        }
+        Err(e) => {
+            println!("scipy: skipped ({e})");
+            return;
+        }
+    };
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(&out.stdout) else {
+        println!("scipy: skipped (unreadable output)");
+        return;
+    };
+    let secs = v["seconds"].as_f64().unwrap_or(f64::NAN);
+    let nfev = v["nfev"].as_u64().unwrap_or(0);
+    let diff = v["y"]
+        .as_array()
+        .map(|ys| ys.iter().zip(y_end).map(|(a, b)| (a.as_f64().unwrap_or(f64::NAN) - b).abs()).fold(0.0, f64::max))
+        .unwrap_or(f64::NAN);
+    println!(
+        "scipy DOP853 (python RHS): {:.1} ms, {nfev} evaluations (native {native_evals}); final states differ by {diff:.1e}",
+        secs * 1e3
+    );
+    println!("ratio scipy / native: {:.0}x (target >= 100x)", secs / native_secs);
+}
+
+fn wasm(native_secs: f64, native_rhs: f64) {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let target_dir = format!("{root}/target/wasm-bench");
+    let build = Command::new(env!("CARGO"))
+        .args(["build", "--release", "--target", "wasm32-unknown-unknown", "--manifest-path"])
+        .arg(format!("{root}/bench/wasm/Cargo.toml"))
+        .arg("--target-dir")
+        .arg(&target_dir)
+        .stderr(Stdio::null())
+        .status();
+    if !matches!(build, Ok(s) if s.success()) {
+        println!(
+            "wasm32: skipped (the wasm32-unknown-unknown target did not build; `rustup target add wasm32-unknown-unknown`)"
+        );
+        return;
+    }
+    let wasm = format!("{target_dir}/wasm32-unknown-unknown/release/sleigh_wasm_bench.wasm");
+    let out = Command::new("node").arg(format!("{root}/bench/wasm/run.mjs")).arg(&wasm).output();
+    let Ok(out) = out.map_err(|e| println!("wasm32: skipped (node: {e})")) else { return };
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(&out.stdout) else {
+        println!("wasm32: skipped ({})", String::from_utf8_lossy(&out.stderr).trim());
+        return;
+    };
+    let secs = v["run_seconds"].as_f64().unwrap_or(f64::NAN);
+    let rhs = v["rhs_per_second"].as_f64().unwrap_or(f64::NAN);
+    println!(
+        "wasm32 under node: {:.3} ms for the run ({} evaluations), {:.1} M evaluations/s",
+        secs * 1e3,
+        v["evaluations"],
+        rhs / 1e6
+    );
+    println!(
+        "ratio wasm32 / native: run {:.2}x, right-hand side {:.2}x (target <= 2x)",
+        secs / native_secs,
+        native_rhs / rhs
+    );
+}

@@ -3,10 +3,12 @@
 
 use chaplygin_sleigh::sim::dynamics::{N, Vector, slot};
 use chaplygin_sleigh::sim::held::{Heading, HeldMotion, heading};
-use chaplygin_sleigh::sim::run::{Sampling, run_with};
+use chaplygin_sleigh::sim::run::{RunOptions, Sampling, run_with};
 use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
 use chaplygin_sleigh::sim::simulation::Direction;
-use chaplygin_sleigh::sim::{Drive, Initial, Mode, Model, Params, Scenario, Schedule, Simulation, Tolerance, presets, run};
+use chaplygin_sleigh::sim::{
+    Drive, Initial, Mode, Model, Params, Scenario, Schedule, Simulation, Tolerance, presets, run,
+};
 
 /// Free mode conserves energy: relative drift over t in [0, 2000] at rtol 1e-12.
 const ENERGY_DRIFT_FREE: f64 = 1e-10;
@@ -35,29 +37,21 @@ fn grid(from: f64, to: f64, every: f64) -> Option<Samples> {
     Some(Samples::Grid(Grid { from, to, every }))
 }
 
-fn scenario(params: Params, initial: Initial, mode: Mode, t_start: f64, t_end: f64, samples: Option<Samples>) -> Scenario {
-    let s = Scenario {
-        params,
-        initial,
-        mode,
-        t_start,
-        t_end,
-        samples,
-    };
+fn scenario(
+    params: Params,
+    initial: Initial,
+    mode: Mode,
+    t_start: f64,
+    t_end: f64,
+    samples: Option<Samples>,
+) -> Scenario {
+    let s = Scenario { params, initial, mode, t_start, t_end, samples };
     s.validate().expect("test scenario is valid");
     s
 }
 
 fn initial(p1: f64, p2: f64, r: f64) -> Initial {
-    Initial {
-        p1,
-        p2,
-        r,
-        r_dot: 0.0,
-        x: 0.0,
-        y: 0.0,
-        theta: 0.0,
-    }
+    Initial { p1, p2, r, r_dot: 0.0, x: 0.0, y: 0.0, theta: 0.0 }
 }
 
 /// A small deterministic generator for random states (xorshift64*).
@@ -109,11 +103,9 @@ fn free_mode_conserves_energy_over_2000() {
 fn blade_constraint_holds_along_the_trajectory() {
     let base = presets::find("fig-3.4.18").unwrap().scenario;
     let d = 1e-4;
-    let times: Vec<f64> = (-10..=10).flat_map(|k| [k as f64 * 15.0 - d, k as f64 * 15.0, k as f64 * 15.0 + d]).collect();
-    let s = Scenario {
-        samples: Some(Samples::Times(times)),
-        ..base
-    };
+    let times: Vec<f64> =
+        (-10..=10).flat_map(|k| [k as f64 * 15.0 - d, k as f64 * 15.0, k as f64 * 15.0 + d]).collect();
+    let s = Scenario { samples: Some(Samples::Times(times)), ..base };
     let traj = run(&s, TIGHT).unwrap();
     for w in traj.samples.chunks(3) {
         let (a, m, b) = (&w[0].obs, &w[1].obs, &w[2].obs);
@@ -128,17 +120,7 @@ fn blade_constraint_holds_along_the_trajectory() {
 /// Bloch's classical sleigh: u = V tanh(kappa (t - t0)), omega = w sech(kappa (t - t0)).
 #[test]
 fn classical_sleigh_matches_its_closed_form() {
-    let p = Params {
-        M: 2.0,
-        A: 1.5,
-        B: 1.0,
-        a: 0.3,
-        b: 0.0,
-        alpha: 0.0,
-        m: 0.0,
-        k: 1.0,
-        eps: 0.0,
-    };
+    let p = Params { M: 2.0, A: 1.5, B: 1.0, a: 0.3, b: 0.0, alpha: 0.0, m: 0.0, k: 1.0, eps: 0.0 };
     let (w0, u0) = (0.8, -0.3);
     let model = Model::new(p);
     let i_p = p.M * (p.A * p.A + p.B * p.B) / 4.0 + p.M * p.a * p.a;
@@ -161,12 +143,7 @@ fn classical_sleigh_matches_its_closed_form() {
 /// radius u / omega from the start (fluid on).
 #[test]
 fn no_offsets_give_an_exact_circle() {
-    let p = Params {
-        a: 0.0,
-        b: 0.0,
-        m: 0.0,
-        ..Params::default()
-    };
+    let p = Params { a: 0.0, b: 0.0, m: 0.0, ..Params::default() };
     let s = scenario(p, initial(0.7, 1.3, 0.0), Mode::Free, -50.0, 50.0, grid(-50.0, 50.0, 0.5));
     let traj = run(&s, TIGHT).unwrap();
     let o0 = traj.samples.iter().find(|x| x.t == 0.0).unwrap().obs;
@@ -248,13 +225,7 @@ fn locked_mass_approaches_the_relative_equilibrium() {
 fn vacuum_equations_are_the_dissertations_2_2_4() {
     let mut rng = Rng(2024);
     for _ in 0..50 {
-        let p = Params {
-            a: 0.0,
-            b: 0.0,
-            alpha: 0.0,
-            eps: 0.0,
-            ..rng.params()
-        };
+        let p = Params { a: 0.0, b: 0.0, alpha: 0.0, eps: 0.0, ..rng.params() };
         let model = Model::new(p);
         let y: Vector = [
             rng.uniform(-5.0, 5.0),
@@ -307,7 +278,8 @@ fn world_kinetic(p: &Params, q: &[f64; 4], qd: &[f64; 4]) -> f64 {
     let i_c = p.M * (p.A * p.A + p.B * p.B) / 4.0;
     let rho_f = p.eps * p.M / (std::f64::consts::PI * p.A * p.B);
     let pi = std::f64::consts::PI;
-    let (ma, mb, jf) = (pi * rho_f * p.B * p.B, pi * rho_f * p.A * p.A, pi * rho_f * (p.A * p.A - p.B * p.B).powi(2) / 8.0);
+    let (ma, mb, jf) =
+        (pi * rho_f * p.B * p.B, pi * rho_f * p.A * p.A, pi * rho_f * (p.A * p.A - p.B * p.B).powi(2) / 8.0);
     0.5 * p.M * (vc.0 * vc.0 + vc.1 * vc.1)
         + 0.5 * i_c * w * w
         + 0.5 * (ma * v1 * v1 + mb * v2 * v2 + jf * w * w)
@@ -426,7 +398,8 @@ fn momentum_form_agrees_with_world_frame_lagrange_dalembert() {
             model.observe(&z, &Drive::Spring)
         };
         let (a, b) = (at(dt), at(-dt));
-        let (wd, ud, rdd) = ((a.omega - b.omega) / (2.0 * dt), (a.u - b.u) / (2.0 * dt), (a.r_dot - b.r_dot) / (2.0 * dt));
+        let (wd, ud, rdd) =
+            ((a.omega - b.omega) / (2.0 * dt), (a.u - b.u) / (2.0 * dt), (a.r_dot - b.r_dot) / (2.0 * dt));
         let (s, c) = theta.sin_cos();
         let ours = [ud * c - u * w * s, ud * s + u * w * c, wd, rdd];
         let q = [0.3, -0.2, theta, r];
@@ -434,7 +407,12 @@ fn momentum_form_agrees_with_world_frame_lagrange_dalembert() {
         let theirs = lagrange_dalembert(&p, &q, &qd);
         for k in 0..4 {
             let scale = 1.0 + theirs[k].abs();
-            assert!((ours[k] - theirs[k]).abs() < FORMULATIONS * scale, "case {case}, q''[{k}]: {} vs {}", ours[k], theirs[k]);
+            assert!(
+                (ours[k] - theirs[k]).abs() < FORMULATIONS * scale,
+                "case {case}, q''[{k}]: {} vs {}",
+                ours[k],
+                theirs[k]
+            );
         }
     }
 }
@@ -458,14 +436,8 @@ fn driven_energy_changes_by_the_actuator_work() {
 /// the work balance still holds.
 #[test]
 fn a_live_target_is_followed() {
-    let p = Params {
-        alpha: 0.5,
-        ..Params::default()
-    };
-    let mode = Mode::Driven(Driven {
-        wn: 3.0,
-        schedule: Schedule::constant(1.0),
-    });
+    let p = Params { alpha: 0.5, ..Params::default() };
+    let mode = Mode::Driven(Driven { wn: 3.0, schedule: Schedule::constant(1.0) });
     let init = initial(1.0, 1.0, 1.0);
     let mut sim = Simulation::new(p, &init, &mode, Direction::Forward, f64::INFINITY, TIGHT);
     let e0 = sim.observe().energy;
@@ -509,19 +481,14 @@ fn free_mode_is_reversible() {
     let o = back.observe();
     let model = back.model();
     let y = model.state_from_velocities(back.drive(), (o.x, o.y, o.theta), o.r, o.omega, o.u, o.r_dot, 0.0);
-    let init = Initial {
-        p1: y[slot::P1],
-        p2: y[slot::P2],
-        r: o.r,
-        r_dot: o.r_dot,
-        x: o.x,
-        y: o.y,
-        theta: o.theta,
-    };
+    let init = Initial { p1: y[slot::P1], p2: y[slot::P2], r: o.r, r_dot: o.r_dot, x: o.x, y: o.y, theta: o.theta };
     let mut fwd = Simulation::new(s.params, &init, &s.mode, Direction::Forward, 100.0, TIGHT);
     fwd.advance_to(100.0).unwrap();
     let end = fwd.observe();
-    let start = Model::new(s.params).observe(&Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, 1.0, TIGHT).state().clone(), &Drive::Spring);
+    let start = Model::new(s.params).observe(
+        &Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, 1.0, TIGHT).state().clone(),
+        &Drive::Spring,
+    );
     for (a, b) in [(end.x, start.x), (end.y, start.y), (end.p1, start.p1), (end.p2, start.p2), (end.r, start.r)] {
         assert!((a - b).abs() < 1e-7, "{a} vs {b}");
     }
@@ -535,9 +502,11 @@ fn dense_samples_are_accurate() {
     s.t_start = 0.0;
     s.samples = grid(0.0, 200.0, 0.5);
     let tol = Tolerance::new(1e-9, 1e-12);
-    let reference = run_with(&s, Tolerance::new(1e-13, 1e-15), Sampling::StopAtSamples).unwrap();
-    let dense = run_with(&s, tol, Sampling::Dense).unwrap();
-    let stop = run_with(&s, tol, Sampling::StopAtSamples).unwrap();
+    let with =
+        |tol: Tolerance, sampling: Sampling| run_with(&s, &RunOptions { sampling, ..RunOptions::new(tol) }).unwrap();
+    let reference = with(Tolerance::new(1e-13, 1e-15), Sampling::StopAtSamples);
+    let dense = with(tol, Sampling::Dense);
+    let stop = with(tol, Sampling::StopAtSamples);
     let err = |t: &chaplygin_sleigh::sim::Trajectory| {
         t.samples
             .iter()

@@ -51,10 +51,10 @@ struct RunArgs {
     #[arg(short, long, value_name = "OUT.csv")]
     output: Option<PathBuf>,
     /// Relative error tolerance of the integrator (1e-14 to 1e-2).
-    #[arg(long, default_value_t = Tolerance::default().rtol)]
+    #[arg(long, default_value = "1e-10")]
     rtol: f64,
     /// Absolute error tolerance of the integrator (1e-16 to 1e-2).
-    #[arg(long, default_value_t = Tolerance::default().atol)]
+    #[arg(long, default_value = "1e-12")]
     atol: f64,
 }
 
@@ -113,7 +113,8 @@ fn run_command(args: RunArgs) -> Result<(), Failure> {
     let scenario = match (&args.scenario, &args.preset) {
         (_, Some(name)) => presets::find(name).ok_or_else(|| unknown_preset(name))?.scenario,
         (Some(path), None) => {
-            let text = std::fs::read_to_string(path).map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
+            let text =
+                std::fs::read_to_string(path).map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
             Scenario::from_json(&text).map_err(|e| bad(format!("{}: {e}", path.display())))?
         }
         (None, None) => return Err(bad("give a SCENARIO.json file or --preset NAME")),
@@ -125,7 +126,8 @@ fn run_command(args: RunArgs) -> Result<(), Failure> {
     match &args.output {
         None => to_stdout(|w| csv::write(w, &traj)),
         Some(path) => {
-            let file = std::fs::File::create(path).map_err(|e| bad(format!("-o {}: cannot create: {e}", path.display())))?;
+            let file =
+                std::fs::File::create(path).map_err(|e| bad(format!("-o {}: cannot create: {e}", path.display())))?;
             let mut w = BufWriter::new(file);
             csv::write(&mut w, &traj)
                 .and_then(|()| w.flush())

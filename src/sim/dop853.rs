@@ -115,15 +115,7 @@ fn rms_norm<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
 
 impl<const N: usize> Dop853<N> {
     pub fn new(t: f64, y: [f64; N], tol: Tolerance) -> Self {
-        Self {
-            t,
-            y,
-            f: None,
-            h_abs: 0.0,
-            tol,
-            last: None,
-            stats: Stats::default(),
-        }
+        Self { t, y, f: None, h_abs: 0.0, tol, last: None, stats: Stats::default() }
     }
 
     pub fn t(&self) -> f64 {
@@ -173,7 +165,13 @@ impl<const N: usize> Dop853<N> {
 
     /// Hairer's starting step: an explicit Euler step sized by the derivative,
     /// corrected by an estimate of the second derivative.
-    fn initial_step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(&mut self, f: &mut F, f0: &[f64; N], dir: f64, span: f64) -> f64 {
+    fn initial_step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+        &mut self,
+        f: &mut F,
+        f0: &[f64; N],
+        dir: f64,
+        span: f64,
+    ) -> f64 {
         let scale = self.y.map(|y| self.tol.atol + y.abs() * self.tol.rtol);
         let d0 = rms_norm(&self.y, &scale);
         let d1 = rms_norm(f0, &scale);
@@ -189,11 +187,7 @@ impl<const N: usize> Dop853<N> {
             diff[i] = f1[i] - f0[i];
         }
         let d2 = rms_norm(&diff, &scale) / h0;
-        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / d1.max(d2)).powf(1.0 / 8.0)
-        };
+        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(1.0 / 8.0) };
         (100.0 * h0).min(h1).min(span)
     }
 
@@ -219,18 +213,17 @@ impl<const N: usize> Dop853<N> {
         if self.h_abs == 0.0 {
             self.h_abs = self.initial_step(f, &f0, dir, span);
         }
-        let min_step = 10.0 * (f64::EPSILON * self.t.abs()).max(f64::MIN_POSITIVE);
+        // Below ~1e-15 time units (or of |t|) a step no longer advances t reliably;
+        // the model's time scales are far above that for any valid parameters.
+        let min_step = 10.0 * f64::EPSILON * self.t.abs().max(1.0);
         let mut h_abs = self.h_abs;
         let mut rejected = false;
         loop {
             if h_abs < min_step {
                 return Err(StepError::StepTooSmall { t: self.t, h: min_step });
             }
-            let (h, t_new) = if h_abs >= span {
-                (t_bound - self.t, t_bound)
-            } else {
-                (dir * h_abs, self.t + dir * h_abs)
-            };
+            let (h, t_new) =
+                if h_abs >= span { (t_bound - self.t, t_bound) } else { (dir * h_abs, self.t + dir * h_abs) };
             let h_used = (t_new - self.t).abs();
 
             let mut k = [[0.0; N]; STAGES_EXTENDED];
@@ -240,24 +233,14 @@ impl<const N: usize> Dop853<N> {
                 k[s] = self.eval(f, self.t + C[s] * h, &ys);
             }
             let y_new = axpy(&self.y, h, &k[..STAGES], &B);
-            let f_new = if y_new.iter().all(|v| v.is_finite()) {
-                self.eval(f, t_new, &y_new)
-            } else {
-                [f64::NAN; N]
-            };
+            let f_new = if y_new.iter().all(|v| v.is_finite()) { self.eval(f, t_new, &y_new) } else { [f64::NAN; N] };
             k[STAGES] = f_new;
 
-            let err = if f_new.iter().all(|v| v.is_finite()) {
-                self.error_norm(&k, &y_new, h_used)
-            } else {
-                f64::INFINITY
-            };
+            let err =
+                if f_new.iter().all(|v| v.is_finite()) { self.error_norm(&k, &y_new, h_used) } else { f64::INFINITY };
             if err <= 1.0 {
-                let mut factor = if err == 0.0 {
-                    MAX_FACTOR
-                } else {
-                    MAX_FACTOR.min(SAFETY * err.powf(ERROR_EXPONENT))
-                };
+                let mut factor =
+                    if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * err.powf(ERROR_EXPONENT)) };
                 if rejected {
                     factor = factor.min(1.0);
                 }
@@ -266,24 +249,14 @@ impl<const N: usize> Dop853<N> {
                 // that was planned: keep that one if the error allows no more.
                 let truncated = h_used < h_abs;
                 self.h_abs = if truncated { (h_used * factor).max(h_abs) } else { h_used * factor };
-                self.last = Some(LastStep {
-                    t_old: self.t,
-                    y_old: self.y,
-                    h,
-                    k,
-                    dense: None,
-                });
+                self.last = Some(LastStep { t_old: self.t, y_old: self.y, h, k, dense: None });
                 self.t = t_new;
                 self.y = y_new;
                 self.f = Some(f_new);
                 return Ok(t_new);
             }
             self.stats.rejected += 1;
-            let factor = if err.is_finite() {
-                MIN_FACTOR.max(SAFETY * err.powf(ERROR_EXPONENT))
-            } else {
-                MIN_FACTOR
-            };
+            let factor = if err.is_finite() { MIN_FACTOR.max(SAFETY * err.powf(ERROR_EXPONENT)) } else { MIN_FACTOR };
             h_abs = h_used * factor;
             rejected = true;
         }

@@ -86,10 +86,7 @@ struct Kinematics {
 
 impl Model {
     pub fn new(params: Params) -> Self {
-        Self {
-            params,
-            inertia: Inertia::new(&params),
-        }
+        Self { params, inertia: Inertia::new(&params) }
     }
 
     #[inline]
@@ -102,12 +99,7 @@ impl Model {
                 // Rows 1-2 of the 3x3 system with r' eliminated by p_r = m (u + r').
                 let p_r = y[slot::Z];
                 let (omega, u) = i.solve(i.I22 - m, y[slot::P1], y[slot::P2] - p_r);
-                Kinematics {
-                    i,
-                    omega,
-                    u,
-                    r_dot: p_r / m - u,
-                }
+                Kinematics { i, omega, u, r_dot: p_r / m - u }
             }
             _ => {
                 let r_dot = if matches!(drive, Drive::Actuated { .. }) { y[slot::Z] } else { 0.0 };
@@ -174,8 +166,9 @@ impl Model {
         let kin = self.kinematics(y, drive);
         let Kinematics { i, omega, u, r_dot } = kin;
         let r = y[slot::R];
-        let kinetic =
-            0.5 * (i.I11 * omega * omega + 2.0 * i.I12 * omega * u + i.I22 * u * u) + p.m * r_dot * u + 0.5 * p.m * r_dot * r_dot;
+        let kinetic = 0.5 * (i.I11 * omega * omega + 2.0 * i.I12 * omega * u + i.I22 * u * u)
+            + p.m * r_dot * u
+            + 0.5 * p.m * r_dot * r_dot;
         let d = self.rhs(y, drive);
         let (s, c) = y[slot::THETA].sin_cos();
         Observables {
@@ -223,7 +216,15 @@ impl Model {
 
     /// The state from the momenta the dissertation's captions give (p1, p2) and the
     /// mass position and rate.
-    pub fn state_from_momenta(&self, drive: &Drive, (x, y, theta): (f64, f64, f64), r: f64, r_dot: f64, p1: f64, p2: f64) -> Vector {
+    pub fn state_from_momenta(
+        &self,
+        drive: &Drive,
+        (x, y, theta): (f64, f64, f64),
+        r: f64,
+        r_dot: f64,
+        p1: f64,
+        p2: f64,
+    ) -> Vector {
         let held = matches!(drive, Drive::Held) || (matches!(drive, Drive::Spring) && self.params.m == 0.0);
         let r_dot = if held { 0.0 } else { r_dot };
         let mut s = [x, y, theta, r, p1, p2, r_dot, 0.0];

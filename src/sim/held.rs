@@ -19,11 +19,7 @@ pub enum Heading {
 pub fn heading(model: &Model, r: f64) -> Heading {
     let i = model.inertia.locked(r);
     let scale = i.I22.max(i.I11.abs()).max(f64::MIN_POSITIVE);
-    if i.I23.abs() <= 1e-14 * scale {
-        Heading::Line
-    } else {
-        Heading::Circle { radius: -i.I13 / i.I23 }
-    }
+    if i.I23.abs() <= 1e-14 * scale { Heading::Line } else { Heading::Circle { radius: -i.I13 / i.I23 } }
 }
 
 /// `xi(t) = s X_perp sech(kappa (t - t0)) + X_inf tanh(kappa (t - t0))`.
@@ -89,10 +85,7 @@ impl HeldMotion {
         }
         let z = self.kappa * (t - self.t0);
         let (sech, tanh) = (1.0 / z.cosh(), z.tanh());
-        [
-            self.s * self.x_perp[0] * sech + self.x_inf[0] * tanh,
-            self.s * self.x_perp[1] * sech + self.x_inf[1] * tanh,
-        ]
+        [self.s * self.x_perp[0] * sech + self.x_inf[0] * tanh, self.s * self.x_perp[1] * sech + self.x_inf[1] * tanh]
     }
 }
 
@@ -105,10 +98,7 @@ mod tests {
     fn heading_is_a_line_without_fluid_and_a_circle_with_it() {
         let vacuum = Model::new(Params { eps: 0.0, ..Params::default() });
         assert_eq!(heading(&vacuum, 1.0), Heading::Line);
-        let p = Params {
-            alpha: 0.3,
-            ..Params::default()
-        };
+        let p = Params { alpha: 0.3, ..Params::default() };
         let model = Model::new(p);
         let Heading::Circle { radius } = heading(&model, 1.0) else {
             panic!("a rotated blade in a fluid has I23 != 0");
@@ -120,11 +110,7 @@ mod tests {
     /// The closed form conserves energy and tends to X_inf, where p3 = 0.
     #[test]
     fn closed_form_conserves_energy_and_settles() {
-        let model = Model::new(Params {
-            alpha: 0.4,
-            b: 0.1,
-            ..Params::default()
-        });
+        let model = Model::new(Params { alpha: 0.4, b: 0.1, ..Params::default() });
         let h = HeldMotion::new(&model, 0.5, 0.3, -0.7);
         let i = model.inertia.locked(0.5);
         for t in [-30.0, -1.0, 0.0, 2.5, 40.0] {

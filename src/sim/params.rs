@@ -45,23 +45,16 @@ fn default_eps() -> f64 {
 impl Default for Params {
     /// The scenario-file example of the CLI: an elliptic sleigh with a blade offset.
     fn default() -> Self {
-        Self {
-            M: 2.0,
-            A: 2.0,
-            B: 1.0,
-            a: 0.2,
-            b: 0.0,
-            alpha: 0.0,
-            m: 1.0,
-            k: 1.0,
-            eps: 1.0,
-        }
+        Self { M: 2.0, A: 2.0, B: 1.0, a: 0.2, b: 0.0, alpha: 0.0, m: 1.0, k: 1.0, eps: 1.0 }
     }
 }
 
 /// Bound on every length, mass and stiffness: far beyond any physical use, it keeps
 /// squares and products of parameters finite.
 pub const PARAM_LIMIT: f64 = 1e6;
+/// Smallest M, A, B: they must be positive, and this keeps ratios such as B / A
+/// (in the added mass) finite.
+pub const POSITIVE_MIN: f64 = 1e-6;
 
 impl Params {
     /// Checks every field; errors name the field by its path under `prefix`
@@ -77,10 +70,18 @@ impl Params {
             ("k", self.k, true),
             ("eps", self.eps, true),
         ];
+        // A lighter internal mass than this makes the spring's frequency sqrt(k / m)
+        // needlessly extreme; m = 0 (no mass) stays allowed.
+        if self.m > 0.0 && self.m < POSITIVE_MIN {
+            return Err(FieldError::new(
+                format!("{prefix}.m"),
+                format!("must be 0 or in [{POSITIVE_MIN:e}, {lim:e}], got {}", self.m),
+            ));
+        }
         for (name, v, zero_ok) in fields {
-            let ok = v.is_finite() && v <= lim && if zero_ok { v >= 0.0 } else { v > 0.0 };
-            if !ok {
-                let range = if zero_ok { format!("[0, {lim:e}]") } else { format!("(0, {lim:e}]") };
+            let lo = if zero_ok { 0.0 } else { POSITIVE_MIN };
+            if !(v.is_finite() && v >= lo && v <= lim) {
+                let range = if zero_ok { format!("[0, {lim:e}]") } else { format!("[{lo:e}, {lim:e}]") };
                 return Err(FieldError::new(format!("{prefix}.{name}"), format!("must be in {range}, got {v}")));
             }
         }
@@ -144,14 +145,7 @@ impl Inertia {
                 *e = (0..3).map(|k| j[k][r] * d[k] * j[k][col]).sum();
             }
         }
-        Self {
-            I_C,
-            mA,
-            mB,
-            J_F,
-            body,
-            m: p.m,
-        }
+        Self { I_C, mA, mB, J_F, body, m: p.m }
     }
 
     /// I(r) on the constraint v = 0: the internal mass adds m r^2, m r and m.
@@ -197,12 +191,7 @@ mod tests {
     /// With no fluid, alpha = 0 and no offsets, I(r) is the dissertation's (2.2.2).
     #[test]
     fn vacuum_inertia_is_the_plate_plus_mass() {
-        let p = Params {
-            a: 0.0,
-            b: 0.0,
-            eps: 0.0,
-            ..Params::default()
-        };
+        let p = Params { a: 0.0, b: 0.0, eps: 0.0, ..Params::default() };
         let i = Inertia::new(&p).locked(0.7);
         let ic = p.M * (p.A * p.A + p.B * p.B) / 4.0;
         assert!((i.I11 - (ic + p.m * 0.49)).abs() < 1e-14);
@@ -216,14 +205,7 @@ mod tests {
     /// M (a sin(alpha) - b cos(alpha)) and M (a cos(alpha) + b sin(alpha)).
     #[test]
     fn rotated_blade_couplings() {
-        let p = Params {
-            a: 0.3,
-            b: -0.2,
-            alpha: 0.7,
-            eps: 0.0,
-            m: 0.0,
-            ..Params::default()
-        };
+        let p = Params { a: 0.3, b: -0.2, alpha: 0.7, eps: 0.0, m: 0.0, ..Params::default() };
         let i = Inertia::new(&p).locked(0.0);
         let (s, c) = p.alpha.sin_cos();
         assert!((i.I12 - p.M * (p.a * s - p.b * c)).abs() < 1e-15);

@@ -55,26 +55,11 @@ struct Fig {
 }
 
 fn circular(m_body: f64) -> Given {
-    Given {
-        m_body,
-        a_axis: 1.0,
-        b_axis: 1.0,
-        circular: true,
-        p1: 1.0,
-        p2: 1.0,
-        ..Given::default()
-    }
+    Given { m_body, a_axis: 1.0, b_axis: 1.0, circular: true, p1: 1.0, p2: 1.0, ..Given::default() }
 }
 
 fn elliptic(m_body: f64, a_axis: f64, b_axis: f64, p1: f64, p2: f64) -> Given {
-    Given {
-        m_body,
-        a_axis,
-        b_axis,
-        p1,
-        p2,
-        ..Given::default()
-    }
+    Given { m_body, a_axis, b_axis, p1, p2, ..Given::default() }
 }
 
 const R1_TO_2: &[[f64; 2]] = &[[0.0, 2.0]];
@@ -82,73 +67,255 @@ const R1: &[[f64; 2]] = &[[0.0, 1.0]];
 const FIG_4_2_6: &[[f64; 2]] = &[[0.0, 1.0], [10.0, 0.4], [30.0, 2.0], [100.0, 0.4], [250.0, 4.0]];
 
 fn figures() -> Vec<Fig> {
-    let osc = |g: Given, m: f64| Given {
-        m: Some(m),
-        r0: Some(1.0),
-        ..g
-    };
-    let g_3_4_8 = Given {
-        a: Some(0.2),
-        ..osc(elliptic(2.6, 1.5, 1.0, 0.5, 0.5), 0.4)
-    };
-    let g_3_4_11 = Given {
-        alpha: Some((0.2, "0.2")),
-        ..osc(elliptic(2.6, 1.5, 1.0, 0.5, 0.5), 0.6)
-    };
-    let g_3_4_15 = Given {
-        alpha: Some((1.0, "1")),
-        ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 2.0), 1.0)
-    };
+    let osc = |g: Given, m: f64| Given { m: Some(m), r0: Some(1.0), ..g };
+    let g_3_4_8 = Given { a: Some(0.2), ..osc(elliptic(2.6, 1.5, 1.0, 0.5, 0.5), 0.4) };
+    let g_3_4_11 = Given { alpha: Some((0.2, "0.2")), ..osc(elliptic(2.6, 1.5, 1.0, 0.5, 0.5), 0.6) };
+    let g_3_4_15 = Given { alpha: Some((1.0, "1")), ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 2.0), 1.0) };
     let g_3_4_18 = Given {
         a: Some(1.0),
         b: Some(0.0),
         alpha: Some((FRAC_PI_4, "π/4")),
         ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 1.0), 1.0)
     };
-    let g_4_2 = Given {
-        a: Some(0.2),
-        alpha: Some((0.0, "0")),
-        ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 0.0), 1.0)
-    };
+    let g_4_2 = Given { a: Some(0.2), alpha: Some((0.0, "0")), ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 0.0), 1.0) };
     let g_4_2_6 = Given { p2: 1.0, ..g_4_2 };
-    let g_4_4 = Given {
-        a: Some(1.0),
-        alpha: Some((FRAC_PI_4, "π/4")),
-        ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 1.0), 1.0)
-    };
+    let g_4_4 = Given { a: Some(1.0), alpha: Some((FRAC_PI_4, "π/4")), ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 1.0), 1.0) };
     let from_3_4_10 = "a = 0.2 is taken from fig 3.4.10 (this caption's value of a is lost in the extracted text).";
     let future_overlay = "The figure also draws the future with the mass left at r = 1; this preset runs the alternate \
                           future, with the actuator moving the mass to r = 2 from t = 0.";
     vec![
-        Fig { number: "3.4.1", caption: "Motion of the blade contact point for a circular sleigh", given: circular(2.0), window: (-2.0, 2.0), schedule: None, note: "" },
-        Fig { number: "3.4.2", caption: "Motion of the blade contact point for a circular sleigh", given: circular(2.0), window: (-4.0, 4.0), schedule: None, note: "" },
-        Fig { number: "3.4.3", caption: "Motion of the blade contact point for an elliptical sleigh", given: elliptic(2.0, 1.5, 1.0, 1.0, 1.0), window: (-10.0, 10.0), schedule: None, note: "" },
-        Fig { number: "3.4.4", caption: "Motion of the blade contact point for a circular sleigh with oscillating mass", given: osc(circular(2.0), 0.2), window: (-200.0, 200.0), schedule: None, note: "" },
-        Fig { number: "3.4.5", caption: "Motion of the blade contact point for a circular sleigh with blade translation offset", given: Given { a: Some(0.1), b: Some(0.2), ..circular(2.0) }, window: (-200.0, 200.0), schedule: None, note: "" },
-        Fig { number: "3.4.6", caption: "Motion of the blade contact point for a circular sleigh with oscillating mass and blade translational offset", given: Given { a: Some(0.3), ..osc(circular(2.6), 0.3) }, window: (-300.0, 300.0), schedule: None, note: "" },
-        Fig { number: "3.4.7", caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass", given: osc(elliptic(2.6, 1.5, 1.0, 1.0, 1.0), 0.3), window: (-400.0, 400.0), schedule: None, note: "" },
-        Fig { number: "3.4.8", caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and translational blade offset", given: g_3_4_8, window: (-500.0, 500.0), schedule: None, note: from_3_4_10 },
-        Fig { number: "3.4.9", caption: "Angular momentum of the blade contact point for an elliptical sleigh with oscillating mass and translational blade offset", given: g_3_4_8, window: (-500.0, 500.0), schedule: None, note: from_3_4_10 },
-        Fig { number: "3.4.10", caption: "Translational momentum of the blade contact point for an elliptical sleigh with oscillating mass and translational blade offset", given: g_3_4_8, window: (-500.0, 500.0), schedule: None, note: "" },
-        Fig { number: "3.4.11", caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset", given: g_3_4_11, window: (-200.0, 200.0), schedule: None, note: "" },
-        Fig { number: "3.4.12", caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset (future trajectory only)", given: g_3_4_11, window: (0.0, 200.0), schedule: None, note: "" },
-        Fig { number: "3.4.13", caption: "Further future motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset", given: g_3_4_11, window: (200.0, 400.0), schedule: None, note: "" },
-        Fig { number: "3.4.14", caption: "Large time motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset", given: g_3_4_11, window: (800.0, 2000.0), schedule: None, note: "" },
-        Fig { number: "3.4.15", caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset", given: g_3_4_15, window: (-200.0, 200.0), schedule: None, note: "" },
-        Fig { number: "3.4.16", caption: "Positive time motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset", given: g_3_4_15, window: (0.0, 200.0), schedule: None, note: "" },
-        Fig { number: "3.4.17", caption: "Large time motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset", given: g_3_4_15, window: (200.0, 1000.0), schedule: None, note: "" },
-        Fig { number: "3.4.18", caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and translational as well as rotational blade offset", given: g_3_4_18, window: (-200.0, 200.0), schedule: None, note: "" },
-        Fig { number: "3.4.19", caption: "Positive time motion of the blade contact point for an elliptical sleigh with oscillating mass and translational as well as rotational blade offset", given: g_3_4_18, window: (0.0, 200.0), schedule: None, note: "" },
-        Fig { number: "4.2.1", caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset", given: g_4_2, window: (-200.0, 200.0), schedule: Some(R1), note: "" },
-        Fig { number: "4.2.2", caption: "Large time motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset", given: g_4_2, window: (-2000.0, 2000.0), schedule: Some(R1), note: "" },
-        Fig { number: "4.2.3", caption: "Evolution of the momenta of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset", given: g_4_2, window: (-200.0, 200.0), schedule: Some(R1), note: "" },
-        Fig { number: "4.2.4", caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset, and additional possible future motion with r0 = 2", given: g_4_2, window: (-200.0, 200.0), schedule: Some(R1_TO_2), note: future_overlay },
-        Fig { number: "4.2.5", caption: "Complete motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1 for t < 0, r = 2 for t > 0", given: g_4_2, window: (-200.0, 200.0), schedule: Some(R1_TO_2), note: "" },
-        Fig { number: "4.2.6", caption: "Dynamically controlled complete motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1 for 0 < t < 10, r = 0.4 for 10 < t < 30, r = 2 for 30 < t < 100, r = 0.4 for 100 < t < 250 and r = 4 for 250 < t < 300", given: g_4_2_6, window: (0.0, 300.0), schedule: Some(FIG_4_2_6), note: "" },
-        Fig { number: "4.2.7", caption: "Dynamically controlled evolution of momenta of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1 for 0 < t < 10, r = 0.4 for 10 < t < 30, r = 2 for 30 < t < 100, r = 0.4 for 100 < t < 250 and r = 4 for 250 < t < 300", given: g_4_2_6, window: (0.0, 800.0), schedule: Some(FIG_4_2_6), note: "The schedule's last target, r = 4, holds on to t = 800." },
-        Fig { number: "4.4.1", caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset", given: g_4_4, window: (-200.0, 200.0), schedule: Some(R1), note: "" },
-        Fig { number: "4.4.2", caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset as well as alternate future trajectory; r = 1, r(t > 0) = 2", given: g_4_4, window: (-200.0, 200.0), schedule: Some(R1_TO_2), note: future_overlay },
-        Fig { number: "4.4.3", caption: "Dynamically controlled motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1, r(t > 0) = 2", given: Given { p1: 0.0, ..g_4_4 }, window: (-200.0, 200.0), schedule: Some(R1_TO_2), note: "The extracted caption reads \"r(t > 0) = 2 2 2\"; it is read here as r = 2." },
+        Fig {
+            number: "3.4.1",
+            caption: "Motion of the blade contact point for a circular sleigh",
+            given: circular(2.0),
+            window: (-2.0, 2.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.2",
+            caption: "Motion of the blade contact point for a circular sleigh",
+            given: circular(2.0),
+            window: (-4.0, 4.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.3",
+            caption: "Motion of the blade contact point for an elliptical sleigh",
+            given: elliptic(2.0, 1.5, 1.0, 1.0, 1.0),
+            window: (-10.0, 10.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.4",
+            caption: "Motion of the blade contact point for a circular sleigh with oscillating mass",
+            given: osc(circular(2.0), 0.2),
+            window: (-200.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.5",
+            caption: "Motion of the blade contact point for a circular sleigh with blade translation offset",
+            given: Given { a: Some(0.1), b: Some(0.2), ..circular(2.0) },
+            window: (-200.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.6",
+            caption: "Motion of the blade contact point for a circular sleigh with oscillating mass and blade translational offset",
+            given: Given { a: Some(0.3), ..osc(circular(2.6), 0.3) },
+            window: (-300.0, 300.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.7",
+            caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass",
+            given: osc(elliptic(2.6, 1.5, 1.0, 1.0, 1.0), 0.3),
+            window: (-400.0, 400.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.8",
+            caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and translational blade offset",
+            given: g_3_4_8,
+            window: (-500.0, 500.0),
+            schedule: None,
+            note: from_3_4_10,
+        },
+        Fig {
+            number: "3.4.9",
+            caption: "Angular momentum of the blade contact point for an elliptical sleigh with oscillating mass and translational blade offset",
+            given: g_3_4_8,
+            window: (-500.0, 500.0),
+            schedule: None,
+            note: from_3_4_10,
+        },
+        Fig {
+            number: "3.4.10",
+            caption: "Translational momentum of the blade contact point for an elliptical sleigh with oscillating mass and translational blade offset",
+            given: g_3_4_8,
+            window: (-500.0, 500.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.11",
+            caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset",
+            given: g_3_4_11,
+            window: (-200.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.12",
+            caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset (future trajectory only)",
+            given: g_3_4_11,
+            window: (0.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.13",
+            caption: "Further future motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset",
+            given: g_3_4_11,
+            window: (200.0, 400.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.14",
+            caption: "Large time motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset",
+            given: g_3_4_11,
+            window: (800.0, 2000.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.15",
+            caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset",
+            given: g_3_4_15,
+            window: (-200.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.16",
+            caption: "Positive time motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset",
+            given: g_3_4_15,
+            window: (0.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.17",
+            caption: "Large time motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset",
+            given: g_3_4_15,
+            window: (200.0, 1000.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.18",
+            caption: "Motion of the blade contact point for an elliptical sleigh with oscillating mass and translational as well as rotational blade offset",
+            given: g_3_4_18,
+            window: (-200.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "3.4.19",
+            caption: "Positive time motion of the blade contact point for an elliptical sleigh with oscillating mass and translational as well as rotational blade offset",
+            given: g_3_4_18,
+            window: (0.0, 200.0),
+            schedule: None,
+            note: "",
+        },
+        Fig {
+            number: "4.2.1",
+            caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset",
+            given: g_4_2,
+            window: (-200.0, 200.0),
+            schedule: Some(R1),
+            note: "",
+        },
+        Fig {
+            number: "4.2.2",
+            caption: "Large time motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset",
+            given: g_4_2,
+            window: (-2000.0, 2000.0),
+            schedule: Some(R1),
+            note: "",
+        },
+        Fig {
+            number: "4.2.3",
+            caption: "Evolution of the momenta of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset",
+            given: g_4_2,
+            window: (-200.0, 200.0),
+            schedule: Some(R1),
+            note: "",
+        },
+        Fig {
+            number: "4.2.4",
+            caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset, and additional possible future motion with r0 = 2",
+            given: g_4_2,
+            window: (-200.0, 200.0),
+            schedule: Some(R1_TO_2),
+            note: future_overlay,
+        },
+        Fig {
+            number: "4.2.5",
+            caption: "Complete motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1 for t < 0, r = 2 for t > 0",
+            given: g_4_2,
+            window: (-200.0, 200.0),
+            schedule: Some(R1_TO_2),
+            note: "",
+        },
+        Fig {
+            number: "4.2.6",
+            caption: "Dynamically controlled complete motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1 for 0 < t < 10, r = 0.4 for 10 < t < 30, r = 2 for 30 < t < 100, r = 0.4 for 100 < t < 250 and r = 4 for 250 < t < 300",
+            given: g_4_2_6,
+            window: (0.0, 300.0),
+            schedule: Some(FIG_4_2_6),
+            note: "",
+        },
+        Fig {
+            number: "4.2.7",
+            caption: "Dynamically controlled evolution of momenta of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1 for 0 < t < 10, r = 0.4 for 10 < t < 30, r = 2 for 30 < t < 100, r = 0.4 for 100 < t < 250 and r = 4 for 250 < t < 300",
+            given: g_4_2_6,
+            window: (0.0, 800.0),
+            schedule: Some(FIG_4_2_6),
+            note: "The schedule's last target, r = 4, holds on to t = 800.",
+        },
+        Fig {
+            number: "4.4.1",
+            caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset",
+            given: g_4_4,
+            window: (-200.0, 200.0),
+            schedule: Some(R1),
+            note: "",
+        },
+        Fig {
+            number: "4.4.2",
+            caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset as well as alternate future trajectory; r = 1, r(t > 0) = 2",
+            given: g_4_4,
+            window: (-200.0, 200.0),
+            schedule: Some(R1_TO_2),
+            note: future_overlay,
+        },
+        Fig {
+            number: "4.4.3",
+            caption: "Dynamically controlled motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1, r(t > 0) = 2",
+            given: Given { p1: 0.0, ..g_4_4 },
+            window: (-200.0, 200.0),
+            schedule: Some(R1_TO_2),
+            note: "The extracted caption reads \"r(t > 0) = 2 2 2\"; it is read here as r = 2.",
+        },
     ]
 }
 
@@ -178,34 +345,19 @@ impl Fig {
             taken.push("r'(0) = 0".into());
         }
         taken.push("x = y = theta = 0 at t = 0".into());
-        let params = Params {
-            M: g.m_body,
-            A: g.a_axis,
-            B: g.b_axis,
-            a,
-            b,
-            alpha,
-            m,
-            k: 1.0,
-            eps: 1.0,
-        };
+        let params = Params { M: g.m_body, A: g.a_axis, B: g.b_axis, a, b, alpha, m, k: 1.0, eps: 1.0 };
         let mode = match self.schedule {
             None => Mode::Free,
             Some(s) => {
-                taken.push(format!("the actuator's response rate wn = {PRESET_WN} (the dissertation moves the mass instantly)"));
-                Mode::Driven(Driven {
-                    wn: PRESET_WN,
-                    schedule: Schedule(s.to_vec()),
-                })
+                taken.push(format!(
+                    "the actuator's response rate wn = {PRESET_WN} (the dissertation moves the mass instantly)"
+                ));
+                Mode::Driven(Driven { wn: PRESET_WN, schedule: Schedule(s.to_vec()) })
             }
         };
         let (w0, w1) = self.window;
         let (t_start, t_end, samples) = if w0 > 0.0 {
-            let grid = Grid {
-                from: w0,
-                to: w1,
-                every: 0.5,
-            };
+            let grid = Grid { from: w0, to: w1, every: 0.5 };
             (0.0, w1, Some(Samples::Grid(grid)))
         } else {
             (w0, w1, None)
@@ -249,15 +401,7 @@ impl Fig {
             description,
             scenario: Scenario {
                 params,
-                initial: Initial {
-                    p1: g.p1,
-                    p2: g.p2,
-                    r: r0,
-                    r_dot: 0.0,
-                    x: 0.0,
-                    y: 0.0,
-                    theta: 0.0,
-                },
+                initial: Initial { p1: g.p1, p2: g.p2, r: r0, r_dot: 0.0, x: 0.0, y: 0.0, theta: 0.0 },
                 mode,
                 t_start,
                 t_end,

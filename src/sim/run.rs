@@ -24,6 +24,10 @@ pub struct Trajectory {
     pub stats: Stats,
 }
 
+/// Most steps one half (forward or backward) of a whole run may take: about ten
+/// seconds of work, far beyond any preset (fig-3.4.14 over [0, 2000] takes ~6,000).
+pub const MAX_STEPS: u64 = 20_000_000;
+
 /// Why a run produced no trajectory.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RunError {
@@ -50,12 +54,28 @@ pub enum Sampling {
     Dense,
 }
 
-/// Validates and integrates a scenario at the given tolerance.
-pub fn run(scenario: &Scenario, tol: Tolerance) -> Result<Trajectory, RunError> {
-    run_with(scenario, tol, Sampling::default())
+/// How a whole run is integrated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunOptions {
+    pub tol: Tolerance,
+    pub sampling: Sampling,
+    /// Most steps per half of the run (see [`MAX_STEPS`]).
+    pub max_steps: u64,
 }
 
-pub fn run_with(scenario: &Scenario, tol: Tolerance, sampling: Sampling) -> Result<Trajectory, RunError> {
+impl RunOptions {
+    pub fn new(tol: Tolerance) -> Self {
+        Self { tol, sampling: Sampling::default(), max_steps: MAX_STEPS }
+    }
+}
+
+/// Validates and integrates a scenario at the given tolerance.
+pub fn run(scenario: &Scenario, tol: Tolerance) -> Result<Trajectory, RunError> {
+    run_with(scenario, &RunOptions::new(tol))
+}
+
+pub fn run_with(scenario: &Scenario, opts: &RunOptions) -> Result<Trajectory, RunError> {
+    let RunOptions { tol, sampling, max_steps } = *opts;
     scenario.validate()?;
     tol.validate()?;
     let times = scenario.sample_times();
@@ -69,6 +89,7 @@ pub fn run_with(scenario: &Scenario, tol: Tolerance, sampling: Sampling) -> Resu
     ];
     for (direction, horizon, ts) in halves {
         let mut sim = Simulation::new(scenario.params, &scenario.initial, &scenario.mode, direction, horizon, tol);
+        sim.set_max_steps(max_steps);
         let mut half = Vec::with_capacity(ts.len());
         // Backward samples are taken from 0 down, then put in increasing order.
         let order: Box<dyn Iterator<Item = &f64>> = match direction {
@@ -93,4 +114,17 @@ pub fn run_with(scenario: &Scenario, tol: Tolerance, sampling: Sampling) -> Resu
         stats.rejected += s.rejected;
     }
     Ok(Trajectory { samples, driven, stats })
+}
+
+/// Integrates a scenario forward from t = 0 to `t_end` with no samples in between:
+/// the benchmark's workload, run the same way natively, on wasm32 and (in Python)
+/// under SciPy. Returns the final state and the stepper's counters.
+pub fn integrate_forward(
+    s: &Scenario,
+    t_end: f64,
+    tol: Tolerance,
+) -> Result<(super::dynamics::Vector, Stats), AdvanceError> {
+    let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, t_end, tol);
+    let y = *sim.advance_to(t_end)?;
+    Ok((y, sim.stats()))
 }

@@ -138,15 +138,9 @@ impl Scenario {
     pub fn validate(&self) -> Result<(), ScenarioError> {
         self.params.validate("params")?;
         let i = &self.initial;
-        for (name, v) in [
-            ("p1", i.p1),
-            ("p2", i.p2),
-            ("r", i.r),
-            ("r_dot", i.r_dot),
-            ("x", i.x),
-            ("y", i.y),
-            ("theta", i.theta),
-        ] {
+        for (name, v) in
+            [("p1", i.p1), ("p2", i.p2), ("r", i.r), ("r_dot", i.r_dot), ("x", i.x), ("y", i.y), ("theta", i.theta)]
+        {
             if !(v.is_finite() && v.abs() <= PARAM_LIMIT) {
                 return Err(FieldError::new(
                     format!("initial.{name}"),
@@ -178,7 +172,10 @@ impl Scenario {
         let backward = self.t_start < 0.0;
         for (k, &[t, r]) in s.iter().enumerate() {
             if !t.is_finite() {
-                return Err(FieldError::new(format!("mode.driven.schedule[{k}][0]"), format!("must be a finite time, got {t}")));
+                return Err(FieldError::new(
+                    format!("mode.driven.schedule[{k}][0]"),
+                    format!("must be a finite time, got {t}"),
+                ));
             }
             if k > 0 && t <= s[k - 1][0] {
                 return Err(FieldError::new(
@@ -221,7 +218,10 @@ impl Scenario {
         match &self.samples {
             None => {
                 if grid_len(self.t_start, self.t_end, DEFAULT_SAMPLE_EVERY) > MAX_SAMPLES {
-                    return Err(FieldError::new("samples", format!("the default grid (every 0.5) would exceed {MAX_SAMPLES} samples")));
+                    return Err(FieldError::new(
+                        "samples",
+                        format!("the default grid (every 0.5) would exceed {MAX_SAMPLES} samples"),
+                    ));
                 }
             }
             Some(Samples::Times(v)) => {
@@ -235,18 +235,27 @@ impl Scenario {
             Some(Samples::Grid(g)) => {
                 for (name, v) in [("from", g.from), ("to", g.to)] {
                     if !within(v) {
-                        return Err(FieldError::new(format!("samples.{name}"), format!("must be within {span}, got {v}")));
+                        return Err(FieldError::new(
+                            format!("samples.{name}"),
+                            format!("must be within {span}, got {v}"),
+                        ));
                     }
                 }
                 if g.to < g.from {
-                    return Err(FieldError::new("samples.to", format!("must be >= samples.from = {}, got {}", g.from, g.to)));
+                    return Err(FieldError::new(
+                        "samples.to",
+                        format!("must be >= samples.from = {}, got {}", g.from, g.to),
+                    ));
                 }
                 if !(g.every.is_finite() && g.every > 0.0) {
                     return Err(FieldError::new("samples.every", format!("must be > 0, got {}", g.every)));
                 }
                 let n = grid_len(g.from, g.to, g.every);
                 if n > MAX_SAMPLES {
-                    return Err(FieldError::new("samples.every", format!("gives {n} samples, at most {MAX_SAMPLES} are allowed")));
+                    return Err(FieldError::new(
+                        "samples.every",
+                        format!("gives {n} samples, at most {MAX_SAMPLES} are allowed"),
+                    ));
                 }
             }
         }

@@ -41,6 +41,8 @@ pub struct Simulation {
     free: bool,
     /// Farthest time the stepper may reach (t_end or t_start; infinite for the app).
     horizon: f64,
+    /// Most steps (accepted and rejected) this simulation may take in all.
+    max_steps: u64,
     /// The time last asked for and the state there.
     t_now: f64,
     y_now: Vector,
@@ -55,6 +57,11 @@ pub enum AdvanceError {
     Behind { t: f64, now: f64 },
     #[error("time {t} lies beyond the simulation's horizon {horizon}")]
     BeyondHorizon { t: f64, horizon: f64 },
+    #[error(
+        "integration stopped at t = {t} after {steps} steps, the most allowed: the motion is too stiff \
+         (a stiff spring on a light mass, params.k / params.m, or a fast actuator, mode.driven.wn)"
+    )]
+    TooManySteps { t: f64, steps: u64 },
 }
 
 impl Simulation {
@@ -64,20 +71,30 @@ impl Simulation {
     /// Free mode: the spring moves the mass (held when m = 0). Driven mode: the
     /// actuator follows the schedule forward; backward the mass is held at r(0),
     /// since a damped actuator run backward in time would be unstable.
-    pub fn new(params: Params, initial: &Initial, mode: &Mode, direction: Direction, horizon: f64, tol: Tolerance) -> Self {
+    pub fn new(
+        params: Params,
+        initial: &Initial,
+        mode: &Mode,
+        direction: Direction,
+        horizon: f64,
+        tol: Tolerance,
+    ) -> Self {
         let model = Model::new(params);
         let (drive, schedule) = match (mode, direction) {
             (Mode::Free, _) if params.m > 0.0 => (Drive::Spring, None),
             (Mode::Free, _) | (Mode::Driven(_), Direction::Backward) => (Drive::Held, None),
-            (Mode::Driven(d), Direction::Forward) => (
-                Drive::Actuated {
-                    wn: d.wn,
-                    r_target: d.schedule.target_at(0.0),
-                },
-                Some(d.schedule.clone()),
-            ),
+            (Mode::Driven(d), Direction::Forward) => {
+                (Drive::Actuated { wn: d.wn, r_target: d.schedule.target_at(0.0) }, Some(d.schedule.clone()))
+            }
         };
-        let y = model.state_from_momenta(&drive, (initial.x, initial.y, initial.theta), initial.r, initial.r_dot, initial.p1, initial.p2);
+        let y = model.state_from_momenta(
+            &drive,
+            (initial.x, initial.y, initial.theta),
+            initial.r,
+            initial.r_dot,
+            initial.p1,
+            initial.p2,
+        );
         Self {
             model,
             drive,
@@ -86,9 +103,16 @@ impl Simulation {
             direction,
             free: matches!(mode, Mode::Free),
             horizon,
+            max_steps: u64::MAX,
             t_now: 0.0,
             y_now: y,
         }
+    }
+
+    /// Caps the steps this simulation may take in all (whole runs use
+    /// [`crate::sim::run::MAX_STEPS`]; the app budgets time per frame instead).
+    pub fn set_max_steps(&mut self, max_steps: u64) {
+        self.max_steps = max_steps;
     }
 
     pub fn model(&self) -> &Model {
@@ -158,6 +182,11 @@ impl Simulation {
             if stop_there && (t - bound) * dir < 0.0 {
                 bound = t;
             }
+            let stats = self.stepper.stats();
+            let steps = stats.accepted + stats.rejected;
+            if steps >= self.max_steps {
+                return Err(AdvanceError::TooManySteps { t: self.stepper.t(), steps });
+            }
             let (model, drive) = (&self.model, &self.drive);
             self.stepper.step(&mut |_t: f64, y: &Vector| model.rhs(y, drive), bound)?;
             if switch == Some(self.stepper.t()) {
@@ -212,4 +241,3 @@ impl Simulation {
         self.stepper.set_tolerance(tol);
     }
 }
-

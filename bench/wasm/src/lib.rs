@@ -1,0 +1,31 @@
+//! Exports the benchmark's workloads as plain functions (no wasm-bindgen), so Node
+//! can time them with nothing but WebAssembly.instantiate.
+
+use chaplygin_sleigh::sim::{Drive, Model, Tolerance, presets, run::integrate_forward};
+use std::hint::black_box;
+
+/// fig-3.4.14's run over [0, 2000] at rtol 1e-10; returns the evaluation count
+/// (negative on failure).
+#[unsafe(no_mangle)]
+pub extern "C" fn run_fig_3_4_14() -> f64 {
+    let Some(p) = presets::find("fig-3.4.14") else { return -1.0 };
+    match integrate_forward(&p.scenario, 2000.0, Tolerance::new(1e-10, 1e-12)) {
+        Ok((_, stats)) => stats.evaluations as f64,
+        Err(_) => -2.0,
+    }
+}
+
+/// `n` right-hand-side evaluations on a fig-3.4.14 state; returns a checksum.
+#[unsafe(no_mangle)]
+pub extern "C" fn rhs_loop(n: u32) -> f64 {
+    let Some(p) = presets::find("fig-3.4.14") else { return -1.0 };
+    let model = Model::new(p.scenario.params);
+    let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0];
+    let mut sum = 0.0;
+    for _ in 0..n {
+        let d = model.rhs(black_box(&y), &Drive::Spring);
+        sum += d[4];
+        y[2] += 1e-9;
+    }
+    sum
+}

@@ -1,0 +1,141 @@
+//! The `sleigh` command line as a user runs it: exit codes, messages, output.
+
+use std::io::Write;
+use std::process::{Command, Output};
+
+fn sleigh(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sleigh")).args(args).output().expect("sleigh runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const GOOD: &str = r#"{ "params":  {"M": 2, "A": 2, "B": 1, "a": 0.2, "b": 0, "alpha": 0, "m": 1, "k": 1, "eps": 1},
+  "initial": {"p1": 1, "p2": 1, "r": 1, "r_dot": 0, "x": 0, "y": 0, "theta": 0},
+  "mode": "free",
+  "t_start": -200, "t_end": 200,
+  "samples": [-200, -199.5, 0, 0.5] }"#;
+
+fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("sleigh-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::File::create(&path).unwrap().write_all(text.as_bytes()).unwrap();
+    path
+}
+
+#[test]
+fn runs_the_issue_example() {
+    let path = write_temp("good.json", GOOD);
+    let o = sleigh(&["run", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "t,x,y,theta,r,r_dot,omega,u,p1,p2,energy");
+    assert_eq!(lines.len(), 5);
+    let t: Vec<f64> = lines[1..].iter().map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    assert_eq!(t, vec![-200.0, -199.5, 0.0, 0.5]);
+    let row0: Vec<f64> = lines[3].split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!((row0[8], row0[9]), (1.0, 1.0), "p1, p2 at t = 0 are the initial momenta");
+}
+
+#[test]
+fn driven_output_has_the_actuator_columns_and_writes_files() {
+    let out = std::env::temp_dir().join(format!("sleigh-cli-{}-driven.csv", std::process::id()));
+    let o = sleigh(&["run", "--preset", "fig-4.2.6", "-o", out.to_str().unwrap(), "--rtol", "1e-9"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with("t,x,y,theta,r,r_dot,omega,u,p1,p2,energy,r_target,F,work\n"));
+    assert_eq!(text.lines().count(), 1 + 601);
+}
+
+#[test]
+fn presets_are_listed_shown_and_run_identically_from_their_json() {
+    let o = sleigh(&["presets"]);
+    assert!(o.status.success());
+    let list = String::from_utf8(o.stdout).unwrap();
+    for name in ["fig-3.4.1", "fig-3.4.7", "fig-3.4.14", "fig-3.4.19", "fig-4.2.1", "fig-4.2.7", "fig-4.4.3"] {
+        assert!(list.lines().any(|l| l == name), "{name} listed");
+    }
+    let shown = sleigh(&["show", "--preset", "fig-3.4.13"]);
+    assert!(shown.status.success());
+    let path = write_temp("shown.json", &String::from_utf8(shown.stdout).unwrap());
+    let a = sleigh(&["run", path.to_str().unwrap()]);
+    let b = sleigh(&["run", "--preset", "fig-3.4.13"]);
+    assert!(a.status.success() && b.status.success());
+    assert_eq!(a.stdout, b.stdout, "a preset's JSON runs to the same numbers");
+}
+
+/// Each invalid field: exit 2 and a one-line message that names it.
+#[test]
+fn bad_files_exit_2_naming_the_field() {
+    let cases: &[(&str, &str, &str)] = &[
+        (r#""A": 2"#, r#""A": 0"#, "params.A"),
+        (r#""B": 1"#, r#""B": -1"#, "params.B"),
+        (r#""M": 2"#, r#""M": "heavy""#, "params.M"),
+        (r#""m": 1"#, r#""m": -0.1"#, "params.m"),
+        (r#""k": 1"#, r#""k": -1"#, "params.k"),
+        (r#""eps": 1"#, r#""eps": -1"#, "params.eps"),
+        (r#""a": 0.2"#, r#""a": 1e300"#, "params.a"),
+        (r#""eps": 1"#, r#""eps": 1, "rho": 2"#, "params.rho"),
+        (r#""p1": 1"#, r#""p1": null"#, "initial.p1"),
+        (r#""r_dot": 0"#, r#""r_dot": 0, "z": 1"#, "initial.z"),
+        (r#""free""#, r#""spring""#, "mode"),
+        (r#""free""#, r#"{"driven": {"wn": -1, "schedule": [[0, 1]]}}"#, "mode.driven.wn"),
+        (r#""free""#, r#"{"driven": {"wn": 5, "schedule": []}}"#, "mode.driven.schedule"),
+        (r#""free""#, r#"{"driven": {"wn": 5, "schedule": [[-5, 2]]}}"#, "mode.driven.schedule[0][1]"),
+        (r#""free""#, r#"{"driven": {"wn": 5, "schedule": [[0, 1], [-1, 2]]}}"#, "mode.driven.schedule[1][0]"),
+        (r#""free""#, r#"{"driven": {"wn": 5, "shedule": [[0, 1]]}}"#, "mode.driven.shedule"),
+        (r#""t_start": -200"#, r#""t_start": 10"#, "t_start"),
+        (r#""t_end": 200"#, r#""t_end": -1"#, "t_end"),
+        (r#"0.5]"#, r#"201]"#, "samples[3]"),
+        (r#"[-200, -199.5, 0, 0.5]"#, r#"{"from": 0, "to": 10, "every": 0}"#, "samples.every"),
+        (r#""mode": "free","#, r#""mode": "free", "speed": 2,"#, "speed"),
+    ];
+    for (from, to, field) in cases {
+        assert!(GOOD.contains(from), "{from}");
+        let path = write_temp("bad.json", &GOOD.replacen(from, to, 1));
+        let o = sleigh(&["run", path.to_str().unwrap()]);
+        let msg = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{field}: {msg}");
+        assert!(msg.contains(&format!("{field}:")), "message names {field}: {msg}");
+        assert_eq!(msg.trim_end().lines().count(), 1, "one line: {msg}");
+        assert!(!msg.contains("panicked"));
+    }
+}
+
+#[test]
+fn other_bad_input_exits_2() {
+    let garbage = write_temp("garbage.json", "\u{0}\u{1}not json at all");
+    for args in [
+        vec!["run", garbage.to_str().unwrap()],
+        vec!["run", "/nonexistent/scenario.json"],
+        vec!["run", "--preset", "fig-9.9.9"],
+        vec!["show", "--preset", "nope"],
+        vec!["run", "--preset", "fig-3.4.1", "--rtol", "0"],
+        vec!["run", "--preset", "fig-3.4.1", "--atol", "NaN"],
+        vec!["run", "--preset", "fig-3.4.1", "--rtol", "abc"],
+        vec!["run"],
+    ] {
+        let o = sleigh(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+    let o = sleigh(&["run", "--preset", "fig-3.4.1", "--rtol", "0"]);
+    assert!(stderr(&o).contains("--rtol"), "{}", stderr(&o));
+}
+
+#[test]
+fn help_explains_the_commands() {
+    let o = sleigh(&["--help"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    for word in ["run", "presets", "show"] {
+        assert!(text.contains(word));
+    }
+    let o = sleigh(&["run", "--help"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    for word in ["--preset", "--rtol", "--atol", "-o", "r_target,F,work"] {
+        assert!(text.contains(word), "run --help mentions {word}");
+    }
+}
