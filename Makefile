@@ -6,16 +6,26 @@ WASM_TARGET := wasm32-unknown-unknown
 WASM_BENCH := bench/wasm/Cargo.toml
 WASM_BENCH_DIR := $(or $(CARGO_TARGET_DIR),target)/wasm-bench
 
-.PHONY: test setup lint unit wasm-smoke bench presets
+PORT ?= 8080
+WASM_OUT := $(or $(CARGO_TARGET_DIR),target)/$(WASM_TARGET)/release/chaplygin_sleigh.wasm
 
-## Everything: set-up, formatting, clippy (native and wasm32), all tests, and the
-## core running as wasm32 under Node.
-test: setup lint unit wasm-smoke
+.PHONY: test setup lint unit wasm-smoke bench presets web serve browser
 
-## Idempotent set-up: the wasm32 target (clippy and the wasm smoke test need it).
+# UI snapshots render on the CPU through Mesa's lavapipe (Vulkan).
+LAVAPIPE := /usr/share/vulkan/icd.d/lvp_icd.x86_64.json
+export VK_ICD_FILENAMES ?= $(if $(wildcard $(LAVAPIPE)),$(LAVAPIPE),)
+# Headless: give the window-system libraries a runtime directory to find.
+export XDG_RUNTIME_DIR ?= /tmp/xdg-runtime-$(shell id -u)
+
+## Everything: set-up, formatting, clippy (native and wasm32), all Rust tests (physics,
+## CLI, UI through egui_kittest), the core as wasm32 under Node, and the built page
+## in headless Chromium on WebGPU and on WebGL2.
+test: setup lint unit wasm-smoke web browser
+
+## Idempotent set-up (scripts/setup.sh): wasm32 target, wasm-bindgen CLI, Debian
+## packages (lavapipe, Chromium, binaryen), the browser tests' npm packages.
 setup:
-	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
-	@command -v node >/dev/null || { echo "node is needed for the wasm32 smoke test: apt-get install -y nodejs"; exit 1; }
+	@scripts/setup.sh
 
 lint:
 	$(CARGO) fmt --all --check
@@ -23,7 +33,9 @@ lint:
 	$(CARGO) clippy --lib --target $(WASM_TARGET) -- -D warnings
 
 unit:
+	@mkdir -p $(XDG_RUNTIME_DIR) && chmod 700 $(XDG_RUNTIME_DIR)
 	$(CARGO) test
+	$(CARGO) check --no-default-features --bin sleigh
 
 ## The simulation core compiled to wasm32 and run once under Node.
 wasm-smoke:
@@ -33,6 +45,25 @@ wasm-smoke:
 ## Figures: native speed, SciPy's DOP853 on the same run, wasm32 under Node.
 bench: setup
 	$(CARGO) bench --bench integrate
+
+## The web bundle in dist/: the app compiled to wasm32, bound with wasm-bindgen,
+## optimised with wasm-opt (npm's binaryen: Debian's version 108 breaks the
+## externref table wasm-bindgen emits), and the page's static files.
+web: setup
+	$(CARGO) build --lib --release --target $(WASM_TARGET)
+	rm -rf dist && mkdir -p dist
+	wasm-bindgen --target web --no-typescript --out-dir dist $(WASM_OUT)
+	node_modules/.bin/wasm-opt -O2 --enable-reference-types --enable-multivalue --enable-mutable-globals --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext dist/chaplygin_sleigh_bg.wasm -o dist/chaplygin_sleigh_bg.wasm
+	cp index.html web/* dist/
+
+## The page in headless Chromium (needs dist/ from `make web`).
+browser:
+	node --test --test-concurrency=1 tests/browser/
+
+## Build and serve the page at http://127.0.0.1:$(PORT) (PORT=... for another port).
+serve: web
+	@echo "serving http://127.0.0.1:$(PORT)"
+	python3 -m http.server $(PORT) --bind 127.0.0.1 --directory dist
 
 presets:
 	$(CARGO) run --release --bin sleigh -- presets

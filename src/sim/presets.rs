@@ -382,7 +382,7 @@ impl Fig {
         }
         ic.push_str(&format!("p1 = {}, p2 = {}", fmt(g.p1), fmt(g.p2)));
         let mut description = format!(
-            "Fig {}: {}. {body}. Initial conditions: {ic}. T ∈ [{}, {}].",
+            "Fig {}: {}. {body}. Initial conditions: {ic}. T in [{}, {}].",
             self.number,
             self.caption,
             fmt(w0),

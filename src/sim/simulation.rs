@@ -237,6 +237,29 @@ impl Simulation {
         self.stepper.reset(self.t_now, self.y_now);
     }
 
+    /// Puts the mass at `r` now with r' = 0, keeping (omega, u): held there
+    /// (`hold`, the user's grab) or handed back to the spring (free mode, m > 0).
+    /// In driven mode it moves the target instead, since the actuator owns r.
+    pub fn place_mass(&mut self, r: f64, hold: bool) {
+        if matches!(self.drive, Drive::Actuated { .. }) {
+            self.set_target(r);
+            return;
+        }
+        let o = self.observe();
+        let drive = if !hold && self.free && self.model.params.m > 0.0 { Drive::Spring } else { Drive::Held };
+        self.y_now = self.model.state_from_velocities(&drive, (o.x, o.y, o.theta), r, o.omega, o.u, 0.0, o.work);
+        self.drive = drive;
+        self.stepper.reset(self.t_now, self.y_now);
+    }
+
+    /// Hands a held mass back to the spring where it is (free mode, m > 0).
+    pub fn release_mass(&mut self) {
+        if self.drive == Drive::Held && self.free && self.model.params.m > 0.0 {
+            let r = self.y_now[super::dynamics::slot::R];
+            self.place_mass(r, false);
+        }
+    }
+
     pub fn set_tolerance(&mut self, tol: Tolerance) {
         self.stepper.set_tolerance(tol);
     }

@@ -1,0 +1,248 @@
+//! The side panel: presets, simulation controls, the body, the mass, the fluid,
+//! initial conditions and readouts. Every slider has a numeric field and a tooltip
+//! in MODEL.md's words; body, mass and fluid changes apply to the running sleigh.
+
+use eframe::egui::{self, Slider};
+
+use super::SleighApp;
+use super::lab::SPEED_RANGE;
+use crate::sim::scenario::Driven;
+use crate::sim::{Mode, Params, Schedule, Tolerance, presets};
+
+fn slider<'a>(value: &'a mut f64, range: std::ops::RangeInclusive<f64>, label: &str) -> Slider<'a> {
+    Slider::new(value, range).text(label).clamping(egui::SliderClamping::Always)
+}
+
+/// Adds a slider under an id of its own label, so its identity (and a drag in
+/// progress) survives controls appearing or disappearing above it.
+fn add(ui: &mut egui::Ui, label: &str, s: Slider<'_>) -> egui::Response {
+    ui.push_id(label, |ui| ui.add(s)).inner
+}
+
+/// Remembers where a control is, for the browser tests' hook.
+fn track(rects: &mut Vec<(&'static str, egui::Rect)>, name: &'static str, r: egui::Response) -> egui::Response {
+    rects.push((name, r.rect));
+    r
+}
+
+pub fn panel(app: &mut SleighApp, ui: &mut egui::Ui) {
+    app.widget_rects.clear();
+    ui.heading("Chaplygin sleigh");
+    preset_menu(app, ui);
+    ui.separator();
+    simulation(app, ui);
+    ui.separator();
+    body_mass_fluid(app, ui);
+    ui.separator();
+    initial_conditions(app, ui);
+    ui.separator();
+    readouts(app, ui);
+    caption(app, ui);
+}
+
+fn preset_menu(app: &mut SleighApp, ui: &mut egui::Ui) {
+    let current = app.lab.preset.clone().unwrap_or_else(|| "(edited)".to_string());
+    let mut picked = None;
+    egui::ComboBox::from_label("Preset").selected_text(&current).show_ui(ui, |ui| {
+        for p in presets::all() {
+            if ui
+                .selectable_label(app.lab.preset.as_deref() == Some(&p.name), &p.name)
+                .on_hover_text(&p.description)
+                .clicked()
+            {
+                picked = Some(p.name);
+            }
+        }
+    });
+    if let Some(name) = picked {
+        app.lab.load_preset(&name);
+    }
+}
+
+/// The preset's caption, last in the panel so that its coming and going (a live
+/// edit leaves the preset) never moves the controls under the pointer.
+fn caption(app: &SleighApp, ui: &mut egui::Ui) {
+    if let Some(p) = app.lab.preset.as_deref().and_then(presets::find) {
+        ui.separator();
+        ui.add(egui::Label::new(egui::RichText::new(p.description).small()).wrap());
+    }
+}
+
+fn simulation(app: &mut SleighApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        let label = if app.lab.playing { "Pause" } else { "Play" };
+        if ui.button(label).on_hover_text("Space").clicked() {
+            app.lab.playing = !app.lab.playing;
+        }
+        if ui.button("Step").on_hover_text("Advance by one sample (0.02 s of simulated time)").clicked() {
+            app.lab.single_step();
+        }
+        if ui.button("Reset").on_hover_text("R: back to the initial conditions").clicked() {
+            app.lab.reset();
+        }
+    });
+    add(ui, "speed", slider(&mut app.lab.speed, SPEED_RANGE.0..=SPEED_RANGE.1, "speed").logarithmic(true).suffix("×"))
+        .on_hover_text("Simulated seconds per real second (+ / − keys)");
+    add(ui, "trail fade", slider(&mut app.trail_fade, 1.0..=5000.0, "trail fade").logarithmic(true).suffix(" s"))
+        .on_hover_text("Simulated seconds over which the contact-point trail fades");
+    let mut rtol = app.lab.tol.rtol;
+    if ui
+        .add(slider(&mut rtol, 1e-13..=1e-4, "tolerance").logarithmic(true).custom_formatter(|v, _| format!("{v:.0e}")))
+        .on_hover_text("Relative error tolerance of the DOP853 integrator (absolute: 1% of it)")
+        .changed()
+    {
+        app.lab.set_tolerance(Tolerance::new(rtol, rtol * 1e-2));
+    }
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut app.camera.follow, "Follow").on_hover_text("F: keep the sleigh in the centre");
+        let bounds = app.lab.trail().bounds();
+        if ui.button("Fit trail").on_hover_text("Frame the whole trail").clicked()
+            && let Some(b) = bounds
+        {
+            let (w, h) = app.scene_size;
+            app.camera.fit(b, (w as f64, h as f64), 1.0);
+        }
+        if ui.button("Clear trail").on_hover_text("C").clicked() {
+            app.lab.trail().clear();
+        }
+        ui.checkbox(&mut app.show_plots, "Plots");
+    });
+}
+
+fn body_mass_fluid(app: &mut SleighApp, ui: &mut egui::Ui) {
+    let mut p: Params = app.lab.sim().model().params;
+    let before = p;
+
+    ui.label(egui::RichText::new("Body").strong());
+    track(&mut app.widget_rects, "A", add(ui, "A", slider(&mut p.A, 0.1..=5.0, "A")))
+        .on_hover_text("Semi-axis of the elliptic plate along its body axis f1");
+    track(&mut app.widget_rects, "B", add(ui, "B", slider(&mut p.B, 0.1..=5.0, "B")))
+        .on_hover_text("Semi-axis of the plate along f2");
+    track(&mut app.widget_rects, "a", add(ui, "a", slider(&mut p.a, -3.0..=3.0, "a")))
+        .on_hover_text("Offset of the ellipse centre from the blade contact point along f1 (body's principal axes)");
+    track(&mut app.widget_rects, "b", add(ui, "b", slider(&mut p.b, -3.0..=3.0, "b")))
+        .on_hover_text("Offset of the ellipse centre from the contact point along f2");
+    track(
+        &mut app.widget_rects,
+        "alpha",
+        add(ui, "alpha", slider(&mut p.alpha, -std::f64::consts::PI..=std::f64::consts::PI, "alpha")),
+    )
+    .on_hover_text("Angle of the blade from the body axis f1 (radians)");
+    track(&mut app.widget_rects, "M", add(ui, "M", slider(&mut p.M, 0.1..=10.0, "M")))
+        .on_hover_text("Mass of the elliptic plate");
+
+    ui.label(egui::RichText::new("Internal mass").strong());
+    track(&mut app.widget_rects, "m", add(ui, "m", slider(&mut p.m, 0.0..=5.0, "m")))
+        .on_hover_text("The point mass sliding along the blade line, at P + r e1");
+    track(&mut app.widget_rects, "k", add(ui, "k", slider(&mut p.k, 0.0..=20.0, "k")))
+        .on_hover_text("Spring constant: U(r) = k r² / 2, equilibrium above the contact point");
+    mass_position(app, ui);
+    mode_choice(app, ui);
+
+    ui.label(egui::RichText::new("Fluid").strong());
+    track(&mut app.widget_rects, "eps", add(ui, "eps", slider(&mut p.eps, 0.0..=3.0, "eps")))
+        .on_hover_text("Fluid density as a multiple of the plate's: 0 = vacuum, 1 = the dissertation's ideal fluid");
+    if p != before
+        && let Err(e) = app.lab.set_params(p)
+    {
+        app.notice = Some(e.to_string());
+    }
+}
+
+fn mass_position(app: &mut SleighApp, ui: &mut egui::Ui) {
+    let driven = app.lab.driven().is_some();
+    let mut r = app.lab.sim().r_target().unwrap_or(app.lab.observe().r);
+    let label = if driven { "r (target)" } else { "r" };
+    let tip = if driven {
+        "Target position of the mass along the blade; the actuator follows it at rate wn (← / →)"
+    } else {
+        "Position of the mass along the blade: dragging grabs and holds it, release hands it back to the spring"
+    };
+    let resp = add(ui, label, slider(&mut r, -4.0..=4.0, label)).on_hover_text(tip);
+    if resp.changed() {
+        app.lab.move_mass(r, resp.dragged());
+        if !resp.dragged() {
+            app.lab.release_mass();
+        }
+    }
+    if resp.drag_stopped() {
+        app.lab.release_mass();
+    }
+}
+
+fn mode_choice(app: &mut SleighApp, ui: &mut egui::Ui) {
+    let driven = app.lab.driven().cloned();
+    ui.horizontal(|ui| {
+        if ui
+            .radio(driven.is_none(), "free spring")
+            .on_hover_text("The spring moves the mass; energy is conserved")
+            .clicked()
+            && driven.is_some()
+        {
+            app.lab.set_mode(Mode::Free);
+        }
+        if ui
+            .radio(driven.is_some(), "driven")
+            .on_hover_text("An actuator moves the mass: r'' = wn² (r_target − r) − 2 wn r'")
+            .clicked()
+            && driven.is_none()
+        {
+            let r = app.lab.scenario.initial.r;
+            app.lab.set_mode(Mode::Driven(Driven { wn: 5.0, schedule: Schedule::constant(r) }));
+        }
+    });
+    if let Some(mut d) = driven
+        && add(ui, "wn", slider(&mut d.wn, 0.1..=50.0, "wn").logarithmic(true))
+            .on_hover_text("Actuator response rate")
+            .changed()
+    {
+        let target = app.lab.sim().r_target();
+        app.lab.set_mode(Mode::Driven(d));
+        if let Some(r) = target {
+            app.lab.move_mass(r, false);
+        }
+    }
+}
+
+fn initial_conditions(app: &mut SleighApp, ui: &mut egui::Ui) {
+    ui.label(egui::RichText::new("Initial conditions (reset)").strong());
+    let mut i = app.lab.scenario.initial;
+    let before = i;
+    add(ui, "p1", slider(&mut i.p1, -5.0..=5.0, "p1")).on_hover_text("Angular momentum p1 = ∂T/∂ω at t = 0");
+    add(ui, "p2", slider(&mut i.p2, -5.0..=5.0, "p2")).on_hover_text("Momentum along the blade p2 = ∂T/∂u at t = 0");
+    add(ui, "r0", slider(&mut i.r, -4.0..=4.0, "r0")).on_hover_text("Mass position at t = 0");
+    add(ui, "r_dot0", slider(&mut i.r_dot, -5.0..=5.0, "r_dot0"))
+        .on_hover_text("Mass velocity along the blade at t = 0");
+    if i != before {
+        app.lab.scenario.initial = i;
+        if let Mode::Driven(d) = &mut app.lab.scenario.mode {
+            d.schedule = Schedule::constant(i.r);
+        }
+        app.lab.preset = None;
+        app.lab.reset();
+    }
+}
+
+fn readouts(app: &SleighApp, ui: &mut egui::Ui) {
+    let o = app.lab.observe();
+    egui::Grid::new("readouts").num_columns(2).striped(true).show(ui, |ui| {
+        let mut row = |name: &str, value: String| {
+            ui.label(name);
+            ui.monospace(value);
+            ui.end_row();
+        };
+        row("t", format!("{:.3}", app.lab.t()));
+        row("E", format!("{:.10}", o.energy));
+        row("E drift since change", format!("{:.2e}", app.lab.energy_drift()));
+        row("p1", format!("{:+.6}", o.p1));
+        row("p2", format!("{:+.6}", o.p2));
+        row("omega", format!("{:+.6}", o.omega));
+        row("u", format!("{:+.6}", o.u));
+        row("r", format!("{:+.6}", o.r));
+        if let Some(rt) = app.lab.sim().r_target() {
+            row("r target", format!("{rt:+.6}"));
+        }
+        row("constraint", format!("{:.1e}", o.constraint));
+        row("backend", app.backend.clone());
+    });
+}

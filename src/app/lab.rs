@@ -1,0 +1,334 @@
+//! The running laboratory without any UI: the simulation the app owns, advanced by
+//! real time and speed within a frame budget, with the trail and plot history it
+//! feeds. Kept free of egui so it can be tested and benchmarked on its own.
+
+use web_time::{Duration, Instant};
+
+use crate::render::trail::{SharedTrail, Trail};
+use crate::sim::scenario::Driven;
+use crate::sim::simulation::Direction;
+use crate::sim::{Mode, Observables, Params, Scenario, Simulation, Tolerance, presets};
+
+/// Speed range: simulated seconds per real second.
+pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
+/// Simulated time between trail and history samples: fine enough to follow the
+/// oscillating mass, whatever the speed.
+pub const SAMPLE_DT: f64 = 0.02;
+/// Default CPU budget per frame for the integrator.
+pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
+
+/// One row of the live plots.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HistoryPoint {
+    pub t: f64,
+    pub energy: f64,
+    pub p1: f64,
+    pub p2: f64,
+    pub r: f64,
+    pub r_target: Option<f64>,
+}
+
+/// What a frame did, for the readouts and the benchmark.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameReport {
+    /// Simulated time advanced.
+    pub advanced: f64,
+    /// The frame ran out of budget before reaching the time it aimed for.
+    pub lagging: bool,
+    pub samples: usize,
+}
+
+pub struct Lab {
+    /// The configuration a reset returns to (preset or edited).
+    pub scenario: Scenario,
+    pub preset: Option<String>,
+    sim: Simulation,
+    pub playing: bool,
+    pub speed: f64,
+    pub tol: Tolerance,
+    trail: SharedTrail,
+    pub history: Vec<HistoryPoint>,
+    /// Simulated seconds of history kept for the plots.
+    pub history_span: f64,
+    /// Times of live parameter changes, marked on the energy plot.
+    pub change_marks: Vec<f64>,
+    /// Energy right after the last change (for "E drift since the last change").
+    pub energy_ref: f64,
+    /// Actuator work at the last change: in driven mode E - W is what is conserved.
+    pub work_ref: f64,
+    pub lagging: bool,
+    /// The last error (an integration failure); the lab stays on its last valid state.
+    pub error: Option<String>,
+    next_sample: f64,
+}
+
+impl Lab {
+    pub fn new(scenario: Scenario, preset: Option<String>) -> Self {
+        let tol = Tolerance::default();
+        let sim = Self::simulation(&scenario, tol);
+        let energy_ref = sim.observe().energy;
+        let mut lab = Self {
+            scenario,
+            preset,
+            sim,
+            playing: true,
+            speed: 1.0,
+            tol,
+            trail: std::sync::Arc::new(std::sync::Mutex::new(Trail::new(crate::render::trail::DEFAULT_CAPACITY))),
+            history: Vec::new(),
+            history_span: 60.0,
+            change_marks: Vec::new(),
+            energy_ref,
+            work_ref: 0.0,
+            lagging: false,
+            error: None,
+            next_sample: 0.0,
+        };
+        lab.record();
+        lab
+    }
+
+    /// The lab on a preset (by name), or on the default preset if there is none.
+    pub fn from_preset(name: &str) -> Self {
+        let p = presets::find(name).or_else(|| presets::find(presets::DEFAULT_PRESET));
+        match p {
+            Some(p) => Self::new(p.scenario, Some(p.name)),
+            None => Self::new(fallback_scenario(), None),
+        }
+    }
+
+    fn simulation(s: &Scenario, tol: Tolerance) -> Simulation {
+        Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol)
+    }
+
+    /// The trail, locked (a poisoned lock is taken over: the data stays usable).
+    pub fn trail(&self) -> std::sync::MutexGuard<'_, Trail> {
+        self.trail.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// A handle the renderer's prepare step reads new points from.
+    pub fn trail_handle(&self) -> SharedTrail {
+        self.trail.clone()
+    }
+
+    pub fn sim(&self) -> &Simulation {
+        &self.sim
+    }
+
+    pub fn observe(&self) -> Observables {
+        self.sim.observe()
+    }
+
+    pub fn t(&self) -> f64 {
+        self.sim.t()
+    }
+
+    /// Relative change of the conserved quantity (E, or E - W when driven) since
+    /// the last reset or live change: the integrator's drift.
+    pub fn energy_drift(&self) -> f64 {
+        let o = self.sim.observe();
+        let now = o.energy - o.work;
+        let then = self.energy_ref - self.work_ref;
+        (now - then) / then.abs().max(f64::MIN_POSITIVE)
+    }
+
+    /// Back to the configured initial conditions; trail and plots start anew.
+    pub fn reset(&mut self) {
+        self.sim = Self::simulation(&self.scenario, self.tol);
+        self.trail().clear();
+        self.history.clear();
+        self.change_marks.clear();
+        self.energy_ref = self.sim.observe().energy;
+        self.work_ref = 0.0;
+        self.error = None;
+        self.next_sample = 0.0;
+        self.record();
+    }
+
+    /// Picks a preset: the configuration becomes it and the sleigh resets.
+    pub fn load_preset(&mut self, name: &str) {
+        if let Some(p) = presets::find(name) {
+            self.scenario = p.scenario;
+            self.preset = Some(p.name);
+            self.reset();
+        }
+    }
+
+    /// Changes the running sleigh's parameters at once, keeping its velocities.
+    /// Invalid values are refused with the field's message; nothing changes then.
+    pub fn set_params(&mut self, params: Params) -> Result<(), crate::sim::FieldError> {
+        params.validate("params")?;
+        if params == self.sim.model().params {
+            return Ok(());
+        }
+        self.scenario.params = params;
+        self.preset = None;
+        self.sim.set_params(params);
+        self.mark_change();
+        Ok(())
+    }
+
+    /// Free spring or driven actuator; the sleigh resets to apply it.
+    pub fn set_mode(&mut self, mode: Mode) {
+        self.scenario.mode = mode;
+        self.preset = None;
+        self.reset();
+    }
+
+    pub fn driven(&self) -> Option<&Driven> {
+        match &self.scenario.mode {
+            Mode::Driven(d) => Some(d),
+            Mode::Free => None,
+        }
+    }
+
+    /// The r control: in driven mode a new target; in free mode the mass is grabbed
+    /// and held at r while `holding`, then handed back to the spring.
+    pub fn move_mass(&mut self, r: f64, holding: bool) {
+        if !r.is_finite() {
+            return;
+        }
+        self.sim.place_mass(r, holding);
+        if self.driven().is_none() {
+            self.mark_change();
+        }
+    }
+
+    pub fn release_mass(&mut self) {
+        self.sim.release_mass();
+    }
+
+    pub fn set_tolerance(&mut self, tol: Tolerance) {
+        if tol.validate().is_ok() {
+            self.tol = tol;
+            self.sim.set_tolerance(tol);
+        }
+    }
+
+    fn mark_change(&mut self) {
+        self.change_marks.push(self.sim.t());
+        let o = self.sim.observe();
+        self.energy_ref = o.energy;
+        self.work_ref = o.work;
+        self.record();
+    }
+
+    fn record(&mut self) {
+        let o = self.sim.observe();
+        let t = self.sim.t();
+        self.trail().push(o.x, o.y, t);
+        self.history.push(HistoryPoint {
+            t,
+            energy: o.energy,
+            p1: o.p1,
+            p2: o.p2,
+            r: o.r,
+            r_target: self.sim.r_target(),
+        });
+        let keep_from = t - self.history_span;
+        if self.history.first().is_some_and(|h| h.t < keep_from) {
+            let cut = self.history.partition_point(|h| h.t < keep_from);
+            self.history.drain(..cut);
+        }
+    }
+
+    /// One single step of [`SAMPLE_DT`] (the "step" button, also while paused).
+    pub fn single_step(&mut self) {
+        self.advance_by(SAMPLE_DT, FRAME_BUDGET);
+    }
+
+    /// Advances by `real_dt * speed` of simulated time, sampling every
+    /// [`SAMPLE_DT`], stopping early if the frame's CPU budget runs out.
+    pub fn frame(&mut self, real_dt: f64, budget: Duration) -> FrameReport {
+        if !self.playing || self.error.is_some() {
+            return FrameReport::default();
+        }
+        // A long pause (hidden tab) must not turn into a burst of work.
+        let real_dt = real_dt.clamp(0.0, 0.1);
+        self.advance_by(real_dt * self.speed, budget)
+    }
+
+    fn advance_by(&mut self, dt: f64, budget: Duration) -> FrameReport {
+        let start = Instant::now();
+        let t0 = self.sim.t();
+        let goal = t0 + dt;
+        let mut report = FrameReport::default();
+        while self.sim.t() < goal {
+            let t = self.next_sample.max(self.sim.t()).min(goal);
+            if let Err(e) = self.sim.advance_to(t) {
+                self.error = Some(format!("{e}; the sleigh stays at its last valid state (reset to go on)"));
+                self.playing = false;
+                break;
+            }
+            if t >= self.next_sample {
+                self.record();
+                report.samples += 1;
+                self.next_sample = t + SAMPLE_DT;
+            }
+            if start.elapsed() > budget {
+                report.lagging = self.sim.t() < goal;
+                break;
+            }
+        }
+        report.advanced = self.sim.t() - t0;
+        self.lagging = report.lagging;
+        report
+    }
+}
+
+/// Used only if the preset table were empty: the scenario file's example.
+fn fallback_scenario() -> Scenario {
+    Scenario {
+        params: Params::default(),
+        initial: crate::sim::Initial { p1: 1.0, p2: 1.0, r: 1.0, r_dot: 0.0, x: 0.0, y: 0.0, theta: 0.0 },
+        mode: Mode::Free,
+        t_start: 0.0,
+        t_end: 200.0,
+        samples: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames_advance_by_speed_and_sample_the_trail() {
+        let mut lab = Lab::from_preset(presets::DEFAULT_PRESET);
+        lab.speed = 10.0;
+        let r = lab.frame(1.0 / 60.0, Duration::from_secs(1));
+        assert!((r.advanced - 10.0 / 60.0).abs() < 1e-12);
+        assert!(r.samples >= 8);
+        assert!(lab.trail().len() > 1);
+        lab.playing = false;
+        assert_eq!(lab.frame(1.0 / 60.0, Duration::from_secs(1)).advanced, 0.0);
+    }
+
+    #[test]
+    fn a_live_change_keeps_velocities_and_marks_the_energy() {
+        let mut lab = Lab::from_preset(presets::DEFAULT_PRESET);
+        lab.frame(0.05, Duration::from_secs(1));
+        let before = lab.observe();
+        let p = Params { A: 3.0, ..lab.scenario.params };
+        lab.set_params(p).unwrap();
+        let after = lab.observe();
+        assert!((before.omega - after.omega).abs() < 1e-12 && (before.u - after.u).abs() < 1e-12);
+        assert_eq!(lab.change_marks.len(), 1);
+        assert_eq!(lab.energy_ref, after.energy);
+        let bad = Params { A: -1.0, ..p };
+        assert_eq!(lab.set_params(bad).unwrap_err().field, "params.A");
+        assert_eq!(lab.sim().model().params.A, 3.0, "the last valid state stays");
+    }
+
+    #[test]
+    fn grabbing_the_mass_holds_it_until_release() {
+        let mut lab = Lab::from_preset("fig-3.4.7");
+        lab.move_mass(0.5, true);
+        lab.frame(0.1, Duration::from_secs(1));
+        assert_eq!(lab.observe().r, 0.5);
+        lab.release_mass();
+        lab.speed = 10.0;
+        lab.frame(0.1, Duration::from_secs(1));
+        assert_ne!(lab.observe().r, 0.5, "the spring moves it again");
+    }
+}

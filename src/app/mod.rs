@@ -1,0 +1,365 @@
+//! The interactive sleigh: an eframe app with the wgpu scene in the centre, grouped
+//! controls on the left and live plots at the bottom. The simulation is a value the
+//! app owns ([`Lab`]); the renderer only reads what the app hands it each frame.
+
+pub mod controls;
+pub mod hook;
+pub mod lab;
+pub mod plots;
+pub mod scene;
+
+use eframe::egui;
+use serde::{Deserialize, Serialize};
+use web_time::Duration;
+
+pub use lab::Lab;
+use scene::Camera;
+
+use crate::render::{SceneCallback, SceneRenderer, trail::DEFAULT_CAPACITY};
+use crate::sim::{Mode, Scenario, presets};
+
+/// What persists between visits (eframe storage): the configuration and settings.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    pub scenario: Option<Scenario>,
+    pub preset: Option<String>,
+    pub speed: f64,
+    pub rtol: f64,
+    pub camera: Camera,
+    pub show_plots: bool,
+    /// Simulated seconds over which the trail fades.
+    pub trail_fade: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            scenario: None,
+            preset: Some(presets::DEFAULT_PRESET.to_string()),
+            speed: 1.0,
+            rtol: 1e-10,
+            camera: Camera::default(),
+            show_plots: true,
+            trail_fade: 200.0,
+        }
+    }
+}
+
+const SETTINGS_KEY: &str = "chaplygin-sleigh";
+
+pub struct SleighApp {
+    pub lab: Lab,
+    pub camera: Camera,
+    pub show_plots: bool,
+    pub show_help: bool,
+    pub trail_fade: f64,
+    /// Which graphics backend draws the scene, for the readouts.
+    pub backend: String,
+    /// Whether the GPU scene could be set up (else the scene says so in words).
+    gpu: bool,
+    /// A message for the user (bad input, failure), shown until dismissed.
+    pub notice: Option<String>,
+    /// The mass is being dragged on the canvas.
+    dragging_mass: bool,
+    /// Frame budget for the integrator.
+    pub budget: Duration,
+    /// Where the sliders are this frame (points), for the browser tests' hook.
+    pub widget_rects: Vec<(&'static str, egui::Rect)>,
+    /// Frames drawn so far.
+    pub frames: u64,
+    /// Size of the scene in points (for "fit trail").
+    pub scene_size: (f32, f32),
+}
+
+impl SleighApp {
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        // The scene is dark; so is the rest, whatever the system prefers.
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
+        let settings: Settings = cc.storage.and_then(|s| eframe::get_value(s, SETTINGS_KEY)).unwrap_or_default();
+        let (gpu, backend) = match cc.wgpu_render_state.as_ref() {
+            Some(rs) => {
+                SceneRenderer::install(rs, DEFAULT_CAPACITY);
+                let info = rs.adapter.get_info();
+                (true, format!("{:?} ({})", info.backend, info.name))
+            }
+            None => (false, "none".to_string()),
+        };
+        Self::with_settings(settings, gpu, backend)
+    }
+
+    /// The app from settings, without a window (tests and benchmarks).
+    pub fn with_settings(settings: Settings, gpu: bool, backend: String) -> Self {
+        let mut lab = match (&settings.scenario, &settings.preset) {
+            (_, Some(name)) if presets::find(name).is_some() => Lab::from_preset(name),
+            (Some(s), _) if s.validate().is_ok() => Lab::new(s.clone(), None),
+            _ => Lab::from_preset(presets::DEFAULT_PRESET),
+        };
+        lab.speed = settings.speed.clamp(lab::SPEED_RANGE.0, lab::SPEED_RANGE.1);
+        lab.set_tolerance(crate::sim::Tolerance::new(settings.rtol, settings.rtol * 1e-2));
+        Self {
+            lab,
+            camera: settings.camera,
+            show_plots: settings.show_plots,
+            show_help: false,
+            trail_fade: settings.trail_fade,
+            backend,
+            gpu,
+            notice: None,
+            dragging_mass: false,
+            budget: lab::FRAME_BUDGET,
+            widget_rects: Vec::new(),
+            frames: 0,
+            scene_size: (800.0, 600.0),
+        }
+    }
+
+    pub fn settings(&self) -> Settings {
+        Settings {
+            scenario: Some(self.lab.scenario.clone()),
+            preset: self.lab.preset.clone(),
+            speed: self.lab.speed,
+            rtol: self.lab.tol.rtol,
+            camera: self.camera,
+            show_plots: self.show_plots,
+            trail_fade: self.trail_fade,
+        }
+    }
+
+    /// Keyboard shortcuts; none fire while a text field has focus.
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (space, r, left, right, plus, minus, f, c, help, esc) = ctx.input(|i| {
+            (
+                i.key_pressed(egui::Key::Space),
+                i.key_pressed(egui::Key::R),
+                i.key_down(egui::Key::ArrowLeft),
+                i.key_down(egui::Key::ArrowRight),
+                i.key_pressed(egui::Key::Plus) || i.key_pressed(egui::Key::Equals),
+                i.key_pressed(egui::Key::Minus),
+                i.key_pressed(egui::Key::F),
+                i.key_pressed(egui::Key::C),
+                i.key_pressed(egui::Key::Questionmark) || i.key_pressed(egui::Key::Slash),
+                i.key_pressed(egui::Key::Escape),
+            )
+        });
+        if space {
+            self.lab.playing = !self.lab.playing;
+        }
+        if r {
+            self.lab.reset();
+        }
+        if left || right {
+            let dt = ctx.input(|i| i.stable_dt as f64).min(0.1);
+            let current = self.lab.sim().r_target().unwrap_or(self.lab.observe().r);
+            let step = if right { 1.0 } else { -1.0 } * dt;
+            self.lab.move_mass(current + step, self.lab.driven().is_none());
+        } else if self.lab.driven().is_none() && !self.dragging_mass {
+            // Keys released: a grabbed mass goes back to its spring.
+            self.lab.release_mass();
+        }
+        if plus {
+            self.lab.speed = (self.lab.speed * 2.0).min(lab::SPEED_RANGE.1);
+        }
+        if minus {
+            self.lab.speed = (self.lab.speed / 2.0).max(lab::SPEED_RANGE.0);
+        }
+        if f {
+            self.camera.follow = !self.camera.follow;
+        }
+        if c {
+            self.lab.trail().clear();
+        }
+        if help {
+            self.show_help = !self.show_help;
+        }
+        if esc {
+            self.show_help = false;
+        }
+    }
+
+    fn scene(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        self.scene_size = (rect.width(), rect.height());
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        let o = self.lab.observe();
+        let params = self.lab.sim().model().params;
+        if self.camera.follow {
+            self.camera.center = (o.x, o.y);
+        }
+
+        // Input: drag the mass along the blade, drag empty space to pan, zoom.
+        let g = scene::Geometry::new(&params, &o);
+        let to_world = |cam: &Camera, p: egui::Pos2| {
+            cam.to_world(((p.x - rect.center().x) as f64, (p.y - rect.center().y) as f64))
+        };
+        if response.drag_started()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            let w = to_world(&self.camera, pos);
+            let near = (w.0 - g.mass.0).hypot(w.1 - g.mass.1) * self.camera.zoom < 14.0;
+            self.dragging_mass = near && params.m > 0.0;
+        }
+        if response.dragged() {
+            if self.dragging_mass {
+                if let Some(pos) = response.interact_pointer_pos() {
+                    let w = to_world(&self.camera, pos);
+                    let r = (w.0 - g.p.0) * g.e1.0 + (w.1 - g.p.1) * g.e1.1;
+                    self.lab.move_mass(r, true);
+                }
+            } else {
+                let d = response.drag_delta();
+                self.camera.pan(d.x as f64, d.y as f64);
+            }
+        }
+        if response.drag_stopped() && self.dragging_mass {
+            self.dragging_mass = false;
+            self.lab.release_mass();
+        }
+        if response.hovered() {
+            let (zoom, scroll) = ctx_zoom(ui.ctx());
+            let factor = zoom * (scroll * 0.0015).exp();
+            if factor != 1.0 {
+                self.camera.zoom_by(factor);
+            }
+        }
+
+        let ppp = ui.ctx().pixels_per_point();
+        let size_px = (rect.width() * ppp, rect.height() * ppp);
+        let free = matches!(self.lab.scenario.mode, Mode::Free) && self.lab.sim().r_target().is_none();
+        let origin = {
+            let mut trail = self.lab.trail();
+            trail.min_distance = 0.75 / self.camera.zoom;
+            trail.origin
+        };
+        let shapes = scene::sleigh_shapes(&params, &o, free, origin, self.camera.zoom);
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
+        if self.gpu {
+            let frame = scene::frame(
+                &self.camera,
+                origin,
+                size_px,
+                ppp,
+                self.lab.t(),
+                self.trail_fade,
+                shapes,
+                self.lab.trail_handle(),
+            );
+            painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, SceneCallback(frame)));
+        } else {
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "No GPU graphics (WebGPU or WebGL2) are available, so the scene cannot be drawn.",
+                egui::FontId::proportional(16.0),
+                egui::Color32::LIGHT_RED,
+            );
+        }
+        self.scale_bar(&painter, rect);
+        if self.lab.lagging {
+            painter.text(
+                rect.right_top() + egui::vec2(-10.0, 10.0),
+                egui::Align2::RIGHT_TOP,
+                "can't keep up: running slower than the set speed",
+                egui::FontId::proportional(14.0),
+                egui::Color32::from_rgb(255, 180, 60),
+            );
+        }
+    }
+
+    fn scale_bar(&self, painter: &egui::Painter, rect: egui::Rect) {
+        let len = scene::grid_spacing(self.camera.zoom, 80.0);
+        let px = (len * self.camera.zoom) as f32;
+        let y = rect.bottom() - 18.0;
+        let x0 = rect.left() + 16.0;
+        let stroke = egui::Stroke::new(2.0, egui::Color32::from_gray(220));
+        painter.line_segment([egui::pos2(x0, y), egui::pos2(x0 + px, y)], stroke);
+        for x in [x0, x0 + px] {
+            painter.line_segment([egui::pos2(x, y - 5.0), egui::pos2(x, y + 5.0)], stroke);
+        }
+        painter.text(
+            egui::pos2(x0 + px / 2.0, y - 6.0),
+            egui::Align2::CENTER_BOTTOM,
+            format!("{len}"),
+            egui::FontId::proportional(13.0),
+            egui::Color32::from_gray(220),
+        );
+    }
+
+    fn help_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.show_help;
+        egui::Window::new("Help").open(&mut open).collapsible(false).show(ctx, |ui| {
+            egui::Grid::new("keys").show(ui, |ui| {
+                for (k, what) in [
+                    ("Space", "play / pause"),
+                    ("R", "reset to the initial conditions"),
+                    ("← / →", "move the mass (its target when driven)"),
+                    ("+ / −", "speed ×2 / ÷2"),
+                    ("F", "follow the sleigh"),
+                    ("C", "clear the trail"),
+                    ("?", "this help"),
+                ] {
+                    ui.monospace(k);
+                    ui.label(what);
+                    ui.end_row();
+                }
+            });
+            ui.separator();
+            ui.label("Drag empty space to pan, the wheel or a pinch to zoom, the red mass to move it along the blade.");
+        });
+        self.show_help = open;
+    }
+}
+
+/// Zoom factor from pinch and scroll in points from the wheel.
+fn ctx_zoom(ctx: &egui::Context) -> (f64, f64) {
+    ctx.input(|i| (i.zoom_delta() as f64, i.smooth_scroll_delta().y as f64))
+}
+
+impl eframe::App for SleighApp {
+    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        self.shortcuts(ctx);
+        let dt = ctx.input(|i| i.stable_dt as f64);
+        self.lab.frame(dt, self.budget);
+        if let Some(e) = self.lab.error.take() {
+            self.notice = Some(e);
+        }
+        if self.lab.playing {
+            ctx.request_repaint();
+        }
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        egui::Panel::left("controls").resizable(false).exact_size(300.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| controls::panel(self, ui));
+        });
+        if self.show_plots {
+            egui::Panel::bottom("plots").resizable(true).default_size(220.0).show(ui, |ui| plots::panel(&self.lab, ui));
+        }
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.scene(ui));
+        self.help_window(&ctx);
+        self.frames += 1;
+        hook::publish(self, &ctx);
+        if let Some(msg) = self.notice.clone() {
+            egui::Window::new("Notice").collapsible(false).show(&ctx, |ui| {
+                ui.label(msg);
+                if ui.button("OK").clicked() {
+                    self.notice = None;
+                }
+            });
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, SETTINGS_KEY, &self.settings());
+    }
+}

@@ -1,0 +1,235 @@
+//! The contact-point trail: a ring of points on the CPU that counts every point it
+//! was given, so the renderer, which remembers how many it has uploaded, sends only
+//! the new points each frame, and catches up after frames that were not drawn.
+//!
+//! Slot `capacity` mirrors slot 0, so the segment from the last slot to the first
+//! is an ordinary pair of neighbours in the buffer; the renderer draws segments as
+//! instances reading slots i and i + 1.
+
+/// Points kept by default: at the thinning distance this is hours of motion.
+pub const DEFAULT_CAPACITY: usize = 1 << 20;
+
+/// The trail shared between the lab (which writes) and the renderer's prepare
+/// step (which uploads); a mutex so the paint callback stays `Send + Sync`.
+pub type SharedTrail = std::sync::Arc<std::sync::Mutex<Trail>>;
+
+/// One trail point as the GPU reads it: world position and the simulated time it
+/// was passed (for fading with age). 16 bytes, WebGL2-friendly.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct TrailPoint {
+    pub x: f32,
+    pub y: f32,
+    pub t: f32,
+    pub _pad: f32,
+}
+
+/// A run of slots to upload: `points` go to slots `first..first + points.len()`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Upload {
+    pub first: usize,
+    pub points: Vec<TrailPoint>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Trail {
+    capacity: usize,
+    /// `capacity + 1` slots (the last mirrors slot 0), allocated on the first push.
+    slots: Vec<TrailPoint>,
+    /// Next slot to write.
+    head: usize,
+    len: usize,
+    /// Points ever kept (not reset by a clear): the upload cursor's reference.
+    written: u64,
+    /// Minimum distance between kept points (world units); closer points are skipped.
+    pub min_distance: f64,
+    last: Option<(f64, f64)>,
+    /// Bounding box of the points since the last clear: (min x, min y, max x, max y).
+    bounds: Option<[f64; 4]>,
+    /// World origin the f32 positions are relative to (keeps precision far away).
+    pub origin: (f64, f64),
+}
+
+impl Trail {
+    pub fn new(capacity: usize) -> Self {
+        Self {
+            capacity: capacity.max(2),
+            slots: Vec::new(),
+            head: 0,
+            len: 0,
+            written: 0,
+            min_distance: 1e-3,
+            last: None,
+            bounds: None,
+            origin: (0.0, 0.0),
+        }
+    }
+
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    pub fn head(&self) -> usize {
+        self.head
+    }
+
+    pub fn bounds(&self) -> Option<[f64; 4]> {
+        self.bounds
+    }
+
+    pub fn clear(&mut self) {
+        self.head = 0;
+        self.len = 0;
+        self.last = None;
+        self.bounds = None;
+    }
+
+    /// Adds the contact point at time t, unless it is within `min_distance` of the
+    /// last kept point. Returns whether it was kept.
+    pub fn push(&mut self, x: f64, y: f64, t: f64) -> bool {
+        if let Some((lx, ly)) = self.last {
+            if (x - lx).hypot(y - ly) < self.min_distance {
+                return false;
+            }
+        } else if self.len == 0 {
+            self.origin = (x, y);
+        }
+        if self.slots.is_empty() {
+            self.slots = vec![TrailPoint::default(); self.capacity + 1];
+        }
+        let p = TrailPoint { x: (x - self.origin.0) as f32, y: (y - self.origin.1) as f32, t: t as f32, _pad: 0.0 };
+        self.slots[self.head] = p;
+        if self.head == 0 {
+            self.slots[self.capacity] = p;
+        }
+        self.head = (self.head + 1) % self.capacity;
+        self.len = (self.len + 1).min(self.capacity);
+        self.written += 1;
+        self.last = Some((x, y));
+        let b = self.bounds.get_or_insert([x, y, x, y]);
+        *b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+        true
+    }
+
+    pub fn written(&self) -> u64 {
+        self.written
+    }
+
+    /// The slots written after the first `uploaded` points, as at most three
+    /// contiguous runs (the mirror slot included), and the new upload cursor.
+    pub fn uploads_since(&self, uploaded: u64) -> (Vec<Upload>, u64) {
+        let n = (self.written.saturating_sub(uploaded)).min(self.len as u64) as usize;
+        (self.runs_of_last(n), self.written)
+    }
+
+    fn runs_of_last(&self, n: usize) -> Vec<Upload> {
+        if n == 0 {
+            return Vec::new();
+        }
+        let start = (self.head + self.capacity - n) % self.capacity;
+        let mut runs = Vec::new();
+        let mut push_run = |first: usize, end: usize| {
+            if end > first {
+                runs.push(Upload { first, points: self.slots[first..end].to_vec() });
+            }
+        };
+        if start + n <= self.capacity {
+            push_run(start, start + n);
+        } else {
+            push_run(start, self.capacity);
+            push_run(0, start + n - self.capacity);
+        }
+        if start == 0 || start + n > self.capacity {
+            // Slot 0 was written: its mirror too.
+            push_run(self.capacity, self.capacity + 1);
+        }
+        runs
+    }
+
+    /// Segments to draw, as (first slot, count) runs in time order: segment i joins
+    /// slots i and i + 1.
+    pub fn segment_runs(&self) -> Vec<(usize, usize)> {
+        if self.len < 2 {
+            return Vec::new();
+        }
+        if self.len < self.capacity {
+            return vec![(0, self.len - 1)];
+        }
+        // Full: the oldest point is at head, the newest at head - 1.
+        if self.head == 0 {
+            return vec![(0, self.capacity - 1)];
+        }
+        let mut runs = vec![(self.head, self.capacity - self.head)];
+        if self.head >= 2 {
+            runs.push((0, self.head - 1));
+        }
+        runs.retain(|r| r.1 > 0);
+        runs
+    }
+
+    /// The point in slot i (for tests and the CPU-side fallback).
+    pub fn slot(&self, i: usize) -> Option<TrailPoint> {
+        self.slots.get(i).copied()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Replays uploads into a mirror of the GPU buffer and checks every drawn
+    /// segment joins consecutive points in time.
+    #[test]
+    fn ring_uploads_only_new_points_and_segments_follow_time() {
+        let cap = 7;
+        let mut trail = Trail::new(cap);
+        trail.min_distance = 0.0;
+        let mut gpu = vec![TrailPoint::default(); cap + 1];
+        let mut cursor = 0;
+        let mut t = 0.0;
+        for frame in 0..40 {
+            let new = frame % 4 + 1;
+            for _ in 0..new {
+                t += 1.0;
+                trail.push(t, 0.0, t);
+            }
+            if frame % 5 == 3 {
+                continue; // a frame that was not drawn: the next one catches up
+            }
+            let (uploads, next) = trail.uploads_since(cursor);
+            cursor = next;
+            let sent: usize = uploads.iter().map(|u| u.points.len()).sum();
+            assert!(sent <= 2 * 4 + 1, "frame {frame}: only the new points (and the mirror)");
+            for u in uploads {
+                gpu[u.first..u.first + u.points.len()].copy_from_slice(&u.points);
+            }
+            let mut expected_len = 0;
+            for (first, count) in trail.segment_runs() {
+                for i in first..first + count {
+                    assert_eq!(gpu[i + 1].t - gpu[i].t, 1.0, "frame {frame}: segment {i}");
+                    expected_len += 1;
+                }
+            }
+            assert_eq!(expected_len, trail.len() - 1);
+        }
+    }
+
+    #[test]
+    fn thinning_skips_close_points_and_tracks_bounds() {
+        let mut trail = Trail::new(100);
+        trail.min_distance = 0.5;
+        assert!(trail.push(0.0, 0.0, 0.0));
+        assert!(!trail.push(0.1, 0.0, 0.1));
+        assert!(trail.push(1.0, -2.0, 0.2));
+        assert_eq!(trail.len(), 2);
+        assert_eq!(trail.bounds(), Some([0.0, -2.0, 1.0, 0.0]));
+    }
+}

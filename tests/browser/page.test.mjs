@@ -1,0 +1,135 @@
+// The real page in headless Chromium, against the built dist/ (make web):
+// it loads without console errors, draws the sleigh (pixel checks of screenshots),
+// the trail grows, and dragging the A slider changes the ellipse. Once with WebGPU
+// (SwiftShader's Vulkan) and once with WebGPU unavailable, where the app must fall
+// back to WebGL2 by itself.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+import { readFile, mkdir, writeFile } from 'node:fs/promises';
+import { extname, join, normalize } from 'node:path';
+import { tmpdir } from 'node:os';
+import { chromium } from 'playwright-core';
+import { PNG } from 'pngjs';
+
+const DIST = new URL('../../dist/', import.meta.url).pathname;
+const SHOTS = process.env.SLEIGH_SHOTS || join(tmpdir(), 'sleigh-shots');
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml', '.css': 'text/css' };
+const COMMON = ['--headless', '--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--window-size=1280,800'];
+const BACKENDS = {
+  webgpu: { args: ['--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=vulkan',
+    '--use-webgpu-adapter=swiftshader'], expect: /WebGpu/i },
+  webgl2: { args: ['--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'], expect: /Gl/i },
+};
+
+function serve() {
+  const server = createServer(async (req, res) => {
+    try {
+      const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
+      const file = join(DIST, path.endsWith('/') ? path + 'index.html' : path);
+      const body = await readFile(file);
+      res.writeHead(200, { 'content-type': TYPES[extname(file)] || 'application/octet-stream' });
+      res.end(body);
+    } catch {
+      res.writeHead(404);
+      res.end('not found');
+    }
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+}
+
+async function state(page) {
+  return JSON.parse(await page.evaluate(() => (window.sleigh ? window.sleigh.test_state() : '{}')) || '{}');
+}
+
+function decode(buf) {
+  return PNG.sync.read(buf);
+}
+
+/// Pixels of each kind in a screenshot, right of the side panel.
+function census(png, left) {
+  let blade = 0, body = 0, mass = 0;
+  for (let y = 0; y < png.height; y++) {
+    for (let x = left; x < png.width; x++) {
+      const i = (y * png.width + x) * 4;
+      const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+      if (r > 200 && g > 160 && b < 140) blade++;
+      else if (r > 190 && g < 130 && b < 130) mass++;
+      else if (b > 80 && b > g + 25 && g > r + 10 && g < 150) body++;
+    }
+  }
+  return { blade, body, mass };
+}
+
+for (const [name, backend] of Object.entries(BACKENDS)) {
+  test(`page on ${name}`, { timeout: 240_000 }, async () => {
+    const server = await serve();
+    const url = `http://127.0.0.1:${server.address().port}/`;
+    // Playwright gives each launch a fresh, empty profile of its own.
+    let browser;
+    const errors = [];
+    try {
+      browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...backend.args], timeout: 60_000 });
+      const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+      page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+      page.on('pageerror', (e) => errors.push(String(e)));
+      page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()}`));
+      page.on('request', (r) => { if (!r.url().startsWith(url)) errors.push(`request to another origin: ${r.url()}`); });
+      const t0 = Date.now();
+      await page.goto(url);
+      await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 3, null, { timeout: 120_000 });
+      const firstFrameMs = Date.now() - t0;
+      const s0 = await state(page);
+      console.log(`${name}: backend ${s0.backend}, first frames after ${firstFrameMs} ms`);
+      assert.match(s0.backend, backend.expect, `the ${name} path is in use`);
+      const left = Math.ceil(s0.rects.A[2] * s0.pixels_per_point) + 20;
+
+      await mkdir(SHOTS, { recursive: true });
+      const shot0 = await page.screenshot();
+      await writeFile(join(SHOTS, `${name}-0.png`), shot0);
+      const c0 = census(decode(shot0), left);
+      console.log(`${name}: pixels`, c0);
+      assert.ok(c0.blade > 30, `the blade is drawn (${c0.blade} yellow pixels)`);
+      assert.ok(c0.body > 2000, `the ellipse is drawn (${c0.body} body pixels)`);
+      assert.ok(c0.mass > 20, `the mass is drawn (${c0.mass} red pixels)`);
+
+      await page.waitForTimeout(3000);
+      const s1 = await state(page);
+      assert.ok(s1.t > s0.t, `time runs (${s0.t} -> ${s1.t})`);
+      assert.ok(s1.trail_len > s0.trail_len + 5, `the trail grows (${s0.trail_len} -> ${s1.trail_len})`);
+
+      // Pause so the ellipse stays put, then drag the A slider to the right.
+      await page.keyboard.press('Space');
+      await page.waitForTimeout(300);
+      const s2 = await state(page);
+      const shot2 = await page.screenshot();
+      const c2 = census(decode(shot2), left);
+      const [x0, y0, x1, y1] = s2.rects.A;
+      const y = (y0 + y1) / 2;
+      const a0 = s2.params.A;
+      const from = x0 + (x1 - x0) * 0.1;
+      await page.mouse.move(from, y);
+      await page.mouse.down();
+      for (let k = 1; k <= 10; k++) {
+        await page.mouse.move(from + (x1 - x0) * 0.05 * k, y);
+        await page.waitForTimeout(30);
+      }
+      await page.mouse.up();
+      await page.waitForTimeout(500);
+      const s3 = await state(page);
+      assert.ok(s3.params.A !== a0, `dragging the slider changed A (${a0} -> ${s3.params.A})`);
+      assert.equal(s3.params.B, s2.params.B, 'only A changed');
+      const shot3 = await page.screenshot();
+      await writeFile(join(SHOTS, `${name}-A.png`), shot3);
+      const c3 = census(decode(shot3), left);
+      console.log(`${name}: A ${a0} -> ${s3.params.A}, body pixels ${c2.body} -> ${c3.body}`);
+      assert.ok(Math.abs(c3.body - c2.body) > 500, 'the ellipse changed on screen');
+      assert.deepEqual(errors, [], 'no console errors');
+    } finally {
+      if (browser) await browser.close();
+      server.close();
+    }
+  });
+}

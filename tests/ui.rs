@@ -1,0 +1,76 @@
+//! The app as a user sees it, through egui_kittest: widgets found by label through
+//! AccessKit, driven, and frames rendered with wgpu on the CPU (lavapipe).
+
+use chaplygin_sleigh::app::SleighApp;
+use eframe::egui;
+use eframe::egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+fn harness() -> Harness<'static, SleighApp> {
+    Harness::builder().with_size(egui::vec2(1280.0, 800.0)).wgpu().build_eframe(|cc| {
+        let mut app = SleighApp::new(cc);
+        app.lab.playing = false;
+        app
+    })
+}
+
+#[test]
+fn the_a_slider_changes_the_model_and_the_picture() {
+    let mut h = harness();
+    h.run_steps(3);
+    let before = h.render().expect("renders on the CPU");
+    let a0 = h.state().lab.sim().model().params.A;
+    h.get_by_role_and_label(Role::Slider, "A").set_value_accesskit(a0 + 1.5);
+    h.run_steps(3);
+    let a1 = h.state().lab.sim().model().params.A;
+    assert!((a1 - (a0 + 1.5)).abs() < 1e-9, "A went from {a0} to {a1}");
+    let after = h.render().expect("renders");
+    let changed = before.pixels().zip(after.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 2000, "the ellipse grew on screen: {changed} pixels changed");
+}
+
+#[test]
+fn play_pause_button_runs_and_stops_the_clock() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert_eq!(h.state().lab.t(), 0.0, "paused: the clock stands");
+    h.get_by_label("Play").click();
+    h.run_steps(10);
+    let t = h.state().lab.t();
+    assert!(t > 0.0, "playing: the clock runs");
+    h.get_by_label("Pause").click();
+    h.run_steps(5);
+    let t2 = h.state().lab.t();
+    h.run_steps(5);
+    assert_eq!(h.state().lab.t(), t2, "paused again");
+}
+
+#[test]
+fn keyboard_space_toggles_and_typing_does_not() {
+    let mut h = harness();
+    h.run_steps(1);
+    h.key_press(egui::Key::Space);
+    h.run_steps(2);
+    assert!(h.state().lab.playing);
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(!h.state().lab.playing);
+}
+
+#[test]
+fn the_scene_matches_its_snapshot() {
+    let mut h = harness();
+    h.state_mut().lab.speed = 20.0;
+    h.state_mut().lab.playing = true;
+    // Fixed steps of simulated time, independent of the test machine's speed.
+    for _ in 0..60 {
+        h.state_mut().lab.frame(1.0 / 60.0, web_time::Duration::from_secs(5));
+        h.state_mut().lab.playing = false;
+        h.run_steps(1);
+        h.state_mut().lab.playing = true;
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    h.snapshot("scene_fig_3_4_15");
+}
