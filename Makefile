@@ -42,9 +42,11 @@ wasm-smoke:
 	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_BENCH) --target-dir $(WASM_BENCH_DIR)
 	node bench/wasm/run.mjs $(WASM_BENCH_DIR)/$(WASM_TARGET)/release/sleigh_wasm_bench.wasm --smoke
 
-## Figures: native speed, SciPy's DOP853 on the same run, wasm32 under Node.
+## Figures: the integrator (native, SciPy's DOP853 on the same run, wasm32 under
+## Node) and the app's frame time (simulation, UI, GPU upload; bundle size).
 bench: setup
 	$(CARGO) bench --bench integrate
+	$(CARGO) bench --bench frame
 
 ## The web bundle in dist/: the app compiled to wasm32, bound with wasm-bindgen,
 ## optimised with wasm-opt (npm's binaryen: Debian's version 108 breaks the

@@ -47,7 +47,7 @@ fn play_pause_button_runs_and_stops_the_clock() {
 }
 
 #[test]
-fn keyboard_space_toggles_and_typing_does_not() {
+fn keyboard_space_toggles_play() {
     let mut h = harness();
     h.run_steps(1);
     h.key_press(egui::Key::Space);
@@ -73,4 +73,20 @@ fn the_scene_matches_its_snapshot() {
     h.state_mut().lab.playing = false;
     h.run_steps(2);
     h.snapshot("scene_fig_3_4_15");
+}
+
+/// While a number field is being edited, keys go to it: no shortcut fires.
+#[test]
+fn typing_in_a_number_field_triggers_no_shortcut() {
+    let mut h = harness();
+    h.run_steps(1);
+    let fields: Vec<_> = h.get_all_by_role(Role::SpinButton).collect();
+    assert!(!fields.is_empty(), "sliders have number fields");
+    fields[0].click();
+    h.run_steps(2);
+    assert!(h.ctx.egui_wants_keyboard_input(), "the number field is being edited");
+    h.key_press(egui::Key::Space);
+    h.key_press(egui::Key::C);
+    h.run_steps(2);
+    assert!(!h.state().lab.playing, "Space typed into the field did not start the sleigh");
 }

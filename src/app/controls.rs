@@ -83,8 +83,10 @@ fn simulation(app: &mut SleighApp, ui: &mut egui::Ui) {
     });
     add(ui, "speed", slider(&mut app.lab.speed, SPEED_RANGE.0..=SPEED_RANGE.1, "speed").logarithmic(true).suffix("×"))
         .on_hover_text("Simulated seconds per real second (+ / − keys)");
-    add(ui, "trail fade", slider(&mut app.trail_fade, 1.0..=5000.0, "trail fade").logarithmic(true).suffix(" s"))
-        .on_hover_text("Simulated seconds over which the contact-point trail fades");
+    add(ui, "trail length", slider(&mut app.trail_fade, 1.0..=5000.0, "trail length").logarithmic(true).suffix(" s"))
+        .on_hover_text(
+            "Trail length in simulated seconds: older parts of the contact-point trail fade out over this time",
+        );
     let mut rtol = app.lab.tol.rtol;
     if ui
         .add(slider(&mut rtol, 1e-13..=1e-4, "tolerance").logarithmic(true).custom_formatter(|v, _| format!("{v:.0e}")))

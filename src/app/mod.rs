@@ -70,6 +70,8 @@ pub struct SleighApp {
     pub frames: u64,
     /// Size of the scene in points (for "fit trail").
     pub scene_size: (f32, f32),
+    /// The wgpu device and renderer eframe gave us (the frame benchmark uses it).
+    pub render_state: Option<eframe::egui_wgpu::RenderState>,
 }
 
 impl SleighApp {
@@ -85,7 +87,9 @@ impl SleighApp {
             }
             None => (false, "none".to_string()),
         };
-        Self::with_settings(settings, gpu, backend)
+        let mut app = Self::with_settings(settings, gpu, backend);
+        app.render_state = cc.wgpu_render_state.clone();
+        app
     }
 
     /// The app from settings, without a window (tests and benchmarks).
@@ -111,6 +115,7 @@ impl SleighApp {
             widget_rects: Vec::new(),
             frames: 0,
             scene_size: (800.0, 600.0),
+            render_state: None,
         }
     }
 
@@ -238,16 +243,7 @@ impl SleighApp {
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
         if self.gpu {
-            let frame = scene::frame(
-                &self.camera,
-                origin,
-                size_px,
-                ppp,
-                self.lab.t(),
-                self.trail_fade,
-                shapes,
-                self.lab.trail_handle(),
-            );
+            let frame = self.scene_frame(shapes, origin, size_px, ppp);
             painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, SceneCallback(frame)));
         } else {
             painter.text(
@@ -268,6 +264,18 @@ impl SleighApp {
                 egui::Color32::from_rgb(255, 180, 60),
             );
         }
+    }
+
+    /// What the GPU draws this frame.
+    pub fn scene_frame(
+        &self,
+        shapes: Vec<crate::render::ShapeInstance>,
+        origin: (f64, f64),
+        size_px: (f32, f32),
+        pixels_per_point: f32,
+    ) -> crate::render::SceneFrame {
+        let handle = self.lab.trail_handle();
+        scene::frame(&self.camera, origin, size_px, pixels_per_point, self.lab.t(), self.trail_fade, shapes, handle)
     }
 
     fn scale_bar(&self, painter: &egui::Painter, rect: egui::Rect) {

@@ -272,7 +272,8 @@ impl SceneRenderer {
         render_state.renderer.write().callback_resources.insert(renderer);
     }
 
-    fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &SceneFrame) {
+    /// Writes the camera, the shapes and the trail points the GPU has not seen.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &SceneFrame) {
         queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&frame.camera));
         let style = StyleUniform { color: frame.trail_color, params: [frame.trail_width_px, 0.0, 0.0, 0.0] };
         queue.write_buffer(&self.style_buffer, 0, bytemuck::bytes_of(&style));

@@ -1,0 +1,102 @@
+//! Frame benchmark: CPU time per frame of the app — simulation, UI, and GPU upload —
+//! at 1x, 100x and 1000x with 10^3, 10^5 and 10^6 trail points. Prints figures,
+//! asserts nothing about time. The GPU is Mesa's lavapipe here (set
+//! VK_ICD_FILENAMES), so "upload" is the CPU cost of preparing and submitting the
+//! new trail points and shapes, not GPU time. Also prints the web bundle's size
+//! when `dist/` has been built.
+//!
+//! Run: `make bench` (or `cargo bench --bench frame`).
+
+use std::io::Read;
+use std::time::Instant;
+
+use chaplygin_sleigh::app::{SleighApp, scene};
+use chaplygin_sleigh::render::SceneRenderer;
+use eframe::egui;
+use egui_kittest::Harness;
+use web_time::Duration;
+
+const FRAMES: usize = 120;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    println!("frame time (median of {FRAMES} frames, ms): simulation | UI | GPU upload | total");
+    for trail_points in [1_000usize, 100_000, 1_000_000] {
+        for speed in [1.0, 100.0, 1000.0] {
+            let (sim, ui, upload) = measure(trail_points, speed);
+            println!(
+                "trail {trail_points:>9} points, speed {speed:>6}x: {sim:7.3} | {ui:7.3} | {upload:7.3} | {:7.3}",
+                sim + ui + upload
+            );
+        }
+    }
+    bundle_size();
+}
+
+fn measure(trail_points: usize, speed: f64) -> (f64, f64, f64) {
+    let mut h = Harness::builder().with_size(egui::vec2(1280.0, 800.0)).wgpu().build_eframe(|cc| SleighApp::new(cc));
+    {
+        let app = h.state_mut();
+        app.lab.speed = speed;
+        app.lab.playing = false; // the benchmark advances the simulation itself
+        let mut trail = app.lab.trail();
+        trail.min_distance = 0.0;
+        for k in 0..trail_points {
+            let a = k as f64 * 1e-3;
+            trail.push(a.cos() * (1.0 + a), a.sin() * (1.0 + a), -1.0);
+        }
+    }
+    h.run_steps(2);
+    let upload_once = |app: &mut SleighApp| -> f64 {
+        let Some(rs) = app.render_state.clone() else { return f64::NAN };
+        let o = app.lab.observe();
+        let params = app.lab.sim().model().params;
+        let origin = app.lab.trail().origin;
+        let shapes = scene::sleigh_shapes(&params, &o, true, origin, app.camera.zoom);
+        let frame = app.scene_frame(shapes, origin, (1960.0, 1160.0), 2.0);
+        let t0 = Instant::now();
+        let mut renderer = rs.renderer.write();
+        if let Some(r) = renderer.callback_resources.get_mut::<SceneRenderer>() {
+            r.prepare(&rs.device, &rs.queue, &frame);
+        }
+        rs.queue.submit(std::iter::empty());
+        t0.elapsed().as_secs_f64() * 1e3
+    };
+    upload_once(h.state_mut()); // the pre-filled trail goes up once
+    let (mut sim, mut ui, mut upload) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..FRAMES {
+        let app = h.state_mut();
+        app.lab.playing = true;
+        let t0 = Instant::now();
+        app.lab.frame(1.0 / 60.0, Duration::from_secs(1));
+        sim.push(t0.elapsed().as_secs_f64() * 1e3);
+        app.lab.playing = false;
+        let t1 = Instant::now();
+        h.step();
+        ui.push(t1.elapsed().as_secs_f64() * 1e3);
+        upload.push(upload_once(h.state_mut()));
+    }
+    (median(sim), median(ui), median(upload))
+}
+
+fn bundle_size() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/dist/chaplygin_sleigh_bg.wasm");
+    let Ok(mut f) = std::fs::File::open(path) else {
+        println!("bundle: dist/ not built (make web)");
+        return;
+    };
+    let mut bytes = Vec::new();
+    if f.read_to_end(&mut bytes).is_err() {
+        return;
+    }
+    let gz = std::process::Command::new("gzip").arg("-9c").arg(path).output().map(|o| o.stdout.len()).unwrap_or(0);
+    println!(
+        "bundle: wasm {:.2} MB raw, {:.2} MB gzip (target <= 3 MB gzip)",
+        bytes.len() as f64 / 1e6,
+        gz as f64 / 1e6
+    );
+}
