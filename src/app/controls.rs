@@ -50,7 +50,7 @@ fn preset_menu(app: &mut SleighApp, ui: &mut egui::Ui) {
                 .on_hover_text(&p.description)
                 .clicked()
             {
-                picked = Some(p.name);
+                picked = Some(p.name.clone());
             }
         }
     });

@@ -206,7 +206,11 @@ impl Lab {
     }
 
     fn mark_change(&mut self) {
-        self.change_marks.push(self.sim.t());
+        // A drag changes things every frame: one mark per half second is enough.
+        let t = self.sim.t();
+        if self.change_marks.last().is_none_or(|&last| t - last > 0.5) {
+            self.change_marks.push(t);
+        }
         let o = self.sim.observe();
         self.energy_ref = o.energy;
         self.work_ref = o.work;

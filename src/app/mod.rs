@@ -62,6 +62,8 @@ pub struct SleighApp {
     pub notice: Option<String>,
     /// The mass is being dragged on the canvas.
     dragging_mass: bool,
+    /// The mass is being moved with the arrow keys.
+    key_moving_mass: bool,
     /// Frame budget for the integrator.
     pub budget: Duration,
     /// Where the sliders are this frame (points), for the browser tests' hook.
@@ -111,6 +113,7 @@ impl SleighApp {
             gpu,
             notice: None,
             dragging_mass: false,
+            key_moving_mass: false,
             budget: lab::FRAME_BUDGET,
             widget_rects: Vec::new(),
             frames: 0,
@@ -161,8 +164,10 @@ impl SleighApp {
             let current = self.lab.sim().r_target().unwrap_or(self.lab.observe().r);
             let step = if right { 1.0 } else { -1.0 } * dt;
             self.lab.move_mass(current + step, self.lab.driven().is_none());
-        } else if self.lab.driven().is_none() && !self.dragging_mass {
+            self.key_moving_mass = true;
+        } else if self.key_moving_mass {
             // Keys released: a grabbed mass goes back to its spring.
+            self.key_moving_mass = false;
             self.lab.release_mass();
         }
         if plus {
@@ -351,6 +356,7 @@ impl eframe::App for SleighApp {
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.scene(ui));
         self.help_window(&ctx);
         self.frames += 1;
+        #[cfg(target_arch = "wasm32")]
         hook::publish(self, &ctx);
         if let Some(msg) = self.notice.clone() {
             egui::Window::new("Notice").collapsible(false).show(&ctx, |ui| {

@@ -411,14 +411,15 @@ impl Fig {
     }
 }
 
-/// Every preset, in figure order.
-pub fn all() -> Vec<Preset> {
-    figures().iter().map(Fig::preset).collect()
+/// Every preset, in figure order (built once: the app looks them up every frame).
+pub fn all() -> &'static [Preset] {
+    static ALL: std::sync::OnceLock<Vec<Preset>> = std::sync::OnceLock::new();
+    ALL.get_or_init(|| figures().iter().map(Fig::preset).collect())
 }
 
 /// The preset of that name (`fig-3.4.7`), if any.
 pub fn find(name: &str) -> Option<Preset> {
-    figures().iter().find(|f| format!("fig-{}", f.number) == name).map(Fig::preset)
+    all().iter().find(|p| p.name == name).cloned()
 }
 
 #[cfg(test)]
@@ -429,7 +430,7 @@ mod tests {
     fn every_preset_is_valid_and_named_by_figure() {
         let all = all();
         assert_eq!(all.len(), 29);
-        for p in &all {
+        for p in all {
             p.scenario.validate().unwrap_or_else(|e| panic!("{}: {e}", p.name));
             assert!(p.name.starts_with("fig-"));
             assert!(p.description.contains("Not in the caption"));
