@@ -90,3 +90,36 @@ fn typing_in_a_number_field_triggers_no_shortcut() {
     h.run_steps(2);
     assert!(!h.state().lab.playing, "Space typed into the field did not start the sleigh");
 }
+
+/// The mass can be dragged along the blade on the canvas: held while dragged,
+/// handed back to the spring on release.
+#[test]
+fn dragging_the_mass_on_the_canvas_moves_it_along_the_blade() {
+    use chaplygin_sleigh::app::scene::Geometry;
+    let mut h = harness();
+    h.run_steps(2);
+    let (start, along) = {
+        let app = h.state();
+        let o = app.lab.observe();
+        let g = Geometry::new(&app.lab.sim().model().params, &o);
+        let v = app.camera.to_view(g.mass);
+        let c = app.scene_rect.center();
+        let start = egui::pos2(c.x + v.0 as f32, c.y + v.1 as f32);
+        // One world unit further along the blade (e1), on screen (y points down).
+        let z = app.camera.zoom as f32;
+        (start, egui::vec2(g.e1.0 as f32 * z, -g.e1.1 as f32 * z))
+    };
+    let r0 = h.state().lab.observe().r;
+    h.drag_at(start);
+    h.run_steps(1);
+    for k in 1..=5 {
+        h.hover_at(start + along * (k as f32 / 5.0));
+        h.run_steps(1);
+    }
+    let held = h.state().lab.observe().r;
+    assert!((held - (r0 + 1.0)).abs() < 0.05, "r followed the pointer: {r0} -> {held}");
+    assert_eq!(*h.state().lab.sim().drive(), chaplygin_sleigh::sim::Drive::Held, "held while dragged");
+    h.drop_at(start + along);
+    h.run_steps(1);
+    assert_eq!(*h.state().lab.sim().drive(), chaplygin_sleigh::sim::Drive::Spring, "back on the spring");
+}

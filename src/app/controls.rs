@@ -101,8 +101,8 @@ fn simulation(app: &mut SleighApp, ui: &mut egui::Ui) {
         if ui.button("Fit trail").on_hover_text("Frame the whole trail").clicked()
             && let Some(b) = bounds
         {
-            let (w, h) = app.scene_size;
-            app.camera.fit(b, (w as f64, h as f64), 1.0);
+            let size = app.scene_rect.size();
+            app.camera.fit(b, (size.x as f64, size.y as f64), 1.0);
         }
         if ui.button("Clear trail").on_hover_text("C").clicked() {
             app.lab.trail().clear();

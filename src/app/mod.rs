@@ -70,8 +70,8 @@ pub struct SleighApp {
     pub widget_rects: Vec<(&'static str, egui::Rect)>,
     /// Frames drawn so far.
     pub frames: u64,
-    /// Size of the scene in points (for "fit trail").
-    pub scene_size: (f32, f32),
+    /// Where the scene is, in points (for "fit trail" and tests).
+    pub scene_rect: egui::Rect,
     /// The wgpu device and renderer eframe gave us (the frame benchmark uses it).
     pub render_state: Option<eframe::egui_wgpu::RenderState>,
 }
@@ -117,7 +117,7 @@ impl SleighApp {
             budget: lab::FRAME_BUDGET,
             widget_rects: Vec::new(),
             frames: 0,
-            scene_size: (800.0, 600.0),
+            scene_rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
             render_state: None,
         }
     }
@@ -192,7 +192,7 @@ impl SleighApp {
 
     fn scene(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
-        self.scene_size = (rect.width(), rect.height());
+        self.scene_rect = rect;
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let o = self.lab.observe();
         let params = self.lab.sim().model().params;
