@@ -123,3 +123,17 @@ fn dragging_the_mass_on_the_canvas_moves_it_along_the_blade() {
     h.run_steps(1);
     assert_eq!(*h.state().lab.sim().drive(), chaplygin_sleigh::sim::Drive::Spring, "back on the spring");
 }
+
+/// Damaged stored settings fall back to defaults field by field; nothing panics.
+#[test]
+fn damaged_settings_fall_back_to_defaults() {
+    use chaplygin_sleigh::app::Settings;
+    let mut s =
+        Settings { speed: f64::NAN, trail_fade: -3.0, preset: Some("no-such-figure".into()), ..Settings::default() };
+    s.camera.zoom = f64::INFINITY;
+    let app = SleighApp::with_settings(s, false, "none".into());
+    assert_eq!(app.lab.speed, 1.0);
+    assert_eq!(app.trail_fade, 1.0);
+    assert!(app.camera.zoom.is_finite());
+    assert_eq!(app.lab.preset.as_deref(), Some(chaplygin_sleigh::sim::presets::DEFAULT_PRESET));
+}

@@ -101,14 +101,22 @@ impl SleighApp {
             (Some(s), _) if s.validate().is_ok() => Lab::new(s.clone(), None),
             _ => Lab::from_preset(presets::DEFAULT_PRESET),
         };
-        lab.speed = settings.speed.clamp(lab::SPEED_RANGE.0, lab::SPEED_RANGE.1);
+        // Stored settings may come from an older version or be damaged: keep what is
+        // in range, take defaults for the rest.
+        let within = |v: f64, (lo, hi): (f64, f64), default: f64| if v.is_finite() { v.clamp(lo, hi) } else { default };
+        lab.speed = within(settings.speed, lab::SPEED_RANGE, 1.0);
         lab.set_tolerance(crate::sim::Tolerance::new(settings.rtol, settings.rtol * 1e-2));
+        let mut camera = settings.camera;
+        camera.zoom = within(camera.zoom, scene::ZOOM_RANGE, Camera::default().zoom);
+        if !(camera.center.0.is_finite() && camera.center.1.is_finite()) {
+            camera.center = (0.0, 0.0);
+        }
         Self {
             lab,
-            camera: settings.camera,
+            camera,
             show_plots: settings.show_plots,
             show_help: false,
-            trail_fade: settings.trail_fade,
+            trail_fade: within(settings.trail_fade, (1.0, 5000.0), Settings::default().trail_fade),
             backend,
             gpu,
             notice: None,
