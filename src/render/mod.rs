@@ -169,69 +169,46 @@ impl SceneRenderer {
         let targets =
             [Some(wgpu::ColorTargetState { format: target_format, blend, write_mask: wgpu::ColorWrites::ALL })];
 
+        let pipeline = |label: &str, module: &wgpu::ShaderModule, buffers: &[Option<wgpu::VertexBufferLayout<'_>>]| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers,
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let instances = |stride: u64, attributes: &'static [wgpu::VertexAttribute]| {
+            Some(wgpu::VertexBufferLayout {
+                array_stride: stride,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes,
+            })
+        };
+        const SHAPE_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+            wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4, 3 => Float32];
+        const P0: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x4];
+        const P1: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![1 => Float32x4];
         let shapes_module = shader(device, "shapes", include_str!("../../shaders/shapes.wgsl"));
-        let shape_attributes = wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4, 3 => Float32];
-        let shapes_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shapes"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shapes_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: SHAPE_STRIDE,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &shape_attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shapes_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-
+        let shapes_pipeline = pipeline("shapes", &shapes_module, &[instances(SHAPE_STRIDE, &SHAPE_ATTRIBUTES)]);
+        // The trail reads slots i and i + 1: the same buffer, bound twice.
         let trail_module = shader(device, "trail", include_str!("../../shaders/trail.wgsl"));
-        let p0 = wgpu::vertex_attr_array![0 => Float32x4];
-        let p1 = wgpu::vertex_attr_array![1 => Float32x4];
-        let trail_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("trail"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &trail_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: POINT_STRIDE,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &p0,
-                    }),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: POINT_STRIDE,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &p1,
-                    }),
-                ],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &trail_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let trail_pipeline =
+            pipeline("trail", &trail_module, &[instances(POINT_STRIDE, &P0), instances(POINT_STRIDE, &P1)]);
 
         let shape_capacity = 256;
         let trail_slots = trail_capacity as u64 + 1;

@@ -151,13 +151,12 @@ impl Model {
     /// The force the mass needs to move as it does. On its spring this is 0 (the
     /// spring is part of the model); held, it is the force that keeps r fixed.
     pub fn force(&self, y: &Vector, drive: &Drive) -> f64 {
+        if matches!(drive, Drive::Spring) {
+            return 0.0;
+        }
         let kin = self.kinematics(y, drive);
         let d = self.rhs(y, drive);
-        let r_ddot = match drive {
-            Drive::Spring => return 0.0,
-            Drive::Held => 0.0,
-            Drive::Actuated { .. } => d[slot::Z],
-        };
+        let r_ddot = if matches!(drive, Drive::Actuated { .. }) { d[slot::Z] } else { 0.0 };
         self.force_with(&kin, y[slot::R], d[slot::P1], d[slot::P2], r_ddot)
     }
 
