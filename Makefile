@@ -51,7 +51,8 @@ bench: setup
 ## The web bundle in dist/: the app compiled to wasm32, bound with wasm-bindgen,
 ## optimised with wasm-opt (npm's binaryen: Debian's version 108 breaks the
 ## externref table wasm-bindgen emits), and the page's static files.
-web: setup
+web:
+	@scripts/setup.sh --web
 	$(CARGO) build --lib --release --target $(WASM_TARGET)
 	rm -rf dist && mkdir -p dist
 	wasm-bindgen --target web --no-typescript --out-dir dist $(WASM_OUT)

@@ -3,8 +3,12 @@
 # the wasm32 target, the wasm-bindgen CLI that matches Cargo.lock, Debian packages
 # (Mesa's lavapipe for CPU rendering of UI snapshots, Chromium for the page tests)
 # and the npm packages (Playwright's driver, pngjs, binaryen's wasm-opt).
+#
+# `setup.sh --web` sets up only what building the page needs (no Debian packages).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+web_only=false
+[ "${1:-}" = "--web" ] && web_only=true
 
 rustup target list --installed | grep -qx wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
 
@@ -15,7 +19,7 @@ if ! wasm-bindgen --version 2>/dev/null | grep -q " $want\$"; then
 fi
 
 missing=()
-for pkg in mesa-vulkan-drivers chromium; do
+$web_only || for pkg in mesa-vulkan-drivers chromium; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if [ ${#missing[@]} -gt 0 ]; then
