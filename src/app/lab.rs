@@ -47,7 +47,7 @@ pub struct Lab {
     pub speed: f64,
     pub tol: Tolerance,
     trail: SharedTrail,
-    pub history: Vec<HistoryPoint>,
+    pub history: std::collections::VecDeque<HistoryPoint>,
     /// Simulated seconds of history kept for the plots.
     pub history_span: f64,
     /// Times of live parameter changes, marked on the energy plot.
@@ -75,7 +75,7 @@ impl Lab {
             speed: 1.0,
             tol,
             trail: std::sync::Arc::new(std::sync::Mutex::new(Trail::new(crate::render::trail::DEFAULT_CAPACITY))),
-            history: Vec::new(),
+            history: std::collections::VecDeque::new(),
             history_span: 60.0,
             change_marks: Vec::new(),
             energy_ref,
@@ -221,7 +221,7 @@ impl Lab {
         let o = self.sim.observe();
         let t = self.sim.t();
         self.trail().push(o.x, o.y, t);
-        self.history.push(HistoryPoint {
+        self.history.push_back(HistoryPoint {
             t,
             energy: o.energy,
             p1: o.p1,
@@ -230,9 +230,10 @@ impl Lab {
             r_target: self.sim.r_target(),
         });
         let keep_from = t - self.history_span;
-        if self.history.first().is_some_and(|h| h.t < keep_from) {
-            let cut = self.history.partition_point(|h| h.t < keep_from);
-            self.history.drain(..cut);
+        // A ring: dropping the oldest sample costs nothing (a Vec would shift
+        // the whole window for every sample at high speed).
+        while self.history.front().is_some_and(|h| h.t < keep_from) {
+            self.history.pop_front();
         }
     }
 

@@ -154,10 +154,16 @@ impl Model {
         if matches!(drive, Drive::Spring) {
             return 0.0;
         }
-        let kin = self.kinematics(y, drive);
-        let d = self.rhs(y, drive);
-        let r_ddot = if matches!(drive, Drive::Actuated { .. }) { d[slot::Z] } else { 0.0 };
-        self.force_with(&kin, y[slot::R], d[slot::P1], d[slot::P2], r_ddot)
+        self.force_from(&self.kinematics(y, drive), y, &self.rhs(y, drive), drive)
+    }
+
+    /// [`Model::force`] from kinematics and a right-hand side already computed.
+    fn force_from(&self, kin: &Kinematics, y: &Vector, d: &Vector, drive: &Drive) -> f64 {
+        match drive {
+            Drive::Spring => 0.0,
+            Drive::Held => self.force_with(kin, y[slot::R], d[slot::P1], d[slot::P2], 0.0),
+            Drive::Actuated { .. } => self.force_with(kin, y[slot::R], d[slot::P1], d[slot::P2], d[slot::Z]),
+        }
     }
 
     pub fn observe(&self, y: &Vector, drive: &Drive) -> Observables {
@@ -183,7 +189,7 @@ impl Model {
             p3: i.I13 * omega + i.I23 * u,
             p_r: p.m * (u + r_dot),
             energy: kinetic + 0.5 * p.k * r * r,
-            force: self.force(y, drive),
+            force: self.force_from(&kin, y, &d, drive),
             work: y[slot::WORK],
             constraint: -d[slot::X] * s + d[slot::Y] * c,
         }
