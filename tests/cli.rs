@@ -139,3 +139,37 @@ fn help_explains_the_commands() {
         assert!(text.contains(word), "run --help mentions {word}");
     }
 }
+
+#[test]
+fn steer_prints_one_line_per_goal_and_the_summary_last() {
+    let goals = write_temp("goals.json", "[[1.017, -5.142], [3.375, -3.866]]");
+    let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--eps", "0", "--goals", goals.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    assert!(lines[0].starts_with("goal 1: (1.017, -5.142)") && lines[1].starts_with("goal 2: "), "{out}");
+    // steer: success=K/N median_time=T plan_ms=P
+    let last = lines[2].strip_prefix("steer: ").expect("summary line");
+    let fields: Vec<(&str, &str)> = last.split(' ').map(|f| f.split_once('=').unwrap()).collect();
+    let names: Vec<&str> = fields.iter().map(|f| f.0).collect();
+    assert_eq!(names, ["success", "median_time", "plan_ms"]);
+    let (k, n) = fields[0].1.split_once('/').unwrap();
+    assert_eq!((k.parse::<usize>().unwrap(), n.parse::<usize>().unwrap()), (2, 2));
+    assert!(fields[1].1.parse::<f64>().unwrap() > 0.0);
+    assert!(fields[2].1.parse::<f64>().unwrap() > 0.0);
+}
+
+#[test]
+fn steer_refuses_bad_bounds_and_goal_files_by_name() {
+    let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--r-min", "2", "--r-max", "1", "--random", "1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--r-max"), "{}", stderr(&o));
+    let goals = write_temp("bad-goals.json", "[[1, 2], [3]]");
+    let o = sleigh(&["steer", "--goals", goals.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--goals") && stderr(&o).contains("[[x, y], ...]"), "{}", stderr(&o));
+    let o = sleigh(&["steer", "--capture", "0", "--random", "1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--capture"), "{}", stderr(&o));
+}

@@ -567,3 +567,48 @@ fn dense_interpolation_error_on_the_sleigh() {
         assert!(worst < DENSE_LOCAL, "{name}: interpolation error {worst} tolerances");
     }
 }
+
+/// A state asked for just before a target switch comes from the step that ends
+/// there, with the target before the switch (closed on the left), not from the
+/// state at the switch.
+#[test]
+fn dense_output_just_before_a_switch_is_the_state_there() {
+    let s = presets::find("fig-4.2.6").unwrap().scenario;
+    let tol = Tolerance::default();
+    let make = || Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol);
+    let (mut dense, mut exact) = (make(), make());
+    for t in [9.99, 29.9, 30.0, 31.0] {
+        let a = *dense.advance_to(t).unwrap();
+        let b = *exact.advance_to_exactly(t).unwrap();
+        for j in 0..N {
+            assert!(
+                (a[j] - b[j]).abs() < SAMPLE_ACCURACY * (1.0 + b[j].abs()),
+                "t = {t}, slot {j}: {} vs {}",
+                a[j],
+                b[j]
+            );
+        }
+        assert_eq!(dense.r_target(), exact.r_target());
+    }
+    assert_eq!(dense.r_target(), Some(2.0));
+}
+
+/// A rate-limited target ramps the actuator's target exactly, and the critically
+/// damped mass follows it no faster than the ramp.
+#[test]
+fn a_ramped_target_is_followed_no_faster_than_its_rate() {
+    use chaplygin_sleigh::sim::actuator::TargetPath;
+    let s = presets::find("fig-4.2.1").unwrap().scenario;
+    let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, TIGHT);
+    sim.set_target_path(TargetPath::rate_limited(0.0, 1.0, &[[0.0, 3.0], [1.0, -1.0]], 0.5));
+    let mut fastest: f64 = 0.0;
+    for i in 1..=400 {
+        let t = i as f64 * 0.05;
+        sim.advance_to(t).unwrap();
+        let want = if t <= 1.0 { 1.0 + 0.5 * t } else { (1.5 - 0.5 * (t - 1.0)).max(-1.0) };
+        assert!((sim.r_target().unwrap() - want).abs() < 1e-12, "target at {t}");
+        fastest = fastest.max(sim.observe().r_dot.abs());
+    }
+    assert!(fastest <= 0.5 + 1e-9 && fastest > 0.4, "r' up to {fastest}");
+    assert!((sim.observe().r + 1.0).abs() < 1e-3, "settles on the last command");
+}

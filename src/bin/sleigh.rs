@@ -29,6 +29,16 @@ enum Command {
     ///
     /// Columns: t,x,y,theta,r,r_dot,omega,u,p1,p2,energy, plus r_target,F,work in driven mode.
     Run(RunArgs),
+    /// Steer the sleigh to goals by moving the internal mass only, and report.
+    ///
+    /// For each goal the sleigh starts again from the scenario's initial state (a
+    /// free-mode scenario gets an actuator, wn = 5, holding r). A receding-horizon
+    /// controller moves the actuator's target within [--r-min, --r-max] at no more
+    /// than --rate per second until the contact point is within --capture of the
+    /// goal. One line per goal, then exactly:
+    /// `steer: success=K/N median_time=T plan_ms=P`
+    /// (T: median time to the goals reached; P: median CPU milliseconds per re-plan).
+    Steer(SteerArgs),
     /// List the presets: one per figure of the dissertation, with its caption.
     Presets,
     /// Print a preset's scenario as JSON (a starting point for your own file).
@@ -56,6 +66,43 @@ struct RunArgs {
     /// Absolute error tolerance of the integrator (1e-16 to 1e-2).
     #[arg(long, default_value = "1e-12")]
     atol: f64,
+}
+
+#[derive(Args)]
+struct SteerArgs {
+    /// Scenario JSON file (its params and initial state; its schedule is replaced).
+    #[arg(conflicts_with = "preset")]
+    scenario: Option<PathBuf>,
+    /// Start from a preset instead of a file [default: fig-4.4.1].
+    #[arg(long)]
+    preset: Option<String>,
+    /// Goals as a JSON file: [[x, y], ...].
+    #[arg(long, value_name = "FILE", conflicts_with = "random")]
+    goals: Option<PathBuf>,
+    /// Instead, N random goals at distances 5 to 30 from the start [default: 8].
+    #[arg(long, value_name = "N")]
+    random: Option<usize>,
+    /// Seed of the random goals.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+    /// Capture radius: a goal is reached when the contact point is this close.
+    #[arg(long, default_value_t = 0.5)]
+    capture: f64,
+    /// Give up on a goal after this many seconds of simulated time.
+    #[arg(long, default_value_t = 600.0)]
+    t_max: f64,
+    /// Lowest target the controller may set for the mass position r.
+    #[arg(long, default_value_t = -3.0, allow_hyphen_values = true)]
+    r_min: f64,
+    /// Highest target.
+    #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
+    r_max: f64,
+    /// Fastest change of the target, per second.
+    #[arg(long, default_value_t = 1.0)]
+    rate: f64,
+    /// Override the fluid density ratio (0: the sleigh in vacuum).
+    #[arg(long)]
+    eps: Option<f64>,
 }
 
 /// A failure with its exit status: 2 for bad input, 1 otherwise.
@@ -104,21 +151,109 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             to_stdout(|w| writeln!(w, "{}", p.scenario.to_json_pretty()))
         }
         Command::Run(args) => run_command(args),
+        Command::Steer(args) => steer_command(args),
     }
+}
+
+fn load_scenario(file: &Option<PathBuf>, preset: &Option<String>, default_preset: &str) -> Result<Scenario, Failure> {
+    match (file, preset) {
+        (_, Some(name)) => Ok(presets::find(name).ok_or_else(|| unknown_preset(name))?.scenario),
+        (Some(path), None) => {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
+            Scenario::from_json(&text).map_err(|e| bad(format!("{}: {e}", path.display())))
+        }
+        (None, None) => Ok(presets::find(default_preset).ok_or_else(|| unknown_preset(default_preset))?.scenario),
+    }
+}
+
+fn read_goals(path: &PathBuf) -> Result<Vec<[f64; 2]>, Failure> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| bad(format!("--goals {}: cannot read: {e}", path.display())))?;
+    let goals: Vec<[f64; 2]> = serde_json::from_str(&text)
+        .map_err(|e| bad(format!("--goals {}: expected [[x, y], ...]: {e}", path.display())))?;
+    if goals.is_empty() {
+        return Err(bad(format!("--goals {}: no goals", path.display())));
+    }
+    for (i, g) in goals.iter().enumerate() {
+        if !g.iter().all(|v| v.is_finite() && v.abs() <= 1e6) {
+            return Err(bad(format!("--goals {}: goal [{i}] must be two numbers in [-1e6, 1e6]", path.display())));
+        }
+    }
+    Ok(goals)
+}
+
+fn steer_command(args: SteerArgs) -> Result<(), Failure> {
+    use chaplygin_sleigh::sim::steer::{self, Config, Limits};
+    let mut scenario = load_scenario(&args.scenario, &args.preset, "fig-4.4.1")?;
+    if let Some(eps) = args.eps {
+        scenario.params.eps = eps;
+    }
+    scenario.validate().map_err(|e| bad(e.to_string()))?;
+    if args.random == Some(0) {
+        return Err(bad("--random: must be at least 1"));
+    }
+    if !(args.t_max.is_finite() && args.t_max > 0.0 && args.t_max <= 1e6) {
+        return Err(bad("--t-max: must be a number in (0, 1e6]"));
+    }
+    let config = Config {
+        limits: Limits { r_min: args.r_min, r_max: args.r_max, rate: args.rate },
+        capture: args.capture,
+        ..Config::default()
+    };
+    config.validate().map_err(|e| bad(format!("--{}: {}", e.field.replace('_', "-"), e.message)))?;
+    let start = [scenario.initial.x, scenario.initial.y];
+    let goals = match &args.goals {
+        Some(path) => read_goals(path)?,
+        None => steer::random_goals(args.random.unwrap_or(8), args.seed, start),
+    };
+    let tol = Tolerance::default();
+    let (mut times, mut plan_ms, mut reached) = (Vec::new(), Vec::new(), 0);
+    to_stdout(|w| {
+        for (i, &goal) in goals.iter().enumerate() {
+            let o = steer::steer_to(&scenario, goal, config, args.t_max, tol)
+                .map_err(|e| io::Error::other(e.to_string()))?;
+            let d = (goal[0] - start[0]).hypot(goal[1] - start[1]);
+            let verdict = match o.reached {
+                Some(t) => format!("reached t={t:.2}"),
+                None => format!("missed closest={:.3}", o.closest),
+            };
+            writeln!(
+                w,
+                "goal {}: ({:.3}, {:.3}) distance={:.2} {verdict} replans={} target=[{:.3}, {:.3}] rate<={:.3}",
+                i + 1,
+                goal[0],
+                goal[1],
+                d,
+                o.plan_ms.len(),
+                o.target_range.0,
+                o.target_range.1,
+                o.target_rate
+            )?;
+            w.flush()?;
+            if let Some(t) = o.reached {
+                reached += 1;
+                times.push(t);
+            }
+            plan_ms.extend(o.plan_ms);
+        }
+        writeln!(
+            w,
+            "steer: success={reached}/{} median_time={:.2} plan_ms={:.3}",
+            goals.len(),
+            steer::median(&times),
+            steer::median(&plan_ms)
+        )
+    })
 }
 
 fn run_command(args: RunArgs) -> Result<(), Failure> {
     let tol = Tolerance::new(args.rtol, args.atol);
     tol.validate().map_err(|e| bad(format!("--{e}")))?;
-    let scenario = match (&args.scenario, &args.preset) {
-        (_, Some(name)) => presets::find(name).ok_or_else(|| unknown_preset(name))?.scenario,
-        (Some(path), None) => {
-            let text =
-                std::fs::read_to_string(path).map_err(|e| bad(format!("{}: cannot read: {e}", path.display())))?;
-            Scenario::from_json(&text).map_err(|e| bad(format!("{}: {e}", path.display())))?
-        }
-        (None, None) => return Err(bad("give a SCENARIO.json file or --preset NAME")),
-    };
+    if args.scenario.is_none() && args.preset.is_none() {
+        return Err(bad("give a SCENARIO.json file or --preset NAME"));
+    }
+    let scenario = load_scenario(&args.scenario, &args.preset, presets::DEFAULT_PRESET)?;
     let traj = run(&scenario, tol).map_err(|e| match e {
         chaplygin_sleigh::sim::RunError::Invalid(e) => bad(e.to_string()),
         e => Failure(1, e.to_string()),

@@ -16,6 +16,7 @@ pub mod presets;
 pub mod run;
 pub mod scenario;
 pub mod simulation;
+pub mod steer;
 
 pub use actuator::Schedule;
 pub use dop853::{Dop853, StepError, Tolerance};

@@ -7,7 +7,7 @@
 //! right-hand side changes (a switch of the actuator target), so the step size
 //! survives from frame to frame and sample to sample.
 
-use super::actuator::Schedule;
+use super::actuator::{Segment, TargetPath};
 use super::dop853::{Dop853, Stats, StepError, Tolerance};
 use super::dynamics::{Drive, Model, N, Observables, Vector};
 use super::params::Params;
@@ -33,8 +33,15 @@ impl Direction {
 pub struct Simulation {
     model: Model,
     drive: Drive,
-    /// Remaining target switches (driven mode, forward only).
-    schedule: Option<Schedule>,
+    /// The actuator's target ahead (driven mode, forward only): the scenario's
+    /// schedule, or a plan the controller set. None: the target stays put.
+    path: Option<TargetPath>,
+    /// The piece of `path` the stepper is on; the right-hand side reads the target
+    /// from it, so a ramping target is exact within each step.
+    segment: Option<Segment>,
+    /// A knot the stepper has reached but not yet applied: the step before it
+    /// stays valid for dense output until the stepper must go past it.
+    pending_knot: Option<f64>,
     stepper: Dop853<N>,
     direction: Direction,
     /// Free mode (the spring moves the mass whenever m > 0).
@@ -80,13 +87,15 @@ impl Simulation {
         tol: Tolerance,
     ) -> Self {
         let model = Model::new(params);
-        let (drive, schedule) = match (mode, direction) {
+        let (drive, path) = match (mode, direction) {
             (Mode::Free, _) if params.m > 0.0 => (Drive::Spring, None),
             (Mode::Free, _) | (Mode::Driven(_), Direction::Backward) => (Drive::Held, None),
-            (Mode::Driven(d), Direction::Forward) => {
-                (Drive::Actuated { wn: d.wn, r_target: d.schedule.target_at(0.0) }, Some(d.schedule.clone()))
-            }
+            (Mode::Driven(d), Direction::Forward) => (
+                Drive::Actuated { wn: d.wn, r_target: d.schedule.target_at(0.0) },
+                Some(TargetPath::from_schedule(&d.schedule)),
+            ),
         };
+        let segment = path.as_ref().map(|p| p.segment_at(0.0));
         let y = model.state_from_momenta(
             &drive,
             (initial.x, initial.y, initial.theta),
@@ -98,7 +107,9 @@ impl Simulation {
         Self {
             model,
             drive,
-            schedule,
+            path,
+            segment,
+            pending_knot: None,
             stepper: Dop853::new(0.0, y, tol),
             direction,
             free: matches!(mode, Mode::Free),
@@ -147,11 +158,24 @@ impl Simulation {
         }
     }
 
+    /// The actuator's target ahead, if it follows a schedule or a plan.
+    pub fn target_path(&self) -> Option<&TargetPath> {
+        self.path.as_ref()
+    }
+
     /// The next time at which the right-hand side changes, in the run's direction.
     fn next_switch(&self) -> Option<f64> {
         match self.direction {
-            Direction::Forward => self.schedule.as_ref()?.next_switch_after(self.stepper.t()),
+            Direction::Forward => self.path.as_ref()?.next_knot_after(self.stepper.t()),
             Direction::Backward => None,
+        }
+    }
+
+    /// The drive at time `t` within the current piece of the target path.
+    fn drive_at(drive: &Drive, segment: &Option<Segment>, t: f64) -> Drive {
+        match (drive, segment) {
+            (Drive::Actuated { wn, .. }, Some(s)) => Drive::Actuated { wn: *wn, r_target: s.at(t) },
+            _ => *drive,
         }
     }
 
@@ -177,6 +201,14 @@ impl Simulation {
         }
         // The stepper may already be past t (it runs up to a step ahead).
         while (t - self.stepper.t()) * dir > 0.0 {
+            if let Some(knot) = self.pending_knot.take() {
+                // The target's piece changes here (intervals closed on the left):
+                // the state is continuous, its derivative is not, so the stepper
+                // restarts.
+                self.segment = self.path.as_ref().map(|p| p.segment_at(knot));
+                let y = *self.stepper.y();
+                self.stepper.reset(knot, y);
+            }
             let switch = self.next_switch().filter(|s| (s - self.horizon) * dir < 0.0);
             let mut bound = switch.unwrap_or(self.horizon);
             if stop_there && (t - bound) * dir < 0.0 {
@@ -187,26 +219,26 @@ impl Simulation {
             if steps >= self.max_steps {
                 return Err(AdvanceError::TooManySteps { t: self.stepper.t(), steps });
             }
-            let (model, drive) = (&self.model, &self.drive);
-            self.stepper.step(&mut |_t: f64, y: &Vector| model.rhs(y, drive), bound)?;
+            let (model, drive, segment) = (&self.model, &self.drive, &self.segment);
+            self.stepper.step(&mut |t: f64, y: &Vector| model.rhs(y, &Self::drive_at(drive, segment, t)), bound)?;
             if switch == Some(self.stepper.t()) {
-                // The target switches here (intervals closed on the left): the state
-                // is continuous, its derivative is not, so the stepper restarts.
-                if let (Drive::Actuated { r_target, .. }, Some(s)) = (&mut self.drive, &self.schedule) {
-                    *r_target = s.target_at(self.stepper.t());
-                }
-                let y = *self.stepper.y();
-                self.stepper.reset(self.stepper.t(), y);
+                self.pending_knot = switch;
             }
         }
         let y = if t == self.stepper.t() {
             *self.stepper.y()
         } else {
-            let (model, drive) = (&self.model, &self.drive);
-            self.stepper.dense(&mut |_t: f64, y: &Vector| model.rhs(y, drive), t).unwrap_or(*self.stepper.y())
+            let (model, drive, segment) = (&self.model, &self.drive, &self.segment);
+            self.stepper
+                .dense(&mut |t: f64, y: &Vector| model.rhs(y, &Self::drive_at(drive, segment, t)), t)
+                .unwrap_or(*self.stepper.y())
         };
         self.t_now = t;
         self.y_now = y;
+        if let (Drive::Actuated { r_target, .. }, Some(p)) = (&mut self.drive, &self.path) {
+            // What observers see: the target now (closed on the left at a knot).
+            *r_target = p.target_at(t);
+        }
         Ok(&self.y_now)
     }
 
@@ -215,9 +247,26 @@ impl Simulation {
     pub fn set_target(&mut self, r: f64) {
         if let Drive::Actuated { r_target, .. } = &mut self.drive {
             *r_target = r;
-            self.schedule = None;
-            self.stepper.reset(self.t_now, self.y_now);
+            self.path = None;
+            self.restart_here();
         }
+    }
+
+    /// Replaces the target ahead with `path` from now on (the steering
+    /// controller's plan); ignored unless the mass is actuated.
+    pub fn set_target_path(&mut self, path: TargetPath) {
+        if let Drive::Actuated { r_target, .. } = &mut self.drive {
+            *r_target = path.target_at(self.t_now);
+            self.path = Some(path);
+            self.restart_here();
+        }
+    }
+
+    /// Restarts the stepper at the current time and state (after an edit).
+    fn restart_here(&mut self) {
+        self.pending_knot = None;
+        self.segment = self.path.as_ref().map(|p| p.segment_at(self.t_now));
+        self.stepper.reset(self.t_now, self.y_now);
     }
 
     /// Changes the parameters now, keeping the pose and the velocities
@@ -234,7 +283,7 @@ impl Simulation {
         self.y_now = model.state_from_velocities(&drive, (o.x, o.y, o.theta), o.r, o.omega, o.u, o.r_dot, o.work);
         self.model = model;
         self.drive = drive;
-        self.stepper.reset(self.t_now, self.y_now);
+        self.restart_here();
     }
 
     /// Puts the mass at `r` now with r' = 0, keeping (omega, u): held there
@@ -249,7 +298,7 @@ impl Simulation {
         let drive = if !hold && self.free && self.model.params.m > 0.0 { Drive::Spring } else { Drive::Held };
         self.y_now = self.model.state_from_velocities(&drive, (o.x, o.y, o.theta), r, o.omega, o.u, 0.0, o.work);
         self.drive = drive;
-        self.stepper.reset(self.t_now, self.y_now);
+        self.restart_here();
     }
 
     /// Hands a held mass back to the spring where it is (free mode, m > 0).

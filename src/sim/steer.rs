@@ -1,0 +1,464 @@
+//! Steering by the internal mass alone: a receding-horizon controller that moves
+//! the actuator's target, within bounds and a rate limit, to bring the contact
+//! point to a goal.
+//!
+//! Why it works (MODEL.md's last section): with the mass held at r every motion
+//! tends to a circle of radius `-I13(r) / I23`, or a line when `I23 = 0`; moving
+//! the mass changes where that limit lies, and moving it across `I13 = 0`
+//! reverses the direction of travel. Which limit a given move leads to depends on
+//! the transient, which has no useful closed form once the mass moves, so the
+//! controller asks the simulation: every re-plan it predicts, on clones of the
+//! running [`Simulation`], what each candidate command sequence does over a
+//! horizon, scores the predicted path by how soon it reaches the goal (or how
+//! close it gets, and when), and starts the best one. Re-planning every fraction
+//! of a second turns this one-step choice into a feedback law: the moment a
+//! switch aims the sleigh at the goal is found to within the re-plan interval.
+
+use web_time::Instant;
+
+use super::FieldError;
+use super::actuator::TargetPath;
+use super::dop853::Tolerance;
+use super::dynamics::Drive;
+use super::simulation::Simulation;
+
+/// Where the controller may put the target, and how fast it may move it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    pub r_min: f64,
+    pub r_max: f64,
+    /// Largest |d r_target / dt|, per second.
+    pub rate: f64,
+}
+
+/// Bound on |r_min|, |r_max| (the parameters' own bound would allow absurd plans).
+pub const R_LIMIT: f64 = 1e3;
+/// Allowed rate limits, per second.
+pub const RATE_RANGE: (f64, f64) = (1e-3, 1e3);
+/// Allowed capture radii.
+pub const CAPTURE_RANGE: (f64, f64) = (1e-3, 1e3);
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self { r_min: -3.0, r_max: 3.0, rate: 1.0 }
+    }
+}
+
+impl Limits {
+    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
+        let field = |name: &str| if prefix.is_empty() { name.to_string() } else { format!("{prefix}.{name}") };
+        for (name, v) in [("r_min", self.r_min), ("r_max", self.r_max)] {
+            if !(v.is_finite() && v.abs() <= R_LIMIT) {
+                return Err(FieldError::new(field(name), format!("must be a number in [-{R_LIMIT}, {R_LIMIT}]")));
+            }
+        }
+        if self.r_min >= self.r_max {
+            return Err(FieldError::new(field("r_max"), "must be greater than r_min"));
+        }
+        let (lo, hi) = RATE_RANGE;
+        if !(self.rate.is_finite() && (lo..=hi).contains(&self.rate)) {
+            return Err(FieldError::new(field("rate"), format!("must be a number in [{lo}, {hi}] per second")));
+        }
+        Ok(())
+    }
+
+    pub fn clamp(&self, r: f64) -> f64 {
+        r.clamp(self.r_min, self.r_max)
+    }
+}
+
+/// How the controller plans. The defaults are what `sleigh steer` and the app use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    pub limits: Limits,
+    /// The goal counts as reached when the contact point is this close.
+    pub capture: f64,
+    /// Seconds each candidate is predicted ahead.
+    pub horizon: f64,
+    /// Seconds between re-plans.
+    pub replan_every: f64,
+    /// Evenly spaced target levels tried in [r_min, r_max] (plus the level where
+    /// I13 = 0, if it lies inside, and the current command).
+    pub levels: usize,
+    /// Tolerance of the predictions: looser than the running sleigh's, since
+    /// every re-plan starts again from the true state.
+    pub tol: Tolerance,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            limits: Limits::default(),
+            capture: 0.5,
+            horizon: 40.0,
+            replan_every: 0.25,
+            levels: 9,
+            tol: Tolerance::new(1e-7, 1e-9),
+        }
+    }
+}
+
+impl Config {
+    pub fn validate(&self) -> Result<(), FieldError> {
+        self.limits.validate("")?;
+        let (lo, hi) = CAPTURE_RANGE;
+        if !(self.capture.is_finite() && (lo..=hi).contains(&self.capture)) {
+            return Err(FieldError::new("capture", format!("must be a number in [{lo}, {hi}]")));
+        }
+        Ok(())
+    }
+}
+
+/// Seconds between the predicted points kept for drawing and scoring.
+const SAMPLE_DT: f64 = 0.25;
+/// How much a metre still to go weighs against a second, in units of the time
+/// the sleigh needs to cover it: more than 1, since it must still turn.
+const DISTANCE_WEIGHT: f64 = 2.0;
+/// What a sleigh heading straight away from the goal pays for turning round, in
+/// seconds (of the order of a reversal's duration on the chapter-4 presets).
+const TURN_TIME: f64 = 30.0;
+/// Steps one prediction may take (a stiff configuration must not stall a frame).
+const PREDICTION_STEPS: u64 = 20_000;
+
+/// One candidate's predicted outcome.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prediction {
+    /// The command sequence `[[t, r], ...]` (rate-limited when played).
+    pub commands: Vec<[f64; 2]>,
+    /// Predicted contact points every [`SAMPLE_DT`], from now.
+    pub points: Vec<[f64; 2]>,
+    /// Estimated seconds to the goal (lower is better).
+    pub cost: f64,
+    /// Closest predicted approach and when.
+    pub closest: f64,
+    pub closest_t: f64,
+    /// When the prediction enters the capture radius, if it does.
+    pub hit: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Status {
+    Steering,
+    /// Reached at time t; the mass then sits where I13 = 0 (clamped to the
+    /// bounds): a rotated blade then spins the sleigh about the goal, a straight
+    /// one freezes its current circle.
+    Reached {
+        t: f64,
+    },
+}
+
+/// What one [`Controller::update`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Event {
+    Nothing,
+    Replanned,
+    Reached,
+}
+
+#[derive(Clone, Debug)]
+pub struct Controller {
+    pub goal: [f64; 2],
+    pub config: Config,
+    pub status: Status,
+    /// The plan being played, as predicted when it was chosen.
+    pub prediction: Option<Prediction>,
+    next_plan: f64,
+    /// CPU milliseconds of every re-plan so far.
+    pub plan_ms: Vec<f64>,
+}
+
+impl Controller {
+    pub fn new(goal: [f64; 2], config: Config) -> Result<Self, FieldError> {
+        config.validate()?;
+        if !(goal[0].is_finite() && goal[1].is_finite()) {
+            return Err(FieldError::new("goal", "must be a finite point"));
+        }
+        Ok(Self {
+            goal,
+            config,
+            status: Status::Steering,
+            prediction: None,
+            next_plan: f64::NEG_INFINITY,
+            plan_ms: Vec::new(),
+        })
+    }
+
+    fn distance(&self, sim: &Simulation) -> f64 {
+        let y = sim.state();
+        (y[0] - self.goal[0]).hypot(y[1] - self.goal[1])
+    }
+
+    /// Call after every advance of `sim` (the app at every sample, the command
+    /// line every few hundredths of a second): checks the goal, re-plans when due
+    /// and hands the chosen plan to the actuator. Does nothing unless the mass is
+    /// actuated.
+    pub fn update(&mut self, sim: &mut Simulation) -> Event {
+        if self.status != Status::Steering || !matches!(sim.drive(), Drive::Actuated { .. }) {
+            return Event::Nothing;
+        }
+        let t = sim.t();
+        if self.distance(sim) <= self.config.capture {
+            self.status = Status::Reached { t };
+            let stop = self.config.limits.clamp(zero_i13(sim));
+            let now = sim.r_target().unwrap_or(stop);
+            sim.set_target_path(TargetPath::rate_limited(t, now, &[[t, stop]], self.config.limits.rate));
+            self.prediction = None;
+            return Event::Reached;
+        }
+        if t < self.next_plan {
+            return Event::Nothing;
+        }
+        let start = Instant::now();
+        let best = self.plan(sim);
+        self.plan_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        let now = sim.r_target().unwrap_or(0.0);
+        sim.set_target_path(TargetPath::rate_limited(t, now, &best.commands, self.config.limits.rate));
+        self.prediction = Some(best);
+        self.next_plan = t + self.config.replan_every;
+        Event::Replanned
+    }
+
+    /// The best candidate from the simulation's current state (it is not changed).
+    pub fn plan(&self, sim: &Simulation) -> Prediction {
+        let t = sim.t();
+        let lim = self.config.limits;
+        let mut levels: Vec<f64> = (0..self.config.levels.max(2))
+            .map(|i| lim.r_min + (lim.r_max - lim.r_min) * i as f64 / (self.config.levels.max(2) - 1) as f64)
+            .collect();
+        let flip = zero_i13(sim);
+        if flip > lim.r_min && flip < lim.r_max {
+            levels.push(flip);
+        }
+        // Keep the plan being played (its remaining commands) in the running.
+        let mut candidates: Vec<Vec<[f64; 2]>> = Vec::with_capacity(levels.len() + 1);
+        if let Some(p) = &self.prediction {
+            let rest: Vec<[f64; 2]> = p.commands.iter().copied().filter(|c| c[0] > t).collect();
+            let current = p.commands.iter().rev().find(|c| c[0] <= t).map(|c| c[1]);
+            if let Some(r) = current {
+                let mut keep = vec![[t, r]];
+                keep.extend(rest);
+                candidates.push(keep);
+            }
+        }
+        candidates.extend(levels.iter().map(|&r| vec![[t, r]]));
+        let mut best: Option<Prediction> = None;
+        for commands in candidates {
+            let p = self.predict(sim, commands);
+            if best.as_ref().is_none_or(|b| p.cost < b.cost) {
+                best = Some(p);
+            }
+        }
+        best.expect("at least two levels are always tried")
+    }
+
+    /// Plays `commands` on a clone of `sim` over the horizon and scores the path.
+    pub fn predict(&self, sim: &Simulation, commands: Vec<[f64; 2]>) -> Prediction {
+        let cfg = &self.config;
+        let t0 = sim.t();
+        let mut s = sim.clone();
+        s.set_tolerance(cfg.tol);
+        let st = s.stats();
+        s.set_max_steps(st.accepted + st.rejected + PREDICTION_STEPS);
+        let now = s.r_target().unwrap_or(0.0);
+        s.set_target_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
+        let speed = speed_scale(&s);
+        let mut points = vec![[s.state()[0], s.state()[1]]];
+        let d0 = self.distance(&s);
+        let (mut closest, mut closest_t, mut hit) = (d0, t0, None);
+        let n = (cfg.horizon / SAMPLE_DT).ceil() as usize;
+        for i in 1..=n {
+            let t = t0 + i as f64 * SAMPLE_DT;
+            if s.advance_to(t).is_err() {
+                break;
+            }
+            let y = s.state();
+            points.push([y[0], y[1]]);
+            let d = self.distance(&s);
+            if d < closest {
+                (closest, closest_t) = (d, t);
+            }
+            if d <= cfg.capture {
+                hit = Some(t);
+                break;
+            }
+        }
+        let cost = match hit {
+            Some(th) => th - t0,
+            None => s.t() - t0 + self.cost_to_go(&s, speed),
+        };
+        Prediction { commands, points, cost, closest, closest_t, hit }
+    }
+
+    /// Estimated seconds to come back to the goal after passing it at distance `d`.
+    fn miss(&self, d: f64, speed: f64) -> f64 {
+        TURN_TIME + DISTANCE_WEIGHT * (d - self.config.capture).max(0.0) / speed
+    }
+
+    /// Estimated seconds from the end of a prediction to the goal. The motion
+    /// there is continued along its osculating circle (or line) to the point
+    /// nearest the goal: if that point is within the capture radius, the time to
+    /// it is the cost; else the sleigh will have to come back, which costs
+    /// [`TURN_TIME`] plus the distance left at [`DISTANCE_WEIGHT`] times the
+    /// straight-line speed. A sleigh heading away pays up to a second turn.
+    fn cost_to_go(&self, s: &Simulation, speed: f64) -> f64 {
+        let cfg = &self.config;
+        let o = s.observe();
+        let miss = |d: f64| self.miss(d, speed);
+        let g = [self.goal[0] - o.x, self.goal[1] - o.y];
+        let d = g[0].hypot(g[1]);
+        if !(o.u.abs() > 1e-9) {
+            return miss(d) + TURN_TIME;
+        }
+        let (sn, cs) = o.theta.sin_cos();
+        let dir = [cs * o.u.signum(), sn * o.u.signum()];
+        let curvature = o.omega / o.u;
+        let (near, time) = if curvature.abs() * d < 1e-3 {
+            let along = g[0] * dir[0] + g[1] * dir[1];
+            let across = (g[0] * dir[1] - g[1] * dir[0]).abs();
+            if along < 0.0 {
+                // Heading away: a second turn, in proportion to the angle beyond 90 degrees.
+                let beyond = across.atan2(along) / std::f64::consts::FRAC_PI_2 - 1.0;
+                return miss(d) + TURN_TIME * beyond;
+            }
+            (across, along / o.u.abs())
+        } else {
+            // The centre of curvature is P + (u / omega) e2; P turns about it at omega.
+            let radius = o.u / o.omega;
+            let centre = [o.x - sn * radius, o.y + cs * radius];
+            let dc = (self.goal[0] - centre[0]).hypot(self.goal[1] - centre[1]);
+            let a_now = (o.y - centre[1]).atan2(o.x - centre[0]);
+            let a_goal = (self.goal[1] - centre[1]).atan2(self.goal[0] - centre[0]);
+            let swept = ((a_goal - a_now) * o.omega.signum()).rem_euclid(std::f64::consts::TAU);
+            ((dc - radius.abs()).abs(), swept / o.omega.abs())
+        };
+        if near <= cfg.capture { time } else { time + miss(near) }
+    }
+}
+
+/// The mass position where I13 = 0: there the sleigh's direction of travel flips.
+pub fn zero_i13(sim: &Simulation) -> f64 {
+    let model = sim.model();
+    let m = model.params.m;
+    if m <= 0.0 {
+        return 0.0;
+    }
+    -model.inertia.locked(0.0).I13 / m
+}
+
+/// The speed the sleigh has at its energy on a straight line: the scale that
+/// turns distances into times in the score.
+fn speed_scale(s: &Simulation) -> f64 {
+    let o = s.observe();
+    let i22 = s.model().inertia.locked(o.r).I22;
+    (2.0 * o.energy.max(0.0) / i22).sqrt().max(1e-3)
+}
+
+/// One goal's run from a scenario's initial state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    pub goal: [f64; 2],
+    /// Time the contact point entered the capture radius, if it did by `t_max`.
+    pub reached: Option<f64>,
+    /// Closest the contact point came (sampled every [`CHECK_DT`]).
+    pub closest: f64,
+    pub plan_ms: Vec<f64>,
+    /// Range and fastest rate of the target actually played, and range of r.
+    pub target_range: (f64, f64),
+    pub target_rate: f64,
+    pub r_range: (f64, f64),
+    /// Fastest |r'| seen.
+    pub r_dot_max: f64,
+}
+
+/// How often a steering run checks the goal and the controller.
+pub const CHECK_DT: f64 = 0.05;
+
+/// The scenario with its mass actuated: a free-mode scenario gets the presets'
+/// actuator (wn = [`super::presets::PRESET_WN`]) holding r at its initial value.
+pub fn actuated(scenario: &super::Scenario) -> super::Scenario {
+    use super::scenario::{Driven, Mode};
+    let mut s = scenario.clone();
+    if matches!(s.mode, Mode::Free) {
+        s.mode =
+            Mode::Driven(Driven { wn: super::presets::PRESET_WN, schedule: super::Schedule::constant(s.initial.r) });
+        s.initial.r_dot = 0.0;
+    }
+    s
+}
+
+/// Steers the scenario's sleigh (actuated, from its initial state at t = 0) to
+/// `goal`, for at most `t_max` seconds; the running sleigh integrates at `tol`.
+pub fn steer_to(
+    scenario: &super::Scenario,
+    goal: [f64; 2],
+    config: Config,
+    t_max: f64,
+    tol: Tolerance,
+) -> Result<Outcome, FieldError> {
+    use super::simulation::Direction;
+    let s = actuated(scenario);
+    s.validate().map_err(|e| FieldError::new("scenario", e.to_string()))?;
+    let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol);
+    sim.set_max_steps(super::run::MAX_STEPS);
+    let mut ctl = Controller::new(goal, config)?;
+    let r0 = sim.r_target().unwrap_or(s.initial.r);
+    let mut out = Outcome {
+        goal,
+        reached: None,
+        closest: f64::INFINITY,
+        plan_ms: Vec::new(),
+        target_range: (r0, r0),
+        target_rate: 0.0,
+        r_range: (s.initial.r, s.initial.r),
+        r_dot_max: 0.0,
+    };
+    let widen = |range: &mut (f64, f64), v: f64| *range = (range.0.min(v), range.1.max(v));
+    let mut step = 0u64;
+    loop {
+        if ctl.update(&mut sim) == Event::Reached {
+            out.reached = Some(sim.t());
+            break;
+        }
+        if let Some(p) = sim.target_path() {
+            // The rate over the part of the path just set (or still in play).
+            out.target_rate = out.target_rate.max(p.max_rate());
+        }
+        let t = (step + 1) as f64 * CHECK_DT;
+        if t > t_max || sim.advance_to(t).is_err() {
+            break;
+        }
+        step += 1;
+        let o = sim.observe();
+        out.closest = out.closest.min((o.x - goal[0]).hypot(o.y - goal[1]));
+        widen(&mut out.r_range, o.r);
+        out.r_dot_max = out.r_dot_max.max(o.r_dot.abs());
+        if let Some(rt) = sim.r_target() {
+            widen(&mut out.target_range, rt);
+        }
+    }
+    out.plan_ms = ctl.plan_ms;
+    Ok(out)
+}
+
+/// `n` goals at distances 5 to 30 from `start`, in random directions (seeded).
+pub fn random_goals(n: usize, seed: u64, start: [f64; 2]) -> Vec<[f64; 2]> {
+    let mut rng = fastrand::Rng::with_seed(seed);
+    (0..n)
+        .map(|_| {
+            let d = 5.0 + 25.0 * rng.f64();
+            let a = std::f64::consts::TAU * rng.f64();
+            [start[0] + d * a.cos(), start[1] + d * a.sin()]
+        })
+        .collect()
+}
+
+/// The median of some numbers (NaN if there are none).
+pub fn median(v: &[f64]) -> f64 {
+    let mut s: Vec<f64> = v.iter().copied().filter(|x| !x.is_nan()).collect();
+    if s.is_empty() {
+        return f64::NAN;
+    }
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 { s[n / 2] } else { 0.5 * (s[n / 2 - 1] + s[n / 2]) }
+}

@@ -1,0 +1,79 @@
+//! The steering controller: it reaches a fixed, seeded set of goals in the
+//! cases the issue names (straight-line limit with and without fluid, rotated
+//! blade, lateral blade offset), and it keeps the target and the mass within
+//! their bounds and rate limit. Nothing here asserts on time.
+
+use chaplygin_sleigh::sim::steer::{self, Config, Limits};
+use chaplygin_sleigh::sim::{Scenario, Tolerance, presets};
+
+/// Slack on the rate limit: the target's ramps are exact, r' follows them
+/// through a critically damped actuator (never faster) up to integration error.
+const RATE_SLACK: f64 = 1e-6;
+
+fn scenario(name: &str, edit: impl FnOnce(&mut Scenario)) -> Scenario {
+    let mut s = presets::find(name).unwrap().scenario;
+    edit(&mut s);
+    s
+}
+
+fn reach_all(s: &Scenario, goals: &[[f64; 2]], config: Config) {
+    for &g in goals {
+        let o = steer::steer_to(s, g, config, 600.0, Tolerance::default()).unwrap();
+        assert!(o.reached.is_some(), "goal {g:?} missed; closest {}", o.closest);
+        let lim = config.limits;
+        let r0 = s.initial.r;
+        let (lo, hi) = (lim.r_min.min(r0), lim.r_max.max(r0));
+        assert!(o.target_range.0 >= lo && o.target_range.1 <= hi, "target {:?} outside [{lo}, {hi}]", o.target_range);
+        assert!(o.r_range.0 >= lo - 1e-9 && o.r_range.1 <= hi + 1e-9, "r {:?} outside [{lo}, {hi}]", o.r_range);
+        assert!(o.target_rate <= lim.rate * (1.0 + 1e-12), "target moved at {}", o.target_rate);
+        assert!(o.r_dot_max <= lim.rate + RATE_SLACK, "r' reached {}", o.r_dot_max);
+        assert!(!o.plan_ms.is_empty());
+    }
+}
+
+fn seeded(s: &Scenario, n: usize) -> Vec<[f64; 2]> {
+    steer::random_goals(n, 1, [s.initial.x, s.initial.y])
+}
+
+#[test]
+fn reaches_seeded_goals_in_vacuum_on_the_straight_line_limit() {
+    let s = scenario("fig-4.2.1", |s| s.params.eps = 0.0);
+    let goals = seeded(&s, 3);
+    reach_all(&s, &goals, Config::default());
+}
+
+#[test]
+fn reaches_seeded_goals_in_the_fluid_with_a_lateral_offset() {
+    let s = scenario("fig-4.2.1", |s| s.params.b = 0.3);
+    reach_all(&s, &seeded(&s, 2), Config::default());
+}
+
+#[test]
+fn reaches_a_goal_with_a_rotated_blade_and_narrow_slow_bounds() {
+    // Circles only (I23 != 0): the sleigh walks its circle towards the goal.
+    let s = scenario("fig-4.4.1", |_| {});
+    let config = Config { limits: Limits { r_min: -2.0, r_max: 2.5, rate: 0.5 }, ..Config::default() };
+    reach_all(&s, &[[1.017, -5.142]], config);
+}
+
+#[test]
+fn the_goals_are_seeded_and_at_the_promised_distances() {
+    let a = steer::random_goals(50, 7, [1.0, 2.0]);
+    assert_eq!(a, steer::random_goals(50, 7, [1.0, 2.0]));
+    assert_ne!(a, steer::random_goals(50, 8, [1.0, 2.0]));
+    for g in a {
+        let d = (g[0] - 1.0).hypot(g[1] - 2.0);
+        assert!((5.0..=30.0).contains(&d), "{d}");
+    }
+}
+
+#[test]
+fn bad_limits_name_the_field() {
+    let bad = |l: Limits| Config { limits: l, ..Config::default() }.validate().unwrap_err().field;
+    let ok = Limits::default();
+    assert_eq!(bad(Limits { r_max: -5.0, ..ok }), "r_max");
+    assert_eq!(bad(Limits { rate: 0.0, ..ok }), "rate");
+    assert_eq!(bad(Limits { r_min: f64::NAN, ..ok }), "r_min");
+    let c = Config { capture: -1.0, ..Config::default() };
+    assert_eq!(c.validate().unwrap_err().field, "capture");
+}
