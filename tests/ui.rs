@@ -137,3 +137,62 @@ fn damaged_settings_fall_back_to_defaults() {
     assert!(app.camera.zoom.is_finite());
     assert_eq!(app.lab.preset.as_deref(), Some(chaplygin_sleigh::sim::presets::DEFAULT_PRESET));
 }
+
+/// A click on the scene is a goal: the sleigh (free mode here) gets an actuator,
+/// the controller plans and its predicted path exists; Escape cancels.
+#[test]
+fn clicking_the_scene_steers_there_and_escape_cancels() {
+    let mut h = harness();
+    h.run_steps(2);
+    let (pos, world) = {
+        let app = h.state();
+        let c = app.scene_rect.center();
+        let p = c + egui::vec2(160.0, -80.0);
+        (p, app.camera.to_world(((p.x - c.x) as f64, (p.y - c.y) as f64)))
+    };
+    h.drag_at(pos);
+    h.drop_at(pos);
+    h.run_steps(1);
+    h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    h.run_steps(1);
+    let app = h.state();
+    let ctl = app.lab.steer.as_ref().expect("the click set a goal");
+    assert!((ctl.goal[0] - world.0).abs() < 1e-6 && (ctl.goal[1] - world.1).abs() < 1e-6);
+    assert!(app.lab.driven().is_some(), "the mass got an actuator");
+    assert!(ctl.prediction.as_ref().is_some_and(|p| p.points.len() > 10), "a predicted path to draw");
+    assert!(h.query_by_label_contains("Steering to").is_some(), "the panel says where it steers");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(1);
+    assert!(h.state().lab.steer.is_none(), "Escape cancels");
+}
+
+/// The challenge: a ring on the sleigh's way is reached, the time is kept and
+/// shown; a click-to-go run would not count.
+#[test]
+fn a_reached_challenge_keeps_its_best_time() {
+    let mut h = harness();
+    h.run_steps(1);
+    let ahead = {
+        let mut lab = chaplygin_sleigh::app::Lab::from_preset(chaplygin_sleigh::sim::presets::DEFAULT_PRESET);
+        for _ in 0..30 {
+            lab.frame(0.1, web_time::Duration::from_secs(5));
+        }
+        let o = lab.observe();
+        [o.x, o.y]
+    };
+    h.get_by_label("Challenge").click();
+    h.run_steps(1);
+    assert!(h.state().lab.challenge.is_some());
+    h.state_mut().lab.set_challenge(ahead);
+    h.state_mut().lab.playing = true;
+    for _ in 0..40 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    let app = h.state();
+    let took = app.lab.challenge.and_then(|c| c.done).expect("the ring was reached");
+    assert!(took > 0.0 && took <= 3.0, "{took}");
+    assert_eq!(app.lab.best_times, vec![took]);
+    assert!(h.query_by_label_contains("Best times (s)").is_some());
+}

@@ -34,6 +34,8 @@ pub fn panel(app: &mut SleighApp, ui: &mut egui::Ui) {
     ui.separator();
     body_mass_fluid(app, ui);
     ui.separator();
+    steering(app, ui);
+    ui.separator();
     initial_conditions(app, ui);
     ui.separator();
     readouts(app, ui);
@@ -203,6 +205,81 @@ fn mode_choice(app: &mut SleighApp, ui: &mut egui::Ui) {
         if let Some(r) = target {
             app.lab.move_mass(r, false);
         }
+    }
+}
+
+/// Click-to-go (its bounds, rate and capture radius, its state) and the
+/// "steer by hand" challenge with its best times.
+fn steering(app: &mut SleighApp, ui: &mut egui::Ui) {
+    use crate::sim::steer::{R_LIMIT, Status};
+    ui.label(egui::RichText::new("Steering").strong()).on_hover_text(
+        "Click or tap the scene: a controller moves the mass's target (within r min..r max, at most \
+         'rate' per second) to bring the contact point to that spot. Esc cancels.",
+    );
+    let mut c = app.lab.steer_config;
+    let before = c;
+    let lim = &mut c.limits;
+    add(ui, "r min", slider(&mut lim.r_min, -6.0..=6.0, "r min")).on_hover_text("Lowest target the controller may set");
+    add(ui, "r max", slider(&mut lim.r_max, -6.0..=6.0, "r max")).on_hover_text("Highest target the controller may set");
+    add(ui, "rate", slider(&mut lim.rate, 0.05..=5.0, "rate").logarithmic(true))
+        .on_hover_text("Fastest the controller may move the target, per second");
+    add(ui, "capture", slider(&mut c.capture, 0.05..=3.0, "capture").logarithmic(true))
+        .on_hover_text("The goal counts as reached within this distance of the contact point");
+    if c != before {
+        // Keep r min below r max whichever one is dragged.
+        if c.limits.r_min >= c.limits.r_max {
+            if c.limits.r_min != before.limits.r_min {
+                c.limits.r_max = (c.limits.r_min + 0.1).min(R_LIMIT);
+            } else {
+                c.limits.r_min = c.limits.r_max - 0.1;
+            }
+        }
+        match c.validate() {
+            Ok(()) => {
+                app.lab.steer_config = c;
+                if let Some(ctl) = &mut app.lab.steer {
+                    ctl.config = c;
+                }
+            }
+            Err(e) => app.notice = Some(e.to_string()),
+        }
+    }
+    let status = match &app.lab.steer {
+        None => "Click the scene to steer the sleigh there.".to_string(),
+        Some(ctl) => match ctl.status {
+            Status::Steering => {
+                let o = app.lab.observe();
+                let d = (o.x - ctl.goal[0]).hypot(o.y - ctl.goal[1]);
+                let plan = ctl.plan_ms.last().copied().unwrap_or(0.0);
+                format!("Steering to ({:.1}, {:.1}): {d:.1} away; re-plan {plan:.2} ms", ctl.goal[0], ctl.goal[1])
+            }
+            Status::Reached { t } => format!("Reached ({:.1}, {:.1}) at t = {t:.1}", ctl.goal[0], ctl.goal[1]),
+        },
+    };
+    ui.label(status);
+    ui.horizontal(|ui| {
+        if ui.add_enabled(app.lab.steer.is_some(), egui::Button::new("Cancel")).on_hover_text("Esc").clicked() {
+            app.lab.cancel_steering();
+        }
+        if ui
+            .button("Challenge")
+            .on_hover_text("A goal ring appears; steer there by hand (← / →, the r slider, dragging the mass)")
+            .clicked()
+        {
+            app.lab.start_challenge();
+        }
+    });
+    if let Some(ch) = app.lab.challenge {
+        let text = match ch.done {
+            None => format!("Challenge: reach the ring — {:.1} s", app.lab.t() - ch.started),
+            Some(s) if ch.assisted => format!("Reached in {s:.1} s (with click-to-go: not a best time)"),
+            Some(s) => format!("Reached in {s:.1} s"),
+        };
+        ui.label(text);
+    }
+    if !app.lab.best_times.is_empty() {
+        let list: Vec<String> = app.lab.best_times.iter().map(|t| format!("{t:.1}")).collect();
+        ui.label(format!("Best times (s): {}", list.join(", ")));
     }
 }
 

@@ -38,6 +38,13 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "pixels_per_point": ppp,
         "rects": rects,
         "notice": app.notice,
+        "steering": app.lab.steer.as_ref().map(|c| serde_json::json!({
+            "goal": c.goal,
+            "reached": matches!(c.status, crate::sim::steer::Status::Reached { .. }),
+            "replans": c.plan_ms.len(),
+            "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
+        })),
+        "r_target": app.lab.sim().r_target(),
     });
     STATE.with(|s| *s.borrow_mut() = json.to_string());
 }

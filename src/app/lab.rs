@@ -7,7 +7,8 @@ use web_time::{Duration, Instant};
 use crate::render::trail::{SharedTrail, Trail};
 use crate::sim::scenario::Driven;
 use crate::sim::simulation::Direction;
-use crate::sim::{Mode, Observables, Params, Scenario, Simulation, Tolerance, presets};
+use crate::sim::steer::{self, Controller, Event};
+use crate::sim::{Mode, Observables, Params, Scenario, Schedule, Simulation, Tolerance, presets};
 
 /// Speed range: simulated seconds per real second.
 pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
@@ -27,6 +28,24 @@ pub struct HistoryPoint {
     pub r: f64,
     pub r_target: Option<f64>,
 }
+
+/// The "steer by hand" challenge: a goal ring and a clock that runs until the
+/// contact point is inside it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Challenge {
+    pub goal: [f64; 2],
+    /// Simulated time the clock started.
+    pub started: f64,
+    /// Click-to-go was used: the time is not a best time.
+    pub assisted: bool,
+    /// Seconds it took, once reached.
+    pub done: Option<f64>,
+}
+
+/// Challenge goals lie this far from the contact point.
+pub const CHALLENGE_DISTANCE: (f64, f64) = (4.0, 8.0);
+/// Best challenge times kept.
+pub const BEST_TIMES: usize = 5;
 
 /// What a frame did, for the readouts and the benchmark.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -60,6 +79,16 @@ pub struct Lab {
     /// The last error (an integration failure); the lab stays on its last valid state.
     pub error: Option<String>,
     next_sample: f64,
+    /// Bounds, rate and capture radius for click-to-go (the user's settings).
+    pub steer_config: steer::Config,
+    /// The click-to-go controller while it steers (and after, to show the result).
+    pub steer: Option<Controller>,
+    pub challenge: Option<Challenge>,
+    /// Best unassisted challenge times, shortest first.
+    pub best_times: Vec<f64>,
+    challenges: u64,
+    /// Contact point and time at each switch of the scenario's schedule so far.
+    pub switch_marks: Vec<[f64; 3]>,
 }
 
 impl Lab {
@@ -83,6 +112,12 @@ impl Lab {
             lagging: false,
             error: None,
             next_sample: 0.0,
+            steer_config: steer::Config::default(),
+            steer: None,
+            challenge: None,
+            best_times: Vec::new(),
+            challenges: 0,
+            switch_marks: Vec::new(),
         };
         lab.record();
         lab
@@ -142,6 +177,9 @@ impl Lab {
         self.work_ref = 0.0;
         self.error = None;
         self.next_sample = 0.0;
+        self.steer = None;
+        self.challenge = None;
+        self.switch_marks.clear();
         self.record();
     }
 
@@ -188,6 +226,8 @@ impl Lab {
         if !r.is_finite() {
             return;
         }
+        // The user takes over from click-to-go.
+        self.cancel_steering();
         self.sim.place_mass(r, holding);
         if self.driven().is_none() {
             self.mark_change();
@@ -202,6 +242,89 @@ impl Lab {
         if tol.validate().is_ok() {
             self.tol = tol;
             self.sim.set_tolerance(tol);
+        }
+    }
+
+    /// Click-to-go: a controller moves the mass's target to bring the contact
+    /// point to `goal`. A free-mode sleigh gets an actuator holding the mass where
+    /// it is (the mode becomes driven); a new goal replaces the old one.
+    pub fn steer_to(&mut self, goal: [f64; 2]) -> Result<(), crate::sim::FieldError> {
+        let controller = Controller::new(goal, self.steer_config)?;
+        if self.driven().is_none() {
+            let r = self.scenario.initial.r;
+            self.scenario.mode = Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) });
+            self.preset = None;
+            self.sim.actuate(presets::PRESET_WN);
+        }
+        if let Some(c) = &mut self.challenge {
+            c.assisted = true;
+        }
+        self.steer = Some(controller);
+        if !self.playing && self.error.is_none() {
+            self.playing = true;
+        }
+        Ok(())
+    }
+
+    /// Escape: the controller lets go; the mass stays at its target of the moment.
+    pub fn cancel_steering(&mut self) {
+        if self.steer.take().is_some()
+            && let Some(r) = self.sim.r_target()
+        {
+            self.sim.set_target(r);
+        }
+    }
+
+    /// Whether click-to-go is steering now (not yet reached).
+    pub fn steering(&self) -> bool {
+        self.steer.as_ref().is_some_and(|c| c.status == steer::Status::Steering)
+    }
+
+    /// A new goal ring for the "steer by hand" challenge, 4 to 8 from the contact
+    /// point in a direction drawn at random (seeded, so sessions replay).
+    pub fn start_challenge(&mut self) {
+        self.challenges += 1;
+        let mut rng = fastrand::Rng::with_seed(0x5eed ^ self.challenges);
+        let (lo, hi) = CHALLENGE_DISTANCE;
+        let d = lo + (hi - lo) * rng.f64();
+        let a = std::f64::consts::TAU * rng.f64();
+        let o = self.sim.observe();
+        self.set_challenge([o.x + d * a.cos(), o.y + d * a.sin()]);
+    }
+
+    /// A challenge towards a given goal (the tests place it).
+    pub fn set_challenge(&mut self, goal: [f64; 2]) {
+        self.challenge = Some(Challenge { goal, started: self.sim.t(), assisted: self.steering(), done: None });
+    }
+
+    /// Per sample: the controller, the challenge's clock, the schedule's switches.
+    fn after_advance(&mut self) {
+        if let Some(c) = &mut self.steer {
+            let _: Event = c.update(&mut self.sim);
+        }
+        let o = self.sim.observe();
+        let t = self.sim.t();
+        let capture = self.steer_config.capture;
+        if let Some(c) = &mut self.challenge
+            && c.done.is_none()
+            && (o.x - c.goal[0]).hypot(o.y - c.goal[1]) <= capture
+        {
+            let took = t - c.started;
+            c.done = Some(took);
+            if !c.assisted {
+                self.best_times.push(took);
+                self.best_times.sort_by(f64::total_cmp);
+                self.best_times.truncate(BEST_TIMES);
+            }
+        }
+        if let Some(Mode::Driven(d)) = Some(&self.scenario.mode)
+            && self.steer.is_none()
+        {
+            let passed = d.schedule.switch_times().filter(|&s| s > 0.0 && s <= t).count();
+            let marked = self.switch_marks.len();
+            if passed > marked && self.sim.target_path().is_some() {
+                self.switch_marks.push([o.x, o.y, t]);
+            }
         }
     }
 
@@ -265,6 +388,7 @@ impl Lab {
                 self.playing = false;
                 break;
             }
+            self.after_advance();
             if t >= self.next_sample {
                 self.record();
                 report.samples += 1;

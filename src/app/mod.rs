@@ -30,6 +30,11 @@ pub struct Settings {
     pub show_plots: bool,
     /// Simulated seconds over which the trail fades.
     pub trail_fade: f64,
+    /// Click-to-go bounds and rate, capture radius.
+    pub steer_limits: crate::sim::steer::Limits,
+    pub capture: f64,
+    /// Best "steer by hand" challenge times.
+    pub best_times: Vec<f64>,
 }
 
 impl Default for Settings {
@@ -42,6 +47,9 @@ impl Default for Settings {
             camera: Camera::default(),
             show_plots: true,
             trail_fade: 200.0,
+            steer_limits: crate::sim::steer::Limits::default(),
+            capture: crate::sim::steer::Config::default().capture,
+            best_times: Vec::new(),
         }
     }
 }
@@ -106,6 +114,17 @@ impl SleighApp {
         let within = |v: f64, (lo, hi): (f64, f64), default: f64| if v.is_finite() { v.clamp(lo, hi) } else { default };
         lab.speed = within(settings.speed, lab::SPEED_RANGE, 1.0);
         lab.set_tolerance(crate::sim::Tolerance::new(settings.rtol, settings.rtol * 1e-2));
+        let steer = crate::sim::steer::Config {
+            limits: settings.steer_limits,
+            capture: settings.capture,
+            ..crate::sim::steer::Config::default()
+        };
+        if steer.validate().is_ok() {
+            lab.steer_config = steer;
+        }
+        lab.best_times = settings.best_times.iter().copied().filter(|t| t.is_finite() && *t >= 0.0).collect();
+        lab.best_times.sort_by(f64::total_cmp);
+        lab.best_times.truncate(lab::BEST_TIMES);
         let mut camera = settings.camera;
         camera.zoom = within(camera.zoom, scene::ZOOM_RANGE, Camera::default().zoom);
         if !(camera.center.0.is_finite() && camera.center.1.is_finite()) {
@@ -139,6 +158,9 @@ impl SleighApp {
             camera: self.camera,
             show_plots: self.show_plots,
             trail_fade: self.trail_fade,
+            steer_limits: self.lab.steer_config.limits,
+            capture: self.lab.steer_config.capture,
+            best_times: self.lab.best_times.clone(),
         }
     }
 
@@ -194,7 +216,11 @@ impl SleighApp {
             self.show_help = !self.show_help;
         }
         if esc {
-            self.show_help = false;
+            if self.show_help {
+                self.show_help = false;
+            } else {
+                self.lab.cancel_steering();
+            }
         }
     }
 
@@ -236,6 +262,15 @@ impl SleighApp {
             self.dragging_mass = false;
             self.lab.release_mass();
         }
+        // A click or tap (not a drag) is a goal for click-to-go.
+        if response.clicked()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            let w = to_world(&self.camera, pos);
+            if let Err(e) = self.lab.steer_to([w.0, w.1]) {
+                self.notice = Some(e.to_string());
+            }
+        }
         if response.hovered() {
             let (zoom, scroll) = ctx_zoom(ui.ctx());
             let factor = zoom * (scroll * 0.0015).exp();
@@ -267,6 +302,7 @@ impl SleighApp {
                 egui::Color32::LIGHT_RED,
             );
         }
+        self.overlays(&painter, rect);
         self.scale_bar(&painter, rect);
         if self.lab.lagging {
             painter.text(
@@ -289,6 +325,43 @@ impl SleighApp {
     ) -> crate::render::SceneFrame {
         let handle = self.lab.trail_handle();
         scene::frame(&self.camera, origin, size_px, pixels_per_point, self.lab.t(), self.trail_fade, shapes, handle)
+    }
+
+    /// Drawn over the GPU scene: the steering goal and the path the controller
+    /// predicts, the challenge's ring, and the schedule's switch points.
+    fn overlays(&self, painter: &egui::Painter, rect: egui::Rect) {
+        let at = |w: [f64; 2]| {
+            let v = self.camera.to_view((w[0], w[1]));
+            rect.center() + egui::vec2(v.0 as f32, v.1 as f32)
+        };
+        let px = |d: f64| (d * self.camera.zoom) as f32;
+        let capture = self.lab.steer_config.capture;
+        for m in &self.lab.switch_marks {
+            let c = at([m[0], m[1]]);
+            painter.circle_stroke(c, 5.0, egui::Stroke::new(1.5, egui::Color32::from_rgb(240, 200, 80)));
+            painter.text(
+                c + egui::vec2(7.0, -7.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!("t={:.0}", m[2]),
+                egui::FontId::proportional(11.0),
+                egui::Color32::from_rgb(240, 200, 80),
+            );
+        }
+        if let Some(ch) = &self.lab.challenge {
+            let colour = if ch.done.is_some() { egui::Color32::from_rgb(120, 220, 120) } else { egui::Color32::from_rgb(255, 120, 200) };
+            painter.circle_stroke(at(ch.goal), px(capture).max(4.0), egui::Stroke::new(2.5, colour));
+        }
+        if let Some(ctl) = &self.lab.steer {
+            if let Some(p) = &ctl.prediction {
+                let pts: Vec<egui::Pos2> = p.points.iter().map(|&w| at(w)).collect();
+                painter.add(egui::Shape::line(pts, egui::Stroke::new(1.5, egui::Color32::from_rgba_unmultiplied(120, 200, 255, 90))));
+            }
+            let g = at(ctl.goal);
+            let stroke = egui::Stroke::new(2.0, egui::Color32::from_rgb(120, 200, 255));
+            painter.circle_stroke(g, px(capture).max(4.0), stroke);
+            painter.line_segment([g - egui::vec2(6.0, 0.0), g + egui::vec2(6.0, 0.0)], stroke);
+            painter.line_segment([g - egui::vec2(0.0, 6.0), g + egui::vec2(0.0, 6.0)], stroke);
+        }
     }
 
     fn scale_bar(&self, painter: &egui::Painter, rect: egui::Rect) {
@@ -318,6 +391,8 @@ impl SleighApp {
                     ("Space", "play / pause"),
                     ("R", "reset to the initial conditions"),
                     ("← / →", "move the mass (its target when driven)"),
+                    ("click / tap", "steer the sleigh there (click-to-go)"),
+                    ("Esc", "cancel click-to-go"),
                     ("+ / −", "speed ×2 / ÷2"),
                     ("F", "follow the sleigh"),
                     ("C", "clear the trail"),
@@ -330,6 +405,11 @@ impl SleighApp {
             });
             ui.separator();
             ui.label("Drag empty space to pan, the wheel or a pinch to zoom, the red mass to move it along the blade.");
+            ui.label(
+                "Click-to-go predicts, every quarter second, where each of a few target moves would take the \
+                 sleigh over the next 40 s and starts the one that gets to the goal soonest; its predicted path \
+                 is drawn faintly.",
+            );
         });
         self.show_help = open;
     }

@@ -27,10 +27,38 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
             if h.iter().any(|p| p.r_target.is_some()) {
                 plot.line(Line::new("r_target", series(&|p| p.r_target.unwrap_or(f64::NAN))));
             }
+            if let Some(steps) = schedule_steps(lab) {
+                plot.line(Line::new("schedule", PlotPoints::from(steps)).style(egui_plot::LineStyle::dashed_loose()));
+                for &t in &lab.switch_marks {
+                    plot.vline(VLine::new("switch", t[2]));
+                }
+            }
         });
         Plot::new("phase").legend(Legend::default()).data_aspect(1.0).height(height).show(ui, |plot| {
             let pts: Vec<[f64; 2]> = h.iter().map(|p| [p.p1, p.p2]).collect();
             plot.line(Line::new("p1–p2", PlotPoints::from(pts)));
         });
     });
+}
+
+/// The scenario's schedule as steps over the plotted window and a quarter of
+/// it ahead, so the next switch shows before it comes.
+fn schedule_steps(lab: &Lab) -> Option<Vec<[f64; 2]>> {
+    let d = lab.driven()?;
+    if lab.steer.is_some() {
+        return None; // click-to-go has taken over from the schedule
+    }
+    let e = &d.schedule.0;
+    if e.len() < 2 {
+        return None;
+    }
+    let start = lab.history.front().map_or(0.0, |p| p.t);
+    let end = lab.t() + 0.25 * lab.history_span;
+    let mut pts = vec![[start, d.schedule.target_at(start)]];
+    for w in e.windows(2).filter(|w| w[1][0] > start && w[1][0] < end) {
+        pts.push([w[1][0], w[0][1]]);
+        pts.push([w[1][0], w[1][1]]);
+    }
+    pts.push([end, d.schedule.target_at(end)]);
+    Some(pts)
 }

@@ -252,6 +252,21 @@ impl Simulation {
         }
     }
 
+    /// Hands the mass to an actuator of rate `wn` holding it where it is (its
+    /// velocity kept), if it is not actuated yet: how steering takes over a
+    /// sleigh in free mode without resetting it.
+    pub fn actuate(&mut self, wn: f64) {
+        if matches!(self.drive, Drive::Actuated { .. }) || self.direction == Direction::Backward {
+            return;
+        }
+        let to = Drive::Actuated { wn, r_target: self.y_now[super::dynamics::slot::R] };
+        self.y_now = self.model.convert(&self.y_now, &self.drive, &to);
+        self.drive = to;
+        self.free = false;
+        self.path = None;
+        self.restart_here();
+    }
+
     /// Replaces the target ahead with `path` from now on (the steering
     /// controller's plan); ignored unless the mass is actuated.
     pub fn set_target_path(&mut self, path: TargetPath) {

@@ -23,7 +23,7 @@ use super::dynamics::Drive;
 use super::simulation::Simulation;
 
 /// Where the controller may put the target, and how fast it may move it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Limits {
     pub r_min: f64,
     pub r_max: f64,
