@@ -63,6 +63,35 @@ fn main() {
 
     scipy(s, &y_end, native_secs, stats.evaluations);
     wasm(native_secs, native_rhs);
+    steer_plans();
+}
+
+/// One re-plan of the steering controller (every candidate predicted over its
+/// horizon from the preset's start), and whole `sleigh steer` runs.
+fn steer_plans() {
+    use chaplygin_sleigh::sim::steer::{self, Config, Controller};
+    for (name, eps) in [("fig-4.2.1", None), ("fig-4.2.1", Some(0.0)), ("fig-4.4.1", None)] {
+        let mut sc = steer::actuated(&presets::find(name).expect("preset").scenario);
+        if let Some(e) = eps {
+            sc.params.eps = e;
+        }
+        let sim = Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, TOL);
+        let ctl = Controller::new([10.0, 10.0], Config::default()).expect("valid");
+        let (secs, _) = best_of(20, || black_box(ctl.plan(&sim)));
+        let goals = steer::random_goals(8, 1, [0.0, 0.0]);
+        let t = std::time::Instant::now();
+        let outcomes: Vec<_> =
+            goals.iter().map(|&g| steer::steer_to(&sc, g, Config::default(), 600.0, TOL).expect("runs")).collect();
+        let reached = outcomes.iter().filter(|o| o.reached.is_some()).count();
+        let ms: Vec<f64> = outcomes.iter().flat_map(|o| o.plan_ms.iter().copied()).collect();
+        let fluid = if eps == Some(0.0) { ", fluid off" } else { "" };
+        println!(
+            "steer {name}{fluid}: one plan {:.3} ms (best of 20), 8 seeded goals {reached}/8 reached, median plan {:.3} ms, {:.1} s in all",
+            secs * 1e3,
+            steer::median(&ms),
+            t.elapsed().as_secs_f64()
+        );
+    }
 }
 
 fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64, native_evals: u64) {

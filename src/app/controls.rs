@@ -220,7 +220,8 @@ fn steering(app: &mut SleighApp, ui: &mut egui::Ui) {
     let before = c;
     let lim = &mut c.limits;
     add(ui, "r min", slider(&mut lim.r_min, -6.0..=6.0, "r min")).on_hover_text("Lowest target the controller may set");
-    add(ui, "r max", slider(&mut lim.r_max, -6.0..=6.0, "r max")).on_hover_text("Highest target the controller may set");
+    add(ui, "r max", slider(&mut lim.r_max, -6.0..=6.0, "r max"))
+        .on_hover_text("Highest target the controller may set");
     add(ui, "rate", slider(&mut lim.rate, 0.05..=5.0, "rate").logarithmic(true))
         .on_hover_text("Fastest the controller may move the target, per second");
     add(ui, "capture", slider(&mut c.capture, 0.05..=3.0, "capture").logarithmic(true))

@@ -7,7 +7,7 @@ use web_time::{Duration, Instant};
 use crate::render::trail::{SharedTrail, Trail};
 use crate::sim::scenario::Driven;
 use crate::sim::simulation::Direction;
-use crate::sim::steer::{self, Controller, Event};
+use crate::sim::steer::{self, Controller};
 use crate::sim::{Mode, Observables, Params, Scenario, Schedule, Simulation, Tolerance, presets};
 
 /// Speed range: simulated seconds per real second.
@@ -249,6 +249,7 @@ impl Lab {
     /// point to `goal`. A free-mode sleigh gets an actuator holding the mass where
     /// it is (the mode becomes driven); a new goal replaces the old one.
     pub fn steer_to(&mut self, goal: [f64; 2]) -> Result<(), crate::sim::FieldError> {
+        steer::check_steerable(&self.sim.model().params)?;
         let controller = Controller::new(goal, self.steer_config)?;
         if self.driven().is_none() {
             let r = self.scenario.initial.r;
@@ -300,7 +301,7 @@ impl Lab {
     /// Per sample: the controller, the challenge's clock, the schedule's switches.
     fn after_advance(&mut self) {
         if let Some(c) = &mut self.steer {
-            let _: Event = c.update(&mut self.sim);
+            c.update(&mut self.sim);
         }
         let o = self.sim.observe();
         let t = self.sim.t();
@@ -317,7 +318,7 @@ impl Lab {
                 self.best_times.truncate(BEST_TIMES);
             }
         }
-        if let Some(Mode::Driven(d)) = Some(&self.scenario.mode)
+        if let Mode::Driven(d) = &self.scenario.mode
             && self.steer.is_none()
         {
             let passed = d.schedule.switch_times().filter(|&s| s > 0.0 && s <= t).count();
@@ -447,6 +448,33 @@ mod tests {
         let bad = Params { A: -1.0, ..p };
         assert_eq!(lab.set_params(bad).unwrap_err().field, "params.A");
         assert_eq!(lab.sim().model().params.A, 3.0, "the last valid state stays");
+    }
+
+    #[test]
+    fn a_schedule_marks_its_switches_on_the_trail() {
+        let mut lab = Lab::from_preset("fig-4.2.6");
+        for _ in 0..400 {
+            lab.frame(0.1, Duration::from_secs(1));
+        }
+        // 40 s: the switches at 10 and 30 have passed, the one at 100 has not.
+        let times: Vec<f64> = lab.switch_marks.iter().map(|m| m[2]).collect();
+        assert_eq!(times.len(), 2, "{times:?}");
+        assert!((times[0] - 10.0).abs() <= SAMPLE_DT && (times[1] - 30.0).abs() <= SAMPLE_DT, "{times:?}");
+        lab.reset();
+        assert!(lab.switch_marks.is_empty());
+    }
+
+    #[test]
+    fn steering_needs_the_mass_and_moving_it_by_hand_takes_over() {
+        let mut lab = Lab::from_preset("fig-4.2.1");
+        lab.steer_to([5.0, 5.0]).unwrap();
+        lab.frame(0.1, Duration::from_secs(1));
+        assert!(lab.steering());
+        lab.move_mass(0.5, false);
+        assert!(lab.steer.is_none(), "the user took over");
+        let p = Params { m: 0.0, ..lab.scenario.params };
+        lab.set_params(p).unwrap();
+        assert_eq!(lab.steer_to([5.0, 5.0]).unwrap_err().field, "params.m");
     }
 
     #[test]

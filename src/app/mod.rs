@@ -348,13 +348,20 @@ impl SleighApp {
             );
         }
         if let Some(ch) = &self.lab.challenge {
-            let colour = if ch.done.is_some() { egui::Color32::from_rgb(120, 220, 120) } else { egui::Color32::from_rgb(255, 120, 200) };
+            let colour = if ch.done.is_some() {
+                egui::Color32::from_rgb(120, 220, 120)
+            } else {
+                egui::Color32::from_rgb(255, 120, 200)
+            };
             painter.circle_stroke(at(ch.goal), px(capture).max(4.0), egui::Stroke::new(2.5, colour));
         }
         if let Some(ctl) = &self.lab.steer {
             if let Some(p) = &ctl.prediction {
                 let pts: Vec<egui::Pos2> = p.points.iter().map(|&w| at(w)).collect();
-                painter.add(egui::Shape::line(pts, egui::Stroke::new(1.5, egui::Color32::from_rgba_unmultiplied(120, 200, 255, 90))));
+                painter.add(egui::Shape::line(
+                    pts,
+                    egui::Stroke::new(1.5, egui::Color32::from_rgba_unmultiplied(120, 200, 255, 90)),
+                ));
             }
             let g = at(ctl.goal);
             let stroke = egui::Stroke::new(2.0, egui::Color32::from_rgb(120, 200, 255));

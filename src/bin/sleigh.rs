@@ -190,6 +190,7 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
         scenario.params.eps = eps;
     }
     scenario.validate().map_err(|e| bad(e.to_string()))?;
+    steer::check_steerable(&scenario.params).map_err(|e| bad(e.to_string()))?;
     if args.random == Some(0) {
         return Err(bad("--random: must be at least 1"));
     }

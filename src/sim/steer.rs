@@ -306,7 +306,7 @@ impl Controller {
         let miss = |d: f64| self.miss(d, speed);
         let g = [self.goal[0] - o.x, self.goal[1] - o.y];
         let d = g[0].hypot(g[1]);
-        if !(o.u.abs() > 1e-9) {
+        if o.u.abs() <= 1e-9 || o.u.is_nan() {
             return miss(d) + TURN_TIME;
         }
         let (sn, cs) = o.theta.sin_cos();
@@ -332,6 +332,15 @@ impl Controller {
             ((dc - radius.abs()).abs(), swept / o.omega.abs())
         };
         if near <= cfg.capture { time } else { time + miss(near) }
+    }
+}
+
+/// Steering needs an internal mass: it is the only control.
+pub fn check_steerable(params: &super::Params) -> Result<(), FieldError> {
+    if params.m > 0.0 {
+        Ok(())
+    } else {
+        Err(FieldError::new("params.m", "must be > 0 to steer: moving the internal mass is the only control"))
     }
 }
 
@@ -398,6 +407,7 @@ pub fn steer_to(
     use super::simulation::Direction;
     let s = actuated(scenario);
     s.validate().map_err(|e| FieldError::new("scenario", e.to_string()))?;
+    check_steerable(&s.params)?;
     let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol);
     sim.set_max_steps(super::run::MAX_STEPS);
     let mut ctl = Controller::new(goal, config)?;

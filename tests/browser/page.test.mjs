@@ -126,6 +126,19 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       const c3 = census(decode(shot3), left);
       console.log(`${name}: A ${a0} -> ${s3.params.A}, body pixels ${c2.body} -> ${c3.body}`);
       assert.ok(Math.abs(c3.body - c2.body) > 500, 'the ellipse changed on screen');
+
+      // Click-to-go: a click in the scene sets a goal, the controller plans and
+      // moves the mass's target; Escape cancels.
+      await page.mouse.click(left + 600, 160);
+      await page.waitForTimeout(1500);
+      const s4 = await state(page);
+      assert.ok(s4.steering && s4.steering.replans > 0, `the click started steering (${JSON.stringify(s4.steering)})`);
+      assert.ok(s4.steering.predicted_points > 10, 'a predicted path to draw');
+      assert.ok(s4.r_target !== null, 'the mass is actuated');
+      await writeFile(join(SHOTS, `${name}-steer.png`), await page.screenshot());
+      await page.keyboard.press('Escape');
+      await page.waitForTimeout(300);
+      assert.equal((await state(page)).steering, null, 'Escape cancels');
       assert.deepEqual(errors, [], 'no console errors');
     } finally {
       if (browser) await browser.close();
