@@ -42,6 +42,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "goal": c.goal,
             "reached": matches!(c.status, crate::sim::steer::Status::Reached { .. }),
             "replans": c.plan_ms.len(),
+            "plan_ms_median": crate::sim::steer::median(&c.plan_ms),
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
         })),
         "r_target": app.lab.sim().r_target(),

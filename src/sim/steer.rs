@@ -14,8 +14,6 @@
 //! of a second turns this one-step choice into a feedback law: the moment a
 //! switch aims the sleigh at the goal is found to within the re-plan interval.
 
-use web_time::Instant;
-
 use super::FieldError;
 use super::actuator::TargetPath;
 use super::dop853::Tolerance;
@@ -163,7 +161,7 @@ pub struct Controller {
     /// The plan being played, as predicted when it was chosen.
     pub prediction: Option<Prediction>,
     next_plan: f64,
-    /// CPU milliseconds of every re-plan so far.
+    /// CPU milliseconds of every re-plan so far (NaN where there is no clock).
     pub plan_ms: Vec<f64>,
 }
 
@@ -208,9 +206,9 @@ impl Controller {
         if t < self.next_plan {
             return Event::Nothing;
         }
-        let start = Instant::now();
+        let elapsed_ms = stopwatch();
         let best = self.plan(sim);
-        self.plan_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        self.plan_ms.push(elapsed_ms());
         let now = sim.r_target().unwrap_or(0.0);
         sim.set_target_path(TargetPath::rate_limited(t, now, &best.commands, self.config.limits.rate));
         self.prediction = Some(best);
@@ -333,6 +331,20 @@ impl Controller {
         };
         if near <= cfg.capture { time } else { time + miss(near) }
     }
+}
+
+/// Times a re-plan in milliseconds: natively and in the app (whose wasm-bindgen
+/// gives the browser's clock); the bare wasm32 core (the benchmark under Node)
+/// imports nothing from JavaScript, so it has no clock and reports NaN.
+#[cfg(any(not(target_arch = "wasm32"), feature = "app"))]
+fn stopwatch() -> impl FnOnce() -> f64 {
+    let start = web_time::Instant::now();
+    move || start.elapsed().as_secs_f64() * 1e3
+}
+
+#[cfg(all(target_arch = "wasm32", not(feature = "app")))]
+fn stopwatch() -> impl FnOnce() -> f64 {
+    || f64::NAN
 }
 
 /// Steering needs an internal mass: it is the only control.
