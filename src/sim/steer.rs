@@ -137,9 +137,9 @@ pub struct Prediction {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Status {
     Steering,
-    /// Reached at time t; the mass then sits where I13 = 0 (clamped to the
-    /// bounds): a rotated blade then spins the sleigh about the goal, a straight
-    /// one freezes its current circle.
+    /// Reached at time t; the mass then goes where I13 = 0 (clamped to the
+    /// bounds): a rotated blade then circles by the goal as tightly as the bounds
+    /// allow (radius 0 inside them), a straight one freezes its current circle.
     Reached {
         t: f64,
     },
