@@ -56,7 +56,7 @@ fn measure(trail_points: usize, speed: f64) -> (f64, f64, f64) {
         let o = app.lab.observe();
         let params = app.lab.sim().model().params;
         let origin = app.lab.trail().origin;
-        let shapes = scene::sleigh_shapes(&params, &o, true, origin, app.camera.zoom);
+        let shapes = scene::sleigh_shapes(&params, &o, true, origin, app.camera.zoom, &scene::DARK);
         let frame = app.scene_frame(shapes, origin, (1960.0, 1160.0), 2.0);
         let t0 = Instant::now();
         let mut renderer = rs.renderer.write();

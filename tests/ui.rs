@@ -5,10 +5,15 @@ use chaplygin_sleigh::app::SleighApp;
 use eframe::egui;
 use eframe::egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 
 fn harness() -> Harness<'static, SleighApp> {
-    Harness::builder().with_size(egui::vec2(1280.0, 800.0)).wgpu().build_eframe(|cc| {
+    harness_of_height(800.0)
+}
+
+/// A taller window shows the whole side panel without scrolling.
+fn harness_of_height(height: f32) -> Harness<'static, SleighApp> {
+    Harness::builder().with_size(egui::vec2(1280.0, height)).wgpu().build_eframe(|cc| {
         let mut app = SleighApp::new(cc);
         app.lab.playing = false;
         app
@@ -147,7 +152,7 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
     let (pos, world) = {
         let app = h.state();
         let c = app.scene_rect.center();
-        let p = c + egui::vec2(160.0, -80.0);
+        let p = c + egui::vec2(-160.0, -80.0);
         (p, app.camera.to_world(((p.x - c.x) as f64, (p.y - c.y) as f64)))
     };
     h.drag_at(pos);
@@ -195,4 +200,157 @@ fn a_reached_challenge_keeps_its_best_time() {
     assert!(took > 0.0 && took <= 3.0, "{took}");
     assert_eq!(app.lab.best_times, vec![took]);
     assert!(h.query_by_label_contains("Best times (s)").is_some());
+}
+
+/// A link opens its scenario and the sliders show its values; a bad one opens
+/// the default and a notice names the key and its range.
+#[test]
+fn a_link_opens_its_scenario_and_a_bad_one_says_why() {
+    use chaplygin_sleigh::sim::presets;
+    let mut h = harness();
+    h.state_mut().open_link("preset=fig-4.2.1&A=3&eps=0&speed=4&zoom=25");
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.lab.sim().model().params.A, 3.0);
+    assert_eq!(app.lab.sim().model().params.eps, 0.0);
+    assert_eq!((app.lab.speed, app.camera.zoom), (4.0, 25.0));
+    assert_eq!(app.lab.preset, None, "an edited preset");
+    let a = h.get_by_role_and_label(Role::Slider, "A");
+    assert_eq!(a.accesskit_node().numeric_value(), Some(3.0), "the slider shows the link's A");
+
+    h.state_mut().open_link("A=-1&eps=0");
+    h.run_steps(2);
+    assert_eq!(h.state().lab.preset.as_deref(), Some(presets::DEFAULT_PRESET));
+    let notice = h.state().notice.clone().expect("a notice");
+    assert!(notice.contains("A: must be in [1e-6, 1e6], got -1"), "{notice}");
+    assert!(h.query_by_label_contains("This link could not be opened").is_some(), "shown");
+}
+
+/// "Copy link" gives a link that opens the same scenario, speed and view.
+#[test]
+fn copy_link_makes_a_link_to_what_is_on_screen() {
+    use chaplygin_sleigh::sim::link::Link;
+    let mut h = harness();
+    h.state_mut().lab.load_preset("fig-4.4.1");
+    h.state_mut().lab.speed = 8.0;
+    h.run_steps(1);
+    h.get_by_label("Copy link").click();
+    h.run_steps(2);
+    let app = h.state();
+    let query = app.link.strip_prefix('?').expect("natively the link is its query");
+    assert_eq!(Link::from_query(query).unwrap(), app.current_link());
+    assert!(query.starts_with("preset=fig-4.4.1&"), "{query}");
+    assert!(h.query_by_label_contains("link copied").is_some());
+}
+
+/// A scenario file is checked as the command line checks it: a bad one is
+/// refused with the field's message and nothing changes; a good one opens.
+#[test]
+fn opening_a_scenario_file_validates_it() {
+    use chaplygin_sleigh::app::share::Opened;
+    use chaplygin_sleigh::sim::presets;
+    let mut h = harness();
+    h.run_steps(1);
+    let before = h.state().lab.scenario.clone();
+    let bad = before.to_json_pretty().replacen("\"A\": ", "\"A\": -", 1);
+    h.state_mut().open_file(Opened { name: "bad.json".into(), text: Ok(bad) });
+    h.run_steps(2);
+    let notice = h.state().notice.clone().expect("a notice");
+    assert!(notice.starts_with("bad.json: params.A: must be in"), "{notice}");
+    assert_eq!(h.state().lab.scenario, before, "nothing changed");
+    let good = presets::find("fig-4.2.6").unwrap().scenario.to_json_pretty();
+    h.state_mut().notice = None;
+    h.state_mut().open_file(Opened { name: "good.json".into(), text: Ok(good) });
+    h.run_steps(2);
+    assert_eq!(h.state().lab.preset.as_deref(), Some("fig-4.2.6"), "recognised as the preset it is");
+    assert!(h.query_by_label_contains("opened good.json").is_some());
+}
+
+/// "What if": a twin with the fluid off runs in lockstep from the same state,
+/// drifts apart, and has its own curves in the plots.
+#[test]
+fn the_what_if_twin_runs_beside_the_sleigh() {
+    let mut h = harness_of_height(1400.0);
+    h.run_steps(1);
+    h.get_by_label("Start twin").click();
+    h.run_steps(1);
+    assert!(h.state().lab.twin.is_some(), "started");
+    h.state_mut().lab.playing = true;
+    for _ in 0..50 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    let app = h.state();
+    let twin = app.lab.twin.as_ref().unwrap();
+    assert_eq!(twin.sim.t(), app.lab.t(), "in lockstep");
+    assert_eq!(twin.sim.model().params.eps, 0.0);
+    let (a, b) = (app.lab.observe(), twin.sim.observe());
+    assert!((a.x - b.x).hypot(a.y - b.y) > 0.01, "the fluid makes a difference");
+    assert!(twin.history.len() > 100 && twin.trail.len() > 5, "plotted and drawn");
+    assert!(h.query_by_label_contains("Twin (fluid off)").is_some());
+    h.get_by_label("Stop twin").click();
+    h.run_steps(1);
+    assert!(h.state().lab.twin.is_none());
+}
+
+/// Holding the mass shows the circle the sleigh heads for; moving the mass moves it.
+#[test]
+fn holding_the_mass_shows_where_the_sleigh_heads() {
+    use chaplygin_sleigh::sim::held::Limit;
+    let mut h = harness();
+    h.state_mut().lab.load_preset("fig-4.4.1");
+    h.state_mut().lab.playing = true;
+    for _ in 0..20 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("heading for a circle").is_some(), "the panel says so");
+    let Some(Limit::Circle { center: c0, .. }) = h.state_mut().lab.heading() else { panic!("a circle") };
+    let r = h.state().lab.held_r().unwrap();
+    h.get_by_role_and_label(Role::Slider, "r (target)").set_value_accesskit(r + 1.0);
+    h.run_steps(1);
+    h.state_mut().lab.playing = true;
+    for _ in 0..20 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    let Some(Limit::Circle { center: c1, .. }) = h.state_mut().lab.heading() else { panic!("a circle") };
+    assert!((c0[0] - c1[0]).hypot(c0[1] - c1[1]) > 0.05, "moving the mass moved the circle: {c0:?} -> {c1:?}");
+}
+
+/// The info panel (I) explains the model; the preset's note explains the figure.
+#[test]
+fn the_model_and_the_figure_are_explained() {
+    let mut h = harness();
+    h.run_steps(2);
+    let note = chaplygin_sleigh::sim::explanations::for_preset(chaplygin_sleigh::sim::presets::DEFAULT_PRESET).unwrap();
+    assert!(h.query_by_label_contains(&note[..40]).is_some(), "the default preset's note is shown");
+    h.get_by_label("About this figure").click();
+    h.run_steps(2);
+    assert!(h.query_by_label_contains(&note[..40]).is_none(), "and can be hidden");
+    h.key_press(egui::Key::I);
+    h.run_steps(2);
+    assert!(h.state().show_info);
+    assert!(h.query_by_label_contains("knife-edge blade").is_some(), "the model is explained");
+}
+
+/// The past (t in [t_start, 0]) is computed backward from the initial conditions;
+/// setting past to 0 removes it.
+#[test]
+fn the_past_trail_follows_the_time_span() {
+    let mut h = harness();
+    h.run_steps(1);
+    let app = h.state();
+    assert!(app.lab.scenario.t_start < 0.0);
+    let past = &app.lab.past;
+    assert!(past.len() > 100);
+    let o0 = app.lab.observe();
+    assert_eq!((past[0][0], past[0][1]), (o0.x, o0.y), "it starts at the initial pose");
+    assert_eq!(past.last().unwrap()[2], app.lab.scenario.t_start);
+    h.state_mut().lab.set_span(0.0, 100.0).unwrap();
+    h.state_mut().lab.refresh_past(true);
+    assert!(h.state().lab.past.is_empty());
 }

@@ -27,14 +27,23 @@ fn track(rects: &mut Vec<(&'static str, egui::Rect)>, name: &'static str, r: egu
 
 pub fn panel(app: &mut SleighApp, ui: &mut egui::Ui) {
     app.widget_rects.clear();
-    ui.heading("Chaplygin sleigh");
+    ui.horizontal(|ui| {
+        ui.heading("Chaplygin sleigh");
+        if ui.button("About the model").on_hover_text("I: the sleigh, the blade, the fluid, the equations").clicked() {
+            app.show_info = !app.show_info;
+        }
+    });
     preset_menu(app, ui);
     ui.separator();
     simulation(app, ui);
     ui.separator();
+    share(app, ui);
+    ui.separator();
     body_mass_fluid(app, ui);
     ui.separator();
     steering(app, ui);
+    ui.separator();
+    what_if(app, ui);
     ui.separator();
     initial_conditions(app, ui);
     ui.separator();
@@ -45,19 +54,30 @@ pub fn panel(app: &mut SleighApp, ui: &mut egui::Ui) {
 fn preset_menu(app: &mut SleighApp, ui: &mut egui::Ui) {
     let current = app.lab.preset.clone().unwrap_or_else(|| "(edited)".to_string());
     let mut picked = None;
-    egui::ComboBox::from_label("Preset").selected_text(&current).show_ui(ui, |ui| {
-        for p in presets::all() {
-            if ui
-                .selectable_label(app.lab.preset.as_deref() == Some(&p.name), &p.name)
-                .on_hover_text(&p.description)
-                .clicked()
-            {
-                picked = Some(p.name.clone());
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("Preset").selected_text(&current).show_ui(ui, |ui| {
+            for p in presets::all() {
+                if ui
+                    .selectable_label(app.lab.preset.as_deref() == Some(&p.name), &p.name)
+                    .on_hover_text(&p.description)
+                    .clicked()
+                {
+                    picked = Some(p.name.clone());
+                }
             }
+        });
+        let has_note = app.lab.preset.as_deref().and_then(crate::sim::explanations::for_preset).is_some();
+        if ui
+            .add_enabled(has_note, egui::Button::new("About this figure"))
+            .on_hover_text("What the figure shows and what to look for")
+            .clicked()
+        {
+            app.show_figure_note = !app.show_figure_note;
         }
     });
     if let Some(name) = picked {
         app.lab.load_preset(&name);
+        app.show_figure_note = true;
     }
 }
 
@@ -113,6 +133,149 @@ fn simulation(app: &mut SleighApp, ui: &mut egui::Ui) {
     });
 }
 
+/// Links and files: copy a link to this run, save or open the scenario, export
+/// the run as CSV and the scene as PNG; the time span the past trail and the CSV use.
+fn share(app: &mut SleighApp, ui: &mut egui::Ui) {
+    ui.label(egui::RichText::new("Share & export").strong());
+    let ctx = ui.ctx().clone();
+    ui.horizontal_wrapped(|ui| {
+        let r = ui
+            .button("Copy link")
+            .on_hover_text("A link holding the whole scenario, the speed and the view; opening it reproduces this run");
+        if track(&mut app.widget_rects, "Copy link", r).clicked() {
+            app.copy_link(&ctx);
+        }
+        let r = ui.button("JSON").on_hover_text("Save the scenario as the JSON file `sleigh run FILE` reads");
+        if track(&mut app.widget_rects, "JSON", r).clicked() {
+            app.export_json();
+        }
+        let tip = if super::share::HAS_PICKER {
+            "Open a scenario JSON file (or drop one on the page)"
+        } else {
+            "Open the scenario file named below (or drop one on the window)"
+        };
+        let r = ui.button("Open…").on_hover_text(tip);
+        if track(&mut app.widget_rects, "Open", r).clicked() {
+            if super::share::HAS_PICKER {
+                super::share::pick(&ctx);
+            } else if !app.open_path.trim().is_empty() {
+                let path = app.open_path.trim().to_string();
+                let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read: {e}"));
+                app.open_file(super::share::Opened { name: path, text });
+            } else {
+                app.notice =
+                    Some("Type a scenario file's path in the field below, or drop the file on the window.".into());
+            }
+        }
+        let r = ui.button("CSV").on_hover_text(format!(
+            "The scenario's run over [t_start, t_end] in the command line's columns, at the tolerance above: \
+             the same numbers as `sleigh run FILE.json --rtol {:e} --atol {:e}`",
+            app.lab.tol.rtol, app.lab.tol.atol
+        ));
+        if track(&mut app.widget_rects, "CSV", r).clicked() {
+            app.export_csv();
+        }
+        let r = ui.button("PNG").on_hover_text("Save the scene as a PNG image");
+        if track(&mut app.widget_rects, "PNG", r).clicked() {
+            app.export_png(&ctx);
+        }
+    });
+    if !super::share::HAS_PICKER {
+        ui.horizontal(|ui| {
+            ui.label("file");
+            ui.add(egui::TextEdit::singleline(&mut app.open_path).hint_text("scenario.json").desired_width(220.0));
+        });
+    }
+    if !app.link.is_empty() {
+        let mut shown = app.link.clone();
+        ui.add(egui::TextEdit::singleline(&mut shown).desired_width(f64::INFINITY as f32))
+            .on_hover_text("The link (select and copy it if the clipboard is not available)");
+    }
+    let (mut past, mut t_end) = (-app.lab.scenario.t_start, app.lab.scenario.t_end);
+    ui.horizontal(|ui| {
+        let a = ui.add(egui::DragValue::new(&mut past).range(0.0..=1e4).speed(1.0).prefix("past ")).on_hover_text(
+            "Seconds before t = 0 drawn as the dashed past trail (t_start = −past); also the CSV's start",
+        );
+        let b = ui
+            .add(egui::DragValue::new(&mut t_end).range(0.0..=1e5).speed(1.0).prefix("t_end "))
+            .on_hover_text("Where the CSV export's run ends");
+        if (a.changed() || b.changed())
+            && let Err(e) = app.lab.set_span(past, t_end)
+        {
+            app.notice = Some(e.to_string());
+        }
+    });
+    ui.label(app.file_status.as_deref().unwrap_or("Drop a scenario file on the page to open it."));
+}
+
+/// "What if": a twin sleigh from the same state with one change, in orange.
+fn what_if(app: &mut SleighApp, ui: &mut egui::Ui) {
+    use super::twin::{Change, Nudged};
+    ui.label(egui::RichText::new("What if").strong()).on_hover_text(
+        "Duplicate the running sleigh with one thing changed and run both from the same state; the twin is orange \
+         in the scene and dashed in the plots. Reset starts both again from the initial conditions.",
+    );
+    let mut change = app.twin_change;
+    ui.horizontal(|ui| {
+        let kinds = [("fluid off", 0), ("mass moved", 1), ("parameter nudged", 2)];
+        let current = match change {
+            Change::FluidOff => 0,
+            Change::MassMoved(_) => 1,
+            Change::Nudge(..) => 2,
+        };
+        egui::ComboBox::new("what if kind", "change").selected_text(kinds[current].0).show_ui(ui, |ui| {
+            for (label, k) in kinds {
+                if ui.selectable_label(current == k, label).clicked() && current != k {
+                    change = match k {
+                        0 => Change::FluidOff,
+                        1 => Change::MassMoved(0.5),
+                        _ => Change::Nudge(Nudged::alpha, 0.1),
+                    };
+                }
+            }
+        });
+        match &mut change {
+            Change::FluidOff => {}
+            Change::MassMoved(d) => {
+                ui.add(egui::DragValue::new(d).range(-4.0..=4.0).speed(0.01).prefix("by "));
+            }
+            Change::Nudge(which, by) => {
+                egui::ComboBox::new("what if param", "by").width(60.0).selected_text(which.name()).show_ui(
+                    ui,
+                    |ui| {
+                        for n in Nudged::ALL {
+                            ui.selectable_value(which, n, n.name());
+                        }
+                    },
+                );
+                ui.add(egui::DragValue::new(by).speed(0.01));
+            }
+        }
+    });
+    app.twin_change = change;
+    ui.horizontal(|ui| {
+        let label = if app.lab.twin.is_some() { "Restart twin" } else { "Start twin" };
+        if ui.button(label).on_hover_text("From the running sleigh's state now").clicked()
+            && let Err(e) = app.lab.start_twin(change)
+        {
+            app.notice = Some(format!("what if ({}): {e}", change.describe()));
+        }
+        if ui.add_enabled(app.lab.twin.is_some(), egui::Button::new("Stop twin")).clicked() {
+            app.lab.stop_twin();
+        }
+    });
+    if let Some(t) = &app.lab.twin {
+        let (a, b) = (app.lab.observe(), t.sim.observe());
+        let text = match &t.error {
+            Some(e) => e.clone(),
+            None => {
+                format!("Twin ({}): {:.2} apart, E {:.6}", t.change.describe(), (a.x - b.x).hypot(a.y - b.y), b.energy)
+            }
+        };
+        ui.label(egui::RichText::new(text).color(super::TWIN_COLOUR));
+    }
+}
+
 fn body_mass_fluid(app: &mut SleighApp, ui: &mut egui::Ui) {
     let mut p: Params = app.lab.sim().model().params;
     let before = p;
@@ -142,6 +305,7 @@ fn body_mass_fluid(app: &mut SleighApp, ui: &mut egui::Ui) {
         .on_hover_text("Spring constant: U(r) = k r² / 2, equilibrium above the contact point");
     mass_position(app, ui);
     mode_choice(app, ui);
+    heading_line(app, ui);
 
     ui.label(egui::RichText::new("Fluid").strong());
     track(&mut app.widget_rects, "eps", add(ui, "eps", slider(&mut p.eps, 0.0..=3.0, "eps")))
@@ -172,6 +336,25 @@ fn mass_position(app: &mut SleighApp, ui: &mut egui::Ui) {
     if resp.drag_stopped() {
         app.lab.release_mass();
     }
+}
+
+/// One line, always there (so nothing below moves): where a held mass takes the
+/// sleigh, from MODEL.md's closed form, as drawn in the scene.
+fn heading_line(app: &mut SleighApp, ui: &mut egui::Ui) {
+    use crate::sim::held::{Heading, heading};
+    let text = match app.lab.held_r() {
+        Some(r) => match heading(app.lab.sim().model(), r) {
+            Heading::Circle { radius } => {
+                format!("Held at r = {r:.2}: heading for a circle of radius {:.2} (dashed green)", radius.abs())
+            }
+            Heading::Line => format!("Held at r = {r:.2}: heading for a straight line (dashed green)"),
+        },
+        None => "Hold the mass still (drag it) to see where the sleigh heads.".to_string(),
+    };
+    ui.label(egui::RichText::new(text).small().color(super::HEADING_COLOUR)).on_hover_text(
+        "With the mass held, the sleigh ends on a circle of radius R = −I13/I23 or, when I23 = 0 (no fluid, or \
+         the blade along a principal axis), on a straight line; where it lies is found by running ahead.",
+    );
 }
 
 fn mode_choice(app: &mut SleighApp, ui: &mut egui::Ui) {

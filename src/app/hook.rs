@@ -46,6 +46,23 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
         })),
         "r_target": app.lab.sim().r_target(),
+        "initial": app.lab.scenario.initial,
+        "mode": app.lab.scenario.mode,
+        "t_start": app.lab.scenario.t_start,
+        "t_end": app.lab.scenario.t_end,
+        "speed": app.lab.speed,
+        "camera": { "center": app.camera.center, "zoom": app.camera.zoom, "follow": app.camera.follow },
+        "link": app.current_link().to_query(),
+        "copied_link": app.link,
+        "file_status": app.file_status,
+        "past_points": app.lab.past.len(),
+        "twin": app.lab.twin.as_ref().map(|t| {
+            let o = t.sim.observe();
+            serde_json::json!({ "change": t.change.describe(), "t": t.sim.t(), "x": o.x, "y": o.y, "eps": t.sim.model().params.eps, "history": t.history.len() })
+        }),
+        "held_r": app.lab.held_r(),
+        "figure_note": app.show_figure_note && app.lab.preset.as_deref().and_then(crate::sim::explanations::for_preset).is_some(),
+        "info_open": app.show_info,
     });
     STATE.with(|s| *s.borrow_mut() = json.to_string());
 }

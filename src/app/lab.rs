@@ -4,7 +4,10 @@
 
 use web_time::{Duration, Instant};
 
+use super::twin::{Change, Twin};
 use crate::render::trail::{SharedTrail, Trail};
+use crate::sim::dynamics::Drive;
+use crate::sim::held::{Limit, predict_limit};
 use crate::sim::scenario::Driven;
 use crate::sim::simulation::Direction;
 use crate::sim::steer::{self, Controller};
@@ -15,6 +18,15 @@ pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
 /// Simulated time between trail and history samples: fine enough to follow the
 /// oscillating mass, whatever the speed.
 pub const SAMPLE_DT: f64 = 0.02;
+/// Past trail: points per simulated second (at most [`PAST_POINTS`]).
+pub const PAST_DENSITY: f64 = 20.0;
+pub const PAST_POINTS: usize = 4000;
+/// Real time between recomputations of the past trail or the heading while the
+/// user keeps changing what they depend on (a slider being dragged).
+pub const RECOMPUTE_EVERY: Duration = Duration::from_millis(60);
+/// The mass counts as held still (for the heading) within this of its target,
+/// moving slower than this.
+pub const HELD_SLACK: f64 = 0.02;
 /// Default CPU budget per frame for the integrator.
 pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
 
@@ -89,6 +101,17 @@ pub struct Lab {
     challenges: u64,
     /// Contact point and time at each switch of the scenario's schedule so far.
     pub switch_marks: Vec<[f64; 3]>,
+    /// The "what if" sleigh, if one runs.
+    pub twin: Option<Twin>,
+    /// The contact point's path for t in [t_start, 0] (x, y, t), from 0 down.
+    pub past: Vec<[f64; 3]>,
+    past_stale: bool,
+    past_at: Option<Instant>,
+    /// The circle or line the sleigh heads for while its mass is held: for which
+    /// parameters and mass position it was predicted, and when.
+    heading: Option<(Params, f64, Option<Limit>)>,
+    heading_at: Option<Instant>,
+    heading_asked: Option<(Params, f64)>,
 }
 
 impl Lab {
@@ -118,7 +141,15 @@ impl Lab {
             best_times: Vec::new(),
             challenges: 0,
             switch_marks: Vec::new(),
+            twin: None,
+            past: Vec::new(),
+            past_stale: true,
+            past_at: None,
+            heading: None,
+            heading_at: None,
+            heading_asked: None,
         };
+        lab.refresh_past(true);
         lab.record();
         lab
     }
@@ -180,6 +211,13 @@ impl Lab {
         self.steer = None;
         self.challenge = None;
         self.switch_marks.clear();
+        self.heading = None;
+        self.past_stale = true;
+        self.refresh_past(true);
+        if let Some(change) = self.twin.as_ref().map(|t| t.change) {
+            // The twin starts again with the sleigh, from the same state.
+            self.twin = Twin::new(&self.sim, change).ok();
+        }
         self.record();
     }
 
@@ -192,6 +230,41 @@ impl Lab {
         }
     }
 
+    /// A whole scenario (a link, a file): it becomes the configuration and the
+    /// sleigh resets. Call with a validated scenario.
+    pub fn load_scenario(&mut self, scenario: Scenario, preset: Option<String>) {
+        self.scenario = scenario;
+        self.preset = preset;
+        self.reset();
+    }
+
+    /// The scenario's time span: `past` seconds before 0 (the past trail, and the
+    /// CSV's first rows) and up to `t_end`. Refused with the field's message.
+    pub fn set_span(&mut self, past: f64, t_end: f64) -> Result<(), crate::sim::FieldError> {
+        let mut s = self.scenario.clone();
+        s.t_start = -past;
+        s.t_end = t_end;
+        // Sample times given for the old span may not fit the new one.
+        if s.validate().is_err() {
+            s.samples = None;
+        }
+        s.validate()?;
+        if s != self.scenario {
+            self.scenario = s;
+            self.preset = None;
+            self.past_stale = true;
+        }
+        Ok(())
+    }
+
+    /// The scenario's whole run as the command line's CSV, at the app's tolerance.
+    pub fn run_csv(&self) -> Result<Vec<u8>, String> {
+        let traj = crate::sim::run(&self.scenario, self.tol).map_err(|e| e.to_string())?;
+        let mut out = Vec::new();
+        crate::sim::csv::write(&mut out, &traj).map_err(|e| e.to_string())?;
+        Ok(out)
+    }
+
     /// Changes the running sleigh's parameters at once, keeping its velocities.
     /// Invalid values are refused with the field's message; nothing changes then.
     pub fn set_params(&mut self, params: Params) -> Result<(), crate::sim::FieldError> {
@@ -202,6 +275,10 @@ impl Lab {
         self.scenario.params = params;
         self.preset = None;
         self.sim.set_params(params);
+        if let Some(t) = &mut self.twin {
+            t.follow_params(params);
+        }
+        self.past_stale = true;
         self.mark_change();
         Ok(())
     }
@@ -229,6 +306,9 @@ impl Lab {
         // The user takes over from click-to-go.
         self.cancel_steering();
         self.sim.place_mass(r, holding);
+        if let Some(t) = &mut self.twin {
+            t.follow_mass(r, holding);
+        }
         if self.driven().is_none() {
             self.mark_change();
         }
@@ -236,12 +316,80 @@ impl Lab {
 
     pub fn release_mass(&mut self) {
         self.sim.release_mass();
+        if let Some(t) = &mut self.twin {
+            t.sim.release_mass();
+        }
+    }
+
+    /// Starts a "what if" twin from the running state (replacing any other).
+    pub fn start_twin(&mut self, change: Change) -> Result<(), crate::sim::FieldError> {
+        let mut twin = Twin::new(&self.sim, change)?;
+        twin.history.clear();
+        twin.record(self.history_span);
+        self.twin = Some(twin);
+        Ok(())
+    }
+
+    pub fn stop_twin(&mut self) {
+        self.twin = None;
+    }
+
+    /// Recomputes the past trail if what it depends on changed, at most every
+    /// [`RECOMPUTE_EVERY`] unless `now`.
+    pub fn refresh_past(&mut self, now: bool) {
+        if !self.past_stale || (!now && self.past_at.is_some_and(|at| at.elapsed() < RECOMPUTE_EVERY)) {
+            return;
+        }
+        let span = -self.scenario.t_start;
+        let points = ((span * PAST_DENSITY) as usize).clamp(2, PAST_POINTS);
+        // The picture only: a looser tolerance than the run's keeps edits fluid.
+        let tol = Tolerance::new(1e-9, 1e-11);
+        self.past = crate::sim::run::past_path(&self.scenario, tol, points).unwrap_or_default();
+        self.past_stale = false;
+        self.past_at = Some(Instant::now());
+    }
+
+    /// Where the mass is held still, if it is: grabbed, or on a target it has
+    /// reached (not while click-to-go moves it).
+    pub fn held_r(&self) -> Option<f64> {
+        if self.steering() {
+            return None;
+        }
+        let o = self.sim.observe();
+        match *self.sim.drive() {
+            Drive::Held => Some(o.r),
+            Drive::Actuated { r_target, .. } if (o.r - r_target).abs() < HELD_SLACK && o.r_dot.abs() < HELD_SLACK => {
+                Some(r_target)
+            }
+            _ => None,
+        }
+    }
+
+    /// The circle or line the sleigh heads for while the mass is held (predicted
+    /// ahead, cached until the mass or the parameters change).
+    pub fn heading(&mut self) -> Option<Limit> {
+        let r = self.held_r()?;
+        let p = self.sim.model().params;
+        let fresh = self.heading.as_ref().is_some_and(|(hp, hr, _)| *hp == p && *hr == r);
+        // While the mass keeps moving, recompute at most every RECOMPUTE_EVERY;
+        // once it stops (asked twice for the same), at once.
+        let recent = self.heading.is_some() && self.heading_at.is_some_and(|at| at.elapsed() < RECOMPUTE_EVERY);
+        let settled = self.heading_asked == Some((p, r));
+        self.heading_asked = Some((p, r));
+        if !fresh && (!recent || settled) {
+            self.heading = Some((p, r, predict_limit(&self.sim, r)));
+            self.heading_at = Some(Instant::now());
+        }
+        self.heading.as_ref().and_then(|h| h.2)
     }
 
     pub fn set_tolerance(&mut self, tol: Tolerance) {
         if tol.validate().is_ok() {
             self.tol = tol;
             self.sim.set_tolerance(tol);
+            if let Some(t) = &mut self.twin {
+                t.sim.set_tolerance(tol);
+            }
         }
     }
 
@@ -256,6 +404,9 @@ impl Lab {
             self.scenario.mode = Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) });
             self.preset = None;
             self.sim.actuate(presets::PRESET_WN);
+            if let Some(t) = &mut self.twin {
+                t.sim.actuate(presets::PRESET_WN);
+            }
         }
         if let Some(c) = &mut self.challenge {
             c.assisted = true;
@@ -353,6 +504,9 @@ impl Lab {
             r: o.r,
             r_target: self.sim.r_target(),
         });
+        if let Some(twin) = &mut self.twin {
+            twin.record(self.history_span);
+        }
         let keep_from = t - self.history_span;
         // A ring: dropping the oldest sample costs nothing (a Vec would shift
         // the whole window for every sample at high speed).
@@ -369,6 +523,7 @@ impl Lab {
     /// Advances by `real_dt * speed` of simulated time, sampling every
     /// [`SAMPLE_DT`], stopping early if the frame's CPU budget runs out.
     pub fn frame(&mut self, real_dt: f64, budget: Duration) -> FrameReport {
+        self.refresh_past(false);
         if !self.playing || self.error.is_some() {
             return FrameReport::default();
         }
@@ -388,6 +543,9 @@ impl Lab {
                 self.error = Some(format!("{e}; the sleigh stays at its last valid state (reset to go on)"));
                 self.playing = false;
                 break;
+            }
+            if let Some(twin) = &mut self.twin {
+                twin.advance_to(self.sim.t());
             }
             self.after_advance();
             if t >= self.next_sample {

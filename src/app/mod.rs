@@ -4,9 +4,12 @@
 
 pub mod controls;
 pub mod hook;
+pub mod info;
 pub mod lab;
 pub mod plots;
 pub mod scene;
+pub mod share;
+pub mod twin;
 
 use eframe::egui;
 use serde::{Deserialize, Serialize};
@@ -16,6 +19,7 @@ pub use lab::Lab;
 use scene::Camera;
 
 use crate::render::{SceneCallback, SceneRenderer, trail::DEFAULT_CAPACITY};
+use crate::sim::link::{Link, View};
 use crate::sim::{Mode, Scenario, presets};
 
 /// What persists between visits (eframe storage): the configuration and settings.
@@ -35,6 +39,10 @@ pub struct Settings {
     pub capture: f64,
     /// Best "steer by hand" challenge times.
     pub best_times: Vec<f64>,
+    /// The preset's teaching note is shown over the scene.
+    pub show_figure_note: bool,
+    /// The "what if" change last chosen.
+    pub twin_change: twin::Change,
 }
 
 impl Default for Settings {
@@ -50,6 +58,8 @@ impl Default for Settings {
             steer_limits: crate::sim::steer::Limits::default(),
             capture: crate::sim::steer::Config::default().capture,
             best_times: Vec::new(),
+            show_figure_note: true,
+            twin_change: twin::Change::FluidOff,
         }
     }
 }
@@ -61,6 +71,18 @@ pub struct SleighApp {
     pub camera: Camera,
     pub show_plots: bool,
     pub show_help: bool,
+    /// The "About the model" panel.
+    pub show_info: bool,
+    pub show_figure_note: bool,
+    pub twin_change: twin::Change,
+    /// The last link made by "Copy link", shown for copying by hand too.
+    pub link: String,
+    /// What the last save or open did, in words.
+    pub file_status: Option<String>,
+    /// A PNG of the scene was asked for; the screenshot arrives here a frame later.
+    screenshot: std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>,
+    /// Natively: a scenario file path typed in the Open field.
+    pub open_path: String,
     pub trail_fade: f64,
     /// Which graphics backend draws the scene, for the readouts.
     pub backend: String,
@@ -85,7 +107,18 @@ pub struct SleighApp {
 }
 
 impl SleighApp {
+    /// The app as the page opens it: the page's link, if it has one, wins over
+    /// the stored settings.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        let mut app = Self::restored(cc);
+        if let Some(query) = share::page_query() {
+            app.open_link(&query);
+        }
+        app
+    }
+
+    /// The app from the stored settings, without looking at a link.
+    pub fn restored(cc: &eframe::CreationContext<'_>) -> Self {
         // The scene is dark; so is the rest, whatever the system prefers.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         let settings: Settings = cc.storage.and_then(|s| eframe::get_value(s, SETTINGS_KEY)).unwrap_or_default();
@@ -135,6 +168,13 @@ impl SleighApp {
             camera,
             show_plots: settings.show_plots,
             show_help: false,
+            show_info: false,
+            show_figure_note: settings.show_figure_note,
+            twin_change: settings.twin_change,
+            link: String::new(),
+            file_status: None,
+            screenshot: Default::default(),
+            open_path: String::new(),
             trail_fade: within(settings.trail_fade, (1.0, 5000.0), Settings::default().trail_fade),
             backend,
             gpu,
@@ -161,6 +201,113 @@ impl SleighApp {
             steer_limits: self.lab.steer_config.limits,
             capture: self.lab.steer_config.capture,
             best_times: self.lab.best_times.clone(),
+            show_figure_note: self.show_figure_note,
+            twin_change: self.twin_change,
+        }
+    }
+
+    /// The link to what is on screen now: the scenario, the speed and the view.
+    pub fn current_link(&self) -> Link {
+        Link {
+            scenario: self.lab.scenario.clone(),
+            preset: self.lab.preset.clone(),
+            view: View {
+                speed: self.lab.speed,
+                center: [self.camera.center.0, self.camera.center.1],
+                zoom: self.camera.zoom,
+                follow: self.camera.follow,
+            },
+        }
+    }
+
+    /// Opens a link's query string. A malformed or out-of-range link opens the
+    /// default scenario and says which key was wrong and what it allows.
+    pub fn open_link(&mut self, query: &str) {
+        let (link, problem) = Link::open(query);
+        self.lab.load_scenario(link.scenario, link.preset);
+        self.lab.speed = link.view.speed;
+        self.camera = Camera {
+            center: (link.view.center[0], link.view.center[1]),
+            zoom: link.view.zoom,
+            follow: link.view.follow,
+        };
+        if let Some(e) = problem {
+            self.notice = Some(format!(
+                "This link could not be opened — {e}. The default scenario ({}) is shown instead.",
+                presets::DEFAULT_PRESET
+            ));
+        }
+    }
+
+    /// Makes the link, puts it on the clipboard (and, on the web, in the address bar).
+    pub fn copy_link(&mut self, ctx: &egui::Context) {
+        self.link = share::page_link(&self.current_link().to_query());
+        ctx.copy_text(self.link.clone());
+        self.file_status = Some("link copied".to_string());
+    }
+
+    /// A scenario file (picked, dropped or named): checked as the command line
+    /// checks it; a bad one is refused with the same message and nothing changes.
+    pub fn open_file(&mut self, file: share::Opened) {
+        let parsed =
+            file.text.map_err(|e| e.to_string()).and_then(|t| Scenario::from_json(&t).map_err(|e| e.to_string()));
+        match parsed {
+            Ok(s) => {
+                let preset = presets::all().iter().find(|p| p.scenario == s).map(|p| p.name.clone());
+                self.lab.load_scenario(s, preset);
+                self.file_status = Some(format!("opened {}", file.name));
+            }
+            Err(e) => self.notice = Some(format!("{}: {e}", file.name)),
+        }
+    }
+
+    /// File names start with the preset's name, when there is one.
+    fn file_stem(&self) -> String {
+        format!("sleigh-{}", self.lab.preset.as_deref().unwrap_or("scenario"))
+    }
+
+    fn saved(&mut self, result: Result<String, String>) {
+        match result {
+            Ok(msg) => self.file_status = Some(msg),
+            Err(e) => self.notice = Some(format!("could not save: {e}")),
+        }
+    }
+
+    /// The scenario as the JSON file `sleigh run` reads.
+    pub fn export_json(&mut self) {
+        let text = self.lab.scenario.to_json_pretty();
+        let r = share::save(&format!("{}.json", self.file_stem()), "application/json", text.as_bytes());
+        self.saved(r);
+    }
+
+    /// The scenario's whole run over [t_start, t_end] at its sample times, in the
+    /// command line's CSV columns (the same numbers as `sleigh run`).
+    pub fn export_csv(&mut self) {
+        match self.lab.run_csv() {
+            Ok(bytes) => {
+                let r = share::save(&format!("{}.csv", self.file_stem()), "text/csv", &bytes);
+                self.saved(r);
+            }
+            Err(e) => self.notice = Some(format!("CSV export: {e}")),
+        }
+    }
+
+    /// Asks for a screenshot; [`Self::receive_screenshot`] saves the scene's part.
+    pub fn export_png(&mut self, ctx: &egui::Context) {
+        let slot = self.screenshot.clone();
+        let repaint = ctx.clone();
+        ctx.request_screenshot(move |image| {
+            *slot.lock().unwrap_or_else(|e| e.into_inner()) = Some(image);
+            repaint.request_repaint();
+        });
+    }
+
+    fn receive_screenshot(&mut self, ctx: &egui::Context) {
+        let image = self.screenshot.lock().unwrap_or_else(|e| e.into_inner()).take();
+        if let Some(image) = image {
+            let r = share::png(&image, self.scene_rect, ctx.pixels_per_point())
+                .and_then(|bytes| share::save(&format!("{}.png", self.file_stem()), "image/png", &bytes));
+            self.saved(r);
         }
     }
 
@@ -169,7 +316,7 @@ impl SleighApp {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let (space, r, left, right, plus, minus, f, c, help, esc) = ctx.input(|i| {
+        let (space, r, left, right, plus, minus, f, c, help, esc, info) = ctx.input(|i| {
             (
                 i.key_pressed(egui::Key::Space),
                 i.key_pressed(egui::Key::R),
@@ -181,6 +328,7 @@ impl SleighApp {
                 i.key_pressed(egui::Key::C),
                 i.key_pressed(egui::Key::Questionmark) || i.key_pressed(egui::Key::Slash),
                 i.key_pressed(egui::Key::Escape),
+                i.key_pressed(egui::Key::I),
             )
         });
         if space {
@@ -215,9 +363,13 @@ impl SleighApp {
         if help {
             self.show_help = !self.show_help;
         }
+        if info {
+            self.show_info = !self.show_info;
+        }
         if esc {
-            if self.show_help {
+            if self.show_help || self.show_info {
                 self.show_help = false;
+                self.show_info = false;
             } else {
                 self.lab.cancel_steering();
             }
@@ -287,7 +439,23 @@ impl SleighApp {
             trail.min_distance = 0.75 / self.camera.zoom;
             trail.origin
         };
-        let shapes = scene::sleigh_shapes(&params, &o, free, origin, self.camera.zoom);
+        // The twin first, so the sleigh itself is drawn over it.
+        let mut shapes = match &self.lab.twin {
+            Some(t) => {
+                let twin_free = t.sim.r_target().is_none() && matches!(t.sim.drive(), crate::sim::Drive::Spring);
+                scene::sleigh_shapes(
+                    &t.sim.model().params,
+                    &t.sim.observe(),
+                    twin_free,
+                    origin,
+                    self.camera.zoom,
+                    &scene::TWIN,
+                )
+            }
+            None => Vec::new(),
+        };
+        shapes.extend(scene::sleigh_shapes(&params, &o, free, origin, self.camera.zoom, &scene::DARK));
+        let heading = self.lab.heading();
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
         if self.gpu {
@@ -302,7 +470,7 @@ impl SleighApp {
                 egui::Color32::LIGHT_RED,
             );
         }
-        self.overlays(&painter, rect);
+        self.overlays(&painter, rect, heading);
         self.scale_bar(&painter, rect);
         if self.lab.lagging {
             painter.text(
@@ -327,14 +495,58 @@ impl SleighApp {
         scene::frame(&self.camera, origin, size_px, pixels_per_point, self.lab.t(), self.trail_fade, shapes, handle)
     }
 
-    /// Drawn over the GPU scene: the steering goal and the path the controller
-    /// predicts, the challenge's ring, and the schedule's switch points.
-    fn overlays(&self, painter: &egui::Painter, rect: egui::Rect) {
+    /// Drawn over the GPU scene: the past (t < 0) dashed, the twin's trail, the
+    /// circle or line a held mass heads for, the steering goal and the path the
+    /// controller predicts, the challenge's ring, and the schedule's switch points.
+    fn overlays(&self, painter: &egui::Painter, rect: egui::Rect, heading: Option<crate::sim::held::Limit>) {
         let at = |w: [f64; 2]| {
             let v = self.camera.to_view((w[0], w[1]));
             rect.center() + egui::vec2(v.0 as f32, v.1 as f32)
         };
         let px = |d: f64| (d * self.camera.zoom) as f32;
+        if self.lab.past.len() > 1 {
+            let pts: Vec<egui::Pos2> = self.lab.past.iter().map(|p| at([p[0], p[1]])).collect();
+            painter.extend(egui::Shape::dashed_line(&pts, egui::Stroke::new(1.5, PAST_COLOUR), 6.0, 5.0));
+        }
+        if let Some(t) = &self.lab.twin {
+            let mut pts: Vec<egui::Pos2> = t.trail.iter().map(|&p| at(p)).collect();
+            let o = t.sim.observe();
+            pts.push(at([o.x, o.y]));
+            painter.add(egui::Shape::line(pts, egui::Stroke::new(2.0, TWIN_COLOUR)));
+        }
+        if let Some(limit) = heading {
+            let stroke = egui::Stroke::new(1.5, HEADING_COLOUR);
+            let font = egui::FontId::proportional(12.0);
+            match limit {
+                crate::sim::held::Limit::Circle { center, radius } => {
+                    let pts: Vec<egui::Pos2> = (0..=180)
+                        .map(|k| {
+                            let a = std::f64::consts::TAU * k as f64 / 180.0;
+                            at([center[0] + radius.abs() * a.cos(), center[1] + radius.abs() * a.sin()])
+                        })
+                        .collect();
+                    painter.extend(egui::Shape::dashed_line(&pts, stroke, 8.0, 6.0));
+                    let c = at(center);
+                    painter.circle_filled(c, 2.5, HEADING_COLOUR);
+                    let label = at([center[0], center[1] + radius.abs()]);
+                    painter.text(
+                        label,
+                        egui::Align2::CENTER_BOTTOM,
+                        format!("heading: circle R = {:.2}", radius.abs()),
+                        font,
+                        HEADING_COLOUR,
+                    );
+                }
+                crate::sim::held::Limit::Line { point, direction } => {
+                    let reach = 4.0 * (rect.width() + rect.height()) as f64 / self.camera.zoom;
+                    let a = at([point[0] - direction[0] * reach, point[1] - direction[1] * reach]);
+                    let b = at([point[0] + direction[0] * reach, point[1] + direction[1] * reach]);
+                    painter.extend(egui::Shape::dashed_line(&[a, b], stroke, 8.0, 6.0));
+                    let ahead = at([point[0] + direction[0] * 3.0, point[1] + direction[1] * 3.0]);
+                    painter.text(ahead, egui::Align2::LEFT_BOTTOM, "heading: straight line", font, HEADING_COLOUR);
+                }
+            }
+        }
         let capture = self.lab.steer_config.capture;
         for m in &self.lab.switch_marks {
             let c = at([m[0], m[1]]);
@@ -399,7 +611,8 @@ impl SleighApp {
                     ("R", "reset to the initial conditions"),
                     ("← / →", "move the mass (its target when driven)"),
                     ("click / tap", "steer the sleigh there (click-to-go)"),
-                    ("Esc", "cancel click-to-go"),
+                    ("Esc", "cancel click-to-go (or close this help)"),
+                    ("I", "about the model"),
                     ("+ / −", "speed ×2 / ÷2"),
                     ("F", "follow the sleigh"),
                     ("C", "clear the trail"),
@@ -422,6 +635,49 @@ impl SleighApp {
     }
 }
 
+impl SleighApp {
+    fn info_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.show_info;
+        egui::Window::new("About the model")
+            .open(&mut open)
+            .default_width(460.0)
+            .vscroll(true)
+            .default_height(520.0)
+            .show(ctx, info::show);
+        self.show_info = open;
+    }
+
+    /// The preset's teaching note, over the scene's top right corner.
+    fn figure_note(&mut self, ctx: &egui::Context) {
+        let Some(name) = self.lab.preset.clone() else { return };
+        let Some(text) = crate::sim::explanations::for_preset(&name) else { return };
+        if !self.show_figure_note {
+            return;
+        }
+        let mut open = true;
+        egui::Window::new(format!("About {name}"))
+            .id(egui::Id::unique("figure note"))
+            .open(&mut open)
+            .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-10.0, 34.0))
+            .default_width(320.0)
+            .collapsible(true)
+            .resizable(false)
+            .show(ctx, |ui| {
+                ui.label(text);
+            });
+        if !open {
+            self.show_figure_note = false;
+        }
+    }
+}
+
+/// The past trail (t < 0), dashed as in the dissertation's figures.
+pub const PAST_COLOUR: egui::Color32 = egui::Color32::from_rgb(170, 175, 200);
+/// The "what if" twin, in the scene and the plots.
+pub const TWIN_COLOUR: egui::Color32 = egui::Color32::from_rgb(255, 150, 60);
+/// The circle or line a held mass heads for.
+pub const HEADING_COLOUR: egui::Color32 = egui::Color32::from_rgb(130, 235, 160);
+
 /// Zoom factor from pinch and scroll in points from the wheel.
 fn ctx_zoom(ctx: &egui::Context) -> (f64, f64) {
     ctx.input(|i| (i.zoom_delta() as f64, i.smooth_scroll_delta().y as f64))
@@ -430,6 +686,10 @@ fn ctx_zoom(ctx: &egui::Context) -> (f64, f64) {
 impl eframe::App for SleighApp {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         self.shortcuts(ctx);
+        for file in share::dropped(ctx).into_iter().chain(share::picked()) {
+            self.open_file(file);
+        }
+        self.receive_screenshot(ctx);
         let dt = ctx.input(|i| i.stable_dt as f64);
         self.lab.frame(dt, self.budget);
         if let Some(e) = self.lab.error.take() {
@@ -450,6 +710,8 @@ impl eframe::App for SleighApp {
         }
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| self.scene(ui));
         self.help_window(&ctx);
+        self.info_window(&ctx);
+        self.figure_note(&ctx);
         self.frames += 1;
         #[cfg(target_arch = "wasm32")]
         hook::publish(self, &ctx);

@@ -1,5 +1,6 @@
 //! The bottom panel: live E(t), p1(t), p2(t), r(t) (and r_target when driven) over
-//! the recent window, and the p1–p2 phase plane.
+//! the recent window, and the p1–p2 phase plane; a "what if" twin's curves
+//! dashed in its own colour.
 
 use eframe::egui;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -11,11 +12,23 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
     let series = |f: &dyn Fn(&super::lab::HistoryPoint) -> f64| -> PlotPoints<'static> {
         h.iter().map(|p| [p.t, f(p)]).collect::<Vec<_>>().into()
     };
+    let twin = lab.twin.as_ref().map(|t| &t.history);
+    let twin_series = |f: &dyn Fn(&super::twin::TwinPoint) -> f64| -> Option<PlotPoints<'static>> {
+        twin.map(|h| h.iter().map(|p| [p.t, f(p)]).collect::<Vec<_>>().into())
+    };
+    let twin_line = |name: &str, points: PlotPoints<'static>| {
+        Line::new(format!("{name} (twin)"), points)
+            .color(super::TWIN_COLOUR)
+            .style(egui_plot::LineStyle::dashed_dense())
+    };
     let height = ui.available_height();
     let width = ui.available_width();
     ui.horizontal(|ui| {
         Plot::new("energy").legend(Legend::default()).width(width * 0.3).height(height).show(ui, |plot| {
             plot.line(Line::new("E", series(&|p| p.energy)));
+            if let Some(pts) = twin_series(&|p| p.energy) {
+                plot.line(twin_line("E", pts));
+            }
             for &t in &lab.change_marks {
                 plot.vline(VLine::new("change", t));
             }
@@ -24,6 +37,13 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
             plot.line(Line::new("p1", series(&|p| p.p1)));
             plot.line(Line::new("p2", series(&|p| p.p2)));
             plot.line(Line::new("r", series(&|p| p.r)));
+            type Pick = fn(&super::twin::TwinPoint) -> f64;
+            let picks: [(&str, Pick); 3] = [("p1", |p| p.p1), ("p2", |p| p.p2), ("r", |p| p.r)];
+            for (name, f) in picks {
+                if let Some(pts) = twin_series(&f) {
+                    plot.line(twin_line(name, pts));
+                }
+            }
             if h.iter().any(|p| p.r_target.is_some()) {
                 plot.line(Line::new("r_target", series(&|p| p.r_target.unwrap_or(f64::NAN))));
             }
@@ -37,6 +57,10 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
         Plot::new("phase").legend(Legend::default()).data_aspect(1.0).height(height).show(ui, |plot| {
             let pts: Vec<[f64; 2]> = h.iter().map(|p| [p.p1, p.p2]).collect();
             plot.line(Line::new("p1–p2", PlotPoints::from(pts)));
+            if let Some(h) = twin {
+                let pts: Vec<[f64; 2]> = h.iter().map(|p| [p.p1, p.p2]).collect();
+                plot.line(twin_line("p1–p2", PlotPoints::from(pts)));
+            }
         });
     });
 }

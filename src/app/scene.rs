@@ -92,6 +92,19 @@ pub const DARK: Palette = Palette {
     trail: [0.35, 0.85, 1.0, 0.9],
 };
 
+/// The "what if" twin: the same shapes in warm colours, lighter.
+pub const TWIN: Palette = Palette {
+    body: [0.85, 0.45, 0.15, 0.35],
+    outline: [1.0, 0.7, 0.4, 0.9],
+    axes: [1.0, 0.7, 0.4, 0.3],
+    blade: [1.0, 0.6, 0.2, 0.9],
+    mass: [1.0, 0.5, 0.8, 0.9],
+    spring: [1.0, 0.8, 0.6, 0.7],
+    com: [1.0, 0.9, 0.4, 0.9],
+    grid: [0.0; 4],
+    trail: [1.0, 0.6, 0.25, 0.9],
+};
+
 /// World-space geometry of the sleigh at one state (f64, for hit tests too).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geometry {
@@ -127,9 +140,9 @@ pub fn sleigh_shapes(
     free: bool,
     origin: (f64, f64),
     zoom: f64,
+    pal: &Palette,
 ) -> Vec<ShapeInstance> {
     let g = Geometry::new(params, o);
-    let pal = &DARK;
     let rel = |w: (f64, f64)| [(w.0 - origin.0) as f32, (w.1 - origin.1) as f32];
     let along = |from: (f64, f64), dir: (f64, f64), s: f64| (from.0 + dir.0 * s, from.1 + dir.1 * s);
     let (ca, sa) = (g.body_angle.cos(), g.body_angle.sin());

@@ -128,3 +128,26 @@ pub fn integrate_forward(
     let y = *sim.advance_to(t_end)?;
     Ok((y, sim.stats()))
 }
+
+/// The contact point's path backward from t = 0 to `scenario.t_start` (the past
+/// the dissertation's figures draw), `points` evenly spaced times, from 0 down.
+/// Driven runs hold the mass at r(0) for t < 0, as whole runs do.
+pub fn past_path(scenario: &Scenario, tol: Tolerance, points: usize) -> Result<Vec<[f64; 3]>, RunError> {
+    scenario.validate()?;
+    tol.validate()?;
+    let t_start = scenario.t_start;
+    if t_start >= 0.0 || points < 2 {
+        return Ok(Vec::new());
+    }
+    let mut sim =
+        Simulation::new(scenario.params, &scenario.initial, &scenario.mode, Direction::Backward, t_start, tol);
+    sim.set_max_steps(MAX_STEPS / 100);
+    let mut path = Vec::with_capacity(points);
+    for k in 0..points {
+        let t = t_start * k as f64 / (points - 1) as f64;
+        sim.advance_to(t)?;
+        let o = sim.observe();
+        path.push([o.x, o.y, t]);
+    }
+    Ok(path)
+}

@@ -1,0 +1,403 @@
+//! A whole scenario and the view on it as a page link's query string, readable and
+//! hand-editable: keys are the scenario file's field names (`A=2&eps=0&p1=1`), a
+//! schedule is `schedule=0:1,10:0.4`, sample times `samples=800:2000:0.5` (a grid)
+//! or `samples=-1,0,1` (a list). Keys left out are taken from `preset=` (or the
+//! default preset), so `?preset=fig-4.2.1&eps=0` is a valid link. Errors name the
+//! key and the allowed range, as the scenario file's do.
+
+use super::FieldError;
+use super::actuator::Schedule;
+use super::presets;
+use super::scenario::{Driven, Grid, Mode, Samples, Scenario};
+
+/// Simulated seconds per real second.
+pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
+/// Points (logical pixels) per world unit.
+pub const ZOOM_RANGE: (f64, f64) = (0.05, 5000.0);
+/// Largest camera coordinate.
+pub const CENTER_LIMIT: f64 = 1e9;
+/// Longest query string accepted (a long sample list is better sent as a file).
+pub const MAX_QUERY: usize = 64 * 1024;
+
+/// How the scene is shown: speed, camera centre and zoom, and whether it follows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    pub speed: f64,
+    pub center: [f64; 2],
+    pub zoom: f64,
+    pub follow: bool,
+}
+
+impl Default for View {
+    fn default() -> Self {
+        Self { speed: 1.0, center: [0.0, 0.0], zoom: 40.0, follow: true }
+    }
+}
+
+/// What a link carries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    pub scenario: Scenario,
+    /// The preset it is, when the scenario is exactly that preset's.
+    pub preset: Option<String>,
+    pub view: View,
+}
+
+impl Default for Link {
+    fn default() -> Self {
+        let p = presets::find(presets::DEFAULT_PRESET);
+        let (scenario, preset) = match p {
+            Some(p) => (p.scenario, Some(p.name)),
+            None => (presets::all()[0].scenario.clone(), None),
+        };
+        Self { scenario, preset, view: View::default() }
+    }
+}
+
+/// The keys a link may hold, in the order [`Link::to_query`] writes them.
+pub const KEYS: &[&str] = &[
+    "preset", "M", "A", "B", "a", "b", "alpha", "m", "k", "eps", "p1", "p2", "r", "r_dot", "x", "y", "theta", "mode",
+    "wn", "schedule", "t_start", "t_end", "samples", "speed", "cx", "cy", "zoom", "follow",
+];
+
+/// A number as short as round-tripping allows: `2`, `0.1`, `1e-7`.
+fn num(v: f64) -> String {
+    if v == 0.0 && v.is_sign_negative() {
+        "-0".into()
+    } else if v == v.trunc() && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:?}")
+    }
+}
+
+fn pairs(list: impl IntoIterator<Item = [f64; 2]>) -> String {
+    list.into_iter().map(|[a, b]| format!("{}:{}", num(a), num(b))).collect::<Vec<_>>().join(",")
+}
+
+impl Link {
+    /// The query string (without `?`) holding every field, so a link opens the same
+    /// run even if presets change; `preset=` names it when it is one, unedited.
+    pub fn to_query(&self) -> String {
+        let s = &self.scenario;
+        let (p, i) = (&s.params, &s.initial);
+        let mut q: Vec<(&str, String)> = Vec::new();
+        if let Some(name) = &self.preset
+            && presets::find(name).is_some_and(|p| p.scenario == *s)
+        {
+            q.push(("preset", name.clone()));
+        }
+        for (k, v) in [
+            ("M", p.M),
+            ("A", p.A),
+            ("B", p.B),
+            ("a", p.a),
+            ("b", p.b),
+            ("alpha", p.alpha),
+            ("m", p.m),
+            ("k", p.k),
+            ("eps", p.eps),
+            ("p1", i.p1),
+            ("p2", i.p2),
+            ("r", i.r),
+            ("r_dot", i.r_dot),
+            ("x", i.x),
+            ("y", i.y),
+            ("theta", i.theta),
+        ] {
+            q.push((k, num(v)));
+        }
+        match &s.mode {
+            Mode::Free => q.push(("mode", "free".into())),
+            Mode::Driven(d) => {
+                q.push(("mode", "driven".into()));
+                q.push(("wn", num(d.wn)));
+                q.push(("schedule", pairs(d.schedule.0.iter().copied())));
+            }
+        }
+        q.push(("t_start", num(s.t_start)));
+        q.push(("t_end", num(s.t_end)));
+        q.push((
+            "samples",
+            match &s.samples {
+                None => "auto".into(),
+                Some(Samples::Grid(g)) => format!("{}:{}:{}", num(g.from), num(g.to), num(g.every)),
+                Some(Samples::Times(v)) if v.is_empty() => "none".into(),
+                Some(Samples::Times(v)) => v.iter().map(|&t| num(t)).collect::<Vec<_>>().join(","),
+            },
+        ));
+        let v = &self.view;
+        q.push(("speed", num(v.speed)));
+        q.push(("cx", num(v.center[0])));
+        q.push(("cy", num(v.center[1])));
+        q.push(("zoom", num(v.zoom)));
+        q.push(("follow", if v.follow { "1" } else { "0" }.into()));
+        q.into_iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join("&")
+    }
+
+    /// Parses a query string (with or without the leading `?`). Every error names
+    /// the link's key and what it allows.
+    pub fn from_query(query: &str) -> Result<Self, FieldError> {
+        let query = query.strip_prefix('?').unwrap_or(query);
+        if query.len() > MAX_QUERY {
+            return Err(FieldError::new("link", format!("at most {MAX_QUERY} characters, got {}", query.len())));
+        }
+        let mut given: Vec<(String, String)> = Vec::new();
+        for part in query.split('&').filter(|p| !p.is_empty()) {
+            let (k, v) = part.split_once('=').unwrap_or((part, ""));
+            let (k, v) = (decode(k)?, decode(v)?);
+            if k.is_empty() {
+                return Err(FieldError::new("link", format!("a value without a key: {:?}", shorten(part))));
+            }
+            if !KEYS.contains(&k.as_str()) {
+                let shown: String = k.chars().take(40).collect();
+                return Err(FieldError::new(shown, format!("not a link key; the keys are {}", KEYS.join(", "))));
+            }
+            if given.iter().any(|(g, _)| *g == k) {
+                return Err(FieldError::new(k, "given twice"));
+            }
+            if v.is_empty() {
+                return Err(FieldError::new(k, "needs a value"));
+            }
+            given.push((k, v));
+        }
+        let get = |k: &str| given.iter().find(|(g, _)| g == k).map(|(_, v)| v.as_str());
+
+        let base = match get("preset") {
+            None => Link::default(),
+            Some(name) => match presets::find(name) {
+                Some(p) => Link { scenario: p.scenario, preset: Some(p.name), view: View::default() },
+                None => {
+                    return Err(FieldError::new(
+                        "preset",
+                        format!("no preset is called {name:?} (`sleigh presets` lists them)"),
+                    ));
+                }
+            },
+        };
+        let mut s = base.scenario.clone();
+        let mut view = base.view;
+        {
+            let p = &mut s.params;
+            let i = &mut s.initial;
+            for (k, slot) in [
+                ("M", &mut p.M),
+                ("A", &mut p.A),
+                ("B", &mut p.B),
+                ("a", &mut p.a),
+                ("b", &mut p.b),
+                ("alpha", &mut p.alpha),
+                ("m", &mut p.m),
+                ("k", &mut p.k),
+                ("eps", &mut p.eps),
+                ("p1", &mut i.p1),
+                ("p2", &mut i.p2),
+                ("r", &mut i.r),
+                ("r_dot", &mut i.r_dot),
+                ("x", &mut i.x),
+                ("y", &mut i.y),
+                ("theta", &mut i.theta),
+                ("t_start", &mut s.t_start),
+                ("t_end", &mut s.t_end),
+                ("speed", &mut view.speed),
+                ("zoom", &mut view.zoom),
+            ] {
+                if let Some(v) = get(k) {
+                    *slot = number(k, v)?;
+                }
+            }
+        }
+        for (k, n) in [("cx", 0), ("cy", 1)] {
+            if let Some(v) = get(k) {
+                view.center[n] = number(k, v)?;
+            }
+        }
+        if let Some(v) = get("follow") {
+            view.follow = match v {
+                "1" | "true" => true,
+                "0" | "false" => false,
+                _ => return Err(FieldError::new("follow", format!("must be 1 or 0, got {v:?}"))),
+            };
+        }
+        s.mode = mode(&s, get("mode"), get("wn"), get("schedule"))?;
+        if let Some(v) = get("samples") {
+            s.samples = samples(v)?;
+        }
+        s.validate().map_err(link_field)?;
+        view_ok(&view)?;
+        let preset = base.preset.filter(|name| presets::find(name).is_some_and(|p| p.scenario == s));
+        Ok(Link { scenario: s, preset, view })
+    }
+
+    /// What opening a link gives: the link, or the default and why the link was
+    /// refused (shown to the user; the page never opens blank).
+    pub fn open(query: &str) -> (Link, Option<FieldError>) {
+        match Self::from_query(query) {
+            Ok(link) => (link, None),
+            Err(e) => (Link::default(), Some(e)),
+        }
+    }
+}
+
+fn decode(text: &str) -> Result<String, FieldError> {
+    let plus = text.replace('+', " ");
+    percent_encoding::percent_decode_str(&plus)
+        .decode_utf8()
+        .map(|c| c.trim().to_string())
+        .map_err(|_| FieldError::new("link", "is not valid UTF-8 after percent-decoding"))
+}
+
+fn number(key: &str, v: &str) -> Result<f64, FieldError> {
+    match v.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(FieldError::new(key, format!("must be a finite number, got {:?}", shorten(v)))),
+    }
+}
+
+fn shorten(v: &str) -> String {
+    if v.chars().count() > 40 { format!("{}…", v.chars().take(40).collect::<String>()) } else { v.to_string() }
+}
+
+/// The mode from `mode`, `wn` and `schedule`: giving either of the latter means
+/// driven; what is left out comes from the base scenario.
+fn mode(s: &Scenario, mode: Option<&str>, wn: Option<&str>, schedule: Option<&str>) -> Result<Mode, FieldError> {
+    let driven = match mode {
+        None => matches!(s.mode, Mode::Driven(_)) || wn.is_some() || schedule.is_some(),
+        Some("free") => false,
+        Some("driven") => true,
+        Some(other) => {
+            return Err(FieldError::new("mode", format!("must be free or driven, got {:?}", shorten(other))));
+        }
+    };
+    if !driven {
+        for (k, v) in [("wn", wn), ("schedule", schedule)] {
+            if v.is_some() {
+                return Err(FieldError::new(k, "only with mode=driven"));
+            }
+        }
+        return Ok(Mode::Free);
+    }
+    let (base_wn, base_schedule) = match &s.mode {
+        Mode::Driven(d) => (d.wn, d.schedule.clone()),
+        Mode::Free => (presets::PRESET_WN, Schedule::constant(s.initial.r)),
+    };
+    let wn = wn.map(|v| number("wn", v)).transpose()?.unwrap_or(base_wn);
+    let schedule = match schedule {
+        None => base_schedule,
+        Some(v) => {
+            let mut entries = Vec::new();
+            for (n, e) in v.split(',').enumerate() {
+                let (t, r) = e.split_once(':').ok_or_else(|| {
+                    FieldError::new(format!("schedule[{n}]"), format!("must be t:r, got {:?}", shorten(e)))
+                })?;
+                entries.push([number(&format!("schedule[{n}][0]"), t)?, number(&format!("schedule[{n}][1]"), r)?]);
+            }
+            Schedule(entries)
+        }
+    };
+    Ok(Mode::Driven(Driven { wn, schedule }))
+}
+
+fn samples(v: &str) -> Result<Option<Samples>, FieldError> {
+    Ok(match v {
+        "auto" => None,
+        "none" => Some(Samples::Times(Vec::new())),
+        _ if v.contains(':') => {
+            let parts: Vec<&str> = v.split(':').collect();
+            let [from, to, every] = parts[..] else {
+                return Err(FieldError::new("samples", format!("a grid is from:to:every, got {:?}", shorten(v))));
+            };
+            Some(Samples::Grid(Grid {
+                from: number("samples.from", from)?,
+                to: number("samples.to", to)?,
+                every: number("samples.every", every)?,
+            }))
+        }
+        _ => Some(Samples::Times(
+            v.split(',').enumerate().map(|(n, t)| number(&format!("samples[{n}]"), t)).collect::<Result<_, _>>()?,
+        )),
+    })
+}
+
+/// A scenario field's path (`params.A`, `mode.driven.schedule[1][0]`) as the link's key.
+fn link_field(mut e: FieldError) -> FieldError {
+    for prefix in ["params.", "initial.", "mode.driven."] {
+        if let Some(rest) = e.field.strip_prefix(prefix) {
+            e.field = rest.to_string();
+        }
+    }
+    e
+}
+
+fn view_ok(v: &View) -> Result<(), FieldError> {
+    let (lo, hi) = SPEED_RANGE;
+    if !(lo..=hi).contains(&v.speed) {
+        return Err(FieldError::new("speed", format!("must be in [{lo}, {hi}], got {}", v.speed)));
+    }
+    let (lo, hi) = ZOOM_RANGE;
+    if !(lo..=hi).contains(&v.zoom) {
+        return Err(FieldError::new("zoom", format!("must be in [{lo}, {hi}], got {}", v.zoom)));
+    }
+    for (k, c) in [("cx", v.center[0]), ("cy", v.center[1])] {
+        if c.abs() > CENTER_LIMIT {
+            return Err(FieldError::new(k, format!("must be in [-{CENTER_LIMIT:e}, {CENTER_LIMIT:e}], got {c}")));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_preset_round_trips_and_keeps_its_name() {
+        for p in presets::all() {
+            let link = Link { scenario: p.scenario.clone(), preset: Some(p.name.clone()), view: View::default() };
+            let q = link.to_query();
+            assert!(q.starts_with(&format!("preset={}&", p.name)), "{q}");
+            assert_eq!(Link::from_query(&q).unwrap(), link, "{q}");
+        }
+    }
+
+    #[test]
+    fn a_short_link_edits_a_preset() {
+        let l = Link::from_query("?preset=fig-4.2.1&eps=0&speed=4").unwrap();
+        let base = presets::find("fig-4.2.1").unwrap().scenario;
+        assert_eq!(l.scenario.params.eps, 0.0);
+        assert_eq!(l.scenario.params.A, base.params.A);
+        assert_eq!(l.view.speed, 4.0);
+        assert_eq!(l.preset, None, "edited");
+        let d = Link::from_query("schedule=0:1,10:0.4").unwrap();
+        assert!(
+            matches!(&d.scenario.mode, Mode::Driven(Driven { schedule, .. }) if schedule.0 == [[0.0, 1.0], [10.0, 0.4]])
+        );
+        assert_eq!(Link::from_query("").unwrap(), Link::default());
+        assert_eq!(Link::from_query("A=%32.5").unwrap().scenario.params.A, 2.5, "percent-decoded");
+    }
+
+    #[test]
+    fn errors_name_the_key_and_the_range() {
+        let field = |q: &str| Link::from_query(q).unwrap_err().field;
+        assert_eq!(field("A=-1"), "A");
+        assert_eq!(Link::from_query("A=-1").unwrap_err().to_string(), "A: must be in [1e-6, 1e6], got -1");
+        assert_eq!(field("A=abc"), "A");
+        assert_eq!(field("A=NaN"), "A");
+        assert_eq!(field("Q=1"), "Q");
+        assert_eq!(field("A=1&A=2"), "A");
+        assert_eq!(field("A"), "A");
+        assert_eq!(field("mode=walk"), "mode");
+        assert_eq!(field("mode=free&wn=3"), "wn");
+        assert_eq!(field("schedule=0:1,0:2"), "schedule[1][0]");
+        assert_eq!(field("schedule=0-1"), "schedule[0]");
+        assert_eq!(field("samples=1:2"), "samples");
+        assert_eq!(field("speed=0"), "speed");
+        assert_eq!(field("zoom=1e9"), "zoom");
+        assert_eq!(field("follow=maybe"), "follow");
+        assert_eq!(field("preset=fig-9"), "preset");
+        assert_eq!(field("A=%FF"), "link");
+        let (link, e) = Link::open("eps=-3");
+        assert_eq!(link, Link::default());
+        assert_eq!(e.unwrap().field, "eps");
+    }
+}
