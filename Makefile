@@ -59,9 +59,12 @@ web:
 	node_modules/.bin/wasm-opt -O2 --enable-reference-types --enable-multivalue --enable-mutable-globals --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext dist/chaplygin_sleigh_bg.wasm -o dist/chaplygin_sleigh_bg.wasm
 	cp index.html web/* dist/
 
-## The page in headless Chromium (needs dist/ from `make web`).
+## The page in headless Chromium (needs dist/ from `make web`); the share test
+## compares the page's CSV export with the `sleigh` command line's run.
+SLEIGH_BIN := $(or $(CARGO_TARGET_DIR),target)/debug/sleigh
 browser:
-	node --test --test-concurrency=1 tests/browser/
+	$(CARGO) build --bin sleigh
+	SLEIGH_BIN=$(abspath $(SLEIGH_BIN)) node --test --test-concurrency=1 tests/browser/
 
 ## Build and serve the page at http://127.0.0.1:$(PORT) (PORT=... for another port).
 serve: web

@@ -64,6 +64,33 @@ fn main() {
     scipy(s, &y_end, native_secs, stats.evaluations);
     wasm(native_secs, native_rhs);
     steer_plans();
+    teaching_aids();
+}
+
+/// What the app computes beside the running sleigh: the held-mass heading
+/// (predicted ahead until it settles) and the past trail (a backward run).
+fn teaching_aids() {
+    use chaplygin_sleigh::sim::held::predict_limit;
+    for name in ["fig-4.4.1", "fig-4.2.1", "fig-3.4.15"] {
+        let sc = &presets::find(name).expect("preset").scenario;
+        let mut sim = Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, TOL);
+        sim.advance_to(5.0).expect("runs");
+        let r = sim.observe().r;
+        let (secs, limit) = best_of(20, || black_box(predict_limit(&sim, r)));
+        let kind = match limit {
+            Some(chaplygin_sleigh::sim::held::Limit::Circle { .. }) => "circle",
+            Some(chaplygin_sleigh::sim::held::Limit::Line { .. }) => "line",
+            None => "none",
+        };
+        let past_tol = chaplygin_sleigh::sim::Tolerance::new(1e-9, 1e-11);
+        let (past, _) = best_of(5, || black_box(chaplygin_sleigh::sim::run::past_path(sc, past_tol, 4000)));
+        println!(
+            "{name}: held-mass heading ({kind}) {:.2} ms; past trail over [{}, 0] {:.2} ms (best of 20 / 5)",
+            secs * 1e3,
+            sc.t_start,
+            past * 1e3
+        );
+    }
 }
 
 /// One re-plan of the steering controller (every candidate predicted over its

@@ -173,3 +173,16 @@ fn steer_refuses_bad_bounds_and_goal_files_by_name() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--capture"), "{}", stderr(&o));
 }
+
+/// The app's CSV export is `sleigh run` on the scenario it saves as JSON, byte
+/// for byte natively (the page is compared in the browser test).
+#[test]
+fn the_apps_csv_export_equals_sleigh_run() {
+    let mut lab = chaplygin_sleigh::app::Lab::from_preset("fig-4.2.6");
+    lab.set_span(20.0, 60.0).unwrap();
+    let path = write_temp("exported.json", &lab.scenario.to_json_pretty());
+    let out = sleigh(&["run", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let app = lab.run_csv().unwrap();
+    assert_eq!(String::from_utf8(app).unwrap(), String::from_utf8(out.stdout).unwrap());
+}

@@ -240,14 +240,11 @@ fn what_if(app: &mut SleighApp, ui: &mut egui::Ui) {
                 ui.add(egui::DragValue::new(d).range(-4.0..=4.0).speed(0.01).prefix("by "));
             }
             Change::Nudge(which, by) => {
-                egui::ComboBox::new("what if param", "by").width(60.0).selected_text(which.name()).show_ui(
-                    ui,
-                    |ui| {
-                        for n in Nudged::ALL {
-                            ui.selectable_value(which, n, n.name());
-                        }
-                    },
-                );
+                egui::ComboBox::new("what if param", "by").width(60.0).selected_text(which.name()).show_ui(ui, |ui| {
+                    for n in Nudged::ALL {
+                        ui.selectable_value(which, n, n.name());
+                    }
+                });
                 ui.add(egui::DragValue::new(by).speed(0.01));
             }
         }

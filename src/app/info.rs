@@ -137,8 +137,11 @@ pub const SECTIONS: &[(&str, &[&str])] = &[
             "The scene shows the ellipse with its axes f1 and f2, the blade at P as a yellow arrow along e1, \
              the internal mass as a red disc (on a zigzag spring in free mode) and the centre of mass of plate \
              and mass as a green dot.",
-            "The trail is the path of the contact point P; it fades over the 'trail length'. Where a run also \
-             goes back in time (t < 0, as several of the dissertation's figures do), that past part is dashed.",
+            "The trail is the path of the contact point P; it fades over the 'trail length'. The motion backward \
+             in time from the initial conditions (t from t_start up to 0, as the dissertation's figures show it) \
+             is the dashed grey line; 'past' sets how far back it goes.",
+            "With the mass held still, a dashed green circle (or line) shows where the sleigh is heading; a \
+             'what if' twin, started from the same state with one change, runs in orange beside it.",
             "The plots show E(t) (vertical lines mark changes), p1, p2 and r against time (with r_target when \
              driven), and the p1–p2 phase plane, where a motion with the mass held runs into a point: its \
              limiting circle or line.",

@@ -129,7 +129,7 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
 
       // Click-to-go: a click in the scene sets a goal, the controller plans and
       // moves the mass's target; Escape cancels.
-      await page.mouse.click(left + 600, 160);
+      await page.mouse.click(left + 300, 160);
       await page.waitForTimeout(1500);
       const s4 = await state(page);
       assert.ok(s4.steering && s4.steering.replans > 0, `the click started steering (${JSON.stringify(s4.steering)})`);
