@@ -27,22 +27,33 @@ fn main() {
     println!("frame time (median of {FRAMES} frames, ms): simulation | UI | GPU upload | total");
     for trail_points in [1_000usize, 100_000, 1_000_000] {
         for speed in [1.0, 100.0, 1000.0] {
-            let (sim, ui, upload) = measure(trail_points, speed);
+            let (sim, ui, upload) = measure(trail_points, speed, false);
             println!(
                 "trail {trail_points:>9} points, speed {speed:>6}x: {sim:7.3} | {ui:7.3} | {upload:7.3} | {:7.3}",
                 sim + ui + upload
             );
         }
     }
+    // A "what if" twin doubles the integration and draws a second trail and sleigh.
+    for speed in [1.0, 100.0] {
+        let (sim, ui, upload) = measure(1_000, speed, true);
+        println!(
+            "with a what-if twin, trail 1000, speed {speed:>6}x: {sim:7.3} | {ui:7.3} | {upload:7.3} | {:7.3}",
+            sim + ui + upload
+        );
+    }
     bundle_size();
 }
 
-fn measure(trail_points: usize, speed: f64) -> (f64, f64, f64) {
+fn measure(trail_points: usize, speed: f64, twin: bool) -> (f64, f64, f64) {
     let mut h = Harness::builder().with_size(egui::vec2(1280.0, 800.0)).wgpu().build_eframe(|cc| SleighApp::new(cc));
     {
         let app = h.state_mut();
         app.lab.speed = speed;
         app.lab.playing = false; // the benchmark advances the simulation itself
+        if twin {
+            app.lab.start_twin(chaplygin_sleigh::app::twin::Change::FluidOff).expect("a valid twin");
+        }
         let mut trail = app.lab.trail();
         trail.min_distance = 0.0;
         for k in 0..trail_points {

@@ -625,6 +625,7 @@ impl SleighApp {
             });
             ui.separator();
             ui.label("Drag empty space to pan, the wheel or a pinch to zoom, the red mass to move it along the blade.");
+            ui.label("Drop a scenario JSON file on the window to open it; Copy link shares what is on screen.");
             ui.label(
                 "Click-to-go predicts, every quarter second, where each of a few target moves would take the \
                  sleigh over the next 40 s and starts the one that gets to the goal soonest; its predicted path \

@@ -208,8 +208,12 @@ mod tests {
     fn a_twin_starts_from_the_same_state_with_one_change() {
         let main = sim("fig-3.4.15");
         let twin = Twin::new(&main, Change::FluidOff).unwrap();
+        // The velocities go through the new momenta: equal up to rounding.
+        const SAME_STATE: f64 = 1e-12;
         let (a, b) = (main.observe(), twin.sim.observe());
-        assert_eq!((a.x, a.y, a.theta, a.r, a.omega, a.u), (b.x, b.y, b.theta, b.r, b.omega, b.u));
+        for (x, y) in [(a.x, b.x), (a.y, b.y), (a.theta, b.theta), (a.r, b.r), (a.omega, b.omega), (a.u, b.u)] {
+            assert!((x - y).abs() <= SAME_STATE, "{x} vs {y}");
+        }
         assert_eq!(twin.sim.model().params.eps, 0.0);
         let moved = Twin::new(&main, Change::MassMoved(0.5)).unwrap();
         assert_eq!(moved.sim.observe().r, a.r + 0.5);

@@ -138,7 +138,9 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       assert.ok(s4.r_target !== null, 'the mass is actuated');
       await writeFile(join(SHOTS, `${name}-steer.png`), await page.screenshot());
       await page.keyboard.press('Escape');
-      await page.waitForTimeout(300);
+      // Polled: a slow SwiftShader frame may publish the state late.
+      await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).steering === null, null, { timeout: 10_000 })
+        .catch(() => {});
       assert.equal((await state(page)).steering, null, 'Escape cancels');
       assert.deepEqual(errors, [], 'no console errors');
     } finally {
