@@ -83,6 +83,10 @@ test('links and files in the page', { timeout: 300_000 }, async () => {
     const page = await context.newPage();
     page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
     page.on('pageerror', (e) => errors.push(String(e)));
+    // File choosers are intercepted from the start (enabling it only when the
+    // button is clicked races with the page opening the chooser).
+    const choosers = [];
+    page.on('filechooser', (c) => choosers.push(c));
 
     // A link's parameters are the app's.
     let s = await open(page, `${base}?preset=fig-4.2.1&A=3&eps=0&p1=0.5&speed=4&zoom=25&follow=0&cx=1&cy=-2`);
@@ -157,8 +161,29 @@ test('links and files in the page', { timeout: 300_000 }, async () => {
     console.log(`PNG: ${img.width}x${img.height}`);
     assert.ok(img.width > 0.6 * scene && img.height > 300, `the scene's size (${img.width}x${img.height})`);
 
-    // A scenario file dropped on the canvas opens (here: fig-4.2.6's JSON from the CLI).
     const dropped = execFileSync(SLEIGH, ['show', '--preset', 'fig-4.2.6']).toString();
+    // Open… picks a file; a bad one is refused with the command line's message
+    // and the scenario stays.
+    const bad = join(OUT, 'bad.json');
+    await writeFile(bad, dropped.replace(/"A": [0-9.]+/, '"A": -1'));
+    let cliMessage = '';
+    try {
+      execFileSync(SLEIGH, ['run', bad], { stdio: 'pipe' });
+    } catch (e) {
+      cliMessage = e.stderr.toString().trim();
+    }
+    assert.match(cliMessage, /params\.A: must be in/, `the CLI refuses it (${cliMessage})`);
+    await click(page, s, 'Open');
+    for (let k = 0; k < 100 && choosers.length === 0; k++) await page.waitForTimeout(100);
+    assert.equal(choosers.length, 1, 'Open… shows the file chooser');
+    const chooser = choosers[0];
+    await chooser.setFiles(bad);
+    await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).notice !== null, null, { timeout: 20_000 });
+    s = await state(page);
+    console.log(`a bad file: the page says "${s.notice}", the CLI "${cliMessage}"`);
+    assert.ok(cliMessage.endsWith(s.notice.replace(/^bad\.json: /, '')), 'the same message as the CLI');
+    assert.equal(s.preset, 'fig-4.4.1', 'the scenario stays');
+    // A scenario file dropped on the canvas opens (here: fig-4.2.6's JSON from the CLI).
     await page.evaluate((text) => {
       const canvas = document.getElementById('sleigh_canvas');
       const dt = new DataTransfer();
@@ -170,6 +195,7 @@ test('links and files in the page', { timeout: 300_000 }, async () => {
     await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).preset === 'fig-4.2.6', null, { timeout: 20_000 });
     s = await state(page);
     assert.equal(s.file_status, 'opened mine.json');
+
     assert.deepEqual(errors, [], 'no console errors');
   } finally {
     if (browser) await browser.close();
