@@ -205,7 +205,7 @@ fn share(app: &mut SleighApp, ui: &mut egui::Ui) {
             app.notice = Some(e.to_string());
         }
     });
-    ui.label(app.file_status.as_deref().unwrap_or("Drop a scenario file on the page to open it."));
+    ui.label(app.file_status.as_deref().unwrap_or("Drop a scenario file here to open it."));
 }
 
 /// "What if": a twin sleigh from the same state with one change, in orange.
@@ -213,7 +213,7 @@ fn what_if(app: &mut SleighApp, ui: &mut egui::Ui) {
     use super::twin::{Change, Nudged};
     ui.label(egui::RichText::new("What if").strong()).on_hover_text(
         "Duplicate the running sleigh with one thing changed and run both from the same state; the twin is orange \
-         in the scene and dashed in the plots. Reset starts both again from the initial conditions.",
+         in the scene and in the plots. Reset starts both again from the initial conditions.",
     );
     let mut change = app.twin_change;
     ui.horizontal(|ui| {
@@ -339,12 +339,13 @@ fn mass_position(app: &mut SleighApp, ui: &mut egui::Ui) {
 /// sleigh, from MODEL.md's closed form, as drawn in the scene.
 fn heading_line(app: &mut SleighApp, ui: &mut egui::Ui) {
     use crate::sim::held::{Heading, heading};
+    let drawn = if app.lab.heading().is_some() { "dashed green" } else { "none found within 600 s ahead" };
     let text = match app.lab.held_r() {
         Some(r) => match heading(app.lab.sim().model(), r) {
             Heading::Circle { radius } => {
-                format!("Held at r = {r:.2}: heading for a circle of radius {:.2} (dashed green)", radius.abs())
+                format!("Held at r = {r:.2}: heading for a circle of radius {:.2} ({drawn})", radius.abs())
             }
-            Heading::Line => format!("Held at r = {r:.2}: heading for a straight line (dashed green)"),
+            Heading::Line => format!("Held at r = {r:.2}: heading for a straight line ({drawn})"),
         },
         None => "Hold the mass still (drag it) to see where the sleigh heads.".to_string(),
     };

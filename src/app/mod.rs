@@ -505,11 +505,11 @@ impl SleighApp {
         };
         let px = |d: f64| (d * self.camera.zoom) as f32;
         if self.lab.past.len() > 1 {
-            let pts: Vec<egui::Pos2> = self.lab.past.iter().map(|p| at([p[0], p[1]])).collect();
+            let pts = thin(self.lab.past.iter().map(|p| at([p[0], p[1]])));
             painter.extend(egui::Shape::dashed_line(&pts, egui::Stroke::new(1.5, PAST_COLOUR), 6.0, 5.0));
         }
         if let Some(t) = &self.lab.twin {
-            let mut pts: Vec<egui::Pos2> = t.trail.iter().map(|&p| at(p)).collect();
+            let mut pts = thin(t.trail.iter().map(|&p| at(p)));
             let o = t.sim.observe();
             pts.push(at([o.x, o.y]));
             painter.add(egui::Shape::line(pts, egui::Stroke::new(2.0, TWIN_COLOUR)));
@@ -670,6 +670,20 @@ impl SleighApp {
             self.show_figure_note = false;
         }
     }
+}
+
+/// Screen points closer than this to the last one kept are dropped from overlay
+/// lines: the picture is the same, the tessellation much cheaper when zoomed out.
+const OVERLAY_STEP_PX: f32 = 1.5;
+
+fn thin(points: impl Iterator<Item = egui::Pos2>) -> Vec<egui::Pos2> {
+    let mut out: Vec<egui::Pos2> = Vec::new();
+    for p in points {
+        if out.last().is_none_or(|l| l.distance(p) >= OVERLAY_STEP_PX) {
+            out.push(p);
+        }
+    }
+    out
 }
 
 /// The past trail (t < 0), dashed as in the dissertation's figures.

@@ -1,6 +1,6 @@
 //! The bottom panel: live E(t), p1(t), p2(t), r(t) (and r_target when driven) over
-//! the recent window, and the p1–p2 phase plane; a "what if" twin's curves
-//! dashed in its own colour.
+//! the recent window, and the p1–p2 phase plane; a "what if" twin's curves in
+//! its own colour.
 
 use eframe::egui;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -17,9 +17,8 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
         twin.map(|h| h.iter().map(|p| [p.t, f(p)]).collect::<Vec<_>>().into())
     };
     let twin_line = |name: &str, points: PlotPoints<'static>| {
-        Line::new(format!("{name} (twin)"), points)
-            .color(super::TWIN_COLOUR)
-            .style(egui_plot::LineStyle::dashed_dense())
+        // Solid: a dashed style costs a shape per dash over thousands of points.
+        Line::new(format!("{name} (twin)"), points).color(super::TWIN_COLOUR)
     };
     let height = ui.available_height();
     let width = ui.available_width();
