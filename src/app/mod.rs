@@ -528,7 +528,7 @@ impl SleighApp {
                     painter.extend(egui::Shape::dashed_line(&pts, stroke, 8.0, 6.0));
                     let c = at(center);
                     painter.circle_filled(c, 2.5, HEADING_COLOUR);
-                    let label = at([center[0], center[1] + radius.abs()]);
+                    let label = at([center[0], center[1] + radius.abs()]) - egui::vec2(0.0, 4.0);
                     painter.text(
                         label,
                         egui::Align2::CENTER_BOTTOM,
