@@ -186,3 +186,15 @@ fn the_apps_csv_export_equals_sleigh_run() {
     let app = lab.run_csv().unwrap();
     assert_eq!(String::from_utf8(app).unwrap(), String::from_utf8(out.stdout).unwrap());
 }
+
+/// `sleigh presets --explain` adds each figure's teaching text.
+#[test]
+fn presets_can_explain_themselves() {
+    let plain = String::from_utf8(sleigh(&["presets"]).stdout).unwrap();
+    let out = sleigh(&["presets", "--explain"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let n = chaplygin_sleigh::sim::presets::all().len();
+    assert_eq!(text.matches("\n    About: ").count(), n);
+    assert!(!plain.contains("About: "));
+}

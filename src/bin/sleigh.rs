@@ -40,7 +40,12 @@ enum Command {
     /// (T: median time to the goals reached; P: median CPU milliseconds per re-plan).
     Steer(SteerArgs),
     /// List the presets: one per figure of the dissertation, with its caption.
-    Presets,
+    Presets {
+        /// Also say what each figure shows and what to look for (the app's
+        /// "About this figure" text).
+        #[arg(long)]
+        explain: bool,
+    },
     /// Print a preset's scenario as JSON (a starting point for your own file).
     Show {
         /// The preset's name, e.g. fig-3.4.7 (see `sleigh presets`).
@@ -140,9 +145,12 @@ fn to_stdout(f: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), Fai
 
 fn dispatch(command: Command) -> Result<(), Failure> {
     match command {
-        Command::Presets => to_stdout(|w| {
+        Command::Presets { explain } => to_stdout(|w| {
             for p in presets::all() {
                 writeln!(w, "{}\n    {}", p.name, p.description)?;
+                if explain && let Some(text) = chaplygin_sleigh::sim::explanations::for_preset(&p.name) {
+                    writeln!(w, "    About: {text}")?;
+                }
             }
             Ok(())
         }),
