@@ -6,61 +6,14 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { createServer } from 'node:http';
-import { readFile, mkdir, writeFile } from 'node:fs/promises';
-import { extname, join, normalize } from 'node:path';
-import { tmpdir } from 'node:os';
+import { mkdir, writeFile } from 'node:fs/promises';
+import { join } from 'node:path';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
-
-const DIST = new URL('../../dist/', import.meta.url).pathname;
-const SHOTS = process.env.SLEIGH_SHOTS || join(tmpdir(), 'sleigh-shots');
-const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml', '.css': 'text/css' };
-const COMMON = ['--headless', '--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--window-size=1280,800'];
-const BACKENDS = {
-  webgpu: { args: ['--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=vulkan',
-    '--use-webgpu-adapter=swiftshader'], expect: /WebGpu/i },
-  webgl2: { args: ['--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'], expect: /Gl/i },
-};
-
-function serve() {
-  const server = createServer(async (req, res) => {
-    try {
-      const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
-      const file = join(DIST, path.endsWith('/') ? path + 'index.html' : path);
-      const body = await readFile(file);
-      res.writeHead(200, { 'content-type': TYPES[extname(file)] || 'application/octet-stream' });
-      res.end(body);
-    } catch {
-      res.writeHead(404);
-      res.end('not found');
-    }
-  });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
-}
-
-async function state(page) {
-  return JSON.parse(await page.evaluate(() => (window.sleigh ? window.sleigh.test_state() : '{}')) || '{}');
-}
+import { BACKENDS, COMMON, SHOTS, census, serve, state } from './common.mjs';
 
 function decode(buf) {
   return PNG.sync.read(buf);
-}
-
-/// Pixels of each kind in a screenshot, right of the side panel.
-function census(png, left) {
-  let blade = 0, body = 0, mass = 0;
-  for (let y = 0; y < png.height; y++) {
-    for (let x = left; x < png.width; x++) {
-      const i = (y * png.width + x) * 4;
-      const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
-      if (r > 200 && g > 160 && b < 140) blade++;
-      else if (r > 190 && g < 130 && b < 130) mass++;
-      else if (b > 80 && b > g + 25 && g > r + 10 && g < 150) body++;
-    }
-  }
-  return { blade, body, mass };
 }
 
 for (const [name, backend] of Object.entries(BACKENDS)) {

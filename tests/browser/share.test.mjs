@@ -6,45 +6,19 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { createServer } from 'node:http';
 import { readFile, mkdir, writeFile } from 'node:fs/promises';
 import { execFileSync } from 'node:child_process';
-import { extname, join, normalize } from 'node:path';
-import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
+import { BACKENDS, COMMON, SHOTS as OUT, census, serve, state } from './common.mjs';
 
-const DIST = new URL('../../dist/', import.meta.url).pathname;
-const OUT = process.env.SLEIGH_SHOTS || join(tmpdir(), 'sleigh-shots');
 const SLEIGH = process.env.SLEIGH_BIN || join(process.env.CARGO_TARGET_DIR || 'target', 'debug', 'sleigh');
-const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml', '.css': 'text/css' };
-const ARGS = ['--headless', '--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--window-size=1280,800',
-  '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'];
+const ARGS = [...COMMON, ...BACKENDS.webgl2.args];
 // Numbers from the page (wasm32, Rust's own libm) and from the native CLI (the
 // system's libm) may differ in the last bits of sin/cos/exp; the integration then
 // carries that along. Agreement is required to this relative error.
 const CSV_AGREEMENT = 1e-12;
-
-function serve() {
-  const server = createServer(async (req, res) => {
-    try {
-      const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
-      const file = join(DIST, path.endsWith('/') ? path + 'index.html' : path);
-      const body = await readFile(file);
-      res.writeHead(200, { 'content-type': TYPES[extname(file)] || 'application/octet-stream' });
-      res.end(body);
-    } catch {
-      res.writeHead(404);
-      res.end('not found');
-    }
-  });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
-}
-
-async function state(page) {
-  return JSON.parse(await page.evaluate(() => (window.sleigh ? window.sleigh.test_state() : '{}')) || '{}');
-}
 
 async function open(page, url) {
   await page.goto(url);
@@ -104,12 +78,7 @@ test('links and files in the page', { timeout: 300_000 }, async () => {
     assert.equal(s.preset, 'fig-3.4.15');
     assert.match(s.notice || '', /A: must be in \[1e-6, 1e6\], got -1/);
     console.log('malformed link notice:', s.notice);
-    const shot = PNG.sync.read(await page.screenshot());
-    let body = 0;
-    for (let i = 0; i < shot.data.length; i += 4) {
-      const [r, g, b] = [shot.data[i], shot.data[i + 1], shot.data[i + 2]];
-      if (b > 80 && b > g + 25 && g > r + 10 && g < 150) body++;
-    }
+    const { body } = census(PNG.sync.read(await page.screenshot()), 0);
     assert.ok(body > 2000, `the default sleigh is drawn (${body} body pixels)`);
 
     // Copy link: the address bar gets a link that parses back to the same values.

@@ -1,0 +1,55 @@
+// What the page tests share: a static server for dist/, Chromium's flags per
+// graphics backend, and the app's test hook.
+
+import { createServer } from 'node:http';
+import { readFile } from 'node:fs/promises';
+import { extname, join, normalize } from 'node:path';
+import { tmpdir } from 'node:os';
+
+export const DIST = new URL('../../dist/', import.meta.url).pathname;
+export const SHOTS = process.env.SLEIGH_SHOTS || join(tmpdir(), 'sleigh-shots');
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml', '.css': 'text/css' };
+export const COMMON = ['--headless', '--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--window-size=1280,800'];
+export const BACKENDS = {
+  webgpu: { args: ['--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=vulkan',
+    '--use-webgpu-adapter=swiftshader'], expect: /WebGpu/i },
+  webgl2: { args: ['--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'], expect: /Gl/i },
+};
+
+/// Serves dist/ on a free port of 127.0.0.1.
+export function serve() {
+  const server = createServer(async (req, res) => {
+    try {
+      const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
+      const file = join(DIST, path.endsWith('/') ? path + 'index.html' : path);
+      const body = await readFile(file);
+      res.writeHead(200, { 'content-type': TYPES[extname(file)] || 'application/octet-stream' });
+      res.end(body);
+    } catch {
+      res.writeHead(404);
+      res.end('not found');
+    }
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+}
+
+/// The app's state as its test hook publishes it each frame.
+export async function state(page) {
+  return JSON.parse(await page.evaluate(() => (window.sleigh ? window.sleigh.test_state() : '{}')) || '{}');
+}
+
+/// Pixels of each kind in a screenshot, right of the side panel.
+export function census(png, left) {
+  let blade = 0, body = 0, mass = 0;
+  for (let y = 0; y < png.height; y++) {
+    for (let x = left; x < png.width; x++) {
+      const i = (y * png.width + x) * 4;
+      const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+      if (r > 200 && g > 160 && b < 140) blade++;
+      else if (r > 190 && g < 130 && b < 130) mass++;
+      else if (b > 80 && b > g + 25 && g > r + 10 && g < 150) body++;
+    }
+  }
+  return { blade, body, mass };
+}
