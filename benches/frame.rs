@@ -10,10 +10,12 @@
 use std::io::Read;
 use std::time::Instant;
 
-use chaplygin_sleigh::app::{SleighApp, scene};
+use chaplygin_sleigh::app::{SleighApp, viewport};
 use chaplygin_sleigh::render::SceneRenderer;
+use chaplygin_sleigh::sim::whatif::Change;
 use eframe::egui;
 use egui_kittest::Harness;
+use glam::{DVec2, Vec2};
 use web_time::Duration;
 
 const FRAMES: usize = 120;
@@ -49,26 +51,23 @@ fn measure(trail_points: usize, speed: f64, twin: bool) -> (f64, f64, f64) {
     let mut h = Harness::builder().with_size(egui::vec2(1280.0, 800.0)).wgpu().build_eframe(|cc| SleighApp::new(cc));
     {
         let app = h.state_mut();
-        app.lab.speed = speed;
+        app.lab.set_speed(speed);
         app.lab.playing = false; // the benchmark advances the simulation itself
         if twin {
-            app.lab.start_twin(chaplygin_sleigh::app::twin::Change::FluidOff).expect("a valid twin");
+            app.lab.start_twin(Change::FluidOff).expect("a valid twin");
         }
-        let mut trail = app.lab.trail();
+        let mut trail = app.lab.main().trail();
         trail.min_distance = 0.0;
         for k in 0..trail_points {
             let a = k as f64 * 1e-3;
-            trail.push(a.cos() * (1.0 + a), a.sin() * (1.0 + a), -1.0);
+            trail.push((1.0 + a) * DVec2::from_angle(a), -1.0);
         }
     }
     h.run_steps(2);
     let upload_once = |app: &mut SleighApp| -> f64 {
-        let Some(rs) = app.render_state.clone() else { return f64::NAN };
-        let o = app.lab.observe();
-        let params = app.lab.sim().model().params;
-        let origin = app.lab.trail().origin;
-        let shapes = scene::sleigh_shapes(&params, &o, true, origin, app.camera.zoom, &scene::DARK);
-        let frame = app.scene_frame(shapes, origin, (1960.0, 1160.0), 2.0);
+        let Some(rs) = app.gpu.render_state.clone() else { return f64::NAN };
+        let frame =
+            viewport::scene_frame(&app.lab, &app.view.camera, app.view.trail_fade, Vec2::new(1960.0, 1160.0), 2.0);
         let t0 = Instant::now();
         let mut renderer = rs.renderer.write();
         if let Some(r) = renderer.callback_resources.get_mut::<SceneRenderer>() {

@@ -103,9 +103,9 @@ fn steer_plans() {
             sc.params.eps = e;
         }
         let sim = Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, TOL);
-        let ctl = Controller::new([10.0, 10.0], Config::default()).expect("valid");
+        let ctl = Controller::new(glam::DVec2::new(10.0, 10.0), Config::default()).expect("valid");
         let (secs, _) = best_of(20, || black_box(ctl.plan(&sim)));
-        let goals = steer::random_goals(8, 1, [0.0, 0.0]);
+        let goals = steer::random_goals(8, 1, glam::DVec2::ZERO);
         let t = std::time::Instant::now();
         let outcomes: Vec<_> =
             goals.iter().map(|&g| steer::steer_to(&sc, g, Config::default(), 600.0, TOL).expect("runs")).collect();

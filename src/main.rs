@@ -3,7 +3,7 @@
 //! `chaplygin-sleigh [SCENARIO.json]` opens a scenario file, `chaplygin-sleigh
 //! --link 'A=2&eps=0'` a page link's query (what "Copy link" gives natively).
 
-use chaplygin_sleigh::app::{SleighApp, share};
+use chaplygin_sleigh::app::{Action, SleighApp, share};
 
 enum Start {
     Stored,
@@ -52,10 +52,11 @@ fn main() -> eframe::Result {
             let mut app = SleighApp::restored(cc);
             match start {
                 Start::Stored => {}
-                Start::Link(q) => app.open_link(&q),
+                Start::Link(q) => app.apply(Action::OpenLink(q), &cc.egui_ctx),
                 Start::File(path) => {
                     let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read: {e}"));
-                    app.open_file(share::Opened { name: path.display().to_string(), text });
+                    let file = share::Opened { name: path.display().to_string(), text };
+                    app.apply(Action::OpenFile(file), &cc.egui_ctx);
                 }
             }
             Ok(Box::new(app))

@@ -180,7 +180,7 @@ fn steer_refuses_bad_bounds_and_goal_files_by_name() {
 fn the_apps_csv_export_equals_sleigh_run() {
     let mut lab = chaplygin_sleigh::app::Lab::from_preset("fig-4.2.6");
     lab.set_span(20.0, 60.0).unwrap();
-    let path = write_temp("exported.json", &lab.scenario.to_json_pretty());
+    let path = write_temp("exported.json", &lab.scenario().to_json_pretty());
     let out = sleigh(&["run", path.to_str().unwrap()]);
     assert!(out.status.success(), "{}", stderr(&out));
     let app = lab.run_csv().unwrap();
@@ -197,4 +197,28 @@ fn presets_can_explain_themselves() {
     let n = chaplygin_sleigh::sim::presets::all().len();
     assert_eq!(text.matches("\n    About: ").count(), n);
     assert!(!plain.contains("About: "));
+}
+
+/// `sleigh params` prints the parameter table the app, links and checks are
+/// built from; the README shows the same table.
+#[test]
+fn params_lists_the_table_and_the_readme_shows_it() {
+    let out = sleigh(&["params"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    for f in chaplygin_sleigh::sim::params::PARAMS {
+        assert!(text.contains(&format!("| `params.{}` |", f.name)), "{} missing:\n{text}", f.name);
+    }
+    assert!(text.contains("| `params.A` | in [1e-6, 1e6] |"), "{text}");
+    assert!(text.contains("| `mode.driven.wn` |"), "{text}");
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(readme.contains(&text), "README.md shows `sleigh params` as it prints it now");
+}
+
+/// The review's corrections, as the command line shows them.
+#[test]
+fn show_gives_the_corrected_windows() {
+    let out = sleigh(&["show", "--preset", "fig-3.4.13"]);
+    let json = String::from_utf8(out.stdout).unwrap();
+    assert!(json.contains("\"t_start\": -200"), "{json}");
 }

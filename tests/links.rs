@@ -2,8 +2,11 @@
 //! scenario unchanged, bit for bit; every malformed link opens the default with a
 //! message naming a key, and never panics.
 
-use chaplygin_sleigh::sim::link::{KEYS, Link, View};
+use chaplygin_sleigh::sim::link::{Link, View};
+use chaplygin_sleigh::sim::params::PARAMS;
+use chaplygin_sleigh::sim::scenario::INITIAL;
 use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
+use chaplygin_sleigh::sim::whatif::{Change, ParamId};
 use chaplygin_sleigh::sim::{Initial, Mode, Params, Scenario, Schedule};
 use proptest::prelude::*;
 
@@ -16,6 +19,11 @@ fn value(lim: f64) -> impl Strategy<Value = f64> {
         -lim..lim,
         (-12i32..6, -9.0f64..9.0).prop_map(move |(e, m)| (m * 10f64.powi(e)).clamp(-lim, lim)),
     ]
+}
+
+/// The parameters' and initial conditions' link keys, from their tables.
+fn numeric_keys() -> Vec<&'static str> {
+    PARAMS.iter().map(|f| f.name).chain(INITIAL.iter().map(|f| f.name)).collect()
 }
 
 fn positive() -> impl Strategy<Value = f64> {
@@ -94,29 +102,42 @@ fn view() -> impl Strategy<Value = View> {
         .prop_map(|(speed, cx, cy, zoom, follow)| View { speed, center: [cx, cy], zoom, follow })
 }
 
+/// No twin, or any "what if" change a link can carry.
+fn twin() -> impl Strategy<Value = Option<Change>> {
+    prop_oneof![
+        Just(None),
+        Just(Some(Change::FluidOff)),
+        value(1e6).prop_map(|d| Some(Change::MassMoved(d))),
+        (0..PARAMS.len(), value(1e6))
+            .prop_map(|(k, by)| Some(Change::Nudge(ParamId::by_name(PARAMS[k].name).unwrap(), by))),
+    ]
+}
+
 /// A valid link, then one of its characters replaced, removed or doubled.
 fn mutated() -> impl Strategy<Value = String> {
-    (scenario(), view(), any::<prop::sample::Index>(), 0u8..3, prop::char::any()).prop_map(|(s, v, at, op, c)| {
-        let mut chars: Vec<char> = Link { scenario: s, preset: None, view: v }.to_query().chars().collect();
-        let i = at.index(chars.len());
-        match op {
-            0 => chars[i] = c,
-            1 => {
-                chars.remove(i);
+    (scenario(), view(), twin(), any::<prop::sample::Index>(), 0u8..3, prop::char::any()).prop_map(
+        |(s, v, twin, at, op, c)| {
+            let mut chars: Vec<char> = Link { scenario: s, preset: None, twin, view: v }.to_query().chars().collect();
+            let i = at.index(chars.len());
+            match op {
+                0 => chars[i] = c,
+                1 => {
+                    chars.remove(i);
+                }
+                _ => chars.insert(i, chars[i]),
             }
-            _ => chars.insert(i, chars[i]),
-        }
-        chars.into_iter().collect()
-    })
+            chars.into_iter().collect()
+        },
+    )
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
 
     #[test]
-    fn every_valid_scenario_survives_a_link(s in scenario(), v in view()) {
+    fn every_valid_scenario_survives_a_link(s in scenario(), v in view(), twin in twin()) {
         prop_assume!(s.validate().is_ok());
-        let link = Link { scenario: s, preset: None, view: v };
+        let link = Link { scenario: s, preset: None, twin, view: v };
         let q = link.to_query();
         let back = Link::from_query(&q);
         prop_assert_eq!(back.as_ref(), Ok(&link), "{}", q);
@@ -148,7 +169,7 @@ proptest! {
     }
 
     #[test]
-    fn out_of_range_values_are_named_by_their_key(key in prop::sample::select(&KEYS[1..17]), v in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(2e6), Just(-2e6)]) {
+    fn out_of_range_values_are_named_by_their_key(key in prop::sample::select(numeric_keys()), v in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(2e6), Just(-2e6)]) {
         let (link, problem) = Link::open(&format!("{key}={v}"));
         let e = problem.expect("out of range");
         // M, A, B, m, k, eps reject ±2e6 and non-finite; so do the initial values.

@@ -169,7 +169,7 @@ fn held_mass_matches_the_closed_form() {
         let exact = HeldMotion::new(&model, 0.0, w0, u0);
         let s = scenario(p, initial(y0[slot::P1], y0[slot::P2], 0.0), Mode::Free, -20.0, 20.0, grid(-20.0, 20.0, 0.5));
         for x in &run(&s, TIGHT).unwrap().samples {
-            let [w, u] = exact.at(x.t);
+            let [w, u] = exact.at(x.t).to_array();
             assert!((x.obs.omega - w).abs() < CLOSED_FORM, "case {case}, t = {}: omega {} vs {w}", x.t, x.obs.omega);
             assert!((x.obs.u - u).abs() < CLOSED_FORM, "case {case}, t = {}: u {} vs {u}", x.t, x.obs.u);
         }

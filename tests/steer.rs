@@ -5,6 +5,7 @@
 
 use chaplygin_sleigh::sim::steer::{self, Config, Limits};
 use chaplygin_sleigh::sim::{Scenario, Tolerance, presets};
+use glam::DVec2;
 
 /// Slack on the rate limit: the target's ramps are exact, r' follows them
 /// through a critically damped actuator (never faster) up to integration error.
@@ -16,7 +17,7 @@ fn scenario(name: &str, edit: impl FnOnce(&mut Scenario)) -> Scenario {
     s
 }
 
-fn reach_all(s: &Scenario, goals: &[[f64; 2]], config: Config) {
+fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) {
     for &g in goals {
         let o = steer::steer_to(s, g, config, 600.0, Tolerance::default()).unwrap();
         assert!(o.reached.is_some(), "goal {g:?} missed; closest {}", o.closest);
@@ -31,8 +32,8 @@ fn reach_all(s: &Scenario, goals: &[[f64; 2]], config: Config) {
     }
 }
 
-fn seeded(s: &Scenario, n: usize) -> Vec<[f64; 2]> {
-    steer::random_goals(n, 1, [s.initial.x, s.initial.y])
+fn seeded(s: &Scenario, n: usize) -> Vec<DVec2> {
+    steer::random_goals(n, 1, DVec2::new(s.initial.x, s.initial.y))
 }
 
 #[test]
@@ -53,16 +54,17 @@ fn reaches_a_goal_with_a_rotated_blade_and_narrow_slow_bounds() {
     // Circles only (I23 != 0): the sleigh walks its circle towards the goal.
     let s = scenario("fig-4.4.1", |_| {});
     let config = Config { limits: Limits { r_min: -2.0, r_max: 2.5, rate: 0.5 }, ..Config::default() };
-    reach_all(&s, &[[1.017, -5.142]], config);
+    reach_all(&s, &[DVec2::new(1.017, -5.142)], config);
 }
 
 #[test]
 fn the_goals_are_seeded_and_at_the_promised_distances() {
-    let a = steer::random_goals(50, 7, [1.0, 2.0]);
-    assert_eq!(a, steer::random_goals(50, 7, [1.0, 2.0]));
-    assert_ne!(a, steer::random_goals(50, 8, [1.0, 2.0]));
+    let start = DVec2::new(1.0, 2.0);
+    let a = steer::random_goals(50, 7, start);
+    assert_eq!(a, steer::random_goals(50, 7, start));
+    assert_ne!(a, steer::random_goals(50, 8, start));
     for g in a {
-        let d = (g[0] - 1.0).hypot(g[1] - 2.0);
+        let d = g.distance(start);
         assert!((5.0..=30.0).contains(&d), "{d}");
     }
 }

@@ -1,11 +1,17 @@
 //! The app as a user sees it, through egui_kittest: widgets found by label through
 //! AccessKit, driven, and frames rendered with wgpu on the CPU (lavapipe).
 
-use chaplygin_sleigh::app::SleighApp;
+use chaplygin_sleigh::app::{Action, SleighApp};
 use eframe::egui;
 use eframe::egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
+
+/// Carries out an action as the app's own views would.
+fn act(h: &mut Harness<'static, SleighApp>, a: Action) {
+    let ctx = h.ctx.clone();
+    h.state_mut().apply(a, &ctx);
+}
 
 fn harness() -> Harness<'static, SleighApp> {
     harness_of_height(800.0)
@@ -66,7 +72,7 @@ fn keyboard_space_toggles_play() {
 #[test]
 fn the_scene_matches_its_snapshot() {
     let mut h = harness();
-    h.state_mut().lab.speed = 20.0;
+    h.state_mut().lab.set_speed(20.0);
     h.state_mut().lab.playing = true;
     // Fixed steps of simulated time, independent of the test machine's speed.
     for _ in 0..60 {
@@ -107,12 +113,12 @@ fn dragging_the_mass_on_the_canvas_moves_it_along_the_blade() {
         let app = h.state();
         let o = app.lab.observe();
         let g = Geometry::new(&app.lab.sim().model().params, &o);
-        let v = app.camera.to_view(g.mass);
-        let c = app.scene_rect.center();
-        let start = egui::pos2(c.x + v.0 as f32, c.y + v.1 as f32);
+        let v = app.view.camera.to_view(g.mass);
+        let c = app.ui.scene_rect.center();
+        let start = egui::pos2(c.x + v.x as f32, c.y + v.y as f32);
         // One world unit further along the blade (e1), on screen (y points down).
-        let z = app.camera.zoom as f32;
-        (start, egui::vec2(g.e1.0 as f32 * z, -g.e1.1 as f32 * z))
+        let z = app.view.camera.zoom as f32;
+        (start, egui::vec2(g.e1.x as f32 * z, -g.e1.y as f32 * z))
     };
     let r0 = h.state().lab.observe().r;
     h.drag_at(start);
@@ -132,15 +138,17 @@ fn dragging_the_mass_on_the_canvas_moves_it_along_the_blade() {
 /// Damaged stored settings fall back to defaults field by field; nothing panics.
 #[test]
 fn damaged_settings_fall_back_to_defaults() {
-    use chaplygin_sleigh::app::Settings;
-    let mut s =
-        Settings { speed: f64::NAN, trail_fade: -3.0, preset: Some("no-such-figure".into()), ..Settings::default() };
-    s.camera.zoom = f64::INFINITY;
-    let app = SleighApp::with_settings(s, false, "none".into());
-    assert_eq!(app.lab.speed, 1.0);
-    assert_eq!(app.trail_fade, 1.0);
-    assert!(app.camera.zoom.is_finite());
-    assert_eq!(app.lab.preset.as_deref(), Some(chaplygin_sleigh::sim::presets::DEFAULT_PRESET));
+    use chaplygin_sleigh::app::Prefs;
+    let mut s = Prefs::default();
+    s.lab.speed = f64::NAN;
+    s.lab.preset = Some("no-such-figure".into());
+    s.view.trail_fade = -3.0;
+    s.view.camera.zoom = f64::INFINITY;
+    let app = SleighApp::with_prefs(s);
+    assert_eq!(app.lab.speed(), 1.0);
+    assert_eq!(app.view.trail_fade, 1.0);
+    assert!(app.view.camera.zoom.is_finite());
+    assert_eq!(app.lab.preset(), Some(chaplygin_sleigh::sim::presets::DEFAULT_PRESET));
 }
 
 /// A click on the scene is a goal: the sleigh (free mode here) gets an actuator,
@@ -151,9 +159,9 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
     h.run_steps(2);
     let (pos, world) = {
         let app = h.state();
-        let c = app.scene_rect.center();
+        let c = app.ui.scene_rect.center();
         let p = c + egui::vec2(-160.0, -80.0);
-        (p, app.camera.to_world(((p.x - c.x) as f64, (p.y - c.y) as f64)))
+        (p, app.view.camera.to_world(glam::DVec2::new((p.x - c.x) as f64, (p.y - c.y) as f64)))
     };
     h.drag_at(pos);
     h.drop_at(pos);
@@ -161,14 +169,14 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
     h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
     h.run_steps(1);
     let app = h.state();
-    let ctl = app.lab.steer.as_ref().expect("the click set a goal");
-    assert!((ctl.goal[0] - world.0).abs() < 1e-6 && (ctl.goal[1] - world.1).abs() < 1e-6);
+    let ctl = app.lab.steering().controller.as_ref().expect("the click set a goal");
+    assert!(ctl.goal.distance(world) < 1e-6);
     assert!(app.lab.driven().is_some(), "the mass got an actuator");
     assert!(ctl.prediction.as_ref().is_some_and(|p| p.points.len() > 10), "a predicted path to draw");
     assert!(h.query_by_label_contains("Steering to").is_some(), "the panel says where it steers");
     h.key_press(egui::Key::Escape);
     h.run_steps(1);
-    assert!(h.state().lab.steer.is_none(), "Escape cancels");
+    assert!(h.state().lab.steering().controller.is_none(), "Escape cancels");
 }
 
 /// The challenge: a ring on the sleigh's way is reached, the time is kept and
@@ -182,12 +190,11 @@ fn a_reached_challenge_keeps_its_best_time() {
         for _ in 0..30 {
             lab.frame(0.1, web_time::Duration::from_secs(5));
         }
-        let o = lab.observe();
-        [o.x, o.y]
+        lab.observe().position()
     };
     h.get_by_label("Challenge").click();
     h.run_steps(1);
-    assert!(h.state().lab.challenge.is_some());
+    assert!(h.state().lab.steering().challenge.is_some());
     h.state_mut().lab.set_challenge(ahead);
     h.state_mut().lab.playing = true;
     for _ in 0..40 {
@@ -196,9 +203,9 @@ fn a_reached_challenge_keeps_its_best_time() {
     h.state_mut().lab.playing = false;
     h.run_steps(2);
     let app = h.state();
-    let took = app.lab.challenge.and_then(|c| c.done).expect("the ring was reached");
+    let took = app.lab.steering().challenge.and_then(|c| c.done).expect("the ring was reached");
     assert!(took > 0.0 && took <= 3.0, "{took}");
-    assert_eq!(app.lab.best_times, vec![took]);
+    assert_eq!(app.lab.steering().best_times, vec![took]);
     assert!(h.query_by_label_contains("Best times (s)").is_some());
 }
 
@@ -208,20 +215,20 @@ fn a_reached_challenge_keeps_its_best_time() {
 fn a_link_opens_its_scenario_and_a_bad_one_says_why() {
     use chaplygin_sleigh::sim::presets;
     let mut h = harness();
-    h.state_mut().open_link("preset=fig-4.2.1&A=3&eps=0&speed=4&zoom=25");
+    act(&mut h, Action::OpenLink("preset=fig-4.2.1&A=3&eps=0&speed=4&zoom=25".into()));
     h.run_steps(2);
     let app = h.state();
     assert_eq!(app.lab.sim().model().params.A, 3.0);
     assert_eq!(app.lab.sim().model().params.eps, 0.0);
-    assert_eq!((app.lab.speed, app.camera.zoom), (4.0, 25.0));
-    assert_eq!(app.lab.preset, None, "an edited preset");
+    assert_eq!((app.lab.speed(), app.view.camera.zoom), (4.0, 25.0));
+    assert_eq!(app.lab.preset(), None, "an edited preset");
     let a = h.get_by_role_and_label(Role::Slider, "A");
     assert_eq!(a.accesskit_node().numeric_value(), Some(3.0), "the slider shows the link's A");
 
-    h.state_mut().open_link("A=-1&eps=0");
+    act(&mut h, Action::OpenLink("A=-1&eps=0".into()));
     h.run_steps(2);
-    assert_eq!(h.state().lab.preset.as_deref(), Some(presets::DEFAULT_PRESET));
-    let notice = h.state().notice.clone().expect("a notice");
+    assert_eq!(h.state().lab.preset(), Some(presets::DEFAULT_PRESET));
+    let notice = h.state().ui.notice.clone().expect("a notice");
     assert!(notice.contains("A: must be in [1e-6, 1e6], got -1"), "{notice}");
     assert!(h.query_by_label_contains("This link could not be opened").is_some(), "shown");
 }
@@ -232,12 +239,12 @@ fn copy_link_makes_a_link_to_what_is_on_screen() {
     use chaplygin_sleigh::sim::link::Link;
     let mut h = harness();
     h.state_mut().lab.load_preset("fig-4.4.1");
-    h.state_mut().lab.speed = 8.0;
+    h.state_mut().lab.set_speed(8.0);
     h.run_steps(1);
     h.get_by_label("Copy link").click();
     h.run_steps(2);
     let app = h.state();
-    let query = app.link.strip_prefix('?').expect("natively the link is its query");
+    let query = app.ui.link.strip_prefix('?').expect("natively the link is its query");
     assert_eq!(Link::from_query(query).unwrap(), app.current_link());
     assert!(query.starts_with("preset=fig-4.4.1&"), "{query}");
     assert!(h.query_by_label_contains("link copied").is_some());
@@ -251,18 +258,18 @@ fn opening_a_scenario_file_validates_it() {
     use chaplygin_sleigh::sim::presets;
     let mut h = harness();
     h.run_steps(1);
-    let before = h.state().lab.scenario.clone();
+    let before = h.state().lab.scenario().clone();
     let bad = before.to_json_pretty().replacen("\"A\": ", "\"A\": -", 1);
-    h.state_mut().open_file(Opened { name: "bad.json".into(), text: Ok(bad) });
+    act(&mut h, Action::OpenFile(Opened { name: "bad.json".into(), text: Ok(bad) }));
     h.run_steps(2);
-    let notice = h.state().notice.clone().expect("a notice");
+    let notice = h.state().ui.notice.clone().expect("a notice");
     assert!(notice.starts_with("bad.json: params.A: must be in"), "{notice}");
-    assert_eq!(h.state().lab.scenario, before, "nothing changed");
+    assert_eq!(h.state().lab.scenario(), &before, "nothing changed");
     let good = presets::find("fig-4.2.6").unwrap().scenario.to_json_pretty();
-    h.state_mut().notice = None;
-    h.state_mut().open_file(Opened { name: "good.json".into(), text: Ok(good) });
+    act(&mut h, Action::DismissNotice);
+    act(&mut h, Action::OpenFile(Opened { name: "good.json".into(), text: Ok(good) }));
     h.run_steps(2);
-    assert_eq!(h.state().lab.preset.as_deref(), Some("fig-4.2.6"), "recognised as the preset it is");
+    assert_eq!(h.state().lab.preset(), Some("fig-4.2.6"), "recognised as the preset it is");
     assert!(h.query_by_label_contains("opened good.json").is_some());
 }
 
@@ -274,7 +281,7 @@ fn the_what_if_twin_runs_beside_the_sleigh() {
     h.run_steps(1);
     h.get_by_label("Start twin").click();
     h.run_steps(1);
-    assert!(h.state().lab.twin.is_some(), "started");
+    assert!(h.state().lab.twin().is_some(), "started");
     h.state_mut().lab.playing = true;
     for _ in 0..50 {
         h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
@@ -282,16 +289,16 @@ fn the_what_if_twin_runs_beside_the_sleigh() {
     h.state_mut().lab.playing = false;
     h.run_steps(2);
     let app = h.state();
-    let twin = app.lab.twin.as_ref().unwrap();
-    assert_eq!(twin.sim.t(), app.lab.t(), "in lockstep");
-    assert_eq!(twin.sim.model().params.eps, 0.0);
-    let (a, b) = (app.lab.observe(), twin.sim.observe());
+    let twin = &app.lab.twin().unwrap().run;
+    assert_eq!(twin.sim().t(), app.lab.t(), "in lockstep");
+    assert_eq!(twin.sim().model().params.eps, 0.0);
+    let (a, b) = (app.lab.observe(), twin.observe());
     assert!((a.x - b.x).hypot(a.y - b.y) > 0.01, "the fluid makes a difference");
-    assert!(twin.history.len() > 100 && twin.trail.len() > 5, "plotted and drawn");
+    assert!(twin.history.len() > 100 && twin.trail().len() > 5, "plotted and drawn");
     assert!(h.query_by_label_contains("Twin (fluid off)").is_some());
     h.get_by_label("Stop twin").click();
     h.run_steps(1);
-    assert!(h.state().lab.twin.is_none());
+    assert!(h.state().lab.twin().is_none());
 }
 
 /// Holding the mass shows the circle the sleigh heads for; moving the mass moves it.
@@ -307,7 +314,7 @@ fn holding_the_mass_shows_where_the_sleigh_heads() {
     h.state_mut().lab.playing = false;
     h.run_steps(2);
     assert!(h.query_by_label_contains("heading for a circle").is_some(), "the panel says so");
-    let Some(Limit::Circle { center: c0, .. }) = h.state_mut().lab.heading() else { panic!("a circle") };
+    let Some(Limit::Circle { center: c0, .. }) = h.state().lab.hints().heading() else { panic!("a circle") };
     let r = h.state().lab.held_r().unwrap();
     h.get_by_role_and_label(Role::Slider, "r (target)").set_value_accesskit(r + 1.0);
     h.run_steps(1);
@@ -317,8 +324,8 @@ fn holding_the_mass_shows_where_the_sleigh_heads() {
     }
     h.state_mut().lab.playing = false;
     h.run_steps(2);
-    let Some(Limit::Circle { center: c1, .. }) = h.state_mut().lab.heading() else { panic!("a circle") };
-    assert!((c0[0] - c1[0]).hypot(c0[1] - c1[1]) > 0.05, "moving the mass moved the circle: {c0:?} -> {c1:?}");
+    let Some(Limit::Circle { center: c1, .. }) = h.state().lab.hints().heading() else { panic!("a circle") };
+    assert!(c0.distance(c1) > 0.05, "moving the mass moved the circle: {c0:?} -> {c1:?}");
 }
 
 /// The info panel (I) explains the model; the preset's note explains the figure.
@@ -333,7 +340,7 @@ fn the_model_and_the_figure_are_explained() {
     assert!(h.query_by_label_contains(&note[..40]).is_none(), "and can be hidden");
     h.key_press(egui::Key::I);
     h.run_steps(2);
-    assert!(h.state().show_info);
+    assert!(h.state().ui.show_info);
     assert!(h.query_by_label_contains("knife-edge blade").is_some(), "the model is explained");
 }
 
@@ -344,13 +351,31 @@ fn the_past_trail_follows_the_time_span() {
     let mut h = harness();
     h.run_steps(1);
     let app = h.state();
-    assert!(app.lab.scenario.t_start < 0.0);
-    let past = &app.lab.past;
+    assert!(app.lab.scenario().t_start < 0.0);
+    let past = app.lab.hints().past();
     assert!(past.len() > 100);
-    let o0 = app.lab.observe();
-    assert_eq!((past[0][0], past[0][1]), (o0.x, o0.y), "it starts at the initial pose");
-    assert_eq!(past.last().unwrap()[2], app.lab.scenario.t_start);
-    h.state_mut().lab.set_span(0.0, 100.0).unwrap();
-    h.state_mut().lab.refresh_past(true);
-    assert!(h.state().lab.past.is_empty());
+    assert_eq!(past[0].p, app.lab.observe().position(), "it starts at the initial pose");
+    assert_eq!(past.last().unwrap().t, app.lab.scenario().t_start);
+    act(&mut h, Action::SetSpan { past: 0.0, t_end: 100.0 });
+    h.run_steps(2);
+    assert!(h.state().lab.hints().past().is_empty());
+}
+
+/// fig-4.2.4 opens with both of its futures: the sleigh keeps r = 1, the orange
+/// twin moves the mass to 2; the r (target) slider reaches fig-4.4.3's −3√2.
+#[test]
+fn two_future_presets_open_with_their_twin_and_the_r_slider_reaches_every_preset() {
+    let mut h = harness_of_height(1400.0);
+    act(&mut h, Action::LoadPreset("fig-4.2.4".into()));
+    h.run_steps(2);
+    let twin = h.state().lab.twin().expect("the other future");
+    assert_eq!(twin.run.sim().r_target(), Some(2.0));
+    assert!(h.query_by_label_contains("Twin (mass moved by +1)").is_some());
+    act(&mut h, Action::LoadPreset("fig-4.4.3".into()));
+    h.run_steps(2);
+    let target = -3.0 * std::f64::consts::SQRT_2;
+    h.get_by_role_and_label(Role::Slider, "r (target)").set_value_accesskit(target);
+    h.run_steps(1);
+    let got = h.state().lab.sim().r_target().unwrap();
+    assert!((got - target).abs() < 1e-9, "the slider is not clamped short of {target}: {got}");
 }

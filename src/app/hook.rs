@@ -1,7 +1,9 @@
 //! A small window into the app for the browser tests: eframe builds no
 //! accessibility tree on the web, so the page cannot find widgets in the DOM.
-//! Each frame the app publishes its state and its sliders' rectangles (CSS
-//! pixels) as JSON, which the page reads through `test_state()`.
+//! The panel reports where its tracked controls are ([`track`]); each frame the
+//! app publishes its state and those rectangles (CSS pixels) as JSON, which the
+//! page reads through `test_state()`. This test-only state lives here, not in
+//! the app.
 
 use std::cell::RefCell;
 
@@ -9,65 +11,87 @@ use eframe::egui;
 
 use super::SleighApp;
 
+#[derive(Default)]
+struct Probe {
+    rects: Vec<(&'static str, egui::Rect)>,
+    frames: u64,
+    json: String,
+}
+
 thread_local! {
-    static STATE: RefCell<String> = const { RefCell::new(String::new()) };
+    static PROBE: RefCell<Probe> = RefCell::new(Probe::default());
+}
+
+/// Remembers where a control is this frame.
+pub fn track(name: &'static str, rect: egui::Rect) {
+    PROBE.with(|p| p.borrow_mut().rects.push((name, rect)));
+}
+
+/// A new frame: the panel reports its controls again.
+pub fn begin_frame() {
+    PROBE.with(|p| p.borrow_mut().rects.clear());
 }
 
 pub fn publish(app: &SleighApp, ctx: &egui::Context) {
-    let p = app.lab.sim().model().params;
-    let o = app.lab.observe();
+    let lab = &app.lab;
+    let p = lab.sim().model().params;
+    let o = lab.observe();
     let ppp = ctx.pixels_per_point();
-    let rects: serde_json::Map<String, serde_json::Value> = app
-        .widget_rects
-        .iter()
-        .map(|(name, r)| {
-            let v = serde_json::json!([r.min.x, r.min.y, r.max.x, r.max.y]);
-            (name.to_string(), v)
-        })
-        .collect();
+    let (rects, frames) = PROBE.with(|probe| {
+        let mut probe = probe.borrow_mut();
+        probe.frames += 1;
+        let rects: serde_json::Map<String, serde_json::Value> = probe
+            .rects
+            .iter()
+            .map(|(name, r)| (name.to_string(), serde_json::json!([r.min.x, r.min.y, r.max.x, r.max.y])))
+            .collect();
+        (rects, probe.frames)
+    });
+    let s = lab.scenario();
+    let camera = &app.view.camera;
     let json = serde_json::json!({
-        "frames": app.frames,
-        "t": app.lab.t(),
-        "playing": app.lab.playing,
+        "frames": frames,
+        "t": lab.t(),
+        "playing": lab.playing,
         "params": p,
         "x": o.x, "y": o.y, "theta": o.theta, "r": o.r,
         "energy": o.energy,
-        "trail_len": app.lab.trail().len(),
-        "backend": app.backend,
-        "preset": app.lab.preset,
+        "trail_len": lab.main().trail().len(),
+        "backend": app.gpu.backend(),
+        "preset": lab.preset(),
         "pixels_per_point": ppp,
         "rects": rects,
-        "notice": app.notice,
-        "steering": app.lab.steer.as_ref().map(|c| serde_json::json!({
-            "goal": c.goal,
+        "notice": app.ui.notice,
+        "steering": lab.steering().controller.as_ref().map(|c| serde_json::json!({
+            "goal": c.goal.to_array(),
             "reached": matches!(c.status, crate::sim::steer::Status::Reached { .. }),
             "replans": c.plan_ms.len(),
             "plan_ms_median": crate::sim::steer::median(&c.plan_ms),
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
         })),
-        "r_target": app.lab.sim().r_target(),
-        "initial": app.lab.scenario.initial,
-        "mode": app.lab.scenario.mode,
-        "t_start": app.lab.scenario.t_start,
-        "t_end": app.lab.scenario.t_end,
-        "speed": app.lab.speed,
-        "camera": { "center": app.camera.center, "zoom": app.camera.zoom, "follow": app.camera.follow },
+        "r_target": lab.sim().r_target(),
+        "initial": s.initial,
+        "mode": s.mode,
+        "t_start": s.t_start,
+        "t_end": s.t_end,
+        "speed": lab.speed(),
+        "camera": { "center": camera.center.to_array(), "zoom": camera.zoom, "follow": camera.follow },
         "link": app.current_link().to_query(),
-        "copied_link": app.link,
-        "file_status": app.file_status,
-        "past_points": app.lab.past.len(),
-        "twin": app.lab.twin.as_ref().map(|t| {
-            let o = t.sim.observe();
-            serde_json::json!({ "change": t.change.describe(), "t": t.sim.t(), "x": o.x, "y": o.y, "eps": t.sim.model().params.eps, "history": t.history.len() })
+        "copied_link": app.ui.link,
+        "file_status": app.ui.file_status,
+        "past_points": lab.hints().past().len(),
+        "twin": lab.twin().map(|t| {
+            let o = t.run.observe();
+            serde_json::json!({ "change": t.change.describe(), "t": t.run.sim().t(), "x": o.x, "y": o.y, "eps": t.run.sim().model().params.eps, "history": t.run.history.len() })
         }),
-        "held_r": app.lab.held_r(),
-        "figure_note": app.show_figure_note && app.lab.preset.as_deref().and_then(crate::sim::explanations::for_preset).is_some(),
-        "info_open": app.show_info,
+        "held_r": lab.held_r(),
+        "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::explanations::for_preset).is_some(),
+        "info_open": app.ui.show_info,
     });
-    STATE.with(|s| *s.borrow_mut() = json.to_string());
+    PROBE.with(|probe| probe.borrow_mut().json = json.to_string());
 }
 
 /// The last published state (JSON).
 pub fn state() -> String {
-    STATE.with(|s| s.borrow().clone())
+    PROBE.with(|p| p.borrow().json.clone())
 }

@@ -1,64 +1,72 @@
 //! The bottom panel: live E(t), p1(t), p2(t), r(t) (and r_target when driven) over
 //! the recent window, and the p1–p2 phase plane; a "what if" twin's curves in
-//! its own colour.
+//! its own colour. It reads the lab only.
+
+use std::collections::VecDeque;
 
 use eframe::egui;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 
 use super::Lab;
+use super::overlays::TWIN_COLOUR;
+use super::run::HistoryPoint;
+
+type Pick = fn(&HistoryPoint) -> f64;
+
+/// One quantity against time.
+fn series(h: &VecDeque<HistoryPoint>, f: Pick) -> PlotPoints<'static> {
+    h.iter().map(|p| [p.t, f(p)]).collect::<Vec<_>>().into()
+}
+
+/// The p1–p2 phase curve.
+fn phase(h: &VecDeque<HistoryPoint>) -> PlotPoints<'static> {
+    h.iter().map(|p| [p.p1, p.p2]).collect::<Vec<_>>().into()
+}
+
+fn twin_line(name: &str, points: PlotPoints<'static>) -> Line<'static> {
+    // Solid: a dashed style costs a shape per dash over thousands of points.
+    Line::new(format!("{name} (twin)"), points).color(TWIN_COLOUR)
+}
 
 pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
-    let h = &lab.history;
-    let series = |f: &dyn Fn(&super::lab::HistoryPoint) -> f64| -> PlotPoints<'static> {
-        h.iter().map(|p| [p.t, f(p)]).collect::<Vec<_>>().into()
-    };
-    let twin = lab.twin.as_ref().map(|t| &t.history);
-    let twin_series = |f: &dyn Fn(&super::twin::TwinPoint) -> f64| -> Option<PlotPoints<'static>> {
-        twin.map(|h| h.iter().map(|p| [p.t, f(p)]).collect::<Vec<_>>().into())
-    };
-    let twin_line = |name: &str, points: PlotPoints<'static>| {
-        // Solid: a dashed style costs a shape per dash over thousands of points.
-        Line::new(format!("{name} (twin)"), points).color(super::TWIN_COLOUR)
-    };
+    let h = &lab.main().history;
+    let twin = lab.twin().map(|t| &t.run.history);
     let height = ui.available_height();
     let width = ui.available_width();
     ui.horizontal(|ui| {
         Plot::new("energy").legend(Legend::default()).width(width * 0.3).height(height).show(ui, |plot| {
-            plot.line(Line::new("E", series(&|p| p.energy)));
-            if let Some(pts) = twin_series(&|p| p.energy) {
-                plot.line(twin_line("E", pts));
+            plot.line(Line::new("E", series(h, |p| p.energy)));
+            if let Some(th) = twin {
+                plot.line(twin_line("E", series(th, |p| p.energy)));
             }
-            for &t in &lab.change_marks {
+            for &t in lab.change_marks() {
                 plot.vline(VLine::new("change", t));
             }
         });
         Plot::new("momenta").legend(Legend::default()).width(width * 0.38).height(height).show(ui, |plot| {
-            plot.line(Line::new("p1", series(&|p| p.p1)));
-            plot.line(Line::new("p2", series(&|p| p.p2)));
-            plot.line(Line::new("r", series(&|p| p.r)));
-            type Pick = fn(&super::twin::TwinPoint) -> f64;
             let picks: [(&str, Pick); 3] = [("p1", |p| p.p1), ("p2", |p| p.p2), ("r", |p| p.r)];
             for (name, f) in picks {
-                if let Some(pts) = twin_series(&f) {
-                    plot.line(twin_line(name, pts));
+                plot.line(Line::new(name, series(h, f)));
+            }
+            if let Some(th) = twin {
+                for (name, f) in picks {
+                    plot.line(twin_line(name, series(th, f)));
                 }
             }
             if h.iter().any(|p| p.r_target.is_some()) {
-                plot.line(Line::new("r_target", series(&|p| p.r_target.unwrap_or(f64::NAN))));
+                plot.line(Line::new("r_target", series(h, |p| p.r_target.unwrap_or(f64::NAN))));
             }
             if let Some(steps) = schedule_steps(lab) {
                 plot.line(Line::new("schedule", PlotPoints::from(steps)).style(egui_plot::LineStyle::dashed_loose()));
-                for &t in &lab.switch_marks {
-                    plot.vline(VLine::new("switch", t[2]));
+                for m in lab.hints().switch_marks() {
+                    plot.vline(VLine::new("switch", m.t));
                 }
             }
         });
         Plot::new("phase").legend(Legend::default()).data_aspect(1.0).height(height).show(ui, |plot| {
-            let pts: Vec<[f64; 2]> = h.iter().map(|p| [p.p1, p.p2]).collect();
-            plot.line(Line::new("p1–p2", PlotPoints::from(pts)));
-            if let Some(h) = twin {
-                let pts: Vec<[f64; 2]> = h.iter().map(|p| [p.p1, p.p2]).collect();
-                plot.line(twin_line("p1–p2", PlotPoints::from(pts)));
+            plot.line(Line::new("p1–p2", phase(h)));
+            if let Some(th) = twin {
+                plot.line(twin_line("p1–p2", phase(th)));
             }
         });
     });
@@ -68,15 +76,16 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
 /// it ahead, so the next switch shows before it comes.
 fn schedule_steps(lab: &Lab) -> Option<Vec<[f64; 2]>> {
     let d = lab.driven()?;
-    if lab.steer.is_some() {
+    if lab.steering().controller.is_some() {
         return None; // click-to-go has taken over from the schedule
     }
     let e = &d.schedule.0;
     if e.len() < 2 {
         return None;
     }
-    let start = lab.history.front().map_or(0.0, |p| p.t);
-    let end = lab.t() + 0.25 * lab.history_span;
+    let h = &lab.main().history;
+    let start = h.front().map_or(0.0, |p| p.t);
+    let end = lab.t() + 0.25 * super::lab::HISTORY_SPAN;
     let mut pts = vec![[start, d.schedule.target_at(start)]];
     for w in e.windows(2).filter(|w| w[1][0] > start && w[1][0] < end) {
         pts.push([w[1][0], w[0][1]]);

@@ -1,6 +1,7 @@
 //! From the sleigh's state to what the GPU draws: the camera, the body, the blade,
 //! the mass, the spring, the centre of mass and the grid spacing.
 
+use glam::{DVec2, Vec2};
 use serde::{Deserialize, Serialize};
 
 use crate::render::{CameraUniform, SceneFrame, ShapeInstance};
@@ -11,7 +12,7 @@ use crate::sim::{Observables, Params};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Camera {
-    pub center: (f64, f64),
+    pub center: DVec2,
     /// Points (logical pixels) per world unit.
     pub zoom: f64,
     pub follow: bool,
@@ -19,11 +20,14 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Self {
-        Self { center: (0.0, 0.0), zoom: 40.0, follow: true }
+        Self { center: DVec2::ZERO, zoom: 40.0, follow: true }
     }
 }
 
-pub const ZOOM_RANGE: (f64, f64) = (0.05, 5000.0);
+pub use crate::sim::link::ZOOM_RANGE;
+
+/// Screen y points down, the world's y up.
+const FLIP_Y: DVec2 = DVec2::new(1.0, -1.0);
 
 impl Camera {
     pub fn zoom_by(&mut self, factor: f64) {
@@ -32,30 +36,28 @@ impl Camera {
         }
     }
 
-    /// Pans by a drag of (dx, dy) points; the view stops following.
-    pub fn pan(&mut self, dx: f64, dy: f64) {
-        self.center.0 -= dx / self.zoom;
-        self.center.1 += dy / self.zoom;
+    /// Pans by a drag of `d` points; the view stops following.
+    pub fn pan(&mut self, d: DVec2) {
+        self.center -= FLIP_Y * d / self.zoom;
         self.follow = false;
     }
 
-    /// Frames a world box `[min x, min y, max x, max y]` in a view of `size` points.
-    pub fn fit(&mut self, b: [f64; 4], size: (f64, f64), margin: f64) {
-        let w = (b[2] - b[0]).max(1e-3) + 2.0 * margin;
-        let h = (b[3] - b[1]).max(1e-3) + 2.0 * margin;
-        self.center = (0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3]));
-        self.zoom = (size.0 / w).min(size.1 / h).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
+    /// Frames the world box from `min` to `max` in a view of `size` points.
+    pub fn fit(&mut self, (min, max): (DVec2, DVec2), size: DVec2, margin: f64) {
+        let extent = (max - min).max(DVec2::splat(1e-3)) + 2.0 * margin;
+        self.center = 0.5 * (min + max);
+        self.zoom = (size / extent).min_element().clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
         self.follow = false;
     }
 
     /// World point under a position given in points from the view's centre.
-    pub fn to_world(&self, from_center: (f64, f64)) -> (f64, f64) {
-        (self.center.0 + from_center.0 / self.zoom, self.center.1 - from_center.1 / self.zoom)
+    pub fn to_world(&self, from_center: DVec2) -> DVec2 {
+        self.center + FLIP_Y * from_center / self.zoom
     }
 
     /// Position in points from the view's centre of a world point.
-    pub fn to_view(&self, w: (f64, f64)) -> (f64, f64) {
-        ((w.0 - self.center.0) * self.zoom, -(w.1 - self.center.1) * self.zoom)
+    pub fn to_view(&self, w: DVec2) -> DVec2 {
+        FLIP_Y * (w - self.center) * self.zoom
     }
 }
 
@@ -108,28 +110,31 @@ pub const TWIN: Palette = Palette {
 /// World-space geometry of the sleigh at one state (f64, for hit tests too).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geometry {
-    pub p: (f64, f64),
-    pub e1: (f64, f64),
-    pub centre: (f64, f64),
+    pub p: DVec2,
+    pub e1: DVec2,
+    pub centre: DVec2,
     /// Angle of the body axis f1.
     pub body_angle: f64,
-    pub mass: (f64, f64),
+    pub mass: DVec2,
     /// Centre of mass of plate and internal mass.
-    pub com: (f64, f64),
+    pub com: DVec2,
 }
 
 impl Geometry {
+    /// MODEL.md's geometry: C = P + a f1 + b f2, the mass at P + r e1.
     pub fn new(params: &Params, o: &Observables) -> Self {
         let phi = o.theta - params.alpha;
-        let (f1, f2) = ((phi.cos(), phi.sin()), (-phi.sin(), phi.cos()));
-        let e1 = (o.theta.cos(), o.theta.sin());
-        let p = (o.x, o.y);
-        let centre = (p.0 + params.a * f1.0 + params.b * f2.0, p.1 + params.a * f1.1 + params.b * f2.1);
-        let mass = (p.0 + o.r * e1.0, p.1 + o.r * e1.1);
-        let total = params.M + params.m;
-        let com =
-            ((params.M * centre.0 + params.m * mass.0) / total, (params.M * centre.1 + params.m * mass.1) / total);
+        let f1 = DVec2::from_angle(phi);
+        let (p, e1) = (o.position(), o.heading());
+        let centre = p + params.a * f1 + params.b * f1.perp();
+        let mass = p + o.r * e1;
+        let com = (params.M * centre + params.m * mass) / (params.M + params.m);
         Self { p, e1, centre, body_angle: phi, mass, com }
+    }
+
+    /// Where the mass would be at `w` projected on the blade line: its r.
+    pub fn r_at(&self, w: DVec2) -> f64 {
+        (w - self.p).dot(self.e1)
     }
 }
 
@@ -138,36 +143,29 @@ pub fn sleigh_shapes(
     params: &Params,
     o: &Observables,
     free: bool,
-    origin: (f64, f64),
+    origin: DVec2,
     zoom: f64,
     pal: &Palette,
 ) -> Vec<ShapeInstance> {
     let g = Geometry::new(params, o);
-    let rel = |w: (f64, f64)| [(w.0 - origin.0) as f32, (w.1 - origin.1) as f32];
-    let along = |from: (f64, f64), dir: (f64, f64), s: f64| (from.0 + dir.0 * s, from.1 + dir.1 * s);
-    let (ca, sa) = (g.body_angle.cos(), g.body_angle.sin());
-    let f1 = (ca, sa);
-    let f2 = (-sa, ca);
+    let rel = |w: DVec2| (w - origin).as_vec2();
+    let axes = Vec2::new(params.A as f32, params.B as f32);
+    let f1 = DVec2::from_angle(g.body_angle);
+    let f2 = f1.perp();
     let mut v = vec![
-        ShapeInstance::ellipse(rel(g.centre), [params.A as f32, params.B as f32], g.body_angle as f32, pal.body),
-        ShapeInstance::outline(
-            rel(g.centre),
-            [params.A as f32, params.B as f32],
-            g.body_angle as f32,
-            2.0,
-            pal.outline,
-        ),
-        ShapeInstance::capsule(rel(along(g.centre, f1, -params.A)), rel(along(g.centre, f1, params.A)), 1.0, pal.axes),
-        ShapeInstance::capsule(rel(along(g.centre, f2, -params.B)), rel(along(g.centre, f2, params.B)), 1.0, pal.axes),
+        ShapeInstance::ellipse(rel(g.centre), axes, g.body_angle as f32, pal.body),
+        ShapeInstance::outline(rel(g.centre), axes, g.body_angle as f32, 2.0, pal.outline),
+        ShapeInstance::capsule(rel(g.centre - params.A * f1), rel(g.centre + params.A * f1), 1.0, pal.axes),
+        ShapeInstance::capsule(rel(g.centre - params.B * f2), rel(g.centre + params.B * f2), 1.0, pal.axes),
     ];
     // The blade: a thick segment along e1 at P with an arrow head pointing forward.
     let half = 0.3 * params.A.min(params.B).max(0.05);
-    let tip = along(g.p, g.e1, half);
-    v.push(ShapeInstance::capsule(rel(along(g.p, g.e1, -half)), rel(tip), 5.0, pal.blade));
-    let n = (-g.e1.1, g.e1.0);
+    let tip = g.p + half * g.e1;
+    v.push(ShapeInstance::capsule(rel(g.p - half * g.e1), rel(tip), 5.0, pal.blade));
+    let n = g.e1.perp();
     let head = 0.4 * half;
     for side in [-1.0, 1.0] {
-        let back = (tip.0 - g.e1.0 * head + n.0 * head * 0.6 * side, tip.1 - g.e1.1 * head + n.1 * head * 0.6 * side);
+        let back = tip - head * g.e1 + 0.6 * head * side * n;
         v.push(ShapeInstance::capsule(rel(tip), rel(back), 3.0, pal.blade));
     }
     if params.m > 0.0 {
@@ -185,17 +183,17 @@ pub fn sleigh_shapes(
                 } else {
                     amp
                 };
-                let q = (g.p.0 + g.e1.0 * s + n.0 * off, g.p.1 + g.e1.1 * s + n.1 * off);
+                let q = g.p + s * g.e1 + off * n;
                 v.push(ShapeInstance::capsule(rel(prev), rel(q), 1.5, pal.spring));
                 prev = q;
             }
         }
         // Disk area grows with m; never smaller than a few pixels.
         let radius = (0.12 * params.m.sqrt() * params.A.min(params.B).max(0.1)).max(4.0 / zoom) as f32;
-        v.push(ShapeInstance::ellipse(rel(g.mass), [radius, radius], 0.0, pal.mass));
+        v.push(ShapeInstance::ellipse(rel(g.mass), Vec2::splat(radius), 0.0, pal.mass));
     }
     let c = (3.0 / zoom) as f32;
-    v.push(ShapeInstance::ellipse(rel(g.com), [c, c], 0.0, pal.com));
+    v.push(ShapeInstance::ellipse(rel(g.com), Vec2::splat(c), 0.0, pal.com));
     v
 }
 
@@ -203,25 +201,25 @@ pub fn sleigh_shapes(
 #[allow(clippy::too_many_arguments)]
 pub fn frame(
     camera: &Camera,
-    origin: (f64, f64),
-    size_px: (f32, f32),
+    origin: DVec2,
+    size_px: Vec2,
     pixels_per_point: f32,
     t_now: f64,
     fade: f64,
     shapes: Vec<ShapeInstance>,
-    trail: crate::render::trail::SharedTrail,
+    trail: crate::app::trail::SharedTrail,
 ) -> SceneFrame {
     let scale = camera.zoom * pixels_per_point as f64;
     SceneFrame {
         camera: CameraUniform {
-            center: [(camera.center.0 - origin.0) as f32, (camera.center.1 - origin.1) as f32],
+            center: (camera.center - origin).as_vec2(),
             scale: scale as f32,
             t_now: t_now as f32,
-            viewport: [size_px.0, size_px.1],
+            viewport: size_px,
             fade: fade as f32,
             grid: grid_spacing(camera.zoom, 24.0) as f32,
         },
-        background: vec![ShapeInstance::grid([origin.0 as f32, origin.1 as f32], DARK.grid)],
+        background: vec![ShapeInstance::grid(origin.as_vec2(), DARK.grid)],
         shapes,
         trail_color: DARK.trail,
         trail_width_px: 2.5 * pixels_per_point,
@@ -245,14 +243,15 @@ mod tests {
 
     #[test]
     fn camera_round_trips_and_fits() {
-        let mut c = Camera { center: (3.0, -2.0), zoom: 25.0, follow: true };
-        let w = c.to_world((50.0, -10.0));
+        let mut c = Camera { center: DVec2::new(3.0, -2.0), zoom: 25.0, follow: true };
+        let w = c.to_world(DVec2::new(50.0, -10.0));
+        assert!(w.x > 3.0 && w.y > -2.0, "right and up of the centre: {w}");
         let v = c.to_view(w);
-        assert!((v.0 - 50.0).abs() < 1e-9 && (v.1 + 10.0).abs() < 1e-9);
-        c.pan(10.0, 0.0);
+        assert!((v - DVec2::new(50.0, -10.0)).length() < 1e-9);
+        c.pan(DVec2::new(10.0, 0.0));
         assert!(!c.follow);
-        c.fit([0.0, 0.0, 10.0, 5.0], (200.0, 200.0), 0.0);
-        assert_eq!(c.center, (5.0, 2.5));
+        c.fit((DVec2::ZERO, DVec2::new(10.0, 5.0)), DVec2::splat(200.0), 0.0);
+        assert_eq!(c.center, DVec2::new(5.0, 2.5));
         assert_eq!(c.zoom, 20.0);
     }
 }

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use chaplygin_sleigh::sim::{Scenario, Tolerance, csv, presets, run};
 use clap::{Args, Parser, Subcommand};
+use glam::DVec2;
 
 #[derive(Parser)]
 #[command(
@@ -46,6 +47,10 @@ enum Command {
         #[arg(long)]
         explain: bool,
     },
+    /// List the scenario's numbers: each parameter and initial condition with its
+    /// allowed range, the app's slider range, its unit and what it means (the
+    /// table the app's sliders, links and checks are built from), as Markdown.
+    Params,
     /// Print a preset's scenario as JSON (a starting point for your own file).
     Show {
         /// The preset's name, e.g. fig-3.4.7 (see `sleigh presets`).
@@ -154,6 +159,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
             }
             Ok(())
         }),
+        Command::Params => to_stdout(|w| write!(w, "{}", chaplygin_sleigh::sim::scenario::fields_markdown())),
         Command::Show { preset } => {
             let p = presets::find(&preset).ok_or_else(|| unknown_preset(&preset))?;
             to_stdout(|w| writeln!(w, "{}", p.scenario.to_json_pretty()))
@@ -175,7 +181,7 @@ fn load_scenario(file: &Option<PathBuf>, preset: &Option<String>, default_preset
     }
 }
 
-fn read_goals(path: &PathBuf) -> Result<Vec<[f64; 2]>, Failure> {
+fn read_goals(path: &PathBuf) -> Result<Vec<DVec2>, Failure> {
     let text =
         std::fs::read_to_string(path).map_err(|e| bad(format!("--goals {}: cannot read: {e}", path.display())))?;
     let goals: Vec<[f64; 2]> = serde_json::from_str(&text)
@@ -188,7 +194,7 @@ fn read_goals(path: &PathBuf) -> Result<Vec<[f64; 2]>, Failure> {
             return Err(bad(format!("--goals {}: goal [{i}] must be two numbers in [-1e6, 1e6]", path.display())));
         }
     }
-    Ok(goals)
+    Ok(goals.into_iter().map(DVec2::from).collect())
 }
 
 fn steer_command(args: SteerArgs) -> Result<(), Failure> {
@@ -211,7 +217,7 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
         ..Config::default()
     };
     config.validate().map_err(|e| bad(format!("--{}: {}", e.field.replace('_', "-"), e.message)))?;
-    let start = [scenario.initial.x, scenario.initial.y];
+    let start = DVec2::new(scenario.initial.x, scenario.initial.y);
     let goals = match &args.goals {
         Some(path) => read_goals(path)?,
         None => steer::random_goals(args.random.unwrap_or(8), args.seed, start),
@@ -222,7 +228,7 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
         for (i, &goal) in goals.iter().enumerate() {
             let o = steer::steer_to(&scenario, goal, config, args.t_max, tol)
                 .map_err(|e| io::Error::other(e.to_string()))?;
-            let d = (goal[0] - start[0]).hypot(goal[1] - start[1]);
+            let d = goal.distance(start);
             let verdict = match o.reached {
                 Some(t) => format!("reached t={t:.2}"),
                 None => format!("missed closest={:.3}", o.closest),
@@ -231,8 +237,8 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
                 w,
                 "goal {}: ({:.3}, {:.3}) distance={:.2} {verdict} replans={} target=[{:.3}, {:.3}] rate<={:.3}",
                 i + 1,
-                goal[0],
-                goal[1],
+                goal.x,
+                goal.y,
                 d,
                 o.plan_ms.len(),
                 o.target_range.0,

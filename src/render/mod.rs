@@ -4,19 +4,19 @@
 //! Shaders are WGSL in `shaders/`, within WebGL2's limits (vertex inputs and
 //! uniforms only).
 
-pub mod trail;
-
 use eframe::egui_wgpu::{self, wgpu};
-use trail::{SharedTrail, TrailPoint};
+use glam::Vec2;
+
+use crate::app::trail::{SharedTrail, TrailPoint};
 
 /// Camera and timing, as the shaders read them (see `shaders/common.wgsl`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct CameraUniform {
-    pub center: [f32; 2],
+    pub center: Vec2,
     pub scale: f32,
     pub t_now: f32,
-    pub viewport: [f32; 2],
+    pub viewport: Vec2,
     pub fade: f32,
     pub grid: f32,
 }
@@ -44,32 +44,32 @@ impl ShapeInstance {
     pub const CAPSULE: f32 = 2.0;
     pub const GRID: f32 = 3.0;
 
-    pub fn ellipse(center: [f32; 2], axes: [f32; 2], angle: f32, color: [f32; 4]) -> Self {
+    pub fn ellipse(center: Vec2, axes: Vec2, angle: f32, color: [f32; 4]) -> Self {
         Self {
-            geom: [center[0], center[1], axes[0], axes[1]],
+            geom: [center.x, center.y, axes.x, axes.y],
             extra: [angle, 0.0, 0.0, 0.0],
             color,
             kind: Self::ELLIPSE_FILL,
         }
     }
 
-    pub fn outline(center: [f32; 2], axes: [f32; 2], angle: f32, width_px: f32, color: [f32; 4]) -> Self {
+    pub fn outline(center: Vec2, axes: Vec2, angle: f32, width_px: f32, color: [f32; 4]) -> Self {
         Self {
-            geom: [center[0], center[1], axes[0], axes[1]],
+            geom: [center.x, center.y, axes.x, axes.y],
             extra: [angle, width_px, 0.0, 0.0],
             color,
             kind: Self::ELLIPSE_OUTLINE,
         }
     }
 
-    pub fn capsule(a: [f32; 2], b: [f32; 2], width_px: f32, color: [f32; 4]) -> Self {
-        Self { geom: [a[0], a[1], b[0], b[1]], extra: [width_px, 0.0, 0.0, 0.0], color, kind: Self::CAPSULE }
+    pub fn capsule(a: Vec2, b: Vec2, width_px: f32, color: [f32; 4]) -> Self {
+        Self { geom: [a.x, a.y, b.x, b.y], extra: [width_px, 0.0, 0.0, 0.0], color, kind: Self::CAPSULE }
     }
 
     /// The background grid; `origin` is the world point the camera's coordinates
     /// are relative to, so lines sit on round world coordinates.
-    pub fn grid(origin: [f32; 2], color: [f32; 4]) -> Self {
-        Self { geom: [origin[0], origin[1], 0.0, 0.0], extra: [0.0; 4], color, kind: Self::GRID }
+    pub fn grid(origin: Vec2, color: [f32; 4]) -> Self {
+        Self { geom: [origin.x, origin.y, 0.0, 0.0], extra: [0.0; 4], color, kind: Self::GRID }
     }
 }
 

@@ -6,6 +6,8 @@
 //! prescribed the momentum `p_r` is not a free variable), and its last slot
 //! accumulates the actuator's work.
 
+use glam::DVec2;
+
 use super::params::{Inertia, Locked, Params};
 
 /// Length of the state vector.
@@ -75,6 +77,18 @@ pub struct Observables {
     pub constraint: f64,
 }
 
+impl Observables {
+    /// The contact point P.
+    pub fn position(&self) -> DVec2 {
+        DVec2::new(self.x, self.y)
+    }
+
+    /// The blade's direction e1 (the heading).
+    pub fn heading(&self) -> DVec2 {
+        DVec2::from_angle(self.theta)
+    }
+}
+
 /// Velocities (omega, u, r') and the locked inertia at one state.
 #[derive(Clone, Copy, Debug)]
 struct Kinematics {
@@ -98,12 +112,12 @@ impl Model {
             Drive::Spring if m > 0.0 => {
                 // Rows 1-2 of the 3x3 system with r' eliminated by p_r = m (u + r').
                 let p_r = y[slot::Z];
-                let (omega, u) = i.solve(i.I22 - m, y[slot::P1], y[slot::P2] - p_r);
+                let DVec2 { x: omega, y: u } = i.solve(i.I22 - m, DVec2::new(y[slot::P1], y[slot::P2] - p_r));
                 Kinematics { i, omega, u, r_dot: p_r / m - u }
             }
             _ => {
                 let r_dot = if matches!(drive, Drive::Actuated { .. }) { y[slot::Z] } else { 0.0 };
-                let (omega, u) = i.solve(i.I22, y[slot::P1], y[slot::P2] - m * r_dot);
+                let DVec2 { x: omega, y: u } = i.solve(i.I22, DVec2::new(y[slot::P1], y[slot::P2] - m * r_dot));
                 Kinematics { i, omega, u, r_dot }
             }
         }
@@ -144,7 +158,7 @@ impl Model {
     fn force_with(&self, kin: &Kinematics, r: f64, dp1: f64, dp2: f64, r_ddot: f64) -> f64 {
         let m = self.params.m;
         let Kinematics { i, omega, r_dot, .. } = *kin;
-        let (_, du) = i.solve(i.I22, dp1 - 2.0 * m * r * r_dot * omega, dp2 - m * r_ddot);
+        let du = i.solve(i.I22, DVec2::new(dp1 - 2.0 * m * r * r_dot * omega, dp2 - m * r_ddot)).y;
         m * (du + r_ddot) - m * r * omega * omega + self.params.k * r
     }
 
@@ -237,7 +251,7 @@ impl Model {
             // p_r = m (u + r'), with u from the 3x3 system's first two rows.
             let m = self.params.m;
             let i = self.inertia.locked(r);
-            let (_, u) = i.solve(i.I22, p1, p2 - m * r_dot);
+            let u = i.solve(i.I22, DVec2::new(p1, p2 - m * r_dot)).y;
             s[slot::Z] = m * (u + r_dot);
         }
         s

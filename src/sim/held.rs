@@ -3,6 +3,8 @@
 //! it; the app can draw the limit live.
 #![allow(non_snake_case)]
 
+use glam::{DMat2, DVec2};
+
 use super::dop853::Tolerance;
 use super::dynamics::{Drive, Model};
 use super::simulation::Simulation;
@@ -29,9 +31,9 @@ pub fn heading(model: &Model, r: f64) -> Heading {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Limit {
     /// Centre and signed radius (positive: counter-clockwise when u > 0).
-    Circle { center: [f64; 2], radius: f64 },
+    Circle { center: DVec2, radius: f64 },
     /// A point on the line and the direction of travel.
-    Line { point: [f64; 2], direction: [f64; 2] },
+    Line { point: DVec2, direction: DVec2 },
 }
 
 /// How far ahead [`predict_limit`] looks for the motion to settle.
@@ -68,16 +70,16 @@ pub fn predict_limit(sim: &Simulation, r: f64) -> Option<Limit> {
     };
     let chunk = if motion.kappa > 0.0 { (1.0 / motion.kappa).clamp(0.05, 20.0) } else { 1.0 };
     let scale = if line { 1.0 } else { radius.abs().max(1.0) };
+    // What must stop moving: the osculating centre P + (u/omega) n, or the line's
+    // offset and heading.
     let estimate = |s: &Simulation| {
         let o = s.observe();
-        let n = [-o.theta.sin(), o.theta.cos()];
+        let (e1, p) = (o.heading(), o.position());
         if line {
-            let offset = n[0] * o.x + n[1] * o.y;
-            ([o.x, o.y], [o.theta.cos(), o.theta.sin()], [offset, o.theta])
+            (p, e1, DVec2::new(e1.perp().dot(p), o.theta))
         } else {
-            let k = o.u / o.omega;
-            let c = [o.x + k * n[0], o.y + k * n[1]];
-            (c, [0.0; 2], c)
+            let c = p + o.u / o.omega * e1.perp();
+            (c, DVec2::ZERO, c)
         }
     };
     let mut last = estimate(&s).2;
@@ -88,7 +90,7 @@ pub fn predict_limit(sim: &Simulation, r: f64) -> Option<Limit> {
         t += chunk;
         s.advance_to(t).ok()?;
         let (point, direction, key) = estimate(&s);
-        let moved = (key[0] - last[0]).abs().max((key[1] - last[1]).abs());
+        let moved = (key - last).abs().max_element();
         last = key;
         calm = if moved.is_finite() && moved < LIMIT_SETTLED * scale { calm + 1 } else { 0 };
         if calm >= 2 {
@@ -105,34 +107,35 @@ pub struct HeldMotion {
     pub kappa: f64,
     pub t0: f64,
     pub s: f64,
-    pub x_perp: [f64; 2],
-    pub x_inf: [f64; 2],
+    pub x_perp: DVec2,
+    pub x_inf: DVec2,
     /// Set when the motion is uniform from the start (c = 0, or already at a
     /// relative equilibrium): then xi(t) = xi(0).
-    pub uniform: Option<[f64; 2]>,
+    pub uniform: Option<DVec2>,
 }
 
 impl HeldMotion {
     /// The motion from (omega, u) at t = 0 with the mass held at `r`.
     pub fn new(model: &Model, r: f64, omega: f64, u: f64) -> Self {
         let i = model.inertia.locked(r);
-        let (k11, k12, k22) = (i.I11, i.I12, i.I22);
-        let kq = |a: [f64; 2], b: [f64; 2]| a[0] * (k11 * b[0] + k12 * b[1]) + a[1] * (k12 * b[0] + k22 * b[1]);
-        let xi0 = [omega, u];
+        // K: the kinetic energy's matrix on (omega, u); c: p3 = c · xi.
+        let k = DMat2::from_cols(DVec2::new(i.I11, i.I12), DVec2::new(i.I12, i.I22));
+        let kq = |a: DVec2, b: DVec2| a.dot(k * b);
+        let xi0 = DVec2::new(omega, u);
         let two_e = kq(xi0, xi0);
-        let det = k11 * k22 - k12 * k12;
-        let c = [i.I13, i.I23];
-        let kinv_c = [(k22 * c[0] - k12 * c[1]) / det, (k11 * c[1] - k12 * c[0]) / det];
-        let q = c[0] * kinv_c[0] + c[1] * kinv_c[1];
-        let raw_inf = [-i.I23, i.I13];
+        let det = k.determinant();
+        let c = DVec2::new(i.I13, i.I23);
+        let kinv_c = k.inverse() * c;
+        let q = c.dot(kinv_c);
+        let raw_inf = c.perp();
         let n_inf = kq(raw_inf, raw_inf);
         let mut m = Self {
             energy: 0.5 * two_e,
             kappa: 0.0,
             t0: 0.0,
             s: 1.0,
-            x_perp: [0.0; 2],
-            x_inf: [0.0; 2],
+            x_perp: DVec2::ZERO,
+            x_inf: DVec2::ZERO,
             uniform: Some(xi0),
         };
         if two_e <= 0.0 || q <= 0.0 || n_inf <= 0.0 {
@@ -140,28 +143,27 @@ impl HeldMotion {
         }
         let sp = (two_e / q).sqrt();
         let si = (two_e / n_inf).sqrt();
-        m.x_perp = [kinv_c[0] * sp, kinv_c[1] * sp];
-        m.x_inf = [raw_inf[0] * si, raw_inf[1] * si];
+        m.x_perp = kinv_c * sp;
+        m.x_inf = raw_inf * si;
         m.kappa = (two_e * q / det).sqrt();
         let beta = kq(xi0, m.x_inf) / two_e;
         if beta.abs() >= 1.0 - 1e-15 {
             return m; // at a relative equilibrium (stable or unstable): stays there
         }
         m.t0 = -beta.atanh() / m.kappa;
-        let p3 = c[0] * omega + c[1] * u;
+        let p3 = c.dot(xi0);
         m.s = if p3 < 0.0 { -1.0 } else { 1.0 };
         m.uniform = None;
         m
     }
 
     /// (omega, u) at time t.
-    pub fn at(&self, t: f64) -> [f64; 2] {
+    pub fn at(&self, t: f64) -> DVec2 {
         if let Some(xi) = self.uniform {
             return xi;
         }
         let z = self.kappa * (t - self.t0);
-        let (sech, tanh) = (1.0 / z.cosh(), z.tanh());
-        [self.s * self.x_perp[0] * sech + self.x_inf[0] * tanh, self.s * self.x_perp[1] * sech + self.x_inf[1] * tanh]
+        self.s * self.x_perp / z.cosh() + self.x_inf * z.tanh()
     }
 }
 
@@ -190,22 +192,20 @@ mod tests {
         let h = HeldMotion::new(&model, 0.5, 0.3, -0.7);
         let i = model.inertia.locked(0.5);
         for t in [-30.0, -1.0, 0.0, 2.5, 40.0] {
-            let [w, u] = h.at(t);
+            let DVec2 { x: w, y: u } = h.at(t);
             let e = 0.5 * (i.I11 * w * w + 2.0 * i.I12 * w * u + i.I22 * u * u);
             assert!((e / h.energy - 1.0).abs() < 1e-13, "t = {t}");
         }
-        let [w, u] = h.at(1e3);
+        let DVec2 { x: w, y: u } = h.at(1e3);
         assert!((i.I13 * w + i.I23 * u).abs() < 1e-12);
-        assert_eq!(h.at(0.0).map(|v| (v * 1e12).round()), [0.3e12, -0.7e12]);
+        assert_eq!((h.at(0.0) * 1e12).round(), DVec2::new(0.3e12, -0.7e12));
     }
 
     /// Distance from a limit: off the circle, or off the line.
-    fn off(limit: &Limit, p: [f64; 2]) -> f64 {
+    fn off(limit: &Limit, p: DVec2) -> f64 {
         match *limit {
-            Limit::Circle { center, radius } => ((p[0] - center[0]).hypot(p[1] - center[1]) - radius.abs()).abs(),
-            Limit::Line { point, direction } => {
-                ((p[0] - point[0]) * direction[1] - (p[1] - point[1]) * direction[0]).abs()
-            }
+            Limit::Circle { center, radius } => (p.distance(center) - radius.abs()).abs(),
+            Limit::Line { point, direction } => (p - point).perp_dot(direction).abs(),
         }
     }
 
@@ -226,10 +226,8 @@ mod tests {
             assert_eq!(matches!(limit, Limit::Line { .. }), line);
             let other = predict_limit(&sim, -0.8).expect("settles");
             let moved = match (limit, other) {
-                (Limit::Circle { center: a, .. }, Limit::Circle { center: b, .. }) => (a[0] - b[0]).hypot(a[1] - b[1]),
-                (Limit::Line { direction: a, .. }, Limit::Line { direction: b, .. }) => {
-                    (a[0] - b[0]).hypot(a[1] - b[1])
-                }
+                (Limit::Circle { center: a, .. }, Limit::Circle { center: b, .. }) => a.distance(b),
+                (Limit::Line { direction: a, .. }, Limit::Line { direction: b, .. }) => a.distance(b),
                 _ => panic!("same kind"),
             };
             assert!(moved > 1e-2, "moving the mass moves the limit ({moved})");
@@ -237,7 +235,8 @@ mod tests {
             for t in [300.0, 320.0, 345.0] {
                 sim.advance_to(t).unwrap();
                 let o = sim.observe();
-                assert!(off(&limit, [o.x, o.y]) < 1e-3, "t = {t}: {} off {limit:?}", off(&limit, [o.x, o.y]));
+                let d = off(&limit, o.position());
+                assert!(d < 1e-3, "t = {t}: {d} off {limit:?}");
             }
         }
     }

@@ -7,8 +7,10 @@
 
 use super::FieldError;
 use super::actuator::Schedule;
+use super::params::PARAMS;
 use super::presets;
-use super::scenario::{Driven, Grid, Mode, Samples, Scenario};
+use super::scenario::{Driven, Grid, INITIAL, Mode, Samples, Scenario, WN};
+use super::whatif::Change;
 
 /// Simulated seconds per real second.
 pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
@@ -40,25 +42,37 @@ pub struct Link {
     pub scenario: Scenario,
     /// The preset it is, when the scenario is exactly that preset's.
     pub preset: Option<String>,
+    /// A "what if" twin running beside the sleigh (`twin=mass:1`); a preset's own
+    /// twin (fig-4.2.4's other future) unless the link says `twin=none`.
+    pub twin: Option<Change>,
     pub view: View,
 }
 
 impl Default for Link {
     fn default() -> Self {
-        let p = presets::find(presets::DEFAULT_PRESET);
-        let (scenario, preset) = match p {
-            Some(p) => (p.scenario, Some(p.name)),
-            None => (presets::all()[0].scenario.clone(), None),
-        };
-        Self { scenario, preset, view: View::default() }
+        let p = presets::find(presets::DEFAULT_PRESET).unwrap_or_else(|| presets::all()[0].clone());
+        Self::of_preset(p)
     }
 }
 
-/// The keys a link may hold, in the order [`Link::to_query`] writes them.
-pub const KEYS: &[&str] = &[
-    "preset", "M", "A", "B", "a", "b", "alpha", "m", "k", "eps", "p1", "p2", "r", "r_dot", "x", "y", "theta", "mode",
-    "wn", "schedule", "t_start", "t_end", "samples", "speed", "cx", "cy", "zoom", "follow",
-];
+impl Link {
+    /// A preset as it opens: its scenario, its twin, the default view.
+    pub fn of_preset(p: presets::Preset) -> Self {
+        Self { scenario: p.scenario, preset: Some(p.name), twin: p.twin, view: View::default() }
+    }
+}
+
+/// The keys a link may hold, in the order [`Link::to_query`] writes them: the
+/// parameters' and initial conditions' names come from their tables.
+pub fn keys() -> Vec<&'static str> {
+    let mut k = vec!["preset"];
+    k.extend(PARAMS.iter().map(|f| f.name));
+    k.extend(INITIAL.iter().map(|f| f.name));
+    k.extend([
+        "mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "speed", "cx", "cy", "zoom", "follow",
+    ]);
+    k
+}
 
 /// A number as short as round-tripping allows: `2`, `0.1`, `1e-7`.
 fn num(v: f64) -> String {
@@ -80,38 +94,18 @@ impl Link {
     /// run even if presets change; `preset=` names it when it is one, unedited.
     pub fn to_query(&self) -> String {
         let s = &self.scenario;
-        let (p, i) = (&s.params, &s.initial);
         let mut q: Vec<(&str, String)> = Vec::new();
-        if let Some(name) = &self.preset
-            && presets::find(name).is_some_and(|p| p.scenario == *s)
-        {
-            q.push(("preset", name.clone()));
+        let preset = self.preset.as_deref().and_then(presets::find).filter(|p| p.scenario == *s);
+        if let Some(p) = &preset {
+            q.push(("preset", p.name.clone()));
         }
-        for (k, v) in [
-            ("M", p.M),
-            ("A", p.A),
-            ("B", p.B),
-            ("a", p.a),
-            ("b", p.b),
-            ("alpha", p.alpha),
-            ("m", p.m),
-            ("k", p.k),
-            ("eps", p.eps),
-            ("p1", i.p1),
-            ("p2", i.p2),
-            ("r", i.r),
-            ("r_dot", i.r_dot),
-            ("x", i.x),
-            ("y", i.y),
-            ("theta", i.theta),
-        ] {
-            q.push((k, num(v)));
-        }
+        q.extend(PARAMS.iter().map(|f| (f.name, num((f.get)(&s.params)))));
+        q.extend(INITIAL.iter().map(|f| (f.name, num((f.get)(&s.initial)))));
         match &s.mode {
             Mode::Free => q.push(("mode", "free".into())),
             Mode::Driven(d) => {
                 q.push(("mode", "driven".into()));
-                q.push(("wn", num(d.wn)));
+                q.push((WN.name, num(d.wn)));
                 q.push(("schedule", pairs(d.schedule.0.iter().copied())));
             }
         }
@@ -126,6 +120,13 @@ impl Link {
                 Some(Samples::Times(v)) => v.iter().map(|&t| num(t)).collect::<Vec<_>>().join(","),
             },
         ));
+        // The twin is written when it is not what `preset=` brings anyway.
+        let implied = preset.and_then(|p| p.twin);
+        match self.twin {
+            Some(c) if implied != Some(c) => q.push(("twin", c.to_link(num))),
+            None if implied.is_some() => q.push(("twin", "none".into())),
+            _ => {}
+        }
         let v = &self.view;
         q.push(("speed", num(v.speed)));
         q.push(("cx", num(v.center[0])));
@@ -149,9 +150,10 @@ impl Link {
             if k.is_empty() {
                 return Err(FieldError::new("link", format!("a value without a key: {:?}", shorten(part))));
             }
-            if !KEYS.contains(&k.as_str()) {
+            let keys = keys();
+            if !keys.contains(&k.as_str()) {
                 let shown: String = k.chars().take(40).collect();
-                return Err(FieldError::new(shown, format!("not a link key; the keys are {}", KEYS.join(", "))));
+                return Err(FieldError::new(shown, format!("not a link key; the keys are {}", keys.join(", "))));
             }
             if given.iter().any(|(g, _)| *g == k) {
                 return Err(FieldError::new(k, "given twice"));
@@ -166,7 +168,7 @@ impl Link {
         let base = match get("preset") {
             None => Link::default(),
             Some(name) => match presets::find(name) {
-                Some(p) => Link { scenario: p.scenario, preset: Some(p.name), view: View::default() },
+                Some(p) => Link::of_preset(p),
                 None => {
                     return Err(FieldError::new(
                         "preset",
@@ -177,34 +179,21 @@ impl Link {
         };
         let mut s = base.scenario.clone();
         let mut view = base.view;
+        for f in PARAMS {
+            if let Some(v) = get(f.name) {
+                (f.set)(&mut s.params, number(f.name, v)?);
+            }
+        }
+        for f in INITIAL {
+            if let Some(v) = get(f.name) {
+                (f.set)(&mut s.initial, number(f.name, v)?);
+            }
+        }
+        for (k, slot) in
+            [("t_start", &mut s.t_start), ("t_end", &mut s.t_end), ("speed", &mut view.speed), ("zoom", &mut view.zoom)]
         {
-            let p = &mut s.params;
-            let i = &mut s.initial;
-            for (k, slot) in [
-                ("M", &mut p.M),
-                ("A", &mut p.A),
-                ("B", &mut p.B),
-                ("a", &mut p.a),
-                ("b", &mut p.b),
-                ("alpha", &mut p.alpha),
-                ("m", &mut p.m),
-                ("k", &mut p.k),
-                ("eps", &mut p.eps),
-                ("p1", &mut i.p1),
-                ("p2", &mut i.p2),
-                ("r", &mut i.r),
-                ("r_dot", &mut i.r_dot),
-                ("x", &mut i.x),
-                ("y", &mut i.y),
-                ("theta", &mut i.theta),
-                ("t_start", &mut s.t_start),
-                ("t_end", &mut s.t_end),
-                ("speed", &mut view.speed),
-                ("zoom", &mut view.zoom),
-            ] {
-                if let Some(v) = get(k) {
-                    *slot = number(k, v)?;
-                }
+            if let Some(v) = get(k) {
+                *slot = number(k, v)?;
             }
         }
         for (k, n) in [("cx", 0), ("cy", 1)] {
@@ -219,14 +208,19 @@ impl Link {
                 _ => return Err(FieldError::new("follow", format!("must be 1 or 0, got {v:?}"))),
             };
         }
-        s.mode = mode(&s, get("mode"), get("wn"), get("schedule"))?;
+        s.mode = mode(&s, get("mode"), get(WN.name), get("schedule"))?;
+        let twin = match get("twin") {
+            None => base.twin,
+            Some("none") => None,
+            Some(v) => Some(Change::from_link(v)?),
+        };
         if let Some(v) = get("samples") {
             s.samples = samples(v)?;
         }
         s.validate().map_err(link_field)?;
         view_ok(&view)?;
         let preset = base.preset.filter(|name| presets::find(name).is_some_and(|p| p.scenario == s));
-        Ok(Link { scenario: s, preset, view })
+        Ok(Link { scenario: s, preset, twin, view })
     }
 
     /// What opening a link gives: the link, or the default and why the link was
@@ -270,7 +264,7 @@ fn mode(s: &Scenario, mode: Option<&str>, wn: Option<&str>, schedule: Option<&st
         }
     };
     if !driven {
-        for (k, v) in [("wn", wn), ("schedule", schedule)] {
+        for (k, v) in [(WN.name, wn), ("schedule", schedule)] {
             if v.is_some() {
                 return Err(FieldError::new(k, "only with mode=driven"));
             }
@@ -281,7 +275,7 @@ fn mode(s: &Scenario, mode: Option<&str>, wn: Option<&str>, schedule: Option<&st
         Mode::Driven(d) => (d.wn, d.schedule.clone()),
         Mode::Free => (presets::PRESET_WN, Schedule::constant(s.initial.r)),
     };
-    let wn = wn.map(|v| number("wn", v)).transpose()?.unwrap_or(base_wn);
+    let wn = wn.map(|v| number(WN.name, v)).transpose()?.unwrap_or(base_wn);
     let schedule = match schedule {
         None => base_schedule,
         Some(v) => {
@@ -353,7 +347,7 @@ mod tests {
     #[test]
     fn every_preset_round_trips_and_keeps_its_name() {
         for p in presets::all() {
-            let link = Link { scenario: p.scenario.clone(), preset: Some(p.name.clone()), view: View::default() };
+            let link = Link::of_preset(p.clone());
             let q = link.to_query();
             assert!(q.starts_with(&format!("preset={}&", p.name)), "{q}");
             assert_eq!(Link::from_query(&q).unwrap(), link, "{q}");
@@ -399,5 +393,20 @@ mod tests {
         let (link, e) = Link::open("eps=-3");
         assert_eq!(link, Link::default());
         assert_eq!(e.unwrap().field, "eps");
+    }
+
+    /// A preset's second future comes with it; `twin=none` leaves it out, and a
+    /// link to another twin says so.
+    #[test]
+    fn twins_travel_in_links() {
+        let l = Link::from_query("preset=fig-4.2.4").unwrap();
+        assert_eq!(l.twin, Some(Change::MassMoved(1.0)));
+        assert!(!l.to_query().contains("twin="), "implied by the preset: {}", l.to_query());
+        let none = Link::from_query("preset=fig-4.2.4&twin=none").unwrap();
+        assert_eq!(none.twin, None);
+        assert_eq!(Link::from_query(&none.to_query()).unwrap(), none);
+        let other = Link::from_query("preset=fig-3.4.7&twin=alpha:0.25").unwrap();
+        assert!(other.to_query().contains("twin=alpha:0.25"), "{}", other.to_query());
+        assert_eq!(Link::from_query("twin=bogus:1").unwrap_err().field, "twin");
     }
 }

@@ -19,12 +19,14 @@ pub mod run;
 pub mod scenario;
 pub mod simulation;
 pub mod steer;
+pub mod texts;
+pub mod whatif;
 
 pub use actuator::Schedule;
 pub use dop853::{Dop853, StepError, Tolerance};
 pub use dynamics::{Drive, Model, Observables};
 pub use params::{Inertia, Params};
-pub use run::{RunError, Sample, Trajectory, run};
+pub use run::{PathPoint, RunError, Sample, Trajectory, run};
 pub use scenario::{Initial, Mode, Scenario};
 pub use simulation::Simulation;
 

@@ -2,6 +2,7 @@
 //! (MODEL.md "Energy" and "Equations in momentum form").
 #![allow(non_snake_case)] // M, A, B, mA, mB, J_F, I_C are MODEL.md's names.
 
+use glam::{DMat2, DMat3, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
@@ -55,51 +56,187 @@ pub const PARAM_LIMIT: f64 = 1e6;
 /// Smallest M, A, B: they must be positive, and this keeps ratios such as B / A
 /// (in the added mass) finite.
 pub const POSITIVE_MIN: f64 = 1e-6;
+/// Largest |alpha| in radians: any angle, kept away from where sin/cos lose digits.
+pub const ANGLE_LIMIT: f64 = 1e3;
+
+/// The values a field accepts; its message names the range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Allowed {
+    /// In [POSITIVE_MIN, PARAM_LIMIT].
+    Positive,
+    /// In [0, PARAM_LIMIT].
+    NonNegative,
+    /// 0, or in [POSITIVE_MIN, PARAM_LIMIT] (a lighter internal mass makes the
+    /// spring's frequency sqrt(k / m) needlessly extreme).
+    ZeroOrPositive,
+    /// In [-PARAM_LIMIT, PARAM_LIMIT].
+    Signed,
+    /// A finite angle in radians in [-ANGLE_LIMIT, ANGLE_LIMIT].
+    Angle,
+    /// In [lo, hi] (the actuator's rate, the view's speed and zoom).
+    Within(f64, f64),
+}
+
+impl Allowed {
+    /// The range in words: `in [0, 1e6]`.
+    pub fn range(self) -> String {
+        let lim = PARAM_LIMIT;
+        match self {
+            Allowed::Positive => format!("in [{POSITIVE_MIN:e}, {lim:e}]"),
+            Allowed::NonNegative => format!("in [0, {lim:e}]"),
+            Allowed::ZeroOrPositive => format!("0 or in [{POSITIVE_MIN:e}, {lim:e}]"),
+            Allowed::Signed => format!("in [-{lim:e}, {lim:e}]"),
+            Allowed::Angle => format!("a finite angle in radians in [-{ANGLE_LIMIT:e}, {ANGLE_LIMIT:e}]"),
+            Allowed::Within(lo, hi) => format!("in [{lo:e}, {hi:e}]"),
+        }
+    }
+
+    pub fn contains(self, v: f64) -> bool {
+        let lim = PARAM_LIMIT;
+        v.is_finite()
+            && match self {
+                Allowed::Positive => (POSITIVE_MIN..=lim).contains(&v),
+                Allowed::NonNegative => (0.0..=lim).contains(&v),
+                Allowed::ZeroOrPositive => v == 0.0 || (POSITIVE_MIN..=lim).contains(&v),
+                Allowed::Signed => v.abs() <= lim,
+                Allowed::Angle => v.abs() <= ANGLE_LIMIT,
+                Allowed::Within(lo, hi) => (lo..=hi).contains(&v),
+            }
+    }
+
+    /// `Ok`, or the message that follows the field's path: `must be in [0, 1e6], got -1`.
+    pub fn check(self, v: f64) -> Result<(), String> {
+        if self.contains(v) {
+            return Ok(());
+        }
+        // Below zero, "at least 0" is what a user needs to hear about the mass.
+        let range = match self {
+            Allowed::ZeroOrPositive if v < 0.0 || v.is_nan() => Allowed::NonNegative.range(),
+            _ => self.range(),
+        };
+        Err(format!("must be {range}, got {v}"))
+    }
+}
+
+/// One named number of a scenario: its name (as in the scenario file, the link and
+/// MODEL.md), what it accepts, the range its slider offers, its unit and a one-line
+/// doc, and how to read and write it. The tables ([`PARAMS`], the initial
+/// conditions' `INITIAL`, the actuator's `WN`) are the one list of these names:
+/// sliders, link keys, "what if" nudges, validation and `sleigh params` go
+/// through them.
+pub struct Field<T: 'static> {
+    pub name: &'static str,
+    /// What its slider says (the name, or e.g. `r0` for the initial r).
+    pub label: &'static str,
+    pub allowed: Allowed,
+    /// The slider's range (the number field beside it accepts all of `allowed`);
+    /// `None`: no slider (the initial pose).
+    pub slider: Option<(f64, f64)>,
+    /// Whether the slider is logarithmic.
+    pub log: bool,
+    pub unit: &'static str,
+    pub doc: &'static str,
+    pub get: fn(&T) -> f64,
+    pub set: fn(&mut T, f64),
+}
+
+impl<T> Field<T> {
+    /// Checks the field's value in `of`, naming it `prefix.name`.
+    pub fn validate(&self, of: &T, prefix: &str) -> Result<(), crate::sim::FieldError> {
+        self.allowed
+            .check((self.get)(of))
+            .map_err(|message| crate::sim::FieldError::new(format!("{prefix}.{}", self.name), message))
+    }
+}
+
+/// A table entry: `field!(Params, A, Positive, (0.1, 5.0), "length", "…")`; the
+/// name is the struct field's, so the two cannot drift apart.
+macro_rules! field {
+    ($T:ty, $name:ident, $allowed:expr, $slider:expr, $unit:expr, $doc:expr) => {
+        $crate::sim::params::field!($T, $name as stringify!($name), $allowed, $slider, $unit, $doc)
+    };
+    ($T:ty, $name:ident as $label:expr, $allowed:expr, $slider:expr, $unit:expr, $doc:expr) => {
+        $crate::sim::params::Field::<$T> {
+            name: stringify!($name),
+            label: $label,
+            allowed: $allowed,
+            slider: $slider,
+            log: false,
+            unit: $unit,
+            doc: $doc,
+            get: |p| p.$name,
+            set: |p, v| p.$name = v,
+        }
+    };
+}
+pub(crate) use field;
+
+/// MODEL.md's parameters, in the order the panel, the link and the docs show them:
+/// the body (A … M), the internal mass (m, k), the fluid (eps).
+pub const PARAMS: &[Field<Params>] = &[
+    field!(Params, A, Allowed::Positive, Some((0.1, 5.0)), "length", "Semi-axis of the plate along its body axis f1"),
+    field!(Params, B, Allowed::Positive, Some((0.1, 5.0)), "length", "Semi-axis of the plate along f2"),
+    field!(
+        Params,
+        a,
+        Allowed::Signed,
+        Some((-3.0, 3.0)),
+        "length",
+        "Offset of the ellipse centre from the blade contact point along f1 (the body's principal axes)"
+    ),
+    field!(
+        Params,
+        b,
+        Allowed::Signed,
+        Some((-3.0, 3.0)),
+        "length",
+        "Offset of the ellipse centre from the contact point along f2"
+    ),
+    field!(
+        Params,
+        alpha,
+        Allowed::Angle,
+        Some((-std::f64::consts::PI, std::f64::consts::PI)),
+        "rad",
+        "Angle of the blade from the body axis f1"
+    ),
+    field!(Params, M, Allowed::Positive, Some((0.1, 10.0)), "mass", "Mass of the elliptic plate"),
+    field!(
+        Params,
+        m,
+        Allowed::ZeroOrPositive,
+        Some((0.0, 5.0)),
+        "mass",
+        "The point mass sliding along the blade line, at P + r e1"
+    ),
+    field!(
+        Params,
+        k,
+        Allowed::NonNegative,
+        Some((0.0, 20.0)),
+        "force/length",
+        "Spring constant: U(r) = k r² / 2, equilibrium above the contact point"
+    ),
+    field!(
+        Params,
+        eps,
+        Allowed::NonNegative,
+        Some((0.0, 3.0)),
+        "ratio",
+        "Fluid density as a multiple of the plate's: 0 = vacuum, 1 = the dissertation's ideal fluid"
+    ),
+];
+
+/// A field of a table by name.
+pub fn find<T>(table: &'static [Field<T>], name: &str) -> Option<&'static Field<T>> {
+    table.iter().find(|f| f.name == name)
+}
 
 impl Params {
-    /// Checks every field; errors name the field by its path under `prefix`
-    /// (e.g. `params.A`) and give the allowed range.
+    /// Checks every field of [`PARAMS`]; errors name the field by its path under
+    /// `prefix` (e.g. `params.A`) and give the allowed range.
     pub fn validate(&self, prefix: &str) -> Result<(), crate::sim::FieldError> {
-        use crate::sim::FieldError;
-        let lim = PARAM_LIMIT;
-        let fields = [
-            ("M", self.M, false),
-            ("A", self.A, false),
-            ("B", self.B, false),
-            ("m", self.m, true),
-            ("k", self.k, true),
-            ("eps", self.eps, true),
-        ];
-        // A lighter internal mass than this makes the spring's frequency sqrt(k / m)
-        // needlessly extreme; m = 0 (no mass) stays allowed.
-        if self.m > 0.0 && self.m < POSITIVE_MIN {
-            return Err(FieldError::new(
-                format!("{prefix}.m"),
-                format!("must be 0 or in [{POSITIVE_MIN:e}, {lim:e}], got {}", self.m),
-            ));
-        }
-        for (name, v, zero_ok) in fields {
-            let lo = if zero_ok { 0.0 } else { POSITIVE_MIN };
-            if !(v.is_finite() && v >= lo && v <= lim) {
-                let range = if zero_ok { format!("[0, {lim:e}]") } else { format!("[{lo:e}, {lim:e}]") };
-                return Err(FieldError::new(format!("{prefix}.{name}"), format!("must be in {range}, got {v}")));
-            }
-        }
-        for (name, v) in [("a", self.a), ("b", self.b)] {
-            if !(v.is_finite() && v.abs() <= lim) {
-                return Err(FieldError::new(
-                    format!("{prefix}.{name}"),
-                    format!("must be in [-{lim:e}, {lim:e}], got {v}"),
-                ));
-            }
-        }
-        if !(self.alpha.is_finite() && self.alpha.abs() <= 1e3) {
-            return Err(FieldError::new(
-                format!("{prefix}.alpha"),
-                format!("must be a finite angle in radians in [-1e3, 1e3], got {}", self.alpha),
-            ));
-        }
-        Ok(())
+        PARAMS.iter().try_for_each(|f| f.validate(self, prefix))
     }
 }
 
@@ -113,8 +250,9 @@ pub struct Inertia {
     pub mA: f64,
     pub mB: f64,
     pub J_F: f64,
-    /// Entries of J^T D J (the body with its fluid, without the internal mass).
-    pub body: [[f64; 3]; 3],
+    /// `Jᵀ D J`: the body with its fluid, without the internal mass, ordered
+    /// (rotation, along the blade, across it).
+    pub body: DMat3,
     /// The internal mass m (repeated for the r-dependent terms).
     pub m: f64,
 }
@@ -136,51 +274,34 @@ impl Inertia {
         let mA = p.eps * p.M * p.B / p.A;
         let mB = p.eps * p.M * p.A / p.B;
         let J_F = p.eps * p.M * (p.A * p.A - p.B * p.B).powi(2) / (8.0 * p.A * p.B);
-        let d = [I_C + J_F, p.M + mA, p.M + mB];
+        // MODEL.md: D about the ellipse centre in (rotation, f1, f2), and J taking
+        // (omega, u, v) at P along the blade to the centre's twist.
+        let d = DMat3::from_diagonal(DVec3::new(I_C + J_F, p.M + mA, p.M + mB));
         let (s, c) = p.alpha.sin_cos();
-        let j = [[1.0, 0.0, 0.0], [-p.b, c, -s], [p.a, s, c]];
-        let mut body = [[0.0; 3]; 3];
-        for (r, row) in body.iter_mut().enumerate() {
-            for (col, e) in row.iter_mut().enumerate() {
-                *e = (0..3).map(|k| j[k][r] * d[k] * j[k][col]).sum();
-            }
-        }
-        Self { I_C, mA, mB, J_F, body, m: p.m }
+        let j = DMat3::from_cols_array_2d(&[[1.0, 0.0, 0.0], [-p.b, c, -s], [p.a, s, c]]).transpose();
+        Self { I_C, mA, mB, J_F, body: j.transpose() * d * j, m: p.m }
     }
 
     /// I(r) on the constraint v = 0: the internal mass adds m r^2, m r and m.
     #[inline]
     pub fn locked(&self, r: f64) -> Locked {
-        let b = &self.body;
-        Locked {
-            I11: b[0][0] + self.m * r * r,
-            I12: b[0][1],
-            I13: b[0][2] + self.m * r,
-            I22: b[1][1] + self.m,
-            I23: b[1][2],
-        }
+        let (c0, c1, c2) = (self.body.x_axis, self.body.y_axis, self.body.z_axis);
+        Locked { I11: c0.x + self.m * r * r, I12: c1.x, I13: c2.x + self.m * r, I22: c1.y + self.m, I23: c2.y }
     }
 
     /// The full 3x3 I(r), for tests and for anyone who needs p3 off the constraint.
-    pub fn full(&self, r: f64) -> [[f64; 3]; 3] {
-        let mut i = self.body;
+    pub fn full(&self, r: f64) -> DMat3 {
         let m = self.m;
-        i[0][0] += m * r * r;
-        i[0][2] += m * r;
-        i[2][0] += m * r;
-        i[1][1] += m;
-        i[2][2] += m;
-        i
+        self.body + DMat3::from_cols_array_2d(&[[m * r * r, 0.0, m * r], [0.0, m, 0.0], [m * r, 0.0, m]])
     }
 }
 
 impl Locked {
-    /// Solves [[I11, I12], [I12, i22]] (omega, u) = (q1, q2). The matrix is a principal
+    /// Solves [[I11, I12], [I12, i22]] (omega, u) = q. The matrix is a principal
     /// block of a positive definite inertia, so its determinant is positive.
     #[inline]
-    pub fn solve(&self, i22: f64, q1: f64, q2: f64) -> (f64, f64) {
-        let det = self.I11 * i22 - self.I12 * self.I12;
-        ((i22 * q1 - self.I12 * q2) / det, (self.I11 * q2 - self.I12 * q1) / det)
+    pub fn solve(&self, i22: f64, q: DVec2) -> DVec2 {
+        DMat2::from_cols(DVec2::new(self.I11, self.I12), DVec2::new(self.I12, i22)).inverse() * q
     }
 }
 

@@ -9,6 +9,7 @@ use std::f64::consts::FRAC_PI_4;
 use super::actuator::Schedule;
 use super::params::Params;
 use super::scenario::{Driven, Grid, Initial, Mode, Samples, Scenario};
+use super::whatif::Change;
 
 /// A named scenario with its figure's caption.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,6 +18,9 @@ pub struct Preset {
     /// The caption, then what was taken from MODEL.md or another figure.
     pub description: String,
     pub scenario: Scenario,
+    /// A second future the figure draws beside the first, opened as a "what if"
+    /// twin (the scenario file holds the first only).
+    pub twin: Option<Change>,
 }
 
 /// The actuator response rate used for the chapter-4 presets: the dissertation
@@ -52,6 +56,8 @@ struct Fig {
     schedule: Option<&'static [[f64; 2]]>,
     /// Anything else the description must say.
     note: &'static str,
+    /// The figure's second future, as a twin.
+    twin: Option<Change>,
 }
 
 fn circular(m_body: f64) -> Given {
@@ -64,6 +70,8 @@ fn elliptic(m_body: f64, a_axis: f64, b_axis: f64, p1: f64, p2: f64) -> Given {
 
 const R1_TO_2: &[[f64; 2]] = &[[0.0, 2.0]];
 const R1: &[[f64; 2]] = &[[0.0, 1.0]];
+/// fig-4.4.3's target after t = 0: where I13 = 0 in this model (−3√2; see its note).
+const FIG_4_4_3: &[[f64; 2]] = &[[0.0, -3.0 * std::f64::consts::SQRT_2]];
 const FIG_4_2_6: &[[f64; 2]] = &[[0.0, 1.0], [10.0, 0.4], [30.0, 2.0], [100.0, 0.4], [250.0, 4.0]];
 
 fn figures() -> Vec<Fig> {
@@ -81,8 +89,9 @@ fn figures() -> Vec<Fig> {
     let g_4_2_6 = Given { p2: 1.0, ..g_4_2 };
     let g_4_4 = Given { a: Some(1.0), alpha: Some((FRAC_PI_4, "π/4")), ..osc(elliptic(2.0, 2.0, 1.0, 1.0, 1.0), 1.0) };
     let from_3_4_10 = "a = 0.2 is taken from fig 3.4.10 (this caption's value of a is lost in the extracted text).";
-    let future_overlay = "The figure also draws the future with the mass left at r = 1; this preset runs the alternate \
-                          future, with the actuator moving the mass to r = 2 from t = 0.";
+    let future_overlay = "The figure draws two futures: this scenario is the first, with the mass left at r = 1; the \
+                          app opens the other, the actuator moving the mass to r = 2 from t = 0, as an orange what-if \
+                          twin beside it.";
     vec![
         Fig {
             number: "3.4.1",
@@ -91,6 +100,7 @@ fn figures() -> Vec<Fig> {
             window: (-2.0, 2.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.2",
@@ -99,6 +109,7 @@ fn figures() -> Vec<Fig> {
             window: (-4.0, 4.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.3",
@@ -107,6 +118,7 @@ fn figures() -> Vec<Fig> {
             window: (-10.0, 10.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.4",
@@ -115,6 +127,7 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.5",
@@ -123,6 +136,7 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.6",
@@ -131,6 +145,7 @@ fn figures() -> Vec<Fig> {
             window: (-300.0, 300.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.7",
@@ -139,6 +154,7 @@ fn figures() -> Vec<Fig> {
             window: (-400.0, 400.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.8",
@@ -147,6 +163,7 @@ fn figures() -> Vec<Fig> {
             window: (-500.0, 500.0),
             schedule: None,
             note: from_3_4_10,
+            twin: None,
         },
         Fig {
             number: "3.4.9",
@@ -155,6 +172,7 @@ fn figures() -> Vec<Fig> {
             window: (-500.0, 500.0),
             schedule: None,
             note: from_3_4_10,
+            twin: None,
         },
         Fig {
             number: "3.4.10",
@@ -163,6 +181,7 @@ fn figures() -> Vec<Fig> {
             window: (-500.0, 500.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.11",
@@ -171,6 +190,7 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.12",
@@ -179,14 +199,16 @@ fn figures() -> Vec<Fig> {
             window: (0.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.13",
             caption: "Further future motion of the blade contact point for an elliptical sleigh with oscillating mass and rotational blade offset",
             given: g_3_4_11,
-            window: (200.0, 400.0),
+            window: (-200.0, 400.0),
             schedule: None,
-            note: "",
+            note: "The extracted caption reads \"T [ 200, 400]\": a space after \"[\" is where the text lost a minus sign in all 21 windows that lost one, and no window that starts at 0 or above has it, so the window is read as [-200, 400]; it contains [200, 400], the \"further future\" after fig 3.4.12's [0, 200].",
+            twin: None,
         },
         Fig {
             number: "3.4.14",
@@ -195,6 +217,7 @@ fn figures() -> Vec<Fig> {
             window: (800.0, 2000.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.15",
@@ -203,6 +226,7 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.16",
@@ -211,6 +235,7 @@ fn figures() -> Vec<Fig> {
             window: (0.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.17",
@@ -219,6 +244,7 @@ fn figures() -> Vec<Fig> {
             window: (200.0, 1000.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.18",
@@ -227,6 +253,7 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "3.4.19",
@@ -235,6 +262,7 @@ fn figures() -> Vec<Fig> {
             window: (0.0, 200.0),
             schedule: None,
             note: "",
+            twin: None,
         },
         Fig {
             number: "4.2.1",
@@ -243,6 +271,7 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: Some(R1),
             note: "",
+            twin: None,
         },
         Fig {
             number: "4.2.2",
@@ -251,6 +280,7 @@ fn figures() -> Vec<Fig> {
             window: (-2000.0, 2000.0),
             schedule: Some(R1),
             note: "",
+            twin: None,
         },
         Fig {
             number: "4.2.3",
@@ -259,14 +289,16 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: Some(R1),
             note: "",
+            twin: None,
         },
         Fig {
             number: "4.2.4",
             caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset, and additional possible future motion with r0 = 2",
             given: g_4_2,
             window: (-200.0, 200.0),
-            schedule: Some(R1_TO_2),
+            schedule: Some(R1),
             note: future_overlay,
+            twin: Some(Change::MassMoved(1.0)),
         },
         Fig {
             number: "4.2.5",
@@ -275,6 +307,7 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: Some(R1_TO_2),
             note: "",
+            twin: None,
         },
         Fig {
             number: "4.2.6",
@@ -283,6 +316,7 @@ fn figures() -> Vec<Fig> {
             window: (0.0, 300.0),
             schedule: Some(FIG_4_2_6),
             note: "",
+            twin: None,
         },
         Fig {
             number: "4.2.7",
@@ -291,6 +325,7 @@ fn figures() -> Vec<Fig> {
             window: (0.0, 800.0),
             schedule: Some(FIG_4_2_6),
             note: "The schedule's last target, r = 4, holds on to t = 800.",
+            twin: None,
         },
         Fig {
             number: "4.4.1",
@@ -299,22 +334,25 @@ fn figures() -> Vec<Fig> {
             window: (-200.0, 200.0),
             schedule: Some(R1),
             note: "",
+            twin: None,
         },
         Fig {
             number: "4.4.2",
             caption: "Motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset as well as alternate future trajectory; r = 1, r(t > 0) = 2",
             given: g_4_4,
             window: (-200.0, 200.0),
-            schedule: Some(R1_TO_2),
+            schedule: Some(R1),
             note: future_overlay,
+            twin: Some(Change::MassMoved(1.0)),
         },
         Fig {
             number: "4.4.3",
-            caption: "Dynamically controlled motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1, r(t > 0) = 2",
+            caption: "Dynamically controlled motion of the blade contact point for an elliptical sleigh with adjustable mass and translational blade offset; r = 1, r(t > 0) = −2 − 2√2",
             given: Given { p1: 0.0, ..g_4_4 },
             window: (-200.0, 200.0),
-            schedule: Some(R1_TO_2),
-            note: "The extracted caption reads \"r(t > 0) = 2 2 2\"; it is read here as r = 2.",
+            schedule: Some(FIG_4_4_3),
+            note: "The extracted caption reads \"r(t > 0) = 2 2 2\": two minus signs and a root lost, −2 − 2√2 ≈ −4.83, where the dissertation's body tensor gives I13 = 0 and the sleigh spins in place (\"dynamically controlled\"). In this model (MODEL.md's corrected tensor) I13 = 0 at r = −3√2 ≈ −4.24, so the preset moves the mass there, to show what the figure shows.",
+            twin: None,
         },
     ]
 }
@@ -407,6 +445,7 @@ impl Fig {
                 t_end,
                 samples,
             },
+            twin: self.twin,
         }
     }
 }
@@ -451,5 +490,41 @@ mod tests {
         assert_eq!(drv.schedule.0.len(), 5);
         assert_eq!(drv.schedule.target_at(260.0), 4.0);
         assert!(find("fig-3.4.1").unwrap().description.contains("m = 0 (no internal mass)"));
+    }
+
+    /// The corrections found in review: fig-3.4.13's lost minus, the figures that
+    /// draw two futures, fig-4.4.3's spin point.
+    #[test]
+    fn review_corrections() {
+        assert_eq!(find("fig-3.4.13").unwrap().scenario.t_start, -200.0);
+        for name in ["fig-4.2.4", "fig-4.4.2"] {
+            let p = find(name).unwrap();
+            let Mode::Driven(d) = &p.scenario.mode else { panic!("{name} is driven") };
+            assert_eq!(d.schedule.0, R1, "{name}: the first future keeps r = 1");
+            assert_eq!(p.twin, Some(Change::MassMoved(1.0)), "{name}: the twin holds r = 2");
+        }
+        assert_ne!(find("fig-4.2.4").unwrap().scenario, find("fig-4.2.5").unwrap().scenario);
+        let p = find("fig-4.4.3").unwrap();
+        let Mode::Driven(d) = &p.scenario.mode else { panic!("driven") };
+        let r = d.schedule.target_at(1.0);
+        let i13 = super::super::params::Inertia::new(&p.scenario.params).locked(r).I13;
+        assert!(i13.abs() < 1e-12, "the mass goes where I13 = 0: {i13}");
+    }
+
+    /// The sliders that place the mass reach every value a preset uses.
+    #[test]
+    fn the_r_sliders_reach_every_preset() {
+        use super::super::scenario::{INITIAL, R_SLIDER};
+        let r0 = INITIAL.iter().find(|f| f.name == "r").and_then(|f| f.slider).unwrap();
+        for p in all() {
+            let mut values = vec![p.scenario.initial.r];
+            if let Mode::Driven(d) = &p.scenario.mode {
+                values.extend(d.schedule.0.iter().map(|e| e[1]));
+            }
+            for v in values {
+                let within = |(lo, hi): (f64, f64)| lo <= v && v <= hi;
+                assert!(within(r0) && within(R_SLIDER), "{}: r = {v}", p.name);
+            }
+        }
     }
 }

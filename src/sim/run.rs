@@ -129,10 +129,17 @@ pub fn integrate_forward(
     Ok((y, sim.stats()))
 }
 
+/// A point of the contact point's path and when it was there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathPoint {
+    pub p: glam::DVec2,
+    pub t: f64,
+}
+
 /// The contact point's path backward from t = 0 to `scenario.t_start` (the past
 /// the dissertation's figures draw), `points` evenly spaced times, from 0 down.
 /// Driven runs hold the mass at r(0) for t < 0, as whole runs do.
-pub fn past_path(scenario: &Scenario, tol: Tolerance, points: usize) -> Result<Vec<[f64; 3]>, RunError> {
+pub fn past_path(scenario: &Scenario, tol: Tolerance, points: usize) -> Result<Vec<PathPoint>, RunError> {
     scenario.validate()?;
     tol.validate()?;
     let t_start = scenario.t_start;
@@ -146,8 +153,7 @@ pub fn past_path(scenario: &Scenario, tol: Tolerance, points: usize) -> Result<V
     for k in 0..points {
         let t = t_start * k as f64 / (points - 1) as f64;
         sim.advance_to(t)?;
-        let o = sim.observe();
-        path.push([o.x, o.y, t]);
+        path.push(PathPoint { p: sim.observe().position(), t });
     }
     Ok(path)
 }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use super::FieldError;
 use super::actuator::Schedule;
-use super::params::{PARAM_LIMIT, Params};
+use super::params::{Allowed, Field, PARAM_LIMIT, Params, field};
 
 /// A whole run: parameters, initial conditions, how the mass moves, the time span
 /// and the times at which to report the state.
@@ -112,6 +112,54 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// Allowed range of the actuator's response rate.
 pub const WN_RANGE: (f64, f64) = (1e-6, 1e4);
 
+/// The initial conditions' table (see [`Field`]): their names, ranges and docs.
+/// The pose has no slider: the scene's camera follows the sleigh anyway.
+pub const INITIAL: &[Field<Initial>] = &[
+    field!(Initial, p1, Allowed::Signed, Some((-5.0, 5.0)), "momentum", "Angular momentum p1 = ∂T/∂ω at t = 0"),
+    field!(Initial, p2, Allowed::Signed, Some((-5.0, 5.0)), "momentum", "Momentum along the blade p2 = ∂T/∂u at t = 0"),
+    field!(Initial, r as "r0", Allowed::Signed, Some(R_SLIDER), "length", "Mass position along the blade at t = 0"),
+    field!(Initial, r_dot as "r_dot0", Allowed::Signed, Some((-5.0, 5.0)), "length/time", "Mass velocity along the blade at t = 0"),
+    field!(Initial, x, Allowed::Signed, None, "length", "Contact point P at t = 0, x"),
+    field!(Initial, y, Allowed::Signed, None, "length", "Contact point P at t = 0, y"),
+    field!(Initial, theta, Allowed::Signed, None, "rad", "Blade heading at t = 0"),
+];
+
+/// The range of every slider that places the mass (r0, the live r and its target):
+/// wide enough for every preset, fig-4.4.3's spin point at r = −3√2 included.
+pub const R_SLIDER: (f64, f64) = (-6.0, 6.0);
+
+/// The actuator's response rate (see [`Field`]).
+pub const WN: Field<Driven> = Field {
+    log: true,
+    ..field!(
+        Driven,
+        wn,
+        Allowed::Within(WN_RANGE.0, WN_RANGE.1),
+        Some((0.1, 50.0)),
+        "1/time",
+        "Actuator response rate: r'' = wn² (r_target − r) − 2 wn r'"
+    )
+};
+
+/// The tables of [`PARAMS`](super::params::PARAMS), [`INITIAL`] and [`WN`] as one
+/// Markdown table: what `sleigh params` prints and the README shows.
+pub fn fields_markdown() -> String {
+    let mut out = String::from("| field | allowed | slider | unit | meaning |\n| --- | --- | --- | --- | --- |\n");
+    let mut row = |path: String, allowed: Allowed, slider: Option<(f64, f64)>, unit: &str, doc: &str| {
+        let short = |v: f64| format!("{v:.3}").trim_end_matches('0').trim_end_matches('.').to_string();
+        let slider = slider.map_or("—".to_string(), |(lo, hi)| format!("{} … {}", short(lo), short(hi)));
+        out.push_str(&format!("| `{path}` | {} | {slider} | {unit} | {doc} |\n", allowed.range()));
+    };
+    for f in super::params::PARAMS {
+        row(format!("params.{}", f.name), f.allowed, f.slider, f.unit, f.doc);
+    }
+    for f in INITIAL {
+        row(format!("initial.{}", f.name), f.allowed, f.slider, f.unit, f.doc);
+    }
+    row(format!("mode.driven.{}", WN.name), WN.allowed, WN.slider, WN.unit, WN.doc);
+    out
+}
+
 /// A parse failure or a validation failure, both naming the field.
 pub type ScenarioError = FieldError;
 
@@ -137,17 +185,7 @@ impl Scenario {
     /// Checks every field against its allowed range.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         self.params.validate("params")?;
-        let i = &self.initial;
-        for (name, v) in
-            [("p1", i.p1), ("p2", i.p2), ("r", i.r), ("r_dot", i.r_dot), ("x", i.x), ("y", i.y), ("theta", i.theta)]
-        {
-            if !(v.is_finite() && v.abs() <= PARAM_LIMIT) {
-                return Err(FieldError::new(
-                    format!("initial.{name}"),
-                    format!("must be in [-{PARAM_LIMIT:e}, {PARAM_LIMIT:e}], got {v}"),
-                ));
-            }
-        }
+        INITIAL.iter().try_for_each(|f| f.validate(&self.initial, "initial"))?;
         if !(self.t_start.is_finite() && (-TIME_LIMIT..=0.0).contains(&self.t_start)) {
             return Err(FieldError::new("t_start", format!("must be in [-{TIME_LIMIT:e}, 0], got {}", self.t_start)));
         }
@@ -161,10 +199,7 @@ impl Scenario {
     }
 
     fn validate_driven(&self, d: &Driven) -> Result<(), ScenarioError> {
-        let (lo, hi) = WN_RANGE;
-        if !(d.wn.is_finite() && (lo..=hi).contains(&d.wn)) {
-            return Err(FieldError::new("mode.driven.wn", format!("must be in [{lo:e}, {hi:e}], got {}", d.wn)));
-        }
+        WN.validate(d, "mode.driven")?;
         let s = &d.schedule.0;
         if s.is_empty() {
             return Err(FieldError::new("mode.driven.schedule", "must hold at least one [t, r] entry"));

@@ -14,6 +14,8 @@
 //! of a second turns this one-step choice into a feedback law: the moment a
 //! switch aims the sleigh at the goal is found to within the re-plan interval.
 
+use glam::DVec2;
+
 use super::FieldError;
 use super::actuator::TargetPath;
 use super::dop853::Tolerance;
@@ -124,7 +126,7 @@ pub struct Prediction {
     /// The command sequence `[[t, r], ...]` (rate-limited when played).
     pub commands: Vec<[f64; 2]>,
     /// Predicted contact points every [`SAMPLE_DT`], from now.
-    pub points: Vec<[f64; 2]>,
+    pub points: Vec<DVec2>,
     /// Estimated seconds to the goal (lower is better).
     pub cost: f64,
     /// Closest predicted approach and when.
@@ -155,7 +157,7 @@ pub enum Event {
 
 #[derive(Clone, Debug)]
 pub struct Controller {
-    pub goal: [f64; 2],
+    pub goal: DVec2,
     pub config: Config,
     pub status: Status,
     /// The plan being played, as predicted when it was chosen.
@@ -166,9 +168,9 @@ pub struct Controller {
 }
 
 impl Controller {
-    pub fn new(goal: [f64; 2], config: Config) -> Result<Self, FieldError> {
+    pub fn new(goal: DVec2, config: Config) -> Result<Self, FieldError> {
         config.validate()?;
-        if !(goal[0].is_finite() && goal[1].is_finite()) {
+        if !goal.is_finite() {
             return Err(FieldError::new("goal", "must be a finite point"));
         }
         Ok(Self {
@@ -182,8 +184,7 @@ impl Controller {
     }
 
     fn distance(&self, sim: &Simulation) -> f64 {
-        let y = sim.state();
-        (y[0] - self.goal[0]).hypot(y[1] - self.goal[1])
+        position(sim).distance(self.goal)
     }
 
     /// Call after every advance of `sim` (the app at every sample, the command
@@ -260,7 +261,7 @@ impl Controller {
         let now = s.r_target().unwrap_or(0.0);
         s.set_target_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
         let speed = speed_scale(&s);
-        let mut points = vec![[s.state()[0], s.state()[1]]];
+        let mut points = vec![position(&s)];
         let d0 = self.distance(&s);
         let (mut closest, mut closest_t, mut hit) = (d0, t0, None);
         let n = (cfg.horizon / SAMPLE_DT).ceil() as usize;
@@ -269,8 +270,7 @@ impl Controller {
             if s.advance_to(t).is_err() {
                 break;
             }
-            let y = s.state();
-            points.push([y[0], y[1]]);
+            points.push(position(&s));
             let d = self.distance(&s);
             if d < closest {
                 (closest, closest_t) = (d, t);
@@ -302,17 +302,17 @@ impl Controller {
         let cfg = &self.config;
         let o = s.observe();
         let miss = |d: f64| self.miss(d, speed);
-        let g = [self.goal[0] - o.x, self.goal[1] - o.y];
-        let d = g[0].hypot(g[1]);
+        let g = self.goal - o.position();
+        let d = g.length();
         if o.u.abs() <= 1e-9 || o.u.is_nan() {
             return miss(d) + TURN_TIME;
         }
-        let (sn, cs) = o.theta.sin_cos();
-        let dir = [cs * o.u.signum(), sn * o.u.signum()];
+        let e1 = o.heading();
+        let dir = e1 * o.u.signum();
         let curvature = o.omega / o.u;
         let (near, time) = if curvature.abs() * d < 1e-3 {
-            let along = g[0] * dir[0] + g[1] * dir[1];
-            let across = (g[0] * dir[1] - g[1] * dir[0]).abs();
+            let along = g.dot(dir);
+            let across = g.perp_dot(dir).abs();
             if along < 0.0 {
                 // Heading away: a second turn, in proportion to the angle beyond 90 degrees.
                 let beyond = across.atan2(along) / std::f64::consts::FRAC_PI_2 - 1.0;
@@ -322,10 +322,10 @@ impl Controller {
         } else {
             // The centre of curvature is P + (u / omega) e2; P turns about it at omega.
             let radius = o.u / o.omega;
-            let centre = [o.x - sn * radius, o.y + cs * radius];
-            let dc = (self.goal[0] - centre[0]).hypot(self.goal[1] - centre[1]);
-            let a_now = (o.y - centre[1]).atan2(o.x - centre[0]);
-            let a_goal = (self.goal[1] - centre[1]).atan2(self.goal[0] - centre[0]);
+            let centre = o.position() + radius * e1.perp();
+            let dc = self.goal.distance(centre);
+            let a_now = (o.position() - centre).to_angle();
+            let a_goal = (self.goal - centre).to_angle();
             let swept = ((a_goal - a_now) * o.omega.signum()).rem_euclid(std::f64::consts::TAU);
             ((dc - radius.abs()).abs(), swept / o.omega.abs())
         };
@@ -377,7 +377,7 @@ fn speed_scale(s: &Simulation) -> f64 {
 /// One goal's run from a scenario's initial state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
-    pub goal: [f64; 2],
+    pub goal: DVec2,
     /// Time the contact point entered the capture radius, if it did by `t_max`.
     pub reached: Option<f64>,
     /// Closest the contact point came (sampled every [`CHECK_DT`]).
@@ -411,7 +411,7 @@ pub fn actuated(scenario: &super::Scenario) -> super::Scenario {
 /// `goal`, for at most `t_max` seconds; the running sleigh integrates at `tol`.
 pub fn steer_to(
     scenario: &super::Scenario,
-    goal: [f64; 2],
+    goal: DVec2,
     config: Config,
     t_max: f64,
     tol: Tolerance,
@@ -451,7 +451,7 @@ pub fn steer_to(
         }
         step += 1;
         let o = sim.observe();
-        out.closest = out.closest.min((o.x - goal[0]).hypot(o.y - goal[1]));
+        out.closest = out.closest.min(o.position().distance(goal));
         widen(&mut out.r_range, o.r);
         out.r_dot_max = out.r_dot_max.max(o.r_dot.abs());
         if let Some(rt) = sim.r_target() {
@@ -463,15 +463,21 @@ pub fn steer_to(
 }
 
 /// `n` goals at distances 5 to 30 from `start`, in random directions (seeded).
-pub fn random_goals(n: usize, seed: u64, start: [f64; 2]) -> Vec<[f64; 2]> {
+pub fn random_goals(n: usize, seed: u64, start: DVec2) -> Vec<DVec2> {
     let mut rng = fastrand::Rng::with_seed(seed);
     (0..n)
         .map(|_| {
             let d = 5.0 + 25.0 * rng.f64();
             let a = std::f64::consts::TAU * rng.f64();
-            [start[0] + d * a.cos(), start[1] + d * a.sin()]
+            start + d * DVec2::from_angle(a)
         })
         .collect()
+}
+
+/// The contact point P of a simulation's state.
+fn position(sim: &Simulation) -> DVec2 {
+    let y = sim.state();
+    DVec2::new(y[0], y[1])
 }
 
 /// The median of some numbers (NaN if there are none).

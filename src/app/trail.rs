@@ -4,7 +4,10 @@
 //!
 //! Slot `capacity` mirrors slot 0, so the segment from the last slot to the first
 //! is an ordinary pair of neighbours in the buffer; the renderer draws segments as
-//! instances reading slots i and i + 1.
+//! instances reading slots i and i + 1. The lab writes it and `render` uploads it;
+//! it lives here, with the lab, so the lab needs nothing from the renderer.
+
+use glam::DVec2;
 
 /// Points kept by default: at the thinning distance this is hours of motion.
 pub const DEFAULT_CAPACITY: usize = 1 << 20;
@@ -43,11 +46,11 @@ pub struct Trail {
     written: u64,
     /// Minimum distance between kept points (world units); closer points are skipped.
     pub min_distance: f64,
-    last: Option<(f64, f64)>,
-    /// Bounding box of the points since the last clear: (min x, min y, max x, max y).
-    bounds: Option<[f64; 4]>,
+    last: Option<DVec2>,
+    /// Bounding box of the points since the last clear: (min, max).
+    bounds: Option<(DVec2, DVec2)>,
     /// World origin the f32 positions are relative to (keeps precision far away).
-    pub origin: (f64, f64),
+    pub origin: DVec2,
 }
 
 impl Trail {
@@ -61,12 +64,8 @@ impl Trail {
             min_distance: 1e-3,
             last: None,
             bounds: None,
-            origin: (0.0, 0.0),
+            origin: DVec2::ZERO,
         }
-    }
-
-    pub fn capacity(&self) -> usize {
-        self.capacity
     }
 
     pub fn len(&self) -> usize {
@@ -77,11 +76,7 @@ impl Trail {
         self.len == 0
     }
 
-    pub fn head(&self) -> usize {
-        self.head
-    }
-
-    pub fn bounds(&self) -> Option<[f64; 4]> {
+    pub fn bounds(&self) -> Option<(DVec2, DVec2)> {
         self.bounds
     }
 
@@ -94,18 +89,19 @@ impl Trail {
 
     /// Adds the contact point at time t, unless it is within `min_distance` of the
     /// last kept point. Returns whether it was kept.
-    pub fn push(&mut self, x: f64, y: f64, t: f64) -> bool {
-        if let Some((lx, ly)) = self.last {
-            if (x - lx).hypot(y - ly) < self.min_distance {
+    pub fn push(&mut self, at: DVec2, t: f64) -> bool {
+        if let Some(last) = self.last {
+            if at.distance(last) < self.min_distance {
                 return false;
             }
         } else if self.len == 0 {
-            self.origin = (x, y);
+            self.origin = at;
         }
         if self.slots.is_empty() {
             self.slots = vec![TrailPoint::default(); self.capacity + 1];
         }
-        let p = TrailPoint { x: (x - self.origin.0) as f32, y: (y - self.origin.1) as f32, t: t as f32, _pad: 0.0 };
+        let rel = (at - self.origin).as_vec2();
+        let p = TrailPoint { x: rel.x, y: rel.y, t: t as f32, _pad: 0.0 };
         self.slots[self.head] = p;
         if self.head == 0 {
             self.slots[self.capacity] = p;
@@ -113,9 +109,9 @@ impl Trail {
         self.head = (self.head + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
         self.written += 1;
-        self.last = Some((x, y));
-        let b = self.bounds.get_or_insert([x, y, x, y]);
-        *b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+        self.last = Some(at);
+        let b = self.bounds.get_or_insert((at, at));
+        *b = (b.0.min(at), b.1.max(at));
         true
     }
 
@@ -175,9 +171,14 @@ impl Trail {
         runs
     }
 
-    /// The point in slot i (for tests and the CPU-side fallback).
-    pub fn slot(&self, i: usize) -> Option<TrailPoint> {
-        self.slots.get(i).copied()
+    /// The kept points in time order, as world positions (the what-if twin's trail
+    /// is drawn from these over the scene).
+    pub fn points(&self) -> impl Iterator<Item = DVec2> + '_ {
+        let start = if self.len < self.capacity { 0 } else { self.head };
+        (0..self.len).map(move |k| {
+            let p = self.slots[(start + k) % self.capacity];
+            self.origin + DVec2::new(p.x as f64, p.y as f64)
+        })
     }
 }
 
@@ -199,7 +200,7 @@ mod tests {
             let new = frame % 4 + 1;
             for _ in 0..new {
                 t += 1.0;
-                trail.push(t, 0.0, t);
+                trail.push(DVec2::new(t, 0.0), t);
             }
             if frame % 5 == 3 {
                 continue; // a frame that was not drawn: the next one catches up
@@ -226,10 +227,21 @@ mod tests {
     fn thinning_skips_close_points_and_tracks_bounds() {
         let mut trail = Trail::new(100);
         trail.min_distance = 0.5;
-        assert!(trail.push(0.0, 0.0, 0.0));
-        assert!(!trail.push(0.1, 0.0, 0.1));
-        assert!(trail.push(1.0, -2.0, 0.2));
+        assert!(trail.push(DVec2::new(0.0, 0.0), 0.0));
+        assert!(!trail.push(DVec2::new(0.1, 0.0), 0.1));
+        assert!(trail.push(DVec2::new(1.0, -2.0), 0.2));
         assert_eq!(trail.len(), 2);
-        assert_eq!(trail.bounds(), Some([0.0, -2.0, 1.0, 0.0]));
+        assert_eq!(trail.bounds(), Some((DVec2::new(0.0, -2.0), DVec2::new(1.0, 0.0))));
+    }
+
+    #[test]
+    fn points_come_back_in_time_order_after_wrapping() {
+        let mut trail = Trail::new(4);
+        trail.min_distance = 0.0;
+        for k in 0..6 {
+            trail.push(DVec2::new(10.0 + k as f64, 0.0), k as f64);
+        }
+        let xs: Vec<f64> = trail.points().map(|p| p.x).collect();
+        assert_eq!(xs, vec![12.0, 13.0, 14.0, 15.0]);
     }
 }

@@ -1,0 +1,292 @@
+//! The one path by which anything changes: controls, shortcuts, the scene's
+//! pointer and wheel, links and files each emit an [`Action`]; [`SleighApp::apply`]
+//! carries it out on the lab and the view, and is the only place that sets the
+//! notice. For any button, its action's arm here says what it does.
+
+use eframe::egui;
+use glam::DVec2;
+
+use super::SleighApp;
+use super::files;
+use super::share::{self, Opened};
+use crate::sim::link::Link;
+use crate::sim::scenario::Driven;
+use crate::sim::whatif::Change;
+use crate::sim::{Initial, Mode, Params, presets, steer};
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    TogglePlay,
+    /// One sample of simulated time, also while paused.
+    Step,
+    Reset,
+    SetSpeed(f64),
+    /// Speed times this factor (the + and − keys).
+    SpeedBy(f64),
+    /// The integrator's relative tolerance.
+    SetTolerance(f64),
+    LoadPreset(String),
+    /// A page link's query.
+    OpenLink(String),
+    OpenFile(Opened),
+    /// The running sleigh's parameters, changed live.
+    SetParams(Params),
+    /// New initial conditions (the sleigh resets).
+    SetInitial(Initial),
+    /// Free spring, or the actuator (the sleigh resets).
+    SetMode(Mode),
+    /// The actuator's rate, the current target kept.
+    SetWn(f64),
+    /// `past` seconds before 0 and `t_end`: the past trail's and the CSV's span.
+    SetSpan {
+        past: f64,
+        t_end: f64,
+    },
+    /// The mass to r (its target when driven), held while `hold` in free mode.
+    MoveMass {
+        r: f64,
+        hold: bool,
+    },
+    ReleaseMass,
+    SteerTo(DVec2),
+    CancelSteering,
+    SetSteerConfig(steer::Config),
+    StartChallenge,
+    /// The "what if" change shown in the panel.
+    ChooseTwin(Change),
+    StartTwin(Change),
+    StopTwin,
+    /// Pan by a drag of this many points.
+    Pan(DVec2),
+    ZoomBy(f64),
+    SetFollow(bool),
+    FitTrail,
+    ClearTrail,
+    SetTrailFade(f64),
+    ShowPlots(bool),
+    ToggleHelp,
+    ToggleInfo,
+    ShowFigureNote(bool),
+    /// Esc: closes the topmost window, else cancels steering.
+    Escape,
+    DismissNotice,
+    CopyLink,
+    ExportJson,
+    ExportCsv,
+    ExportPng,
+    /// The web's file picker, or (natively) the path typed in the panel.
+    Open,
+    SetOpenPath(String),
+    /// A save finished: what it did, or why it failed.
+    Saved(Result<String, String>),
+    /// Something the user must read (a failed integration, say).
+    Notify(String),
+}
+
+impl SleighApp {
+    /// Carries out one action. Bad values are refused with the field's message in
+    /// the notice; the lab stays on its last valid state.
+    pub fn apply(&mut self, action: Action, ctx: &egui::Context) {
+        let lab = &mut self.lab;
+        let problem: Result<(), String> = match action {
+            Action::TogglePlay => {
+                lab.playing = !lab.playing;
+                Ok(())
+            }
+            Action::Step => lab.single_step().failure.map_or(Ok(()), Err),
+            Action::Reset => {
+                lab.reset();
+                Ok(())
+            }
+            Action::SetSpeed(s) => {
+                lab.set_speed(s);
+                Ok(())
+            }
+            Action::SpeedBy(f) => {
+                lab.set_speed(lab.speed() * f);
+                Ok(())
+            }
+            Action::SetTolerance(rtol) => {
+                lab.set_tolerance(rtol);
+                Ok(())
+            }
+            Action::LoadPreset(name) => {
+                lab.load_preset(&name);
+                self.view.show_figure_note = true;
+                Ok(())
+            }
+            Action::OpenLink(query) => {
+                self.open_link(&query);
+                Ok(())
+            }
+            Action::OpenFile(file) => files::open(lab, file).map(|msg| self.ui.file_status = Some(msg)),
+            Action::SetParams(p) => lab.set_params(p).map_err(|e| e.to_string()),
+            Action::SetInitial(i) => lab.set_initial(i).map_err(|e| e.to_string()),
+            Action::SetMode(m) => lab.set_mode(m).map_err(|e| e.to_string()),
+            Action::SetWn(wn) => match lab.driven().cloned() {
+                Some(d) => {
+                    let target = lab.sim().r_target();
+                    let r = lab.set_mode(Mode::Driven(Driven { wn, ..d })).map_err(|e| e.to_string());
+                    if let (Ok(()), Some(t)) = (&r, target) {
+                        lab.move_mass(t, false);
+                    }
+                    r
+                }
+                None => Err("wn: only in driven mode".to_string()),
+            },
+            Action::SetSpan { past, t_end } => lab.set_span(past, t_end).map_err(|e| e.to_string()),
+            Action::MoveMass { r, hold } => {
+                lab.move_mass(r, hold);
+                Ok(())
+            }
+            Action::ReleaseMass => {
+                lab.release_mass();
+                Ok(())
+            }
+            Action::SteerTo(goal) => lab.steer_to(goal).map_err(|e| e.to_string()),
+            Action::CancelSteering => {
+                lab.cancel_steering();
+                Ok(())
+            }
+            Action::SetSteerConfig(c) => lab.set_steer_config(c).map_err(|e| e.to_string()),
+            Action::StartChallenge => {
+                lab.start_challenge();
+                Ok(())
+            }
+            Action::ChooseTwin(c) => {
+                self.view.twin_change = c;
+                Ok(())
+            }
+            Action::StartTwin(c) => lab.start_twin(c).map_err(|e| format!("what if ({}): {e}", c.describe())),
+            Action::StopTwin => {
+                lab.stop_twin();
+                Ok(())
+            }
+            Action::Pan(d) => {
+                self.view.camera.pan(d);
+                Ok(())
+            }
+            Action::ZoomBy(f) => {
+                self.view.camera.zoom_by(f);
+                Ok(())
+            }
+            Action::SetFollow(on) => {
+                self.view.camera.follow = on;
+                Ok(())
+            }
+            Action::FitTrail => {
+                let bounds = lab.main().trail().bounds();
+                let size = self.ui.scene_rect.size();
+                if let Some(b) = bounds {
+                    self.view.camera.fit(b, DVec2::new(size.x as f64, size.y as f64), 1.0);
+                }
+                Ok(())
+            }
+            Action::ClearTrail => {
+                lab.clear_trail();
+                Ok(())
+            }
+            Action::SetTrailFade(s) => {
+                let (lo, hi) = super::prefs::TRAIL_FADE_RANGE;
+                if s.is_finite() {
+                    self.view.trail_fade = s.clamp(lo, hi);
+                }
+                Ok(())
+            }
+            Action::ShowPlots(on) => {
+                self.view.show_plots = on;
+                Ok(())
+            }
+            Action::ToggleHelp => {
+                self.ui.show_help = !self.ui.show_help;
+                Ok(())
+            }
+            Action::ToggleInfo => {
+                self.ui.show_info = !self.ui.show_info;
+                Ok(())
+            }
+            Action::ShowFigureNote(on) => {
+                self.view.show_figure_note = on;
+                Ok(())
+            }
+            Action::Escape => {
+                if self.ui.show_help || self.ui.show_info {
+                    (self.ui.show_help, self.ui.show_info) = (false, false);
+                } else {
+                    lab.cancel_steering();
+                }
+                Ok(())
+            }
+            Action::DismissNotice => {
+                self.ui.notice = None;
+                Ok(())
+            }
+            Action::CopyLink => {
+                self.ui.link = share::page_link(&self.current_link().to_query());
+                ctx.copy_text(self.ui.link.clone());
+                self.ui.file_status = Some("link copied".to_string());
+                Ok(())
+            }
+            Action::ExportJson => files::save_json(lab).map(|msg| self.ui.file_status = Some(msg)),
+            Action::ExportCsv => files::save_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
+            Action::ExportPng => {
+                self.gpu.request_png(ctx);
+                Ok(())
+            }
+            Action::Open => {
+                if share::HAS_PICKER {
+                    share::pick(ctx);
+                    Ok(())
+                } else {
+                    files::open_path(&self.ui.open_path)
+                        .and_then(|file| files::open(lab, file))
+                        .map(|msg| self.ui.file_status = Some(msg))
+                }
+            }
+            Action::SetOpenPath(p) => {
+                self.ui.open_path = p;
+                Ok(())
+            }
+            Action::Saved(r) => r.map(|msg| self.ui.file_status = Some(msg)),
+            Action::Notify(msg) => Err(msg),
+        };
+        if let Err(msg) = problem {
+            self.ui.notice = Some(msg);
+        }
+    }
+
+    /// The link to what is on screen now: the scenario, its twin, the speed and the view.
+    pub fn current_link(&self) -> Link {
+        let c = &self.view.camera;
+        Link {
+            scenario: self.lab.scenario().clone(),
+            preset: self.lab.preset().map(str::to_string),
+            twin: self.lab.twin().map(|t| t.change),
+            view: crate::sim::link::View {
+                speed: self.lab.speed(),
+                center: c.center.to_array(),
+                zoom: c.zoom,
+                follow: c.follow,
+            },
+        }
+    }
+
+    /// Opens a link's query string. A malformed or out-of-range link opens the
+    /// default scenario and says which key was wrong and what it allows.
+    fn open_link(&mut self, query: &str) {
+        let (link, problem) = Link::open(query);
+        self.lab.load_scenario(link.scenario, link.preset, link.twin);
+        self.lab.set_speed(link.view.speed);
+        self.view.camera = super::scene::Camera {
+            center: DVec2::from_array(link.view.center),
+            zoom: link.view.zoom,
+            follow: link.view.follow,
+        };
+        if let Some(e) = problem {
+            self.ui.notice = Some(format!(
+                "This link could not be opened — {e}. The default scenario ({}) is shown instead.",
+                presets::DEFAULT_PRESET
+            ));
+        }
+    }
+}

@@ -1,0 +1,191 @@
+//! The live changes the app's action path makes to the lab: parameters, initial
+//! conditions, the mode, the mass, the time span, speed and tolerance, the twin,
+//! the trail, and click-to-go. Each keeps the sleigh running where it can and
+//! refuses a bad value with the field's message, changing nothing.
+
+use glam::DVec2;
+
+use super::lab::{HISTORY_SPAN, Lab};
+use super::run::Edit;
+use super::twin::Twin;
+use crate::sim::link::SPEED_RANGE;
+use crate::sim::scenario::Driven;
+use crate::sim::steer;
+use crate::sim::whatif::Change;
+use crate::sim::{FieldError, Initial, Mode, Params, Scenario, Schedule, Tolerance, presets};
+
+impl Lab {
+    pub fn set_speed(&mut self, speed: f64) {
+        if speed.is_finite() {
+            self.speed = speed.clamp(SPEED_RANGE.0, SPEED_RANGE.1);
+        }
+    }
+
+    /// The integrator's relative tolerance (absolute: 1% of it); invalid ones are ignored.
+    pub fn set_tolerance(&mut self, rtol: f64) {
+        let tol = Tolerance::new(rtol, rtol * 1e-2);
+        if tol.validate().is_ok() {
+            self.tol = tol;
+            self.edit(Edit::Tolerance(tol));
+        }
+    }
+
+    /// The scenario's time span: `past` seconds before 0 (the past trail, and the
+    /// CSV's first rows) and up to `t_end`. Refused with the field's message.
+    pub fn set_span(&mut self, past: f64, t_end: f64) -> Result<(), FieldError> {
+        let mut s = self.scenario.clone();
+        s.t_start = -past;
+        s.t_end = t_end;
+        // Sample times given for the old span may not fit the new one.
+        if s.validate().is_err() {
+            s.samples = None;
+        }
+        s.validate()?;
+        if s != self.scenario {
+            self.scenario = s;
+            self.preset = None;
+        }
+        Ok(())
+    }
+
+    /// Changes the running sleigh's parameters at once, keeping its velocities.
+    /// Invalid values are refused with the field's message; nothing changes then.
+    pub fn set_params(&mut self, params: Params) -> Result<(), FieldError> {
+        params.validate("params")?;
+        if params == self.sim().model().params {
+            return Ok(());
+        }
+        self.scenario.params = params;
+        self.preset = None;
+        self.edit(Edit::Params(params));
+        self.mark_change();
+        Ok(())
+    }
+
+    /// New initial conditions (a driven schedule holds the new r); the sleigh resets.
+    pub fn set_initial(&mut self, initial: Initial) -> Result<(), FieldError> {
+        let mut s = self.scenario.clone();
+        s.initial = initial;
+        if let Mode::Driven(d) = &mut s.mode {
+            d.schedule = Schedule::constant(initial.r);
+        }
+        s.validate()?;
+        self.scenario = s;
+        self.preset = None;
+        self.reset();
+        Ok(())
+    }
+
+    /// Free spring or driven actuator; the sleigh resets to apply it.
+    pub fn set_mode(&mut self, mode: Mode) -> Result<(), FieldError> {
+        let s = Scenario { mode, ..self.scenario.clone() };
+        s.validate()?;
+        self.scenario = s;
+        self.preset = None;
+        self.reset();
+        Ok(())
+    }
+
+    /// The r control: in driven mode a new target; in free mode the mass is grabbed
+    /// and held at r while `holding`, then handed back to the spring.
+    pub fn move_mass(&mut self, r: f64, holding: bool) {
+        if !r.is_finite() {
+            return;
+        }
+        // The user takes over from click-to-go.
+        self.steering.cancel(self.main.sim_mut());
+        self.edit(Edit::PlaceMass { r, hold: holding });
+        if self.driven().is_none() {
+            self.mark_change();
+        }
+    }
+
+    pub fn release_mass(&mut self) {
+        self.edit(Edit::Release);
+    }
+
+    /// Starts a "what if" twin from the running state (replacing any other).
+    pub fn start_twin(&mut self, change: Change) -> Result<(), FieldError> {
+        let mut twin = Twin::new(self.main.sim(), change)?;
+        twin.run.trail().min_distance = self.main.trail().min_distance;
+        twin.run.record(HISTORY_SPAN);
+        self.twin = Some(twin);
+        Ok(())
+    }
+
+    pub fn stop_twin(&mut self) {
+        self.twin = None;
+    }
+
+    /// Trail points closer than `d` (world units) are not kept: the scene asks
+    /// for about a pixel at its zoom.
+    pub fn set_trail_spacing(&mut self, d: f64) {
+        for run in self.runs_mut() {
+            run.trail().min_distance = d;
+        }
+    }
+
+    pub fn clear_trail(&mut self) {
+        for run in self.runs_mut() {
+            run.trail().clear();
+        }
+    }
+
+    /// Click-to-go: a controller moves the mass's target to bring the contact
+    /// point to `goal`. A free-mode sleigh gets an actuator holding the mass where
+    /// it is (the mode becomes driven); a new goal replaces the old one.
+    pub fn steer_to(&mut self, goal: DVec2) -> Result<(), FieldError> {
+        steer::check_steerable(&self.sim().model().params)?;
+        self.steering.start(goal)?;
+        if self.driven().is_none() {
+            let r = self.scenario.initial.r;
+            self.scenario.mode = Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) });
+            self.preset = None;
+            self.edit(Edit::Actuate(presets::PRESET_WN));
+        }
+        if self.main.error.is_none() {
+            self.playing = true;
+        }
+        Ok(())
+    }
+
+    /// Escape: the controller lets go; the mass stays at its target of the moment.
+    pub fn cancel_steering(&mut self) {
+        self.steering.cancel(self.main.sim_mut());
+    }
+
+    pub fn set_steer_config(&mut self, c: steer::Config) -> Result<(), FieldError> {
+        self.steering.set_config(c)
+    }
+
+    /// A new goal ring for the "steer by hand" challenge near the sleigh.
+    pub fn start_challenge(&mut self) {
+        let (at, t) = (self.observe().position(), self.t());
+        self.steering.start_challenge(at, t);
+    }
+
+    /// A challenge towards a given goal (the tests place it).
+    pub fn set_challenge(&mut self, goal: DVec2) {
+        let t = self.t();
+        self.steering.set_challenge(goal, t);
+    }
+
+    pub(super) fn mark_change(&mut self) {
+        // A drag changes things every frame: one mark per half second is enough.
+        let t = self.t();
+        if self.change_marks.last().is_none_or(|&last| t - last > 0.5) {
+            self.change_marks.push(t);
+        }
+        let o = self.observe();
+        self.reference = (o.energy, o.work);
+        self.record();
+    }
+
+    /// The scenario's whole run as the command line's CSV, at the app's tolerance.
+    pub fn run_csv(&self) -> Result<Vec<u8>, String> {
+        let traj = crate::sim::run(&self.scenario, self.tol).map_err(|e| e.to_string())?;
+        let mut out = Vec::new();
+        crate::sim::csv::write(&mut out, &traj).map_err(|e| e.to_string())?;
+        Ok(out)
+    }
+}

@@ -1,0 +1,113 @@
+use glam::DVec2;
+
+use super::*;
+use crate::sim::{Params, presets};
+
+#[test]
+fn frames_advance_by_speed_and_sample_the_trail() {
+    let mut lab = Lab::from_preset(presets::DEFAULT_PRESET);
+    lab.set_speed(10.0);
+    let r = lab.frame(1.0 / 60.0, Duration::from_secs(1));
+    assert!((r.advanced - 10.0 / 60.0).abs() < 1e-12);
+    assert!(r.samples >= 8);
+    assert!(lab.main().trail().len() > 1);
+    lab.playing = false;
+    assert_eq!(lab.frame(1.0 / 60.0, Duration::from_secs(1)).advanced, 0.0);
+}
+
+#[test]
+fn a_live_change_keeps_velocities_and_marks_the_energy() {
+    let mut lab = Lab::from_preset(presets::DEFAULT_PRESET);
+    lab.frame(0.05, Duration::from_secs(1));
+    let before = lab.observe();
+    let p = Params { A: 3.0, ..lab.scenario().params };
+    lab.set_params(p).unwrap();
+    let after = lab.observe();
+    assert!((before.omega - after.omega).abs() < 1e-12 && (before.u - after.u).abs() < 1e-12);
+    assert_eq!(lab.change_marks().len(), 1);
+    assert!(lab.energy_drift().abs() < 1e-15, "the reference is the energy right after the change");
+    let bad = Params { A: -1.0, ..p };
+    assert_eq!(lab.set_params(bad).unwrap_err().field, "params.A");
+    assert_eq!(lab.sim().model().params.A, 3.0, "the last valid state stays");
+}
+
+#[test]
+fn a_schedule_marks_its_switches_on_the_trail() {
+    let mut lab = Lab::from_preset("fig-4.2.6");
+    for _ in 0..400 {
+        lab.frame(0.1, Duration::from_secs(1));
+    }
+    // 40 s: the switches at 10 and 30 have passed, the one at 100 has not.
+    let times: Vec<f64> = lab.hints().switch_marks().iter().map(|m| m.t).collect();
+    assert_eq!(times.len(), 2, "{times:?}");
+    assert!((times[0] - 10.0).abs() <= SAMPLE_DT && (times[1] - 30.0).abs() <= SAMPLE_DT, "{times:?}");
+    lab.reset();
+    assert!(lab.hints().switch_marks().is_empty());
+}
+
+#[test]
+fn steering_needs_the_mass_and_moving_it_by_hand_takes_over() {
+    let mut lab = Lab::from_preset("fig-4.2.1");
+    lab.steer_to(DVec2::new(5.0, 5.0)).unwrap();
+    lab.frame(0.1, Duration::from_secs(1));
+    assert!(lab.steering().active());
+    lab.move_mass(0.5, false);
+    assert!(lab.steering().controller.is_none(), "the user took over");
+    let p = Params { m: 0.0, ..lab.scenario().params };
+    lab.set_params(p).unwrap();
+    assert_eq!(lab.steer_to(DVec2::new(5.0, 5.0)).unwrap_err().field, "params.m");
+}
+
+#[test]
+fn grabbing_the_mass_holds_it_until_release() {
+    let mut lab = Lab::from_preset("fig-3.4.7");
+    lab.move_mass(0.5, true);
+    lab.frame(0.1, Duration::from_secs(1));
+    assert_eq!(lab.observe().r, 0.5);
+    lab.release_mass();
+    lab.set_speed(10.0);
+    lab.frame(0.1, Duration::from_secs(1));
+    assert_ne!(lab.observe().r, 0.5, "the spring moves it again");
+}
+
+/// Dragging the mass moves it every frame: the heading is predicted at most once
+/// per throttle period meanwhile, and as soon as the mass stops.
+#[test]
+fn the_heading_is_predicted_at_most_once_per_period_during_a_drag() {
+    let mut lab = Lab::from_preset("fig-3.4.15");
+    let t0 = Instant::now();
+    let frame = Duration::from_millis(16);
+    let frames = 90u32;
+    lab.move_mass(0.2, true);
+    lab.frame_at(1.0 / 60.0, Duration::from_secs(5), t0);
+    let start = lab.hints().heading_predictions();
+    for k in 1..=frames {
+        lab.move_mass(0.2 + 0.01 * k as f64, true);
+        lab.frame_at(1.0 / 60.0, Duration::from_secs(5), t0 + frame * k);
+    }
+    let during = lab.hints().heading_predictions() - start;
+    let periods = (frame * frames).as_secs_f64() / super::super::hints::RECOMPUTE_EVERY.as_secs_f64();
+    assert!((during as f64) <= periods.ceil() + 1.0, "{during} predictions in {frames} frames of a drag");
+    assert!(during >= 2, "the drawn circle keeps up with the drag: {during}");
+    // The mass stops: the next frame predicts for where it is.
+    lab.frame_at(1.0 / 60.0, Duration::from_secs(5), t0 + frame * (frames + 1));
+    let held = lab.held_r().expect("held");
+    use crate::sim::held::{Limit, predict_limit};
+    // Predicted from a state on the same held-mass path: the same circle.
+    let (Some(Limit::Circle { center: shown, .. }), Some(Limit::Circle { center: fresh, .. })) =
+        (lab.hints().heading(), predict_limit(lab.sim(), held))
+    else {
+        panic!("fig-3.4.15 with the mass held heads for a circle")
+    };
+    assert!(shown.distance(fresh) < 1e-3, "for where the mass is now: {shown} vs {fresh}");
+}
+
+/// The figures that draw two futures open with both: the twin holds the other r.
+#[test]
+fn presets_with_two_futures_open_with_a_twin() {
+    let lab = Lab::from_preset("fig-4.4.2");
+    let twin = lab.twin().expect("a twin");
+    assert_eq!(twin.change, crate::sim::whatif::Change::MassMoved(1.0));
+    assert_eq!(twin.run.sim().r_target(), Some(2.0));
+    assert_eq!(lab.sim().r_target(), Some(1.0));
+}

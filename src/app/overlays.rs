@@ -1,0 +1,142 @@
+//! Drawn over the GPU scene with egui's painter, reading the lab only: the past
+//! (t < 0) dashed, the twin's trail, the circle or line a held mass heads for, the
+//! schedule's switch points, the challenge's ring, the steering goal and the path
+//! the controller predicts, the scale bar and the "can't keep up" warning.
+
+use eframe::egui;
+use glam::DVec2;
+
+use super::lab::Lab;
+use super::scene::{self, Camera};
+use crate::sim::held::Limit;
+
+/// The past trail (t < 0), dashed as in the dissertation's figures.
+pub const PAST_COLOUR: egui::Color32 = egui::Color32::from_rgb(170, 175, 200);
+/// The "what if" twin, in the scene and the plots.
+pub const TWIN_COLOUR: egui::Color32 = egui::Color32::from_rgb(255, 150, 60);
+/// The circle or line a held mass heads for.
+pub const HEADING_COLOUR: egui::Color32 = egui::Color32::from_rgb(130, 235, 160);
+const SWITCH_COLOUR: egui::Color32 = egui::Color32::from_rgb(240, 200, 80);
+const GOAL_COLOUR: egui::Color32 = egui::Color32::from_rgb(120, 200, 255);
+
+/// Screen points closer than this to the last one kept are dropped from overlay
+/// lines: the picture is the same, the tessellation much cheaper when zoomed out.
+const OVERLAY_STEP_PX: f32 = 1.5;
+
+fn thin(points: impl Iterator<Item = egui::Pos2>) -> Vec<egui::Pos2> {
+    let mut out: Vec<egui::Pos2> = Vec::new();
+    for p in points {
+        if out.last().is_none_or(|l| l.distance(p) >= OVERLAY_STEP_PX) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rect) {
+    let at = |w: DVec2| {
+        let v = camera.to_view(w);
+        rect.center() + egui::vec2(v.x as f32, v.y as f32)
+    };
+    let px = |d: f64| (d * camera.zoom) as f32;
+    let past = lab.hints().past();
+    if past.len() > 1 {
+        let pts = thin(past.iter().map(|p| at(p.p)));
+        painter.extend(egui::Shape::dashed_line(&pts, egui::Stroke::new(1.5, PAST_COLOUR), 6.0, 5.0));
+    }
+    if let Some(t) = lab.twin() {
+        let mut pts = thin(t.run.trail().points().map(at));
+        pts.push(at(t.run.observe().position()));
+        painter.add(egui::Shape::line(pts, egui::Stroke::new(2.0, TWIN_COLOUR)));
+    }
+    if let Some(limit) = lab.hints().heading() {
+        heading(painter, rect, camera, &at, limit);
+    }
+    for m in lab.hints().switch_marks() {
+        let c = at(m.p);
+        painter.circle_stroke(c, 5.0, egui::Stroke::new(1.5, SWITCH_COLOUR));
+        let font = egui::FontId::proportional(11.0);
+        painter.text(
+            c + egui::vec2(7.0, -7.0),
+            egui::Align2::LEFT_BOTTOM,
+            format!("t={:.0}", m.t),
+            font,
+            SWITCH_COLOUR,
+        );
+    }
+    let steering = lab.steering();
+    let capture = steering.config.capture;
+    if let Some(ch) = &steering.challenge {
+        let colour = if ch.done.is_some() {
+            egui::Color32::from_rgb(120, 220, 120)
+        } else {
+            egui::Color32::from_rgb(255, 120, 200)
+        };
+        painter.circle_stroke(at(ch.goal), px(capture).max(4.0), egui::Stroke::new(2.5, colour));
+    }
+    if let Some(ctl) = &steering.controller {
+        if let Some(p) = &ctl.prediction {
+            let faint = egui::Color32::from_rgba_unmultiplied(120, 200, 255, 90);
+            painter.add(egui::Shape::line(p.points.iter().map(|&w| at(w)).collect(), egui::Stroke::new(1.5, faint)));
+        }
+        let g = at(ctl.goal);
+        let stroke = egui::Stroke::new(2.0, GOAL_COLOUR);
+        painter.circle_stroke(g, px(capture).max(4.0), stroke);
+        painter.line_segment([g - egui::vec2(6.0, 0.0), g + egui::vec2(6.0, 0.0)], stroke);
+        painter.line_segment([g - egui::vec2(0.0, 6.0), g + egui::vec2(0.0, 6.0)], stroke);
+    }
+    scale_bar(painter, rect, camera);
+    if lab.lagging() {
+        painter.text(
+            rect.right_top() + egui::vec2(-10.0, 10.0),
+            egui::Align2::RIGHT_TOP,
+            "can't keep up: running slower than the set speed",
+            egui::FontId::proportional(14.0),
+            egui::Color32::from_rgb(255, 180, 60),
+        );
+    }
+}
+
+/// The circle or line a held mass heads for, dashed and named.
+fn heading(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, at: &dyn Fn(DVec2) -> egui::Pos2, limit: Limit) {
+    let stroke = egui::Stroke::new(1.5, HEADING_COLOUR);
+    let font = egui::FontId::proportional(12.0);
+    match limit {
+        Limit::Circle { center, radius } => {
+            let pts: Vec<egui::Pos2> = (0..=180)
+                .map(|k| at(center + radius.abs() * DVec2::from_angle(std::f64::consts::TAU * k as f64 / 180.0)))
+                .collect();
+            painter.extend(egui::Shape::dashed_line(&pts, stroke, 8.0, 6.0));
+            painter.circle_filled(at(center), 2.5, HEADING_COLOUR);
+            let label = at(center + DVec2::new(0.0, radius.abs())) - egui::vec2(0.0, 4.0);
+            let text = format!("heading: circle R = {:.2}", radius.abs());
+            painter.text(label, egui::Align2::CENTER_BOTTOM, text, font, HEADING_COLOUR);
+        }
+        Limit::Line { point, direction } => {
+            let reach = 4.0 * (rect.width() + rect.height()) as f64 / camera.zoom;
+            let ends = [at(point - reach * direction), at(point + reach * direction)];
+            painter.extend(egui::Shape::dashed_line(&ends, stroke, 8.0, 6.0));
+            let ahead = at(point + 3.0 * direction);
+            painter.text(ahead, egui::Align2::LEFT_BOTTOM, "heading: straight line", font, HEADING_COLOUR);
+        }
+    }
+}
+
+fn scale_bar(painter: &egui::Painter, rect: egui::Rect, camera: &Camera) {
+    let len = scene::grid_spacing(camera.zoom, 80.0);
+    let px = (len * camera.zoom) as f32;
+    let y = rect.bottom() - 18.0;
+    let x0 = rect.left() + 16.0;
+    let stroke = egui::Stroke::new(2.0, egui::Color32::from_gray(220));
+    painter.line_segment([egui::pos2(x0, y), egui::pos2(x0 + px, y)], stroke);
+    for x in [x0, x0 + px] {
+        painter.line_segment([egui::pos2(x, y - 5.0), egui::pos2(x, y + 5.0)], stroke);
+    }
+    painter.text(
+        egui::pos2(x0 + px / 2.0, y - 6.0),
+        egui::Align2::CENTER_BOTTOM,
+        format!("{len}"),
+        egui::FontId::proportional(13.0),
+        egui::Color32::from_gray(220),
+    );
+}

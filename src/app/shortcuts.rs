@@ -1,0 +1,59 @@
+//! Keyboard shortcuts as actions. None fire while a text or number field has
+//! the keyboard. Holding ← / → moves the mass (its target when driven); letting go
+//! hands a grabbed mass back to its spring.
+
+use eframe::egui::{self, Key};
+
+use super::actions::Action;
+use super::lab::Lab;
+
+/// The keys and what they do, as the help window lists them.
+pub const KEYS: &[(&str, &str)] = &[
+    ("Space", "play / pause"),
+    ("R", "reset to the initial conditions"),
+    ("← / →", "move the mass (its target when driven)"),
+    ("click / tap", "steer the sleigh there (click-to-go)"),
+    ("Esc", "cancel click-to-go (or close this help)"),
+    ("I", "about the model"),
+    ("+ / −", "speed ×2 / ÷2"),
+    ("F", "follow the sleigh"),
+    ("C", "clear the trail"),
+    ("?", "this help"),
+];
+
+pub fn read(ctx: &egui::Context, lab: &Lab, follow: bool) -> Vec<Action> {
+    let mut out = Vec::new();
+    if ctx.egui_wants_keyboard_input() {
+        return out;
+    }
+    let pressed = |keys: &[Key]| ctx.input(|i| keys.iter().any(|&k| i.key_pressed(k)));
+    let (left, right, dt) =
+        ctx.input(|i| (i.key_down(Key::ArrowLeft), i.key_down(Key::ArrowRight), (i.stable_dt as f64).min(0.1)));
+    for (keys, action) in [
+        (&[Key::Space][..], Action::TogglePlay),
+        (&[Key::R], Action::Reset),
+        (&[Key::Plus, Key::Equals], Action::SpeedBy(2.0)),
+        (&[Key::Minus], Action::SpeedBy(0.5)),
+        (&[Key::F], Action::SetFollow(!follow)),
+        (&[Key::C], Action::ClearTrail),
+        (&[Key::Questionmark, Key::Slash], Action::ToggleHelp),
+        (&[Key::I], Action::ToggleInfo),
+        (&[Key::Escape], Action::Escape),
+    ] {
+        if pressed(keys) {
+            out.push(action);
+        }
+    }
+    // Whether the arrows held the mass last frame: the keys' own state, in egui's memory.
+    let id = egui::Id::unique("arrow keys move the mass");
+    let was_moving = ctx.data(|d| d.get_temp::<bool>(id)).unwrap_or(false);
+    if left || right {
+        let current = lab.sim().r_target().unwrap_or(lab.observe().r);
+        let step = if right { 1.0 } else { -1.0 } * dt;
+        out.push(Action::MoveMass { r: current + step, hold: lab.driven().is_none() });
+    } else if was_moving {
+        out.push(Action::ReleaseMass);
+    }
+    ctx.data_mut(|d| d.insert_temp(id, left || right));
+    out
+}

@@ -1,0 +1,125 @@
+//! Click-to-go and the "steer by hand" challenge, as the lab runs them: the
+//! controller's settings and its state, the challenge's ring and clock, and the
+//! best times. The controller itself is `sim::steer`.
+
+use glam::DVec2;
+
+use crate::sim::steer::{self, Controller, Status};
+use crate::sim::{FieldError, Simulation};
+
+/// The "steer by hand" challenge: a goal ring and a clock that runs until the
+/// contact point is inside it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Challenge {
+    pub goal: DVec2,
+    /// Simulated time the clock started.
+    pub started: f64,
+    /// Click-to-go was used: the time is not a best time.
+    pub assisted: bool,
+    /// Seconds it took, once reached.
+    pub done: Option<f64>,
+}
+
+/// Challenge goals lie this far from the contact point.
+pub const CHALLENGE_DISTANCE: (f64, f64) = (4.0, 8.0);
+/// Best challenge times kept.
+pub const BEST_TIMES: usize = 5;
+
+#[derive(Clone, Debug, Default)]
+pub struct Steering {
+    /// Bounds, rate and capture radius for click-to-go (the user's settings).
+    pub config: steer::Config,
+    /// The controller while it steers (and after, to show the result).
+    pub controller: Option<Controller>,
+    pub challenge: Option<Challenge>,
+    /// Best unassisted challenge times, shortest first.
+    pub best_times: Vec<f64>,
+    challenges: u64,
+}
+
+impl Steering {
+    /// Whether click-to-go is steering now (not yet reached).
+    pub fn active(&self) -> bool {
+        self.controller.as_ref().is_some_and(|c| c.status == Status::Steering)
+    }
+
+    /// New bounds, rate or capture radius, also for a controller at work.
+    pub fn set_config(&mut self, c: steer::Config) -> Result<(), FieldError> {
+        c.validate()?;
+        self.config = c;
+        if let Some(ctl) = &mut self.controller {
+            ctl.config = c;
+        }
+        Ok(())
+    }
+
+    /// Best times from stored settings: finite, non-negative, sorted, at most
+    /// [`BEST_TIMES`].
+    pub fn set_best_times(&mut self, times: &[f64]) {
+        self.best_times = times.iter().copied().filter(|t| t.is_finite() && *t >= 0.0).collect();
+        self.best_times.sort_by(f64::total_cmp);
+        self.best_times.truncate(BEST_TIMES);
+    }
+
+    /// A controller for `goal` (the caller has given the mass an actuator).
+    pub fn start(&mut self, goal: DVec2) -> Result<(), FieldError> {
+        let controller = Controller::new(goal, self.config)?;
+        if let Some(c) = &mut self.challenge {
+            c.assisted = true;
+        }
+        self.controller = Some(controller);
+        Ok(())
+    }
+
+    /// The controller lets go; the mass stays at its target of the moment.
+    pub fn cancel(&mut self, sim: &mut Simulation) {
+        if self.controller.take().is_some()
+            && let Some(r) = sim.r_target()
+        {
+            sim.set_target(r);
+        }
+    }
+
+    /// The sleigh started again: no goal, no challenge.
+    pub fn restart(&mut self) {
+        self.controller = None;
+        self.challenge = None;
+    }
+
+    /// A ring 4 to 8 from `from` in a direction drawn at random (seeded, so
+    /// sessions replay).
+    pub fn start_challenge(&mut self, from: DVec2, t: f64) {
+        self.challenges += 1;
+        let mut rng = fastrand::Rng::with_seed(0x5eed ^ self.challenges);
+        let (lo, hi) = CHALLENGE_DISTANCE;
+        let d = lo + (hi - lo) * rng.f64();
+        let a = std::f64::consts::TAU * rng.f64();
+        self.set_challenge(from + d * DVec2::from_angle(a), t);
+    }
+
+    /// A challenge towards a given goal (the tests place it).
+    pub fn set_challenge(&mut self, goal: DVec2, t: f64) {
+        self.challenge = Some(Challenge { goal, started: t, assisted: self.active(), done: None });
+    }
+
+    /// After every sample: the controller plans and moves the target; the
+    /// challenge's clock stops inside the ring.
+    pub fn after_sample(&mut self, sim: &mut Simulation) {
+        if let Some(c) = &mut self.controller {
+            c.update(sim);
+        }
+        let (at, t) = (sim.observe().position(), sim.t());
+        if let Some(c) = &mut self.challenge
+            && c.done.is_none()
+            && at.distance(c.goal) <= self.config.capture
+        {
+            let took = t - c.started;
+            c.done = Some(took);
+            if !c.assisted {
+                let mut times = self.best_times.clone();
+                times.push(took);
+                self.set_best_times(&times);
+            }
+        }
+    }
+}

@@ -1,0 +1,113 @@
+//! The scene's rectangle: pointer and wheel input turned into actions (drag the
+//! mass along the blade, drag empty space to pan, click to steer, wheel or pinch
+//! to zoom), and the frame the GPU draws (also built by the frame benchmark).
+
+use eframe::egui;
+use glam::{DVec2, Vec2};
+
+use super::actions::Action;
+use super::lab::Lab;
+use super::scene::{self, Camera, Geometry};
+use super::{SleighApp, overlays};
+use crate::render::{SceneCallback, SceneFrame, ShapeInstance};
+use crate::sim::{Drive, Mode};
+
+/// A press within this many points of the mass grabs it.
+const GRAB_PX: f64 = 14.0;
+
+/// Points from the rectangle's centre, as the camera reads them.
+fn from_center(rect: egui::Rect, p: egui::Pos2) -> DVec2 {
+    DVec2::new((p.x - rect.center().x) as f64, (p.y - rect.center().y) as f64)
+}
+
+/// Draws the scene into `rect` and returns what the pointer asked for.
+pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action> {
+    let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+    let actions = input(&app.lab, &app.view.camera, ui, rect, &response);
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
+    if app.gpu.available() {
+        let ppp = ui.ctx().pixels_per_point();
+        let size_px = Vec2::new(rect.width() * ppp, rect.height() * ppp);
+        let frame = scene_frame(&app.lab, &app.view.camera, app.view.trail_fade, size_px, ppp);
+        painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, SceneCallback(frame)));
+    } else {
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "No GPU graphics (WebGPU or WebGL2) are available, so the scene cannot be drawn.",
+            egui::FontId::proportional(16.0),
+            egui::Color32::LIGHT_RED,
+        );
+    }
+    overlays::draw(&app.lab, &app.view.camera, &painter, rect);
+    actions
+}
+
+/// The pointer over the scene. Whether a drag holds the mass is the drag's own
+/// state, kept in egui's memory for this widget.
+fn input(lab: &Lab, camera: &Camera, ui: &egui::Ui, rect: egui::Rect, response: &egui::Response) -> Vec<Action> {
+    let mut out = Vec::new();
+    let params = lab.sim().model().params;
+    let g = Geometry::new(&params, &lab.observe());
+    let world = |p: egui::Pos2| camera.to_world(from_center(rect, p));
+    let id = response.id.with("dragging mass");
+    let mut dragging_mass = ui.data(|d| d.get_temp::<bool>(id)).unwrap_or(false);
+    if response.drag_started()
+        && let Some(pos) = response.interact_pointer_pos()
+    {
+        dragging_mass = params.m > 0.0 && world(pos).distance(g.mass) * camera.zoom < GRAB_PX;
+    }
+    if response.dragged() {
+        if dragging_mass {
+            if let Some(pos) = response.interact_pointer_pos() {
+                out.push(Action::MoveMass { r: g.r_at(world(pos)), hold: true });
+            }
+        } else {
+            let d = response.drag_delta();
+            out.push(Action::Pan(DVec2::new(d.x as f64, d.y as f64)));
+        }
+    }
+    if response.drag_stopped() && dragging_mass {
+        dragging_mass = false;
+        out.push(Action::ReleaseMass);
+    }
+    ui.data_mut(|d| d.insert_temp(id, dragging_mass));
+    // A click or tap (not a drag) is a goal for click-to-go.
+    if response.clicked()
+        && let Some(pos) = response.interact_pointer_pos()
+    {
+        out.push(Action::SteerTo(world(pos)));
+    }
+    if response.hovered() {
+        let (zoom, scroll) = ui.ctx().input(|i| (i.zoom_delta() as f64, i.smooth_scroll_delta().y as f64));
+        let factor = zoom * (scroll * 0.0015).exp();
+        if factor != 1.0 {
+            out.push(Action::ZoomBy(factor));
+        }
+    }
+    out
+}
+
+/// What the GPU draws this frame: the twin first, so the sleigh itself is drawn
+/// over it, the grid, and the trail the renderer uploads from.
+pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, ppp: f32) -> SceneFrame {
+    let origin = lab.main().trail().origin;
+    let shapes_of = |run: &super::run::Run, palette| {
+        let sim = run.sim();
+        let free = sim.r_target().is_none() && matches!(sim.drive(), Drive::Spring);
+        scene::sleigh_shapes(&sim.model().params, &sim.observe(), free, origin, camera.zoom, palette)
+    };
+    let mut shapes: Vec<ShapeInstance> = lab.twin().map(|t| shapes_of(&t.run, &scene::TWIN)).unwrap_or_default();
+    let main_free = matches!(lab.scenario().mode, Mode::Free) && lab.sim().r_target().is_none();
+    let sim = lab.sim();
+    shapes.extend(scene::sleigh_shapes(
+        &sim.model().params,
+        &sim.observe(),
+        main_free,
+        origin,
+        camera.zoom,
+        &scene::DARK,
+    ));
+    scene::frame(camera, origin, size_px, ppp, lab.t(), trail_fade, shapes, lab.main().trail_handle())
+}
