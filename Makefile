@@ -9,7 +9,7 @@ WASM_BENCH_DIR := $(or $(CARGO_TARGET_DIR),target)/wasm-bench
 PORT ?= 8080
 WASM_OUT := $(or $(CARGO_TARGET_DIR),target)/$(WASM_TARGET)/release/chaplygin_sleigh.wasm
 
-.PHONY: test setup lint unit wasm-smoke bench presets web serve browser
+.PHONY: test setup lint unit wasm-smoke bench bench-venv presets web serve browser
 
 # UI snapshots render on the CPU through Mesa's lavapipe (Vulkan).
 LAVAPIPE := /usr/share/vulkan/icd.d/lvp_icd.x86_64.json
@@ -44,9 +44,15 @@ wasm-smoke:
 
 ## Figures: the integrator (native, SciPy's DOP853 on the same run, wasm32 under
 ## Node) and the app's frame time (simulation, UI, GPU upload; bundle size).
-bench: setup
-	$(CARGO) bench --bench integrate
+bench: setup bench-venv
+	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
 	$(CARGO) bench --bench frame
+
+## SciPy for the benchmark's comparison, in a virtual environment of its own
+## (installed once; Debian's python3 has venv and pip reaches PyPI).
+BENCH_VENV := $(or $(CARGO_TARGET_DIR),target)/bench-venv
+bench-venv:
+	@$(BENCH_VENV)/bin/python -c 'import scipy' 2>/dev/null || { python3 -m venv $(BENCH_VENV) && $(BENCH_VENV)/bin/pip install -q scipy; }
 
 ## The web bundle in dist/: the app compiled to wasm32, bound with wasm-bindgen,
 ## optimised with wasm-opt (npm's binaryen: Debian's version 108 breaks the

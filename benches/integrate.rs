@@ -126,10 +126,11 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
     let y0 = &sim.state()[..7];
     let job = serde_json::json!({"params": s.params, "y0": y0, "t_end": T_END, "rtol": TOL.rtol, "atol": TOL.atol, "reps": 3});
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_dop853.py");
-    let child =
-        Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
+    // `make bench` sets up a virtual environment with SciPy and names its python.
+    let python = std::env::var("SLEIGH_PYTHON").unwrap_or_else(|_| "python3".to_string());
+    let child = Command::new(&python).arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
     let Ok(mut child) = child else {
-        println!("scipy: skipped (no python3)");
+        println!("scipy: NOT RUN: cannot start {python} (make bench sets up SciPy in a virtual environment)");
         return;
     };
     if let Some(mut stdin) = child.stdin.take() {
@@ -139,18 +140,18 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
         Ok(o) if o.status.success() => o,
         Ok(o) => {
             println!(
-                "scipy: skipped ({})",
-                String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("python3 failed")
+                "scipy: NOT RUN: {} ({python}; make bench installs SciPy in a virtual environment)",
+                String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("python failed")
             );
             return;
         }
         Err(e) => {
-            println!("scipy: skipped ({e})");
+            println!("scipy: NOT RUN: {e}");
             return;
         }
     };
     let Ok(v) = serde_json::from_slice::<serde_json::Value>(&out.stdout) else {
-        println!("scipy: skipped (unreadable output)");
+        println!("scipy: NOT RUN: unreadable output from {python}");
         return;
     };
     let secs = v["seconds"].as_f64().unwrap_or(f64::NAN);
