@@ -2,7 +2,7 @@
 //! (MODEL.md "Energy" and "Equations in momentum form").
 #![allow(non_snake_case)] // M, A, B, mA, mB, J_F, I_C are MODEL.md's names.
 
-use glam::{DMat2, DMat3, DVec2, DVec3};
+use glam::{DMat3, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
@@ -299,9 +299,12 @@ impl Inertia {
 impl Locked {
     /// Solves [[I11, I12], [I12, i22]] (omega, u) = q. The matrix is a principal
     /// block of a positive definite inertia, so its determinant is positive.
+    /// Cramer's rule written out: this runs in every right-hand side, and
+    /// `DMat2::inverse() * q` measured 20% slower per evaluation there.
     #[inline]
     pub fn solve(&self, i22: f64, q: DVec2) -> DVec2 {
-        DMat2::from_cols(DVec2::new(self.I11, self.I12), DVec2::new(self.I12, i22)).inverse() * q
+        let det = self.I11 * i22 - self.I12 * self.I12;
+        DVec2::new((i22 * q.x - self.I12 * q.y) / det, (self.I11 * q.y - self.I12 * q.x) / det)
     }
 }
 
