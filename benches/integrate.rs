@@ -128,7 +128,8 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_dop853.py");
     // `make bench` sets up a virtual environment with SciPy and names its python.
     let python = std::env::var("SLEIGH_PYTHON").unwrap_or_else(|_| "python3".to_string());
-    let child = Command::new(&python).arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
+    let child =
+        Command::new(&python).arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
     let Ok(mut child) = child else {
         println!("scipy: NOT RUN: cannot start {python} (make bench sets up SciPy in a virtual environment)");
         return;

@@ -99,7 +99,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
 
 fn view() -> impl Strategy<Value = View> {
     (0.1f64..=1000.0, value(1e9), value(1e9), 0.05f64..=5000.0, any::<bool>())
-        .prop_map(|(speed, cx, cy, zoom, follow)| View { speed, center: [cx, cy], zoom, follow })
+        .prop_map(|(speed, cx, cy, zoom, follow)| View { speed, center: glam::DVec2::new(cx, cy), zoom, follow })
 }
 
 /// No twin, or any "what if" change a link can carry.

@@ -262,12 +262,7 @@ impl SleighApp {
             scenario: self.lab.scenario().clone(),
             preset: self.lab.preset().map(str::to_string),
             twin: self.lab.twin().map(|t| t.change),
-            view: crate::sim::link::View {
-                speed: self.lab.speed(),
-                center: c.center.to_array(),
-                zoom: c.zoom,
-                follow: c.follow,
-            },
+            view: crate::sim::link::View { speed: self.lab.speed(), center: c.center, zoom: c.zoom, follow: c.follow },
         }
     }
 
@@ -277,11 +272,8 @@ impl SleighApp {
         let (link, problem) = Link::open(query);
         self.lab.load_scenario(link.scenario, link.preset, link.twin);
         self.lab.set_speed(link.view.speed);
-        self.view.camera = super::scene::Camera {
-            center: DVec2::from_array(link.view.center),
-            zoom: link.view.zoom,
-            follow: link.view.follow,
-        };
+        self.view.camera =
+            super::scene::Camera { center: link.view.center, zoom: link.view.zoom, follow: link.view.follow };
         if let Some(e) = problem {
             self.ui.notice = Some(format!(
                 "This link could not be opened — {e}. The default scenario ({}) is shown instead.",

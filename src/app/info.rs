@@ -63,7 +63,11 @@ mod tests {
     #[test]
     fn names_the_symbols_the_ui_uses() {
         let words = words();
-        for name in ["A", "B", "a", "b", "alpha", "M", "m", "k", "eps", "r", "p1", "p2", "wn", "r0"] {
+        use crate::sim::{params::PARAMS, scenario::INITIAL, scenario::WN};
+        // Every slider's label (from the tables), and the mass's r.
+        let params = PARAMS.iter().map(|f| f.label);
+        let initial = INITIAL.iter().filter(|f| f.slider.is_some()).map(|f| f.label);
+        for name in params.chain(initial).chain([WN.label, "r"]) {
             assert!(words.contains(&name), "the text never names {name}");
         }
     }

@@ -97,8 +97,7 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         egui::ComboBox::new("what if kind", "change").selected_text(kinds[current]).show_ui(ui, |ui| {
             for (k, label) in kinds.iter().enumerate() {
                 if ui.selectable_label(current == k, *label).clicked() && current != k {
-                    let alpha = ParamId::by_name("alpha").unwrap_or(ParamId::all().next().expect("a parameter"));
-                    change = [Change::FluidOff, Change::MassMoved(0.5), Change::Nudge(alpha, 0.1)][k];
+                    change = [Change::FluidOff, Change::MassMoved(0.5), Change::default_nudge()][k];
                 }
             }
         });

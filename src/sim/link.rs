@@ -25,14 +25,14 @@ pub const MAX_QUERY: usize = 64 * 1024;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
     pub speed: f64,
-    pub center: [f64; 2],
+    pub center: glam::DVec2,
     pub zoom: f64,
     pub follow: bool,
 }
 
 impl Default for View {
     fn default() -> Self {
-        Self { speed: 1.0, center: [0.0, 0.0], zoom: 40.0, follow: true }
+        Self { speed: 1.0, center: glam::DVec2::ZERO, zoom: 40.0, follow: true }
     }
 }
 
@@ -129,8 +129,8 @@ impl Link {
         }
         let v = &self.view;
         q.push(("speed", num(v.speed)));
-        q.push(("cx", num(v.center[0])));
-        q.push(("cy", num(v.center[1])));
+        q.push(("cx", num(v.center.x)));
+        q.push(("cy", num(v.center.y)));
         q.push(("zoom", num(v.zoom)));
         q.push(("follow", if v.follow { "1" } else { "0" }.into()));
         q.into_iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join("&")
@@ -332,7 +332,7 @@ fn view_ok(v: &View) -> Result<(), FieldError> {
     if !(lo..=hi).contains(&v.zoom) {
         return Err(FieldError::new("zoom", format!("must be in [{lo}, {hi}], got {}", v.zoom)));
     }
-    for (k, c) in [("cx", v.center[0]), ("cy", v.center[1])] {
+    for (k, c) in [("cx", v.center.x), ("cy", v.center.y)] {
         if c.abs() > CENTER_LIMIT {
             return Err(FieldError::new(k, format!("must be in [-{CENTER_LIMIT:e}, {CENTER_LIMIT:e}], got {c}")));
         }

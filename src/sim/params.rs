@@ -227,11 +227,6 @@ pub const PARAMS: &[Field<Params>] = &[
     ),
 ];
 
-/// A field of a table by name.
-pub fn find<T>(table: &'static [Field<T>], name: &str) -> Option<&'static Field<T>> {
-    table.iter().find(|f| f.name == name)
-}
-
 impl Params {
     /// Checks every field of [`PARAMS`]; errors name the field by its path under
     /// `prefix` (e.g. `params.A`) and give the allowed range.

@@ -54,6 +54,11 @@ impl<'de> Deserialize<'de> for ParamId {
 }
 
 impl Change {
+    /// The nudge the panel offers first: the blade's angle, by 0.1.
+    pub fn default_nudge() -> Change {
+        Change::Nudge(ParamId::by_name("alpha").unwrap_or(ParamId(0)), 0.1)
+    }
+
     /// The twin's parameters for the main sleigh's `p`.
     pub fn params(self, p: Params) -> Params {
         match self {
