@@ -61,7 +61,8 @@ fn main() {
         stats.rejected
     );
 
-    scipy(s, &y_end, native_secs, stats.evaluations);
+    let scipy_secs = scipy(s, &y_end, native_secs, stats.evaluations);
+    sweep(s, scipy_secs);
     wasm(native_secs, native_rhs);
     steer_plans();
     teaching_aids();
@@ -121,7 +122,8 @@ fn steer_plans() {
     }
 }
 
-fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64, native_evals: u64) {
+/// The SciPy peer's time for the run, if it ran.
+fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64, native_evals: u64) -> Option<f64> {
     let sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, T_END, TOL);
     let y0 = &sim.state()[..7];
     let job = serde_json::json!({"params": s.params, "y0": y0, "t_end": T_END, "rtol": TOL.rtol, "atol": TOL.atol, "reps": 3});
@@ -132,7 +134,7 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
         Command::new(&python).arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
     let Ok(mut child) = child else {
         println!("scipy: NOT RUN: cannot start {python} (make bench sets up SciPy in a virtual environment)");
-        return;
+        return None;
     };
     if let Some(mut stdin) = child.stdin.take() {
         let _ = stdin.write_all(job.to_string().as_bytes());
@@ -144,16 +146,16 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
                 "scipy: NOT RUN: {} ({python}; make bench installs SciPy in a virtual environment)",
                 String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("python failed")
             );
-            return;
+            return None;
         }
         Err(e) => {
             println!("scipy: NOT RUN: {e}");
-            return;
+            return None;
         }
     };
     let Ok(v) = serde_json::from_slice::<serde_json::Value>(&out.stdout) else {
         println!("scipy: NOT RUN: unreadable output from {python}");
-        return;
+        return None;
     };
     let secs = v["seconds"].as_f64().unwrap_or(f64::NAN);
     let nfev = v["nfev"].as_u64().unwrap_or(0);
@@ -166,6 +168,45 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
         secs * 1e3
     );
     println!("ratio scipy / native: {:.0}x (target >= 100x)", secs / native_secs);
+    Some(secs)
+}
+
+/// `sleigh sweep`'s engine on 16 cells of the same run (fig-3.4.14 with alpha
+/// from 0.15 to 0.25, t in [0, 2000], the same tolerance): time per trajectory
+/// on one thread against the SciPy peer's one run, and the parallel efficiency
+/// on every core (t1 / (threads · tN)).
+fn sweep(s: &chaplygin_sleigh::sim::Scenario, scipy_secs: Option<f64>) {
+    use chaplygin_sleigh::sim::sweep::{DEFAULT_OBSERVE, Observable, Sweep, Vary};
+    use rayon::prelude::*;
+    let sweep = Sweep {
+        base: s.clone(),
+        vary: vec![Vary::parse("alpha=0.15:0.25:16").expect("a valid range")],
+        observe: Observable::parse_list(DEFAULT_OBSERVE).expect("valid names"),
+        t_end: T_END,
+        tol: TOL,
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut secs = Vec::new();
+    for threads in [1, cores] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
+        let (t, rows) =
+            best_of(3, || pool.install(|| (0..sweep.len()).into_par_iter().map(|i| sweep.row(i)).collect::<Vec<_>>()));
+        assert!(rows.iter().all(|r| r.ends_with(',')), "every cell ran");
+        secs.push(t);
+    }
+    let per = secs[0] / sweep.len() as f64;
+    let ratio =
+        scipy_secs.map_or("SciPy not run".to_string(), |sp| format!("{:.0}x SciPy's run (target >= 100x)", sp / per));
+    println!(
+        "sweep: 16 cells of fig-3.4.14 over [0, {T_END}]: {:.2} ms per trajectory on 1 thread, {ratio}",
+        per * 1e3
+    );
+    println!(
+        "sweep: {cores} threads {:.1} ms vs 1 thread {:.1} ms: parallel efficiency {:.0}% (target >= 85% on 2)",
+        secs[1] * 1e3,
+        secs[0] * 1e3,
+        100.0 * secs[0] / (cores as f64 * secs[1])
+    );
 }
 
 fn wasm(native_secs: f64, native_rhs: f64) {

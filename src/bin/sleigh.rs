@@ -40,6 +40,16 @@ enum Command {
     /// `steer: success=K/N median_time=T plan_ms=P`
     /// (T: median time to the goals reached; P: median CPU milliseconds per re-plan).
     Steer(SteerArgs),
+    /// Sweep: vary numbers of a scenario over a grid and report each cell at T.
+    ///
+    /// Each cell is the scenario with the --vary values, run from t = 0 to T
+    /// (--t-end, default the scenario's t_end). One CSV row per cell, in row-major
+    /// order (the last --vary fastest): the varied values (columns named by path),
+    /// the observables, then `error` (empty, or why that cell failed; the sweep goes
+    /// on). By default the observables are the columns of `sleigh run`'s row at T,
+    /// the same numbers. The output is the same for any --threads; --shard K/N writes
+    /// only its part, and the N parts concatenated (one header) are the whole.
+    Sweep(SweepArgs),
     /// List the presets: one per figure of the dissertation, with its caption.
     Presets {
         /// Also say what each figure shows and what to look for (the app's
@@ -115,6 +125,47 @@ struct SteerArgs {
     eps: Option<f64>,
 }
 
+#[derive(Args)]
+struct SweepArgs {
+    /// Scenario JSON file to vary.
+    #[arg(conflicts_with = "preset")]
+    scenario: Option<PathBuf>,
+    /// Vary a preset instead of a file [default: fig-3.4.15].
+    #[arg(long)]
+    preset: Option<String>,
+    /// NAME=FROM:TO:N: N evenly spaced values from FROM to TO inclusive (N = 1:
+    /// FROM). NAME is a path (params.alpha, initial.r, mode.driven.wn) or its bare
+    /// key (alpha, eps, p1, r, r_dot, wn). Repeat for a grid.
+    #[arg(long, value_name = "NAME=FROM:TO:N", required = true, allow_hyphen_values = true)]
+    vary: Vec<String>,
+    /// Comma-separated observables: x, y, theta, r, r_dot, omega, u, p1, p2, energy
+    /// (at T, as `sleigh run`), R_limit (−I13/I23 at initial.r; ±inf: a line),
+    /// distance (∫|u| dt), net (|P(T) − P(0)|), turning (θ(T) − θ(0)), mean_speed
+    /// (distance / T), ftle (largest finite-time Lyapunov exponent of p1, p2, r and
+    /// p_r or r', by renormalised neighbours, 1e-8 apart, every 1 s).
+    #[arg(long, value_name = "LIST", default_value = chaplygin_sleigh::sim::sweep::DEFAULT_OBSERVE)]
+    observe: String,
+    /// End time T of every cell [default: the scenario's t_end].
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    t_end: Option<f64>,
+    /// Relative error tolerance of the integrator (1e-14 to 1e-2).
+    #[arg(long, default_value = "1e-10")]
+    rtol: f64,
+    /// Absolute error tolerance of the integrator (1e-16 to 1e-2).
+    #[arg(long, default_value = "1e-12")]
+    atol: f64,
+    /// Worker threads [default: every core].
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// K/N (1-based): write only the K-th of N equal parts of the rows, for a
+    /// cluster's job array; the parts concatenated (one header) are the whole.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Write the CSV here instead of standard output.
+    #[arg(short, long, value_name = "OUT.csv")]
+    output: Option<PathBuf>,
+}
+
 /// A failure with its exit status: 2 for bad input, 1 otherwise.
 struct Failure(u8, String);
 
@@ -166,6 +217,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         }
         Command::Run(args) => run_command(args),
         Command::Steer(args) => steer_command(args),
+        Command::Sweep(args) => sweep_command(args),
     }
 }
 
@@ -260,6 +312,67 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
             steer::median(&plan_ms)
         )
     })
+}
+
+fn sweep_command(args: SweepArgs) -> Result<(), Failure> {
+    use chaplygin_sleigh::sim::sweep::{self, Observable, Sweep, Vary};
+    use rayon::prelude::*;
+    let base = load_scenario(&args.scenario, &args.preset, presets::DEFAULT_PRESET)?;
+    let vary = args
+        .vary
+        .iter()
+        .map(|v| Vary::parse(v).map_err(|e| bad(format!("--vary {v}: {e}"))))
+        .collect::<Result<Vec<_>, _>>()?;
+    let observe = Observable::parse_list(&args.observe).map_err(|e| bad(format!("--observe: {e}")))?;
+    let tol = Tolerance::new(args.rtol, args.atol);
+    tol.validate().map_err(|e| bad(format!("--{e}")))?;
+    let sweep = Sweep { t_end: args.t_end.unwrap_or(base.t_end), base, vary, observe, tol };
+    sweep.validate().map_err(|e| bad(format!("--{e}")))?;
+    let n = sweep.len();
+    if n > 1 << 32 {
+        return Err(bad(format!("--vary: {n} cells is more than a sweep can hold (2^32)")));
+    }
+    let rows = match &args.shard {
+        None => 0..n,
+        Some(s) => {
+            let (k, of) = sweep::parse_shard(s).map_err(|e| bad(format!("--shard: {e}")))?;
+            sweep::shard_rows(k, of, n)
+        }
+    };
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    match args.threads {
+        Some(0) => return Err(bad("--threads: must be at least 1")),
+        Some(t) => pool = pool.num_threads(t),
+        None => {}
+    }
+    let pool = pool.build().map_err(|e| Failure(1, format!("--threads: {e}")))?;
+    let write = |w: &mut dyn Write| -> io::Result<()> {
+        writeln!(w, "{}", sweep.header())?;
+        // A chunk at a time, in order: rows appear as they are done, and each
+        // row depends on its cell alone, so the bytes do not depend on the threads.
+        let chunk = 64 * pool.current_num_threads();
+        let mut start = rows.start;
+        while start < rows.end {
+            let end = (start + chunk).min(rows.end);
+            let done: Vec<String> = pool.install(|| (start..end).into_par_iter().map(|i| sweep.row(i)).collect());
+            for row in done {
+                writeln!(w, "{row}")?;
+            }
+            start = end;
+        }
+        Ok(())
+    };
+    match &args.output {
+        None => to_stdout(|w| write(w)),
+        Some(path) => {
+            let file =
+                std::fs::File::create(path).map_err(|e| bad(format!("-o {}: cannot create: {e}", path.display())))?;
+            let mut w = BufWriter::new(file);
+            write(&mut w)
+                .and_then(|()| w.flush())
+                .map_err(|e| Failure(1, format!("-o {}: cannot write: {e}", path.display())))
+        }
+    }
 }
 
 fn run_command(args: RunArgs) -> Result<(), Failure> {

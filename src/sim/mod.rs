@@ -19,6 +19,7 @@ pub mod run;
 pub mod scenario;
 pub mod simulation;
 pub mod steer;
+pub mod sweep;
 pub mod texts;
 pub mod whatif;
 

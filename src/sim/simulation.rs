@@ -71,6 +71,10 @@ pub enum AdvanceError {
     TooManySteps { t: f64, steps: u64 },
 }
 
+/// What [`Simulation::advance_to_observed`] calls after each step: the step's
+/// start and end, and the observables anywhere within it.
+pub type StepObserver<'a> = dyn FnMut(f64, f64, &mut dyn FnMut(f64) -> Observables) + 'a;
+
 impl Simulation {
     /// A simulation from t = 0 with the scenario's initial conditions, running
     /// `direction`, up to `horizon` (use an infinite one for open-ended runs).
@@ -181,17 +185,42 @@ impl Simulation {
 
     /// Advances to time `t` (not behind the current time) and returns the state there.
     pub fn advance_to(&mut self, t: f64) -> Result<&Vector, AdvanceError> {
-        self.advance(t, false)
+        self.advance(t, false, None)
+    }
+
+    /// Like [`Simulation::advance_to`], and after every step the stepper takes calls
+    /// `on_step(t0, t1, at)`, where `at(t)` gives the observables anywhere in the
+    /// step from its dense output. The steps are the same as without an observer:
+    /// quadratures along the path (the distance a sweep reports) and crossings of
+    /// a surface (Poincaré sections) read the run without changing it.
+    pub fn advance_to_observed(&mut self, t: f64, on_step: &mut StepObserver<'_>) -> Result<&Vector, AdvanceError> {
+        self.advance(t, false, Some(on_step))
     }
 
     /// Like [`Simulation::advance_to`] but cuts a step at `t` instead of interpolating:
     /// exact to the step's accuracy, at the cost of shorter steps. Kept to measure
     /// what dense output costs in accuracy.
     pub fn advance_to_exactly(&mut self, t: f64) -> Result<&Vector, AdvanceError> {
-        self.advance(t, true)
+        self.advance(t, true, None)
     }
 
-    fn advance(&mut self, t: f64, stop_there: bool) -> Result<&Vector, AdvanceError> {
+    /// Replaces the state now, keeping the drive (a sweep's renormalised FTLE
+    /// neighbour); the stepper starts again from here.
+    pub fn set_state(&mut self, y: Vector) {
+        if self.pending_knot.is_some_and(|k| k != self.t_now) {
+            // The stepper had run past now up to a knot: it will be found again.
+            self.pending_knot = None;
+        }
+        self.y_now = y;
+        self.stepper.reset(self.t_now, y);
+    }
+
+    fn advance(
+        &mut self,
+        t: f64,
+        stop_there: bool,
+        mut on_step: Option<&mut StepObserver<'_>>,
+    ) -> Result<&Vector, AdvanceError> {
         let dir = self.direction.sign();
         if (t - self.t_now) * dir < 0.0 {
             return Err(AdvanceError::Behind { t, now: self.t_now });
@@ -221,6 +250,16 @@ impl Simulation {
             }
             let (model, drive, segment) = (&self.model, &self.drive, &self.segment);
             self.stepper.step(&mut |t: f64, y: &Vector| model.rhs(y, &Self::drive_at(drive, segment, t)), bound)?;
+            if let (Some(observe), Some((t0, t1))) = (on_step.as_mut(), self.stepper.last_step()) {
+                let stepper = &mut self.stepper;
+                let mut at = |tt: f64| {
+                    let d = Self::drive_at(drive, segment, tt);
+                    let y =
+                        stepper.dense(&mut |t: f64, y: &Vector| model.rhs(y, &Self::drive_at(drive, segment, t)), tt);
+                    model.observe(&y.unwrap_or(*stepper.y()), &d)
+                };
+                observe(t0, t1, &mut at);
+            }
             if switch == Some(self.stepper.t()) {
                 self.pending_knot = switch;
             }
