@@ -50,6 +50,13 @@ enum Command {
     /// the same numbers. The output is the same for any --threads; --shard K/N writes
     /// only its part, and the N parts concatenated (one header) are the whole.
     Sweep(SweepArgs),
+    /// Poincaré section: the states where the run crosses a surface NAME = VALUE.
+    ///
+    /// Forward from t = 0 until --count crossings or --t-end, whichever comes first;
+    /// one CSV row per crossing in time order, in `sleigh run`'s columns. Each state
+    /// is stepped onto at its crossing time (to the run's tolerance), with
+    /// |NAME − VALUE| <= 1e-9.
+    Section(SectionArgs),
     /// List the presets: one per figure of the dissertation, with its caption.
     Presets {
         /// Also say what each figure shows and what to look for (the app's
@@ -166,6 +173,38 @@ struct SweepArgs {
     output: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct SectionArgs {
+    /// Scenario JSON file.
+    #[arg(conflicts_with = "preset")]
+    scenario: Option<PathBuf>,
+    /// Use a preset instead of a file [default: fig-3.4.15].
+    #[arg(long)]
+    preset: Option<String>,
+    /// The surface NAME=VALUE: any run column but t (x, y, theta as it is, not mod
+    /// 2π, r, r_dot, omega, u, p1, p2, energy).
+    #[arg(long, value_name = "NAME=VALUE", default_value = "r=0", allow_hyphen_values = true)]
+    surface: String,
+    /// Which crossings: up (from below VALUE), down, or both.
+    #[arg(long, value_name = "up|down|both", default_value = "up")]
+    direction: String,
+    /// Stop after this many crossings.
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    count: usize,
+    /// Stop at this time at the latest [default: the scenario's t_end].
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    t_end: Option<f64>,
+    /// Relative error tolerance of the integrator (1e-14 to 1e-2).
+    #[arg(long, default_value = "1e-10")]
+    rtol: f64,
+    /// Absolute error tolerance of the integrator (1e-16 to 1e-2).
+    #[arg(long, default_value = "1e-12")]
+    atol: f64,
+    /// Write the CSV here instead of standard output.
+    #[arg(short, long, value_name = "OUT.csv")]
+    output: Option<PathBuf>,
+}
+
 /// A failure with its exit status: 2 for bad input, 1 otherwise.
 struct Failure(u8, String);
 
@@ -218,6 +257,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Run(args) => run_command(args),
         Command::Steer(args) => steer_command(args),
         Command::Sweep(args) => sweep_command(args),
+        Command::Section(args) => section_command(args),
     }
 }
 
@@ -375,6 +415,41 @@ fn sweep_command(args: SweepArgs) -> Result<(), Failure> {
     }
 }
 
+fn section_command(args: SectionArgs) -> Result<(), Failure> {
+    use chaplygin_sleigh::sim::section::{self, Crossing, Surface};
+    let scenario = load_scenario(&args.scenario, &args.preset, presets::DEFAULT_PRESET)?;
+    let surface = Surface::parse(&args.surface).map_err(|e| bad(format!("--surface: {e}")))?;
+    let direction = Crossing::parse(&args.direction)
+        .ok_or_else(|| bad(format!("--direction: must be up, down or both, got {:?}", args.direction)))?;
+    if args.count == 0 {
+        return Err(bad("--count: must be at least 1"));
+    }
+    let tol = Tolerance::new(args.rtol, args.atol);
+    tol.validate().map_err(|e| bad(format!("--{e}")))?;
+    let t_end = args.t_end.unwrap_or(scenario.t_end);
+    let traj = section::section(&scenario, surface, direction, args.count, t_end, tol).map_err(|e| match e {
+        chaplygin_sleigh::sim::RunError::Invalid(e) if e.field == "t-end" => bad(format!("--{e}")),
+        chaplygin_sleigh::sim::RunError::Invalid(e) => bad(e.to_string()),
+        e => Failure(1, e.to_string()),
+    })?;
+    write_csv(&args.output, &traj)
+}
+
+/// A trajectory's CSV to standard output or a file.
+fn write_csv(output: &Option<PathBuf>, traj: &chaplygin_sleigh::sim::Trajectory) -> Result<(), Failure> {
+    match output {
+        None => to_stdout(|w| csv::write(w, traj)),
+        Some(path) => {
+            let file =
+                std::fs::File::create(path).map_err(|e| bad(format!("-o {}: cannot create: {e}", path.display())))?;
+            let mut w = BufWriter::new(file);
+            csv::write(&mut w, traj)
+                .and_then(|()| w.flush())
+                .map_err(|e| Failure(1, format!("-o {}: cannot write: {e}", path.display())))
+        }
+    }
+}
+
 fn run_command(args: RunArgs) -> Result<(), Failure> {
     let tol = Tolerance::new(args.rtol, args.atol);
     tol.validate().map_err(|e| bad(format!("--{e}")))?;
@@ -386,15 +461,5 @@ fn run_command(args: RunArgs) -> Result<(), Failure> {
         chaplygin_sleigh::sim::RunError::Invalid(e) => bad(e.to_string()),
         e => Failure(1, e.to_string()),
     })?;
-    match &args.output {
-        None => to_stdout(|w| csv::write(w, &traj)),
-        Some(path) => {
-            let file =
-                std::fs::File::create(path).map_err(|e| bad(format!("-o {}: cannot create: {e}", path.display())))?;
-            let mut w = BufWriter::new(file);
-            csv::write(&mut w, &traj)
-                .and_then(|()| w.flush())
-                .map_err(|e| Failure(1, format!("-o {}: cannot write: {e}", path.display())))
-        }
-    }
+    write_csv(&args.output, &traj)
 }

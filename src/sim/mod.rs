@@ -17,6 +17,7 @@ pub mod params;
 pub mod presets;
 pub mod run;
 pub mod scenario;
+pub mod section;
 pub mod simulation;
 pub mod steer;
 pub mod sweep;

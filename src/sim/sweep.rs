@@ -401,6 +401,25 @@ fn integral_of_abs(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
     cuts.windows(2).map(|w| gauss(w[0], w[1], f)).sum()
 }
 
+impl RunColumn {
+    /// A run column by its CSV name (`x` … `energy`).
+    pub fn parse(name: &str) -> Option<RunColumn> {
+        NAMES.iter().find_map(|(n, o)| match o {
+            Observable::Run(c) if *n == name => Some(*c),
+            _ => None,
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        Observable::Run(self).name()
+    }
+
+    /// Its value in `o`.
+    pub fn of(self, o: &super::Observables) -> f64 {
+        run_column(o, self)
+    }
+}
+
 fn run_column(o: &super::Observables, c: RunColumn) -> f64 {
     match c {
         RunColumn::X => o.x,
