@@ -28,7 +28,17 @@ fn crossings_lie_on_the_surface_in_the_direction_asked() {
         assert!(row[4].abs() <= 1e-9 && row[5] > 0.0, "r = 0 going up: {row:?}");
     }
     // p1 = 0 both ways, until t = 100.
-    let (_, both) = rows(&sleigh(&["section", "--preset", "fig-3.4.15", "--surface", "p1=0", "--direction", "both", "--t-end", "100"]));
+    let (_, both) = rows(&sleigh(&[
+        "section",
+        "--preset",
+        "fig-3.4.15",
+        "--surface",
+        "p1=0",
+        "--direction",
+        "both",
+        "--t-end",
+        "100",
+    ]));
     assert!(!both.is_empty() && both.iter().all(|r| r[0] <= 100.0 && r[8].abs() <= 1e-9), "{both:?}");
     // A driven scenario has the actuator's columns too.
     let (driven, _) = rows(&sleigh(&["section", "--preset", "fig-4.2.6", "--surface", "theta=1", "--count", "1"]));

@@ -13,6 +13,7 @@ pub mod dynamics;
 pub mod explanations;
 pub mod held;
 pub mod link;
+pub mod map;
 pub mod params;
 pub mod presets;
 pub mod run;

@@ -288,10 +288,19 @@ impl Sweep {
 
     /// The observables of one cell's scenario.
     pub fn observe_cell(&self, s: &Scenario) -> Result<Vec<f64>, String> {
-        let traj = super::run(s, self.tol).map_err(|e| e.to_string())?;
-        let (first, last) = match traj.samples.as_slice() {
-            [first, .., last] => (first.obs, last.obs),
-            _ => return Err("the run gave no samples".into()),
+        // The closed form needs no run (a map of R_limit is instant).
+        let needs_run =
+            self.observe.iter().any(|o| matches!(o, Observable::Run(_) | Observable::Net | Observable::Turning));
+        let (first, last) = if needs_run {
+            let traj = super::run(s, self.tol).map_err(|e| e.to_string())?;
+            match traj.samples.as_slice() {
+                [first, .., last] => (first.obs, last.obs),
+                _ => return Err("the run gave no samples".into()),
+            }
+        } else {
+            s.validate().map_err(|e| e.to_string())?;
+            let o = self.simulation(s).observe();
+            (o, o)
         };
         let needs_distance = self.observe.iter().any(|o| matches!(o, Observable::Distance | Observable::MeanSpeed));
         let distance = if needs_distance { Some(self.distance(s)?) } else { None };
