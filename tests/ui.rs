@@ -379,3 +379,37 @@ fn two_future_presets_open_with_their_twin_and_the_r_slider_reaches_every_preset
     let got = h.state().lab.sim().r_target().unwrap();
     assert!((got - target).abs() < 1e-9, "the slider is not clamped short of {target}: {got}");
 }
+
+/// The parameter map: computed coarse to fine over frames, the running sleigh
+/// marked; a click on a cell loads that cell's sleigh.
+#[test]
+fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
+    let mut h = harness_of_height(1400.0);
+    h.run_steps(1);
+    h.get_by_label("Parameter map…").click();
+    // The click, then the new window's sizing pass, then it is shown.
+    h.run_steps(4);
+    assert!(h.state().ui.show_map, "the window is open");
+    h.get_by_label("Compute").click();
+    for _ in 0..200 {
+        h.run_steps(1);
+        if h.state().lab.map().is_some_and(|m| m.complete()) {
+            break;
+        }
+    }
+    h.run_steps(2);
+    assert!(h.state().lab.map().is_some_and(|m| m.complete()), "the map is done");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/parameter-map.png")).unwrap();
+    assert!(h.query_by_label_contains("done (64 × 64)").is_some());
+    let rect = chaplygin_sleigh::app::hook::rect("map").expect("the map is drawn");
+    // Cell (48, 16) of 64: three quarters across, a quarter up.
+    let at = egui::pos2(rect.left() + rect.width() * 48.5 / 64.0, rect.bottom() - rect.height() * 16.5 / 64.0);
+    h.drag_at(at);
+    h.drop_at(at);
+    h.run_steps(2);
+    let p = h.state().lab.scenario().params;
+    let alpha = -std::f64::consts::PI + 48.5 * std::f64::consts::TAU / 64.0;
+    let a = -1.0 + 16.5 * 2.0 / 64.0;
+    assert!((p.alpha - alpha).abs() < 1e-9 && (p.a - a).abs() < 1e-9, "the cell's sleigh: alpha {} a {}", p.alpha, p.a);
+    assert_eq!(h.state().lab.preset(), None, "an edited scenario");
+}

@@ -81,6 +81,18 @@ pub enum Action {
     Saved(Result<String, String>),
     /// Something the user must read (a failed integration, say).
     Notify(String),
+    ShowMap(bool),
+    /// The map window's choices, before Compute.
+    SetMapForm(crate::sim::map::MapSpec),
+    /// Compute a parameter map over the current scenario.
+    OpenMap(crate::sim::map::MapSpec),
+    CloseMap,
+    /// Load the sleigh of the map's cell (i across, j up).
+    LoadMapCell {
+        i: usize,
+        j: usize,
+    },
+    ExportMapCsv,
 }
 
 impl SleighApp {
@@ -249,6 +261,21 @@ impl SleighApp {
             }
             Action::Saved(r) => r.map(|msg| self.ui.file_status = Some(msg)),
             Action::Notify(msg) => Err(msg),
+            Action::ShowMap(on) => {
+                self.ui.show_map = on;
+                Ok(())
+            }
+            Action::SetMapForm(f) => {
+                self.ui.map_form = f;
+                Ok(())
+            }
+            Action::OpenMap(spec) => lab.open_map(spec).map_err(|e| e.to_string()),
+            Action::CloseMap => {
+                lab.close_map();
+                Ok(())
+            }
+            Action::LoadMapCell { i, j } => lab.load_map_cell(i, j).map_err(|e| e.to_string()),
+            Action::ExportMapCsv => files::save_map_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
         };
         if let Err(msg) = problem {
             self.ui.notice = Some(msg);

@@ -158,6 +158,28 @@ impl Lab {
         self.steering.set_config(c)
     }
 
+    /// Starts a parameter map over the current scenario (replacing any other);
+    /// refused with the axis's message.
+    pub fn open_map(&mut self, spec: crate::sim::map::MapSpec) -> Result<(), FieldError> {
+        spec.validate(&self.scenario)?;
+        self.map = Some(crate::sim::map::Map::new(self.scenario.clone(), spec, self.tol));
+        Ok(())
+    }
+
+    pub fn close_map(&mut self) {
+        self.map = None;
+    }
+
+    /// Loads cell (i, j) of the map's shown grid: its two numbers, the rest as the
+    /// scenario the map was made from.
+    pub fn load_map_cell(&mut self, i: usize, j: usize) -> Result<(), FieldError> {
+        let s = self.map.as_ref().and_then(|m| m.cell_scenario(i, j));
+        let s = s.ok_or_else(|| FieldError::new("map", "no map cell there"))?;
+        s.validate()?;
+        self.load_scenario(s, None, None);
+        Ok(())
+    }
+
     /// A new goal ring for the "steer by hand" challenge near the sleigh.
     pub fn start_challenge(&mut self) {
         let (at, t) = (self.observe().position(), self.t());

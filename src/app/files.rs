@@ -56,6 +56,12 @@ pub fn save_csv(lab: &Lab) -> Result<String, String> {
     saved(share::save(&format!("{}.csv", stem(lab)), "text/csv", &bytes))
 }
 
+/// The parameter map's cells as CSV (`sleigh sweep`'s columns).
+pub fn save_map_csv(lab: &Lab) -> Result<String, String> {
+    let text = lab.map().and_then(|m| m.csv()).ok_or("no map to export")?;
+    saved(share::save(&format!("{}-map.csv", stem(lab)), "text/csv", text.as_bytes()))
+}
+
 /// The scene's part of a screenshot, as PNG.
 pub fn save_png(lab: &Lab, image: &egui::ColorImage, scene: egui::Rect, ppp: f32) -> Result<String, String> {
     saved(

@@ -27,6 +27,11 @@ pub fn track(name: &'static str, rect: egui::Rect) {
     PROBE.with(|p| p.borrow_mut().rects.push((name, rect)));
 }
 
+/// Where a tracked control was last drawn (the native UI tests click the map).
+pub fn rect(name: &str) -> Option<egui::Rect> {
+    PROBE.with(|p| p.borrow().rects.iter().find(|(n, _)| *n == name).map(|(_, r)| *r))
+}
+
 /// A new frame: the panel reports its controls again.
 pub fn begin_frame() {
     PROBE.with(|p| p.borrow_mut().rects.clear());

@@ -40,6 +40,8 @@ pub struct FrameReport {
     pub samples: usize,
     /// The main sleigh's integration failed this frame (it stays where it was).
     pub failure: Option<String>,
+    /// CPU time the sleigh's advance took.
+    pub spent: Duration,
 }
 
 pub struct Lab {
@@ -60,6 +62,8 @@ pub struct Lab {
     pub(super) next_sample: f64,
     pub(super) steering: Steering,
     pub(super) hints: Hints,
+    /// A parameter map being computed (or done), over the scenario it was opened on.
+    pub(super) map: Option<crate::sim::map::Map>,
 }
 
 impl Lab {
@@ -80,6 +84,7 @@ impl Lab {
             next_sample: 0.0,
             steering: Steering::default(),
             hints: Hints::default(),
+            map: None,
         };
         lab.reset();
         lab
@@ -173,6 +178,10 @@ impl Lab {
 
     pub fn hints(&self) -> &Hints {
         &self.hints
+    }
+
+    pub fn map(&self) -> Option<&crate::sim::map::Map> {
+        self.map.as_ref()
     }
 
     pub fn change_marks(&self) -> &[f64] {
@@ -273,7 +282,9 @@ impl Lab {
 
     /// One frame: advances by `real_dt * speed` of simulated time, sampling every
     /// [`SAMPLE_DT`], stopping early if the frame's CPU budget runs out, then
-    /// updates the hints.
+    /// updates the hints. The budget is the frame's one scheduler: the running
+    /// sleigh (with its twin and its steering plans) takes what it needs first,
+    /// a parameter map what is left (at least one cell a frame).
     pub fn frame(&mut self, real_dt: f64, budget: Duration) -> FrameReport {
         self.frame_at(real_dt, budget, Instant::now())
     }
@@ -288,6 +299,12 @@ impl Lab {
         };
         let held = self.held_r();
         self.hints.update(&self.scenario, self.main.sim(), held, now);
+        if let Some(map) = &mut self.map
+            && !map.complete()
+        {
+            let deadline = Instant::now() + budget.saturating_sub(report.spent);
+            map.step(&mut || Instant::now() >= deadline);
+        }
         report
     }
 
@@ -320,6 +337,7 @@ impl Lab {
             }
         }
         report.advanced = self.t() - t0;
+        report.spent = start.elapsed();
         self.lagging = report.lagging;
         report
     }

@@ -15,6 +15,7 @@ pub mod hints;
 pub mod hook;
 pub mod info;
 pub mod lab;
+pub mod map_view;
 pub mod overlays;
 pub mod plots;
 pub mod prefs;
@@ -58,6 +59,9 @@ pub struct UiState {
     pub notice: Option<String>,
     /// Where the scene is, in points (for "fit trail", the PNG and tests).
     pub scene_rect: egui::Rect,
+    /// The parameter map window, and its choices before Compute.
+    pub show_map: bool,
+    pub map_form: crate::sim::map::MapSpec,
 }
 
 impl Default for UiState {
@@ -70,6 +74,8 @@ impl Default for UiState {
             open_path: String::new(),
             notice: None,
             scene_rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
+            show_map: false,
+            map_form: map_view::default_spec(),
         }
     }
 }
@@ -197,7 +203,7 @@ impl eframe::App for SleighApp {
         if self.view.camera.follow {
             self.view.camera.center = self.lab.observe().position();
         }
-        if self.lab.playing {
+        if self.lab.playing || self.lab.map().is_some_and(|m| !m.complete()) {
             ctx.request_repaint();
         }
     }
@@ -221,6 +227,7 @@ impl eframe::App for SleighApp {
         self.ui.scene_rect = rect;
         actions.extend(scene_actions);
         actions.extend(windows::show(self, &ctx));
+        actions.extend(map_view::show(self, &ctx));
         self.apply_all(actions, &ctx);
         #[cfg(target_arch = "wasm32")]
         hook::publish(self, &ctx);

@@ -129,6 +129,13 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             out.push(Action::StopTwin);
         }
     });
+    if ui
+        .button("Parameter map…")
+        .on_hover_text("Colour a grid of two numbers by what the sleigh does there; click a cell to load it")
+        .clicked()
+    {
+        out.push(Action::ShowMap(!app.ui.show_map));
+    }
     if let Some(t) = twin {
         let (a, b) = (app.lab.observe(), t.run.observe());
         let text = match &t.run.error {

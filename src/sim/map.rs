@@ -13,7 +13,7 @@ pub const LEVELS: [usize; 3] = [16, 32, 64];
 
 /// What a map shows: `observe` over `x` (across) and `y` (up), each a range of
 /// one scenario number, for runs to `t_end`.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MapSpec {
     pub x: Axis,
     pub y: Axis,
@@ -22,11 +22,40 @@ pub struct MapSpec {
 }
 
 /// One axis: a scenario number and its range.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Axis {
     pub target: Target,
     pub from: f64,
     pub to: f64,
+}
+
+impl MapSpec {
+    /// Checks the ranges (distinct, finite ends the numbers allow), T, and that
+    /// `wn` is mapped only for a driven scenario; errors name the axis.
+    pub fn validate(&self, base: &Scenario) -> Result<(), super::FieldError> {
+        for (name, a) in [("map_x", &self.x), ("map_y", &self.y)] {
+            for v in [a.from, a.to] {
+                a.target
+                    .allowed()
+                    .check(v)
+                    .map_err(|e| super::FieldError::new(name, format!("{}: {e}", a.target.path())))?;
+            }
+            if a.from == a.to {
+                return Err(super::FieldError::new(name, "the range is empty: from must differ from to"));
+            }
+        }
+        if self.x.target == self.y.target {
+            return Err(super::FieldError::new("map_y", "must be another number than map_x"));
+        }
+        Sweep {
+            base: base.clone(),
+            vary: vec![self.x.centres(2), self.y.centres(2)],
+            observe: vec![self.observe],
+            t_end: self.t_end,
+            tol: Tolerance::default(),
+        }
+        .validate()
+    }
 }
 
 impl Axis {

@@ -26,6 +26,12 @@ impl std::fmt::Debug for Target {
     }
 }
 
+impl PartialEq for Target {
+    fn eq(&self, other: &Self) -> bool {
+        self.path() == other.path()
+    }
+}
+
 impl Target {
     /// A scenario path (`params.alpha`, `initial.r`, `mode.driven.wn`) or its bare
     /// key (`alpha`, `r`, `wn`: the names are unique across the tables).
@@ -48,7 +54,7 @@ impl Target {
         }
     }
 
-    fn allowed(&self) -> super::params::Allowed {
+    pub fn allowed(&self) -> super::params::Allowed {
         match self {
             Target::Param(f) => f.allowed,
             Target::Initial(f) => f.allowed,
