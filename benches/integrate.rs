@@ -63,6 +63,7 @@ fn main() {
 
     let scipy_secs = scipy(s, &y_end, native_secs, stats.evaluations);
     sweep(s, scipy_secs);
+    map();
     wasm(native_secs, native_rhs);
     steer_plans();
     teaching_aids();
@@ -206,6 +207,36 @@ fn sweep(s: &chaplygin_sleigh::sim::Scenario, scipy_secs: Option<f64>) {
         secs[1] * 1e3,
         secs[0] * 1e3,
         100.0 * secs[0] / (cores as f64 * secs[1])
+    );
+}
+
+/// A parameter map as the page computes it (fig-3.4.15, net displacement over
+/// alpha × a, T = 200, all three levels): cells per second on one thread. The
+/// page's own times are printed by its test (tests/browser/map.test.mjs).
+fn map() {
+    use chaplygin_sleigh::sim::map::{Axis, LEVELS, Map, MapSpec};
+    use chaplygin_sleigh::sim::sweep::{Observable, Target};
+    let base = presets::find("fig-3.4.15").expect("preset exists").scenario;
+    let axis = |name, from, to| Axis { target: Target::parse(name).expect("a scenario number"), from, to };
+    let spec =
+        MapSpec { x: axis("alpha", -3.14, 3.14), y: axis("a", -1.0, 1.0), observe: Observable::Net, t_end: 200.0 };
+    let mut map = Map::new(base, spec, TOL);
+    let t0 = Instant::now();
+    let mut cells = 0;
+    let mut coarse = None;
+    while !map.complete() {
+        cells += map.step(&mut || true);
+        if coarse.is_none() && map.shown().is_some() {
+            coarse = Some(t0.elapsed().as_secs_f64());
+        }
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    println!(
+        "map: net over alpha x a (fig-3.4.15, T = 200), {cells} cells ({:?} per side): {:.0} cells/s on one thread; 16x16 after {:.2} s, 64x64 after {:.2} s of compute",
+        LEVELS,
+        cells as f64 / secs,
+        coarse.unwrap_or(f64::NAN),
+        secs
     );
 }
 

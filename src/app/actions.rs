@@ -289,6 +289,7 @@ impl SleighApp {
             scenario: self.lab.scenario().clone(),
             preset: self.lab.preset().map(str::to_string),
             twin: self.lab.twin().map(|t| t.change),
+            map: self.lab.map().map(|m| m.spec),
             view: crate::sim::link::View { speed: self.lab.speed(), center: c.center, zoom: c.zoom, follow: c.follow },
         }
     }
@@ -301,6 +302,10 @@ impl SleighApp {
         self.lab.set_speed(link.view.speed);
         self.view.camera =
             super::scene::Camera { center: link.view.center, zoom: link.view.zoom, follow: link.view.follow };
+        if let Some(spec) = link.map {
+            self.ui.map_form = spec;
+            self.ui.show_map = self.lab.open_map(spec).is_ok();
+        }
         if let Some(e) = problem {
             self.ui.notice = Some(format!(
                 "This link could not be opened — {e}. The default scenario ({}) is shown instead.",

@@ -92,6 +92,12 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "held_r": lab.held_r(),
         "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::explanations::for_preset).is_some(),
         "info_open": app.ui.show_info,
+        "map": lab.map().map(|m| serde_json::json!({
+            "complete": m.complete(),
+            "progress": m.progress(),
+            "shown": m.shown().map_or(0, |g| g.n),
+            "x": m.spec.x.target.path(), "y": m.spec.y.target.path(), "observe": m.spec.observe.name(),
+        })),
     });
     PROBE.with(|probe| probe.borrow_mut().json = json.to_string());
 }

@@ -284,7 +284,8 @@ impl Lab {
     /// [`SAMPLE_DT`], stopping early if the frame's CPU budget runs out, then
     /// updates the hints. The budget is the frame's one scheduler: the running
     /// sleigh (with its twin and its steering plans) takes what it needs first,
-    /// a parameter map what is left (at least one cell a frame).
+    /// a parameter map what is left, or half the frame's interval where frames
+    /// are slow (at least one cell a frame).
     pub fn frame(&mut self, real_dt: f64, budget: Duration) -> FrameReport {
         self.frame_at(real_dt, budget, Instant::now())
     }
@@ -302,7 +303,11 @@ impl Lab {
         if let Some(map) = &mut self.map
             && !map.complete()
         {
-            let deadline = Instant::now() + budget.saturating_sub(report.spent);
+            // What the sleigh left of the budget, or half the frame's interval where
+            // frames are slow anyway (a software-rendered page), at most 50 ms:
+            // the map fills in at the page's own pace without halving it further.
+            let half_frame = Duration::from_secs_f64((0.5 * real_dt).clamp(0.0, 0.05));
+            let deadline = Instant::now() + budget.saturating_sub(report.spent).max(half_frame);
             map.step(&mut || Instant::now() >= deadline);
         }
         report

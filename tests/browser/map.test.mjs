@@ -1,0 +1,53 @@
+// A parameter map in the real page (headless Chromium, WebGL2 through SwiftShader):
+// a map link opens the map window and starts computing; the coarse 16×16 map shows
+// first, then the 64×64 one (the times are printed: the benchmark figures for the
+// page); a click on a cell loads that cell's sleigh.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdir, writeFile } from 'node:fs/promises';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+import { BACKENDS, COMMON, SHOTS, serve, state } from './common.mjs';
+
+const MAP = 'view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
+
+test('a parameter map in the page', { timeout: 300_000 }, async () => {
+  const server = await serve();
+  const base = `http://127.0.0.1:${server.address().port}/`;
+  let browser;
+  const errors = [];
+  try {
+    await mkdir(SHOTS, { recursive: true });
+    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
+    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    const t0 = Date.now();
+    await page.goto(`${base}?preset=fig-3.4.15&${MAP}`);
+    await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
+    const opened = Date.now() - t0;
+    await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).shown >= 16, null, { timeout: 120_000 });
+    const coarse = Date.now() - t0;
+    await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
+    const fine = Date.now() - t0;
+    console.log(`map of net over alpha x a, T = 200: window after ${opened} ms, 16x16 shown after ${coarse} ms, 64x64 done after ${fine} ms (from navigation)`);
+    const s = await state(page);
+    assert.equal(s.map.observe, 'net');
+    assert.equal(s.map.x, 'params.alpha');
+    await writeFile(join(SHOTS, 'map.png'), await page.screenshot());
+    // Cell (48, 16) of 64, clicked: its alpha and a are the sleigh's now.
+    const r = s.rects.map;
+    assert.ok(r, `the map is on screen (${Object.keys(s.rects)})`);
+    const [x0, y0, x1, y1] = r;
+    await page.mouse.click(x0 + (x1 - x0) * 48.5 / 64, y1 - (y1 - y0) * 16.5 / 64);
+    await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).preset === null, null, { timeout: 30_000 });
+    const after = await state(page);
+    const alpha = -3.14 + 48.5 * 6.28 / 64;
+    const a = -1 + 16.5 * 2 / 64;
+    assert.ok(Math.abs(after.params.alpha - alpha) < 1e-9 && Math.abs(after.params.a - a) < 1e-9, JSON.stringify(after.params));
+    assert.deepEqual(errors, []);
+  } finally {
+    if (browser) await browser.close();
+    server.close();
+  }
+});
