@@ -218,8 +218,12 @@ fn map() {
     use chaplygin_sleigh::sim::sweep::{Observable, Target};
     let base = presets::find("fig-3.4.15").expect("preset exists").scenario;
     let axis = |name, from, to| Axis { target: Target::parse(name).expect("a scenario number"), from, to };
-    let spec =
-        MapSpec { x: axis("alpha", -3.14, 3.14), y: axis("a", -1.0, 1.0), observe: Observable::Net, t_end: 200.0 };
+    let spec = MapSpec {
+        x: axis("alpha", -std::f64::consts::PI, std::f64::consts::PI),
+        y: axis("a", -1.0, 1.0),
+        observe: Observable::Net,
+        t_end: 200.0,
+    };
     let mut map = Map::new(base, spec, TOL);
     let t0 = Instant::now();
     let mut cells = 0;
