@@ -413,3 +413,37 @@ fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
     assert!((p.alpha - alpha).abs() < 1e-9 && (p.a - a).abs() < 1e-9, "the cell's sleigh: alpha {} a {}", p.alpha, p.a);
     assert_eq!(h.state().lab.preset(), None, "an edited scenario");
 }
+
+/// The orbit diagram: column by column over frames; a click loads the sleigh
+/// of the column under the pointer.
+#[test]
+fn an_orbit_diagram_fills_in_and_a_click_loads_its_column() {
+    use chaplygin_sleigh::sim::orbit::COLUMNS;
+    let mut h = harness_of_height(1400.0);
+    act(&mut h, Action::LoadPreset("fig-3.4.7".into()));
+    let mut spec = chaplygin_sleigh::app::orbit_view::default_spec();
+    (spec.transient, spec.count, spec.t_end) = (20.0, 5, 60.0);
+    act(&mut h, Action::SetOrbitForm(spec));
+    act(&mut h, Action::ShowOrbit(true));
+    h.run_steps(3);
+    h.get_by_label("Compute orbit").click();
+    for _ in 0..400 {
+        h.run_steps(1);
+        if h.state().lab.orbit().is_some_and(|o| o.complete()) {
+            break;
+        }
+    }
+    h.run_steps(2);
+    let orbit = h.state().lab.orbit().expect("an orbit diagram");
+    assert!(orbit.complete() && orbit.points.len() >= COLUMNS, "{} points", orbit.points.len());
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/orbit-diagram.png")).unwrap();
+    let columns: Vec<f64> = (0..COLUMNS).map(|c| spec.x_of(c)).collect();
+    let rect = chaplygin_sleigh::app::hook::rect("orbit").expect("the diagram is drawn");
+    let at = rect.center();
+    h.drag_at(at);
+    h.drop_at(at);
+    h.run_steps(2);
+    let k = h.state().lab.scenario().params.k;
+    assert!(columns.iter().any(|&x| (x - k).abs() < 1e-12), "k = {k} is a column's value");
+    assert_eq!(h.state().lab.preset(), None);
+}

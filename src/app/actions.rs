@@ -93,6 +93,12 @@ pub enum Action {
         j: usize,
     },
     ExportMapCsv,
+    ShowOrbit(bool),
+    SetOrbitForm(crate::sim::orbit::OrbitSpec),
+    OpenOrbit(crate::sim::orbit::OrbitSpec),
+    CloseOrbit,
+    /// Load the sleigh of the orbit diagram's column.
+    LoadOrbitColumn(usize),
 }
 
 impl SleighApp {
@@ -276,6 +282,20 @@ impl SleighApp {
             }
             Action::LoadMapCell { i, j } => lab.load_map_cell(i, j).map_err(|e| e.to_string()),
             Action::ExportMapCsv => files::save_map_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
+            Action::ShowOrbit(on) => {
+                self.ui.show_orbit = on;
+                Ok(())
+            }
+            Action::SetOrbitForm(f) => {
+                self.ui.orbit_form = f;
+                Ok(())
+            }
+            Action::OpenOrbit(spec) => lab.open_orbit(spec).map_err(|e| e.to_string()),
+            Action::CloseOrbit => {
+                lab.close_orbit();
+                Ok(())
+            }
+            Action::LoadOrbitColumn(c) => lab.load_orbit_column(c).map_err(|e| e.to_string()),
         };
         if let Err(msg) = problem {
             self.ui.notice = Some(msg);

@@ -180,6 +180,26 @@ impl Lab {
         Ok(())
     }
 
+    /// Starts an orbit diagram over the current scenario (replacing any other).
+    pub fn open_orbit(&mut self, spec: crate::sim::orbit::OrbitSpec) -> Result<(), FieldError> {
+        spec.validate()?;
+        self.orbit = Some(crate::sim::orbit::Orbit::new(self.scenario.clone(), spec, self.tol));
+        Ok(())
+    }
+
+    pub fn close_orbit(&mut self) {
+        self.orbit = None;
+    }
+
+    /// Loads the sleigh of column `c` of the orbit diagram.
+    pub fn load_orbit_column(&mut self, c: usize) -> Result<(), FieldError> {
+        let s = self.orbit.as_ref().map(|o| o.column_scenario(c));
+        let s = s.ok_or_else(|| FieldError::new("orbit", "no orbit diagram"))?;
+        s.validate()?;
+        self.load_scenario(s, None, None);
+        Ok(())
+    }
+
     /// A new goal ring for the "steer by hand" challenge near the sleigh.
     pub fn start_challenge(&mut self) {
         let (at, t) = (self.observe().position(), self.t());

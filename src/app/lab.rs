@@ -64,6 +64,8 @@ pub struct Lab {
     pub(super) hints: Hints,
     /// A parameter map being computed (or done), over the scenario it was opened on.
     pub(super) map: Option<crate::sim::map::Map>,
+    /// An orbit diagram being computed (or done).
+    pub(super) orbit: Option<crate::sim::orbit::Orbit>,
 }
 
 impl Lab {
@@ -85,6 +87,7 @@ impl Lab {
             steering: Steering::default(),
             hints: Hints::default(),
             map: None,
+            orbit: None,
         };
         lab.reset();
         lab
@@ -182,6 +185,15 @@ impl Lab {
 
     pub fn map(&self) -> Option<&crate::sim::map::Map> {
         self.map.as_ref()
+    }
+
+    pub fn orbit(&self) -> Option<&crate::sim::orbit::Orbit> {
+        self.orbit.as_ref()
+    }
+
+    /// Whether a map or an orbit diagram is still being computed.
+    pub fn background_work(&self) -> bool {
+        self.map.as_ref().is_some_and(|m| !m.complete()) || self.orbit.as_ref().is_some_and(|o| !o.complete())
     }
 
     pub fn change_marks(&self) -> &[f64] {
@@ -300,15 +312,18 @@ impl Lab {
         };
         let held = self.held_r();
         self.hints.update(&self.scenario, self.main.sim(), held, now);
-        if let Some(map) = &mut self.map
-            && !map.complete()
-        {
+        if self.background_work() {
             // What the sleigh left of the budget, or half the frame's interval where
             // frames are slow anyway (a software-rendered page), at most 50 ms:
-            // the map fills in at the page's own pace without halving it further.
+            // maps and orbit diagrams fill in at the page's own pace, the map first.
             let half_frame = Duration::from_secs_f64((0.5 * real_dt).clamp(0.0, 0.05));
             let deadline = Instant::now() + budget.saturating_sub(report.spent).max(half_frame);
-            map.step(&mut || Instant::now() >= deadline);
+            let mut out_of_time = || Instant::now() >= deadline;
+            if let Some(map) = self.map.as_mut().filter(|m| !m.complete()) {
+                map.step(&mut out_of_time);
+            } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete()) {
+                orbit.step(&mut out_of_time);
+            }
         }
         report
     }

@@ -16,6 +16,7 @@ pub mod hook;
 pub mod info;
 pub mod lab;
 pub mod map_view;
+pub mod orbit_view;
 pub mod overlays;
 pub mod plots;
 pub mod prefs;
@@ -62,6 +63,9 @@ pub struct UiState {
     /// The parameter map window, and its choices before Compute.
     pub show_map: bool,
     pub map_form: crate::sim::map::MapSpec,
+    /// The orbit diagram window, and its choices before Compute.
+    pub show_orbit: bool,
+    pub orbit_form: crate::sim::orbit::OrbitSpec,
 }
 
 impl Default for UiState {
@@ -76,6 +80,8 @@ impl Default for UiState {
             scene_rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
             show_map: false,
             map_form: map_view::default_spec(),
+            show_orbit: false,
+            orbit_form: orbit_view::default_spec(),
         }
     }
 }
@@ -203,7 +209,7 @@ impl eframe::App for SleighApp {
         if self.view.camera.follow {
             self.view.camera.center = self.lab.observe().position();
         }
-        if self.lab.playing || self.lab.map().is_some_and(|m| !m.complete()) {
+        if self.lab.playing || self.lab.background_work() {
             ctx.request_repaint();
         }
     }
@@ -228,6 +234,7 @@ impl eframe::App for SleighApp {
         actions.extend(scene_actions);
         actions.extend(windows::show(self, &ctx));
         actions.extend(map_view::show(self, &ctx));
+        actions.extend(orbit_view::show(self, &ctx));
         self.apply_all(actions, &ctx);
         #[cfg(target_arch = "wasm32")]
         hook::publish(self, &ctx);

@@ -136,6 +136,13 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     {
         out.push(Action::ShowMap(!app.ui.show_map));
     }
+    if ui
+        .button("Orbit diagram…")
+        .on_hover_text("One number across, a variable at the run's section crossings up: the bifurcation picture")
+        .clicked()
+    {
+        out.push(Action::ShowOrbit(!app.ui.show_orbit));
+    }
     if let Some(t) = twin {
         let (a, b) = (app.lab.observe(), t.run.observe());
         let text = match &t.run.error {

@@ -14,6 +14,7 @@ pub mod explanations;
 pub mod held;
 pub mod link;
 pub mod map;
+pub mod orbit;
 pub mod params;
 pub mod presets;
 pub mod run;

@@ -51,7 +51,7 @@ impl Crossing {
 }
 
 /// The surface `column = value`.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Surface {
     pub column: RunColumn,
     pub value: f64,
