@@ -447,3 +447,42 @@ fn an_orbit_diagram_fills_in_and_a_click_loads_its_column() {
     assert!(columns.iter().any(|&x| (x - k).abs() < 1e-12), "k = {k} is a column's value");
     assert_eq!(h.state().lab.preset(), None);
 }
+
+/// The live Poincaré section: the running sleigh's crossings of r = 0 going up,
+/// in the p1–p2 plane, where `sleigh section` puts them.
+#[test]
+fn the_live_section_records_the_crossings_sleigh_section_finds() {
+    use chaplygin_sleigh::sim::section::{Crossing, Surface, section};
+    let mut h = harness_of_height(1400.0);
+    act(&mut h, Action::LoadPreset("fig-3.4.7".into()));
+    h.run_steps(1);
+    h.get_by_label("Poincaré section…").click();
+    h.run_steps(4);
+    h.get_by_label("Record").click();
+    h.run_steps(1);
+    h.state_mut().lab.playing = true;
+    for _ in 0..400 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    let app = h.state();
+    let s = app.lab.section().expect("recording");
+    let t = app.lab.t();
+    assert!(s.main.xy.len() >= 5, "{} crossings by t = {t}", s.main.xy.len());
+    let scenario = app.lab.scenario();
+    let exact =
+        section(scenario, Surface::parse("r=0").unwrap(), Crossing::Up, s.main.t.len(), t, app.lab.tol()).unwrap();
+    // Dense output against stepped-onto states: equal to the interpolant's accuracy.
+    const DENSE: f64 = 1e-7;
+    for ((tc, xy), e) in s.main.t.iter().zip(&s.main.xy).zip(&exact.samples) {
+        assert!((tc - e.t).abs() < DENSE, "t {tc} vs {}", e.t);
+        assert!(
+            (xy[0] - e.obs.p1).abs() < DENSE && (xy[1] - e.obs.p2).abs() < DENSE,
+            "{xy:?} vs {}, {}",
+            e.obs.p1,
+            e.obs.p2
+        );
+    }
+    assert!(h.query_by_label_contains("crossings (0 of the twin)").is_some());
+}

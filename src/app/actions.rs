@@ -99,6 +99,13 @@ pub enum Action {
     CloseOrbit,
     /// Load the sleigh of the orbit diagram's column.
     LoadOrbitColumn(usize),
+    ShowSection(bool),
+    SetSectionForm(super::live_section::SectionSpec),
+    /// Record the running sleigh's crossings of this section from now on.
+    RecordSection(super::live_section::SectionSpec),
+    StopSection,
+    ClearSection,
+    ExportSectionCsv,
 }
 
 impl SleighApp {
@@ -296,6 +303,27 @@ impl SleighApp {
                 Ok(())
             }
             Action::LoadOrbitColumn(c) => lab.load_orbit_column(c).map_err(|e| e.to_string()),
+            Action::ShowSection(on) => {
+                self.ui.show_section = on;
+                Ok(())
+            }
+            Action::SetSectionForm(f) => {
+                self.ui.section_form = f;
+                Ok(())
+            }
+            Action::RecordSection(spec) => {
+                lab.record_section(spec);
+                Ok(())
+            }
+            Action::StopSection => {
+                lab.stop_section();
+                Ok(())
+            }
+            Action::ClearSection => {
+                lab.clear_section();
+                Ok(())
+            }
+            Action::ExportSectionCsv => files::save_section_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
         };
         if let Err(msg) = problem {
             self.ui.notice = Some(msg);

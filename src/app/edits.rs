@@ -200,6 +200,26 @@ impl Lab {
         Ok(())
     }
 
+    /// Records the running sleigh's (and twin's) crossings of a section from now on
+    /// (a new section starts empty).
+    pub fn record_section(&mut self, spec: super::live_section::SectionSpec) {
+        if self.section.as_ref().is_none_or(|s| s.spec != spec) {
+            self.section = Some(super::live_section::LiveSection { spec, ..Default::default() });
+        }
+    }
+
+    pub fn stop_section(&mut self) {
+        self.section = None;
+    }
+
+    /// Keeps recording, without the points so far.
+    pub fn clear_section(&mut self) {
+        if let Some(s) = &mut self.section {
+            s.main = Default::default();
+            s.twin = Default::default();
+        }
+    }
+
     /// A new goal ring for the "steer by hand" challenge near the sleigh.
     pub fn start_challenge(&mut self) {
         let (at, t) = (self.observe().position(), self.t());

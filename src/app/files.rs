@@ -62,6 +62,18 @@ pub fn save_map_csv(lab: &Lab) -> Result<String, String> {
     saved(share::save(&format!("{}-map.csv", stem(lab)), "text/csv", text.as_bytes()))
 }
 
+/// The section's points as CSV: time, the plane's two columns, which run.
+pub fn save_section_csv(lab: &Lab) -> Result<String, String> {
+    let s = lab.section().ok_or("no section to export")?;
+    let mut text = format!("t,{},{},run\n", s.spec.x.name(), s.spec.y.name());
+    for (run, points) in [("sleigh", &s.main), ("twin", &s.twin)] {
+        for (t, [x, y]) in points.t.iter().zip(&points.xy) {
+            text.push_str(&format!("{t},{x},{y},{run}\n"));
+        }
+    }
+    saved(share::save(&format!("{}-section.csv", stem(lab)), "text/csv", text.as_bytes()))
+}
+
 /// The scene's part of a screenshot, as PNG.
 pub fn save_png(lab: &Lab, image: &egui::ColorImage, scene: egui::Rect, ppp: f32) -> Result<String, String> {
     saved(

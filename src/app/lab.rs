@@ -66,6 +66,8 @@ pub struct Lab {
     pub(super) map: Option<crate::sim::map::Map>,
     /// An orbit diagram being computed (or done).
     pub(super) orbit: Option<crate::sim::orbit::Orbit>,
+    /// The running sleigh's Poincaré section, while one is recorded.
+    pub(super) section: Option<super::live_section::LiveSection>,
 }
 
 impl Lab {
@@ -88,6 +90,7 @@ impl Lab {
             hints: Hints::default(),
             map: None,
             orbit: None,
+            section: None,
         };
         lab.reset();
         lab
@@ -189,6 +192,10 @@ impl Lab {
 
     pub fn orbit(&self) -> Option<&crate::sim::orbit::Orbit> {
         self.orbit.as_ref()
+    }
+
+    pub fn section(&self) -> Option<&super::live_section::LiveSection> {
+        self.section.as_ref()
     }
 
     /// Whether a map or an orbit diagram is still being computed.
@@ -335,14 +342,16 @@ impl Lab {
         let mut report = FrameReport::default();
         while self.t() < goal {
             let t = self.next_sample.max(self.t()).min(goal);
-            if let Err(e) = self.main.advance_to(t) {
+            let section = self.section.as_mut().map(|s| (&s.spec, &mut s.main));
+            if let Err(e) = self.main.advance_to(t, section) {
                 report.failure = Some(format!("{e}; the sleigh stays at its last valid state (reset to go on)"));
                 self.playing = false;
                 break;
             }
             if let Some(twin) = &mut self.twin {
                 // A failure stops the twin only; the panel says why.
-                let _ = twin.run.advance_to(t);
+                let section = self.section.as_mut().map(|s| (&s.spec, &mut s.twin));
+                let _ = twin.run.advance_to(t, section);
             }
             self.steering.after_sample(self.main.sim_mut());
             self.hints.after_sample(&self.scenario, self.main.sim(), self.steering.controller.is_some());

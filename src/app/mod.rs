@@ -15,6 +15,7 @@ pub mod hints;
 pub mod hook;
 pub mod info;
 pub mod lab;
+pub mod live_section;
 pub mod map_view;
 pub mod orbit_view;
 pub mod overlays;
@@ -22,6 +23,7 @@ pub mod plots;
 pub mod prefs;
 pub mod run;
 pub mod scene;
+pub mod section_view;
 pub mod share;
 mod shortcuts;
 pub mod steering;
@@ -66,6 +68,9 @@ pub struct UiState {
     /// The orbit diagram window, and its choices before Compute.
     pub show_orbit: bool,
     pub orbit_form: crate::sim::orbit::OrbitSpec,
+    /// The Poincaré section window, and its choices before Record.
+    pub show_section: bool,
+    pub section_form: live_section::SectionSpec,
 }
 
 impl Default for UiState {
@@ -82,6 +87,8 @@ impl Default for UiState {
             map_form: map_view::default_spec(),
             show_orbit: false,
             orbit_form: orbit_view::default_spec(),
+            show_section: false,
+            section_form: live_section::SectionSpec::default(),
         }
     }
 }
@@ -235,6 +242,7 @@ impl eframe::App for SleighApp {
         actions.extend(windows::show(self, &ctx));
         actions.extend(map_view::show(self, &ctx));
         actions.extend(orbit_view::show(self, &ctx));
+        actions.extend(section_view::show(self, &ctx));
         self.apply_all(actions, &ctx);
         #[cfg(target_arch = "wasm32")]
         hook::publish(self, &ctx);

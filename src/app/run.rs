@@ -5,6 +5,7 @@
 
 use std::collections::VecDeque;
 
+use super::live_section::{Points, SectionSpec};
 use super::trail::{SharedTrail, Trail};
 use crate::sim::{Observables, Params, Simulation, Tolerance};
 
@@ -82,12 +83,17 @@ impl Run {
         self.error = None;
     }
 
-    /// Advances to `t`; a failure is kept in [`Run::error`] and the run stops there.
-    pub fn advance_to(&mut self, t: f64) -> Result<(), String> {
+    /// Advances to `t`, recording its section crossings when `section` is given;
+    /// a failure is kept in [`Run::error`] and the run stops there.
+    pub fn advance_to(&mut self, t: f64, section: Option<(&SectionSpec, &mut Points)>) -> Result<(), String> {
         if let Some(e) = &self.error {
             return Err(e.clone());
         }
-        self.sim.advance_to(t).map(|_| ()).map_err(|e| {
+        let advanced = match section {
+            None => self.sim.advance_to(t),
+            Some((spec, points)) => self.sim.advance_to_observed(t, &mut |t0, t1, at| points.observe(spec, t0, t1, at)),
+        };
+        advanced.map(|_| ()).map_err(|e| {
             let e = e.to_string();
             self.error = Some(e.clone());
             e

@@ -143,6 +143,13 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     {
         out.push(Action::ShowOrbit(!app.ui.show_orbit));
     }
+    if ui
+        .button("Poincaré section…")
+        .on_hover_text("Where the running sleigh crosses a surface, accumulated as it runs")
+        .clicked()
+    {
+        out.push(Action::ShowSection(!app.ui.show_section));
+    }
     if let Some(t) = twin {
         let (a, b) = (app.lab.observe(), t.run.observe());
         let text = match &t.run.error {

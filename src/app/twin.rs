@@ -90,7 +90,7 @@ mod tests {
         for k in 1..=200 {
             let t = 0.1 * k as f64;
             main.advance_to(t).unwrap();
-            twin.run.advance_to(t).unwrap();
+            twin.run.advance_to(t, None).unwrap();
             twin.run.record(60.0);
         }
         let (a, b) = (main.observe(), twin.run.observe());

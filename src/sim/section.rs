@@ -78,6 +78,35 @@ impl Surface {
     }
 }
 
+/// The times in the step [t0, t1] where the run crosses `surface` in `direction`,
+/// from the step's dense output `at`: probed at [`PROBES`] inner points (so two
+/// crossings in one step are both seen) and bisected to the last bit.
+pub fn crossings_in_step(
+    surface: Surface,
+    direction: Crossing,
+    t0: f64,
+    t1: f64,
+    at: &mut dyn FnMut(f64) -> Observables,
+) -> Vec<f64> {
+    let mut found = Vec::new();
+    let mut g = |t: f64| surface.g(&at(t));
+    let mut prev = (t0, g(t0));
+    for k in 1..=PROBES + 1 {
+        let t = if k == PROBES + 1 { t1 } else { t0 + (t1 - t0) * k as f64 / (PROBES + 1) as f64 };
+        let gt = g(t);
+        if direction.between(prev.1, gt) {
+            let (mut lo, mut hi, glo) = (prev.0, t, prev.1);
+            for _ in 0..80 {
+                let m = 0.5 * (lo + hi);
+                if g(m) * glo > 0.0 { lo = m } else { hi = m }
+            }
+            found.push(hi);
+        }
+        prev = (t, gt);
+    }
+    found
+}
+
 /// The first `count` crossings of `surface` forward from t = 0 up to `t_end`.
 pub fn section(
     s: &Scenario,
@@ -100,21 +129,7 @@ pub fn section(
         let checkpoint = sim.clone();
         let mut found: Vec<f64> = Vec::new();
         let mut on_step = |t0: f64, t1: f64, at: &mut dyn FnMut(f64) -> Observables| {
-            let g = |t: f64, at: &mut dyn FnMut(f64) -> Observables| surface.g(&at(t));
-            let mut prev = (t0, g(t0, at));
-            for k in 1..=PROBES + 1 {
-                let t = if k == PROBES + 1 { t1 } else { t0 + (t1 - t0) * k as f64 / (PROBES + 1) as f64 };
-                let gt = g(t, at);
-                if direction.between(prev.1, gt) {
-                    let (mut lo, mut hi, glo) = (prev.0, t, prev.1);
-                    for _ in 0..80 {
-                        let m = 0.5 * (lo + hi);
-                        if g(m, at) * glo > 0.0 { lo = m } else { hi = m }
-                    }
-                    found.push(hi);
-                }
-                prev = (t, gt);
-            }
+            found.extend(crossings_in_step(surface, direction, t0, t1, at));
         };
         let until = (sim.t() + CHUNK).min(t_end);
         sim.advance_to_observed(until, &mut on_step)?;
