@@ -486,3 +486,25 @@ fn the_live_section_records_the_crossings_sleigh_section_finds() {
     }
     assert!(h.query_by_label_contains("crossings (0 of the twin)").is_some());
 }
+
+/// An ensemble from the panel: started with the sleigh, summarised in the panel.
+#[test]
+fn an_ensemble_starts_from_the_panel_and_runs_with_the_sleigh() {
+    let mut h = harness_of_height(1600.0);
+    h.run_steps(1);
+    h.get_by_label("Start ensemble").click();
+    h.run_steps(1);
+    h.state_mut().lab.playing = true;
+    for _ in 0..30 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    let ens = h.state().lab.ensemble().expect("an ensemble");
+    assert_eq!(ens.members.len(), 100, "the default: 100 members");
+    assert!(ens.members.iter().all(|(r, _)| r.sim().t() == h.state().lab.t()), "in lockstep");
+    assert!(h.query_by_label_contains("Ensemble: 100 members").is_some());
+    h.get_by_label("Stop ensemble").click();
+    h.run_steps(1);
+    assert!(h.state().lab.ensemble().is_none());
+}

@@ -106,6 +106,10 @@ pub enum Action {
     StopSection,
     ClearSection,
     ExportSectionCsv,
+    SetEnsembleForm(crate::sim::ensemble::EnsembleSpec),
+    /// N sleighs from a cloud around the scenario (the lab resets to t = 0).
+    StartEnsemble(crate::sim::ensemble::EnsembleSpec),
+    StopEnsemble,
 }
 
 impl SleighApp {
@@ -324,6 +328,15 @@ impl SleighApp {
                 Ok(())
             }
             Action::ExportSectionCsv => files::save_section_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
+            Action::SetEnsembleForm(f) => {
+                self.ui.ensemble_form = f;
+                Ok(())
+            }
+            Action::StartEnsemble(spec) => lab.start_ensemble(spec).map_err(|e| e.to_string()),
+            Action::StopEnsemble => {
+                lab.stop_ensemble();
+                Ok(())
+            }
         };
         if let Err(msg) = problem {
             self.ui.notice = Some(msg);

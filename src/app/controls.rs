@@ -53,6 +53,8 @@ pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     ui.separator();
     tools::what_if(app, ui, &mut out);
     ui.separator();
+    tools::ensemble(app, ui, &mut out);
+    ui.separator();
     initial_conditions(app, ui, &mut out);
     ui.separator();
     readouts(app, ui);

@@ -220,6 +220,21 @@ impl Lab {
         }
     }
 
+    /// An ensemble from the scenario: the lab resets so every member starts at
+    /// t = 0 with the sleigh (a member is then `sleigh run` of its scenario).
+    pub fn start_ensemble(&mut self, spec: crate::sim::ensemble::EnsembleSpec) -> Result<(), FieldError> {
+        let ens = super::ensemble::Ensemble::new(&self.scenario, spec, self.tol)?;
+        self.ensemble = None;
+        self.reset();
+        self.ensemble = Some(ens);
+        self.record();
+        Ok(())
+    }
+
+    pub fn stop_ensemble(&mut self) {
+        self.ensemble = None;
+    }
+
     /// A new goal ring for the "steer by hand" challenge near the sleigh.
     pub fn start_challenge(&mut self) {
         let (at, t) = (self.observe().position(), self.t());

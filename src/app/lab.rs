@@ -68,6 +68,8 @@ pub struct Lab {
     pub(super) orbit: Option<crate::sim::orbit::Orbit>,
     /// The running sleigh's Poincaré section, while one is recorded.
     pub(super) section: Option<super::live_section::LiveSection>,
+    /// An ensemble running in lockstep with the sleigh.
+    pub(super) ensemble: Option<super::ensemble::Ensemble>,
 }
 
 impl Lab {
@@ -91,6 +93,7 @@ impl Lab {
             map: None,
             orbit: None,
             section: None,
+            ensemble: None,
         };
         lab.reset();
         lab
@@ -198,6 +201,10 @@ impl Lab {
         self.section.as_ref()
     }
 
+    pub fn ensemble(&self) -> Option<&super::ensemble::Ensemble> {
+        self.ensemble.as_ref()
+    }
+
     /// Whether a map or an orbit diagram is still being computed.
     pub fn background_work(&self) -> bool {
         self.map.as_ref().is_some_and(|m| !m.complete()) || self.orbit.as_ref().is_some_and(|o| !o.complete())
@@ -219,9 +226,13 @@ impl Lab {
         std::iter::once(&mut self.main).chain(self.twin.as_mut().map(|t| &mut t.run))
     }
 
-    /// A live change to the sleigh and, adapted to its change, to the twin.
+    /// A live change to the sleigh, its twin (adapted to its change) and the
+    /// ensemble's members (each keeping its own spread value).
     pub(super) fn edit(&mut self, e: Edit) {
         self.main.edit(e);
+        if let Some(ens) = &mut self.ensemble {
+            ens.edit(e);
+        }
         if let Some(t) = &mut self.twin
             && let Some(e) = twin::adapt(t.change, e)
         {
@@ -249,6 +260,9 @@ impl Lab {
         self.hints.restart();
         if let Some(change) = self.twin.as_ref().map(|t| t.change) {
             self.twin = Twin::new(self.main.sim(), change).ok();
+        }
+        if let Some(spec) = self.ensemble.as_ref().map(|e| e.spec) {
+            self.ensemble = super::ensemble::Ensemble::new(&self.scenario, spec, self.tol).ok();
         }
         self.record();
     }
@@ -291,6 +305,10 @@ impl Lab {
     pub(super) fn record(&mut self) {
         for run in self.runs_mut() {
             run.record(HISTORY_SPAN);
+        }
+        let t = self.t();
+        if let Some(ens) = &mut self.ensemble {
+            ens.record(t, HISTORY_SPAN);
         }
     }
 
@@ -352,6 +370,9 @@ impl Lab {
                 // A failure stops the twin only; the panel says why.
                 let section = self.section.as_mut().map(|s| (&s.spec, &mut s.twin));
                 let _ = twin.run.advance_to(t, section);
+            }
+            if let Some(ens) = &mut self.ensemble {
+                ens.advance_to(t);
             }
             self.steering.after_sample(self.main.sim_mut());
             self.hints.after_sample(&self.scenario, self.main.sim(), self.steering.controller.is_some());

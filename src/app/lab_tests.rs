@@ -111,3 +111,41 @@ fn presets_with_two_futures_open_with_a_twin() {
     assert_eq!(twin.run.sim().r_target(), Some(2.0));
     assert_eq!(lab.sim().r_target(), Some(1.0));
 }
+
+/// An ensemble member is `sleigh run` of its own scenario (to the dense
+/// output's accuracy: the lab interpolates at its samples, a whole run steps
+/// onto them); live edits reach every member, each keeping its spread value.
+#[test]
+fn ensemble_members_are_runs_of_their_own_scenarios() {
+    use crate::sim::ensemble::{EnsembleSpec, Spread};
+    let mut lab = Lab::from_preset("fig-3.4.15");
+    let spec = EnsembleSpec { n: 7, spread: EnsembleSpec::spread_from_link("alpha:0.3").unwrap() };
+    lab.start_ensemble(spec).unwrap();
+    for _ in 0..50 {
+        lab.frame(0.1, Duration::from_secs(5));
+    }
+    let t = lab.t();
+    let ens = lab.ensemble().unwrap();
+    assert_eq!(ens.members.len(), 7);
+    assert!(ens.bands.len() > 100 && ens.bands.back().unwrap().spread > 0.0);
+    for k in [0, 3, 6] {
+        let (mut s, _) = spec.member(lab.scenario(), k);
+        s.t_start = 0.0;
+        s.t_end = t;
+        s.samples = Some(crate::sim::scenario::Samples::Times(vec![t]));
+        let run = crate::sim::run(&s, lab.tol()).unwrap();
+        let (want, got) = (run.samples[0].obs, ens.members[k].0.observe());
+        const DENSE: f64 = 1e-7;
+        assert!(want.position().distance(got.position()) < DENSE, "member {k}: {want:?} vs {got:?}");
+    }
+    let Spread::Along(_, _) = spec.spread else { unreachable!() };
+    let p = Params { A: 2.5, ..lab.scenario().params };
+    lab.set_params(p).unwrap();
+    let ens = lab.ensemble().unwrap();
+    let alphas: Vec<f64> = ens.members.iter().map(|(r, _)| r.sim().model().params.alpha).collect();
+    assert!(ens.members.iter().all(|(r, _)| r.sim().model().params.A == 2.5), "the edit reached every member");
+    assert!(
+        (alphas[0] - (1.0 - 0.3)).abs() < 1e-12 && (alphas[6] - 1.3).abs() < 1e-12,
+        "each kept its alpha: {alphas:?}"
+    );
+}

@@ -10,6 +10,7 @@
 pub mod actions;
 pub mod controls;
 mod edits;
+pub mod ensemble;
 pub mod files;
 pub mod hints;
 pub mod hook;
@@ -71,6 +72,8 @@ pub struct UiState {
     /// The Poincaré section window, and its choices before Record.
     pub show_section: bool,
     pub section_form: live_section::SectionSpec,
+    /// The ensemble's choices before Start.
+    pub ensemble_form: crate::sim::ensemble::EnsembleSpec,
 }
 
 impl Default for UiState {
@@ -89,6 +92,7 @@ impl Default for UiState {
             orbit_form: orbit_view::default_spec(),
             show_section: false,
             section_form: live_section::SectionSpec::default(),
+            ensemble_form: crate::sim::ensemble::EnsembleSpec::default(),
         }
     }
 }

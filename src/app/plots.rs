@@ -28,6 +28,21 @@ fn twin_line(name: &str, points: PlotPoints<'static>) -> Line<'static> {
     Line::new(format!("{name} (twin)"), points).color(TWIN_COLOUR)
 }
 
+/// The ensemble's 10th and 90th percentiles (thin) and its median.
+fn bands(
+    plot: &mut egui_plot::PlotUi<'_>,
+    name: &str,
+    b: &VecDeque<super::ensemble::Band>,
+    f: fn(&super::ensemble::Band) -> [f64; 3],
+) {
+    let faint = egui::Color32::from_rgba_unmultiplied(180, 220, 120, 120);
+    for (k, label) in [(0, "10%"), (1, "median"), (2, "90%")] {
+        let pts: PlotPoints<'static> = b.iter().map(|x| [x.t, f(x)[k]]).collect::<Vec<_>>().into();
+        let width = if k == 1 { 1.5 } else { 0.8 };
+        plot.line(Line::new(format!("{name} ensemble {label}"), pts).color(faint).width(width));
+    }
+}
+
 pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
     let h = &lab.main().history;
     let twin = lab.twin().map(|t| &t.run.history);
@@ -38,6 +53,9 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
             plot.line(Line::new("E", series(h, |p| p.energy)));
             if let Some(th) = twin {
                 plot.line(twin_line("E", series(th, |p| p.energy)));
+            }
+            if let Some(e) = lab.ensemble() {
+                bands(plot, "E", &e.bands, |b| b.energy);
             }
             for &t in lab.change_marks() {
                 plot.vline(VLine::new("change", t));
@@ -52,6 +70,10 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
                 for (name, f) in picks {
                     plot.line(twin_line(name, series(th, f)));
                 }
+            }
+            if let Some(e) = lab.ensemble() {
+                bands(plot, "p1", &e.bands, |b| b.p1);
+                bands(plot, "r", &e.bands, |b| b.r);
             }
             if h.iter().any(|p| p.r_target.is_some()) {
                 plot.line(Line::new("r_target", series(h, |p| p.r_target.unwrap_or(f64::NAN))));

@@ -165,6 +165,69 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     }
 }
 
+/// Ensembles: N sleighs from a spread in one number (or a disc in p1, p2),
+/// started with the sleigh at t = 0, drawn as dots coloured by their value.
+pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    use crate::sim::ensemble::{EnsembleSpec, MAX_MEMBERS, Spread};
+    use crate::sim::sweep::Target;
+    ui.label(egui::RichText::new("Ensemble").strong()).on_hover_text(
+        "Many sleighs started from a cloud around the scenario, run in lockstep with it: watch nearby starts \
+         stay together or fly apart. Start resets to t = 0.",
+    );
+    let before = app.ui.ensemble_form;
+    let mut f = before;
+    ui.horizontal(|ui| {
+        ui.add(egui::DragValue::new(&mut f.n).range(1..=MAX_MEMBERS).prefix("N "));
+        let name = |s: &Spread| match s {
+            Spread::Along(t, _) => t.path().rsplit('.').next().unwrap_or_default().to_string(),
+            Spread::Disc(_) => "disc p1, p2".to_string(),
+        };
+        egui::ComboBox::new("ensemble spread", "±").width(70.0).selected_text(name(&f.spread)).show_ui(ui, |ui| {
+            let width = match f.spread {
+                Spread::Along(_, w) | Spread::Disc(w) => w,
+            };
+            for n in ["p1", "p2", "r", "r_dot", "theta", "alpha", "a", "b", "m", "eps"] {
+                if let Some(t) = Target::parse(n)
+                    && ui.selectable_label(name(&f.spread) == n, n).clicked()
+                {
+                    f.spread = Spread::Along(t, width);
+                }
+            }
+            if ui.selectable_label(matches!(f.spread, Spread::Disc(_)), "disc p1, p2").clicked() {
+                f.spread = Spread::Disc(width);
+            }
+        });
+        match &mut f.spread {
+            Spread::Along(_, w) | Spread::Disc(w) => {
+                ui.add(egui::DragValue::new(w).range(0.0..=10.0).speed(0.001).prefix("width "));
+            }
+        }
+    });
+    if f != before {
+        out.push(Action::SetEnsembleForm(f));
+    }
+    let ens = app.lab.ensemble();
+    ui.horizontal(|ui| {
+        if ui.button(if ens.is_some() { "Restart ensemble" } else { "Start ensemble" }).clicked() {
+            out.push(Action::StartEnsemble(f));
+        }
+        if ui.add_enabled(ens.is_some(), egui::Button::new("Stop ensemble")).clicked() {
+            out.push(Action::StopEnsemble);
+        }
+    });
+    if let Some(e) = ens {
+        let spread = e.bands.back().map_or(0.0, |b| b.spread);
+        let growth = e.growth_rate().map_or("—".to_string(), |g| format!("{g:+.4}/s"));
+        let skipped = if e.skipped > 0 { format!(" ({} out of range, left out)", e.skipped) } else { String::new() };
+        let spec: EnsembleSpec = e.spec;
+        ui.label(format!(
+            "Ensemble: {} members{skipped}, spread of positions {spread:.4}, growth {growth}; coloured by {}",
+            e.members.len(),
+            spec.spread_to_link(|v| format!("{v}")).split(':').next().unwrap_or_default()
+        ));
+    }
+}
+
 /// One line, always there (so nothing below moves): where a held mass takes the
 /// sleigh, from MODEL.md's closed form, as drawn in the scene.
 pub fn heading_line(app: &SleighApp, ui: &mut egui::Ui) {

@@ -99,6 +99,17 @@ pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, p
         scene::sleigh_shapes(&sim.model().params, &sim.observe(), free, origin, camera.zoom, palette)
     };
     let mut shapes: Vec<ShapeInstance> = lab.twin().map(|t| shapes_of(&t.run, &scene::TWIN)).unwrap_or_default();
+    if let Some(ens) = lab.ensemble() {
+        // Dots coloured by each member's value (viridis over their range).
+        let (lo, hi) = ens.value_range();
+        let dot = glam::Vec2::splat((2.5 / camera.zoom) as f32);
+        for (run, v) in &ens.members {
+            let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+            let c = colorous::VIRIDIS.eval_continuous(f.clamp(0.0, 1.0));
+            let rgba = [c.r as f32 / 255.0, c.g as f32 / 255.0, c.b as f32 / 255.0, 0.9];
+            shapes.push(ShapeInstance::ellipse((run.observe().position() - origin).as_vec2(), dot, 0.0, rgba));
+        }
+    }
     let main_free = matches!(lab.scenario().mode, Mode::Free) && lab.sim().r_target().is_none();
     let sim = lab.sim();
     shapes.extend(scene::sleigh_shapes(

@@ -10,6 +10,7 @@ pub mod csv;
 pub mod dop853;
 mod dop853_tableau;
 pub mod dynamics;
+pub mod ensemble;
 pub mod explanations;
 pub mod held;
 pub mod link;

@@ -62,7 +62,19 @@ impl Target {
         }
     }
 
-    fn set(&self, s: &mut Scenario, v: f64) {
+    /// Its value in `s` (NaN for `wn` in free mode).
+    pub fn get(&self, s: &Scenario) -> f64 {
+        match self {
+            Target::Param(f) => (f.get)(&s.params),
+            Target::Initial(f) => (f.get)(&s.initial),
+            Target::Wn => match &s.mode {
+                Mode::Driven(d) => (WN.get)(d),
+                Mode::Free => f64::NAN,
+            },
+        }
+    }
+
+    pub fn set(&self, s: &mut Scenario, v: f64) {
         match self {
             Target::Param(f) => (f.set)(&mut s.params, v),
             Target::Initial(f) => (f.set)(&mut s.initial, v),
