@@ -12,6 +12,7 @@ use std::time::Instant;
 
 use chaplygin_sleigh::app::{SleighApp, viewport};
 use chaplygin_sleigh::render::SceneRenderer;
+use chaplygin_sleigh::sim::ensemble::EnsembleSpec;
 use chaplygin_sleigh::sim::whatif::Change;
 use eframe::egui;
 use egui_kittest::Harness;
@@ -29,7 +30,7 @@ fn main() {
     println!("frame time (median of {FRAMES} frames, ms): simulation | UI | GPU upload | total");
     for trail_points in [1_000usize, 100_000, 1_000_000] {
         for speed in [1.0, 100.0, 1000.0] {
-            let (sim, ui, upload) = measure(trail_points, speed, false);
+            let (sim, ui, upload) = measure(trail_points, speed, false, 0);
             println!(
                 "trail {trail_points:>9} points, speed {speed:>6}x: {sim:7.3} | {ui:7.3} | {upload:7.3} | {:7.3}",
                 sim + ui + upload
@@ -38,16 +39,27 @@ fn main() {
     }
     // A "what if" twin doubles the integration and draws a second trail and sleigh.
     for speed in [1.0, 100.0] {
-        let (sim, ui, upload) = measure(1_000, speed, true);
+        let (sim, ui, upload) = measure(1_000, speed, true, 0);
         println!(
             "with a what-if twin, trail 1000, speed {speed:>6}x: {sim:7.3} | {ui:7.3} | {upload:7.3} | {:7.3}",
             sim + ui + upload
         );
     }
+    // Ensembles: every member advanced in lockstep and drawn as a dot.
+    for members in [100, 1_000, 10_000] {
+        for speed in [1.0, 10.0] {
+            let (sim, ui, upload) = measure(1_000, speed, false, members);
+            println!(
+                "ensemble of {members:>5}, speed {speed:>4}x: {sim:7.3} | {ui:7.3} | {upload:7.3} | {:7.3}{}",
+                sim + ui + upload,
+                if members == 10_000 && speed == 1.0 { " (target: 10,000 within 8 ms natively)" } else { "" }
+            );
+        }
+    }
     bundle_size();
 }
 
-fn measure(trail_points: usize, speed: f64, twin: bool) -> (f64, f64, f64) {
+fn measure(trail_points: usize, speed: f64, twin: bool, members: usize) -> (f64, f64, f64) {
     let mut h = Harness::builder().with_size(egui::vec2(1280.0, 800.0)).wgpu().build_eframe(|cc| SleighApp::new(cc));
     {
         let app = h.state_mut();
@@ -55,6 +67,10 @@ fn measure(trail_points: usize, speed: f64, twin: bool) -> (f64, f64, f64) {
         app.lab.playing = false; // the benchmark advances the simulation itself
         if twin {
             app.lab.start_twin(Change::FluidOff).expect("a valid twin");
+        }
+        if members > 0 {
+            let spec = EnsembleSpec { n: members, ..EnsembleSpec::default() };
+            app.lab.start_ensemble(spec).expect("a valid ensemble");
         }
         let mut trail = app.lab.main().trail();
         trail.min_distance = 0.0;

@@ -351,6 +351,7 @@ impl SleighApp {
             preset: self.lab.preset().map(str::to_string),
             twin: self.lab.twin().map(|t| t.change),
             map: self.lab.map().map(|m| m.spec),
+            ensemble: self.lab.ensemble().map(|e| e.spec),
             view: crate::sim::link::View { speed: self.lab.speed(), center: c.center, zoom: c.zoom, follow: c.follow },
         }
     }
@@ -363,6 +364,13 @@ impl SleighApp {
         self.lab.set_speed(link.view.speed);
         self.view.camera =
             super::scene::Camera { center: link.view.center, zoom: link.view.zoom, follow: link.view.follow };
+        if let Some(spec) = link.ensemble {
+            self.ui.ensemble_form = spec;
+            // Valid by the link's checks; a scenario no member can start from is said so.
+            if let Err(e) = self.lab.start_ensemble(spec) {
+                self.ui.notice = Some(format!("ensemble: {e}"));
+            }
+        }
         if let Some(spec) = link.map {
             self.ui.map_form = spec;
             self.ui.show_map = self.lab.open_map(spec).is_ok();

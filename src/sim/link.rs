@@ -7,6 +7,7 @@
 
 use super::FieldError;
 use super::actuator::Schedule;
+use super::ensemble::EnsembleSpec;
 use super::map::{Axis, MapSpec};
 use super::params::PARAMS;
 use super::presets;
@@ -49,6 +50,8 @@ pub struct Link {
     pub twin: Option<Change>,
     /// A parameter map to open beside the scene (`view=map&map_x=alpha:-3.14:3.14&…`).
     pub map: Option<MapSpec>,
+    /// An ensemble around the scenario (`ensemble=100&spread=p1:0.1`).
+    pub ensemble: Option<EnsembleSpec>,
     pub view: View,
 }
 
@@ -62,7 +65,14 @@ impl Default for Link {
 impl Link {
     /// A preset as it opens: its scenario, its twin, the default view.
     pub fn of_preset(p: presets::Preset) -> Self {
-        Self { scenario: p.scenario, preset: Some(p.name), twin: p.twin, map: None, view: View::default() }
+        Self {
+            scenario: p.scenario,
+            preset: Some(p.name),
+            twin: p.twin,
+            map: None,
+            ensemble: None,
+            view: View::default(),
+        }
     }
 }
 
@@ -72,7 +82,7 @@ pub fn keys() -> Vec<&'static str> {
     let mut k = vec!["preset"];
     k.extend(PARAMS.iter().map(|f| f.name));
     k.extend(INITIAL.iter().map(|f| f.name));
-    k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin"]);
+    k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "ensemble", "spread"]);
     k.extend(["view", "map_x", "map_y", "map_observe", "map_t", "speed", "cx", "cy", "zoom", "follow"]);
     k
 }
@@ -129,6 +139,10 @@ impl Link {
             Some(c) if implied != Some(c) => q.push(("twin", c.to_link(num))),
             None if implied.is_some() => q.push(("twin", "none".into())),
             _ => {}
+        }
+        if let Some(e) = &self.ensemble {
+            q.push(("ensemble", e.n.to_string()));
+            q.push(("spread", e.spread_to_link(num)));
         }
         if let Some(m) = &self.map {
             let axis = |a: &Axis| {
@@ -233,8 +247,23 @@ impl Link {
         s.validate().map_err(link_field)?;
         view_ok(&view)?;
         let map = map(&s, get("view"), [get("map_x"), get("map_y"), get("map_observe"), get("map_t")])?;
+        let ensemble = match (get("ensemble"), get("spread")) {
+            (None, None) => None,
+            (None, Some(_)) => return Err(FieldError::new("spread", "only with ensemble=N")),
+            (Some(n), spread) => {
+                let n = n.parse::<usize>().map_err(|_| {
+                    FieldError::new("ensemble", format!("must be a whole number of members, got {:?}", shorten(n)))
+                })?;
+                let mut e = EnsembleSpec { n, ..EnsembleSpec::default() };
+                if let Some(v) = spread {
+                    e.spread = EnsembleSpec::spread_from_link(v)?;
+                }
+                e.validate()?;
+                Some(e)
+            }
+        };
         let preset = base.preset.filter(|name| presets::find(name).is_some_and(|p| p.scenario == s));
-        Ok(Link { scenario: s, preset, twin, map, view })
+        Ok(Link { scenario: s, preset, twin, map, ensemble, view })
     }
 
     /// What opening a link gives: the link, or the default and why the link was
@@ -481,5 +510,18 @@ mod tests {
         assert_eq!(field("view=map&map_x=alpha:0:1&map_y=a:-1:1&map_observe=speed"), "map_observe");
         assert_eq!(field("map_x=alpha:0:1"), "map_x");
         assert_eq!(field("view=table"), "view");
+    }
+
+    #[test]
+    fn an_ensemble_travels_in_links() {
+        let l = Link::from_query("preset=fig-3.4.15&ensemble=250&spread=disc:0.05").unwrap();
+        let e = l.ensemble.expect("an ensemble");
+        assert_eq!((e.n, e.spread), (250, crate::sim::ensemble::Spread::Disc(0.05)));
+        assert_eq!(Link::from_query(&l.to_query()).unwrap(), l);
+        let field = |q: &str| Link::from_query(q).unwrap_err().field;
+        assert_eq!(field("ensemble=0"), "ensemble");
+        assert_eq!(field("ensemble=20000"), "ensemble");
+        assert_eq!(field("ensemble=10&spread=Q:1"), "spread");
+        assert_eq!(field("spread=p1:0.1"), "spread");
     }
 }
