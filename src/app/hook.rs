@@ -54,7 +54,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     });
     let s = lab.scenario();
     let camera = &app.view.camera;
-    let json = serde_json::json!({
+    let mut json = serde_json::json!({
         "frames": frames,
         "t": lab.t(),
         "playing": lab.playing,
@@ -92,6 +92,12 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "held_r": lab.held_r(),
         "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::explanations::for_preset).is_some(),
         "info_open": app.ui.show_info,
+    });
+    // The newer keys apart: one json! call this long exceeds the macro's recursion limit.
+    let extra = serde_json::json!({
+        "advance_ms": lab.spent().as_secs_f64() * 1e3,
+        "lagging": lab.lagging(),
+        "ensemble": lab.ensemble().map_or(0, |e| e.members.len()),
         "map": lab.map().map(|m| serde_json::json!({
             "complete": m.complete(),
             "progress": m.progress(),
@@ -99,6 +105,9 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "x": m.spec.x.target.path(), "y": m.spec.y.target.path(), "observe": m.spec.observe.name(),
         })),
     });
+    if let (Some(all), serde_json::Value::Object(more)) = (json.as_object_mut(), extra) {
+        all.extend(more);
+    }
     PROBE.with(|probe| probe.borrow_mut().json = json.to_string());
 }
 

@@ -59,6 +59,8 @@ pub struct Lab {
     /// E - W is what is conserved.
     pub(super) reference: (f64, f64),
     pub(super) lagging: bool,
+    /// CPU time the last frame's advance took (the readouts and the page test).
+    pub(super) spent: Duration,
     pub(super) next_sample: f64,
     pub(super) steering: Steering,
     pub(super) hints: Hints,
@@ -87,6 +89,7 @@ impl Lab {
             change_marks: Vec::new(),
             reference: (0.0, 0.0),
             lagging: false,
+            spent: Duration::ZERO,
             next_sample: 0.0,
             steering: Steering::default(),
             hints: Hints::default(),
@@ -179,6 +182,11 @@ impl Lab {
 
     pub fn lagging(&self) -> bool {
         self.lagging
+    }
+
+    /// CPU time the last frame's advance (sleigh, twin, ensemble, steering) took.
+    pub fn spent(&self) -> Duration {
+        self.spent
     }
 
     pub fn steering(&self) -> &Steering {
@@ -388,6 +396,7 @@ impl Lab {
         }
         report.advanced = self.t() - t0;
         report.spent = start.elapsed();
+        self.spent = report.spent;
         self.lagging = report.lagging;
         report
     }

@@ -36,7 +36,8 @@ fn bands(
     f: fn(&super::ensemble::Band) -> [f64; 3],
 ) {
     let faint = egui::Color32::from_rgba_unmultiplied(180, 220, 120, 120);
-    for (k, label) in [(0, "10%"), (1, "median"), (2, "90%")] {
+    // The two percentiles share a name: one legend entry for the band.
+    for (k, label) in [(0, "10–90%"), (1, "median"), (2, "10–90%")] {
         let pts: PlotPoints<'static> = b.iter().map(|x| [x.t, f(x)[k]]).collect::<Vec<_>>().into();
         let width = if k == 1 { 1.5 } else { 0.8 };
         plot.line(Line::new(format!("{name} ensemble {label}"), pts).color(faint).width(width));

@@ -90,7 +90,8 @@ fn input(lab: &Lab, camera: &Camera, ui: &egui::Ui, rect: egui::Rect, response: 
 }
 
 /// What the GPU draws this frame: the twin first, so the sleigh itself is drawn
-/// over it, the grid, and the trail the renderer uploads from.
+/// over it, then an ensemble's dots over both; the grid, and the trail the
+/// renderer uploads from.
 pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, ppp: f32) -> SceneFrame {
     let origin = lab.main().trail().origin;
     let shapes_of = |run: &super::run::Run, palette| {
@@ -99,17 +100,6 @@ pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, p
         scene::sleigh_shapes(&sim.model().params, &sim.observe(), free, origin, camera.zoom, palette)
     };
     let mut shapes: Vec<ShapeInstance> = lab.twin().map(|t| shapes_of(&t.run, &scene::TWIN)).unwrap_or_default();
-    if let Some(ens) = lab.ensemble() {
-        // Dots coloured by each member's value (viridis over their range).
-        let (lo, hi) = ens.value_range();
-        let dot = glam::Vec2::splat((2.5 / camera.zoom) as f32);
-        for (run, v) in &ens.members {
-            let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-            let c = colorous::VIRIDIS.eval_continuous(f.clamp(0.0, 1.0));
-            let rgba = [c.r as f32 / 255.0, c.g as f32 / 255.0, c.b as f32 / 255.0, 0.9];
-            shapes.push(ShapeInstance::ellipse((run.observe().position() - origin).as_vec2(), dot, 0.0, rgba));
-        }
-    }
     let main_free = matches!(lab.scenario().mode, Mode::Free) && lab.sim().r_target().is_none();
     let sim = lab.sim();
     shapes.extend(scene::sleigh_shapes(
@@ -120,5 +110,17 @@ pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, p
         camera.zoom,
         &scene::DARK,
     ));
+    if let Some(ens) = lab.ensemble() {
+        // Over the sleigh, so a tight cloud still shows: dots coloured by each
+        // member's value (viridis over their range).
+        let (lo, hi) = ens.value_range();
+        let dot = glam::Vec2::splat((2.5 / camera.zoom) as f32);
+        for (run, v) in &ens.members {
+            let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+            let c = colorous::VIRIDIS.eval_continuous(f.clamp(0.0, 1.0));
+            let rgba = [c.r as f32 / 255.0, c.g as f32 / 255.0, c.b as f32 / 255.0, 0.9];
+            shapes.push(ShapeInstance::ellipse((run.observe().position() - origin).as_vec2(), dot, 0.0, rgba));
+        }
+    }
     scene::frame(camera, origin, size_px, ppp, lab.t(), trail_fade, shapes, lab.main().trail_handle())
 }

@@ -51,3 +51,36 @@ test('a parameter map in the page', { timeout: 300_000 }, async () => {
     server.close();
   }
 });
+
+// An ensemble link: 1,000 members run with the sleigh; the CPU time of each
+// frame's advance is sampled for a few seconds (printed: the benchmark figure for
+// the page; the target is 8 ms at 1×).
+test('an ensemble in the page', { timeout: 300_000 }, async () => {
+  const server = await serve();
+  const base = `http://127.0.0.1:${server.address().port}/`;
+  let browser;
+  const errors = [];
+  try {
+    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
+    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(`${base}?preset=fig-3.4.15&ensemble=1000&spread=p1:0.1&speed=1`);
+    await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 10, null, { timeout: 120_000 });
+    const samples = [];
+    for (let k = 0; k < 30; k++) {
+      const s = await state(page);
+      assert.equal(s.ensemble, 1000);
+      samples.push(s.advance_ms);
+      await page.waitForTimeout(100);
+    }
+    samples.sort((a, b) => a - b);
+    const median = samples[samples.length >> 1];
+    console.log(`ensemble of 1000 at 1x: the advance takes ${median.toFixed(2)} ms a frame (median of 30 samples; max ${samples.at(-1).toFixed(2)} ms)`);
+    await writeFile(join(SHOTS, 'ensemble.png'), await page.screenshot());
+    assert.ok(Number.isFinite(median));
+    assert.deepEqual(errors, []);
+  } finally {
+    if (browser) await browser.close();
+    server.close();
+  }
+});
