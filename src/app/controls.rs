@@ -24,6 +24,16 @@ pub(super) fn add(ui: &mut egui::Ui, label: &str, s: Slider<'_>) -> egui::Respon
     ui.push_id(label, |ui| ui.add(s)).inner
 }
 
+/// A menu of `sleigh run`'s columns (the section windows' surface and plane).
+pub(super) fn run_column_menu(ui: &mut egui::Ui, id: &str, c: &mut crate::sim::sweep::RunColumn) {
+    use crate::sim::sweep::{DEFAULT_OBSERVE, RunColumn};
+    egui::ComboBox::new(id, "").width(60.0).selected_text(c.name()).show_ui(ui, |ui| {
+        for col in DEFAULT_OBSERVE.split(',').filter_map(RunColumn::parse) {
+            ui.selectable_value(c, col, col.name());
+        }
+    });
+}
+
 /// A table field's slider over `of`; the new value if the user moved it.
 fn field_slider<T>(ui: &mut egui::Ui, f: &Field<T>, of: &T) -> Option<f64> {
     let range = f.slider?;

@@ -8,6 +8,7 @@ use egui_plot::{Plot, Points, VLine};
 
 use super::SleighApp;
 use super::actions::Action;
+use super::controls::run_column_menu;
 use crate::sim::map::Axis;
 use crate::sim::orbit::{COLUMNS, OrbitSpec};
 use crate::sim::params::PARAMS;
@@ -26,18 +27,6 @@ pub fn default_spec() -> OrbitSpec {
         count: 30,
         t_end: 400.0,
     }
-}
-
-const COLUMNS_SHOWN: &[&str] = &["x", "y", "theta", "r", "r_dot", "omega", "u", "p1", "p2", "energy"];
-
-fn column_menu(ui: &mut egui::Ui, id: &str, c: &mut RunColumn) {
-    egui::ComboBox::new(id, "").width(60.0).selected_text(c.name()).show_ui(ui, |ui| {
-        for n in COLUMNS_SHOWN {
-            if let Some(col) = RunColumn::parse(n) {
-                ui.selectable_value(c, col, *n);
-            }
-        }
-    });
 }
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
@@ -63,9 +52,9 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         });
         ui.horizontal(|ui| {
             ui.label("up:");
-            column_menu(ui, "orbit y", &mut f.y);
+            run_column_menu(ui, "orbit y", &mut f.y);
             ui.label("where");
-            column_menu(ui, "orbit surface", &mut f.surface.column);
+            run_column_menu(ui, "orbit surface", &mut f.surface.column);
             ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
             ui.label("going up");
         });

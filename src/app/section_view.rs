@@ -8,22 +8,10 @@ use egui_plot::{Legend, Plot, Points};
 
 use super::SleighApp;
 use super::actions::Action;
+use super::controls::run_column_menu;
 use super::live_section::SectionSpec;
 use super::overlays::TWIN_COLOUR;
 use crate::sim::section::Crossing;
-use crate::sim::sweep::RunColumn;
-
-const COLUMNS: &[&str] = &["x", "y", "theta", "r", "r_dot", "omega", "u", "p1", "p2", "energy"];
-
-fn column_menu(ui: &mut egui::Ui, id: &str, c: &mut RunColumn) {
-    egui::ComboBox::new(id, "").width(60.0).selected_text(c.name()).show_ui(ui, |ui| {
-        for n in COLUMNS {
-            if let Some(col) = RunColumn::parse(n) {
-                ui.selectable_value(c, col, *n);
-            }
-        }
-    });
-}
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut out = Vec::new();
@@ -36,7 +24,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         let mut f = before;
         ui.horizontal(|ui| {
             ui.label("where");
-            column_menu(ui, "section surface", &mut f.surface.column);
+            run_column_menu(ui, "section surface", &mut f.surface.column);
             ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
             egui::ComboBox::new("section direction", "")
                 .width(60.0)
@@ -49,9 +37,9 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         });
         ui.horizontal(|ui| {
             ui.label("shown in");
-            column_menu(ui, "section x", &mut f.x);
+            run_column_menu(ui, "section x", &mut f.x);
             ui.label("–");
-            column_menu(ui, "section y", &mut f.y);
+            run_column_menu(ui, "section y", &mut f.y);
         });
         if f != before {
             out.push(Action::SetSectionForm(f));

@@ -87,12 +87,28 @@ struct RunArgs {
     /// Write the CSV here instead of standard output.
     #[arg(short, long, value_name = "OUT.csv")]
     output: Option<PathBuf>,
+    #[command(flatten)]
+    tol: TolArgs,
+}
+
+/// The integrator's tolerances, as `run`, `sweep` and `section` take them.
+#[derive(Args)]
+struct TolArgs {
     /// Relative error tolerance of the integrator (1e-14 to 1e-2).
     #[arg(long, default_value = "1e-10")]
     rtol: f64,
     /// Absolute error tolerance of the integrator (1e-16 to 1e-2).
     #[arg(long, default_value = "1e-12")]
     atol: f64,
+}
+
+impl TolArgs {
+    /// The tolerance, or exit 2 naming the flag.
+    fn tolerance(&self) -> Result<Tolerance, Failure> {
+        let tol = Tolerance::new(self.rtol, self.atol);
+        tol.validate().map_err(|e| bad(format!("--{e}")))?;
+        Ok(tol)
+    }
 }
 
 #[derive(Args)]
@@ -155,12 +171,8 @@ struct SweepArgs {
     /// End time T of every cell [default: the scenario's t_end].
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     t_end: Option<f64>,
-    /// Relative error tolerance of the integrator (1e-14 to 1e-2).
-    #[arg(long, default_value = "1e-10")]
-    rtol: f64,
-    /// Absolute error tolerance of the integrator (1e-16 to 1e-2).
-    #[arg(long, default_value = "1e-12")]
-    atol: f64,
+    #[command(flatten)]
+    tol: TolArgs,
     /// Worker threads [default: every core].
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
@@ -194,12 +206,8 @@ struct SectionArgs {
     /// Stop at this time at the latest [default: the scenario's t_end].
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     t_end: Option<f64>,
-    /// Relative error tolerance of the integrator (1e-14 to 1e-2).
-    #[arg(long, default_value = "1e-10")]
-    rtol: f64,
-    /// Absolute error tolerance of the integrator (1e-16 to 1e-2).
-    #[arg(long, default_value = "1e-12")]
-    atol: f64,
+    #[command(flatten)]
+    tol: TolArgs,
     /// Write the CSV here instead of standard output.
     #[arg(short, long, value_name = "OUT.csv")]
     output: Option<PathBuf>,
@@ -364,8 +372,7 @@ fn sweep_command(args: SweepArgs) -> Result<(), Failure> {
         .map(|v| Vary::parse(v).map_err(|e| bad(format!("--vary {v}: {e}"))))
         .collect::<Result<Vec<_>, _>>()?;
     let observe = Observable::parse_list(&args.observe).map_err(|e| bad(format!("--observe: {e}")))?;
-    let tol = Tolerance::new(args.rtol, args.atol);
-    tol.validate().map_err(|e| bad(format!("--{e}")))?;
+    let tol = args.tol.tolerance()?;
     let sweep = Sweep { t_end: args.t_end.unwrap_or(base.t_end), base, vary, observe, tol };
     sweep.validate().map_err(|e| bad(format!("--{e}")))?;
     let n = sweep.len();
@@ -424,8 +431,7 @@ fn section_command(args: SectionArgs) -> Result<(), Failure> {
     if args.count == 0 {
         return Err(bad("--count: must be at least 1"));
     }
-    let tol = Tolerance::new(args.rtol, args.atol);
-    tol.validate().map_err(|e| bad(format!("--{e}")))?;
+    let tol = args.tol.tolerance()?;
     let t_end = args.t_end.unwrap_or(scenario.t_end);
     let traj = section::section(&scenario, surface, direction, args.count, t_end, tol).map_err(|e| match e {
         chaplygin_sleigh::sim::RunError::Invalid(e) if e.field == "t-end" => bad(format!("--{e}")),
@@ -451,8 +457,7 @@ fn write_csv(output: &Option<PathBuf>, traj: &chaplygin_sleigh::sim::Trajectory)
 }
 
 fn run_command(args: RunArgs) -> Result<(), Failure> {
-    let tol = Tolerance::new(args.rtol, args.atol);
-    tol.validate().map_err(|e| bad(format!("--{e}")))?;
+    let tol = args.tol.tolerance()?;
     if args.scenario.is_none() && args.preset.is_none() {
         return Err(bad("give a SCENARIO.json file or --preset NAME"));
     }
