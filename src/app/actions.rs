@@ -106,6 +106,11 @@ pub enum Action {
     StopSection,
     ClearSection,
     ExportSectionCsv,
+    /// Start a sleigh on the section at this point of its plane, at the same energy.
+    SeedSection {
+        x: f64,
+        y: f64,
+    },
     SetEnsembleForm(crate::sim::ensemble::EnsembleSpec),
     /// N sleighs from a cloud around the scenario (the lab resets to t = 0).
     StartEnsemble(crate::sim::ensemble::EnsembleSpec),
@@ -328,6 +333,7 @@ impl SleighApp {
                 Ok(())
             }
             Action::ExportSectionCsv => files::save_section_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
+            Action::SeedSection { x, y } => lab.seed_section(x, y).map_err(|e| format!("section: {e}")),
             Action::SetEnsembleForm(f) => {
                 self.ui.ensemble_form = f;
                 Ok(())

@@ -212,6 +212,23 @@ impl Lab {
         self.section = None;
     }
 
+    /// Starts a sleigh on the section at (x, y) of its plane with the running
+    /// sleigh's energy (free mode); the section goes on recording, so the new
+    /// orbit's points join the old ones. Refused, saying why, where no such
+    /// state exists.
+    pub fn seed_section(&mut self, x: f64, y: f64) -> Result<(), String> {
+        let spec = self.section.as_ref().map(|s| s.spec).ok_or("no section is being recorded")?;
+        let energy = self.observe().energy;
+        let initial =
+            crate::sim::section::seed(&self.scenario, spec.surface, spec.direction, (spec.x, spec.y), (x, y), energy)?;
+        let s = Scenario { initial, ..self.scenario.clone() };
+        s.validate().map_err(|e| e.to_string())?;
+        let twin = self.twin.as_ref().map(|t| t.change);
+        self.load_scenario(s, None, twin);
+        self.playing = true;
+        Ok(())
+    }
+
     /// Keeps recording, without the points so far.
     pub fn clear_section(&mut self) {
         if let Some(s) = &mut self.section {

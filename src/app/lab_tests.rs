@@ -149,3 +149,30 @@ fn ensemble_members_are_runs_of_their_own_scenarios() {
         "each kept its alpha: {alphas:?}"
     );
 }
+
+/// A click on the section starts a sleigh there at the same energy; its orbit's
+/// points join the section's.
+#[test]
+fn seeding_the_section_starts_a_sleigh_of_the_same_energy_there() {
+    use super::super::live_section::SectionSpec;
+    let mut lab = Lab::from_preset("fig-3.4.7");
+    lab.record_section(SectionSpec::default());
+    for _ in 0..300 {
+        lab.frame(0.1, Duration::from_secs(5));
+    }
+    let e0 = lab.observe().energy;
+    let before = lab.section().unwrap().main.xy.len();
+    assert!(before >= 3);
+    let [p1, p2] = lab.section().unwrap().main.xy[1];
+    lab.seed_section(p1 + 0.01, p2).unwrap();
+    let i = lab.scenario().initial;
+    assert_eq!((i.p1, i.p2, i.r), (p1 + 0.01, p2, 0.0), "on the surface r = 0, at the clicked point");
+    assert!(i.r_dot > 0.0, "crossing upwards");
+    assert!((lab.observe().energy - e0).abs() < 1e-9 * e0.abs(), "at the same energy");
+    for _ in 0..100 {
+        lab.frame(0.1, Duration::from_secs(5));
+    }
+    assert!(lab.section().unwrap().main.xy.len() > before, "the new orbit's points join");
+    let far = lab.seed_section(50.0, 50.0).unwrap_err();
+    assert!(far.contains("no state of energy"), "{far}");
+}

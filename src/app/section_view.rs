@@ -65,12 +65,22 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             return;
         };
         ui.label(format!("{} crossings ({} of the twin)", s.main.xy.len(), s.twin.xy.len()));
-        Plot::new("section").legend(Legend::default()).height(280.0).show(ui, |plot| {
+        let r = Plot::new("section").legend(Legend::default()).height(280.0).show(ui, |plot| {
             plot.points(Points::new(format!("{}–{}", s.spec.x.name(), s.spec.y.name()), s.main.xy.clone()).radius(1.5));
             if !s.twin.xy.is_empty() {
                 plot.points(Points::new("twin", s.twin.xy.clone()).radius(1.5).color(TWIN_COLOUR));
             }
+            plot.pointer_coordinate()
         });
+        super::hook::track("section", r.response.rect);
+        if r.response.clicked()
+            && let Some(p) = r.inner
+        {
+            out.push(Action::SeedSection { x: p.x, y: p.y });
+        }
+        ui.label(
+            egui::RichText::new("Click the section to start a sleigh there at the same energy (free mode).").small(),
+        );
     });
     if !open {
         out.push(Action::ShowSection(false));

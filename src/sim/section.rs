@@ -175,6 +175,106 @@ fn settle(checkpoint: &Simulation, surface: Surface, t: f64) -> Result<(f64, Obs
     Ok((t1, o1, r1))
 }
 
+/// The reduced numbers a seed can set: (p1, p2, r, r_dot), by run column.
+const REDUCED: [&str; 4] = ["p1", "p2", "r", "r_dot"];
+
+/// A free-mode sleigh on the section at a point of its plane with energy
+/// `energy` (interactive_poincaresos's click): the surface fixes one of p1, p2, r
+/// and r_dot, the plane two others, and the energy the last, found by a scan and
+/// bisection. Of the states found, the first that crosses in the section's
+/// direction is taken. Errors say why there is none.
+pub fn seed(
+    base: &Scenario,
+    surface: Surface,
+    direction: Crossing,
+    plane: (RunColumn, RunColumn),
+    at: (f64, f64),
+    energy: f64,
+) -> Result<super::Initial, String> {
+    if matches!(base.mode, Mode::Driven(_)) {
+        return Err("in driven mode the actuator adds and takes energy, so a point of the section does not fix \
+                    a state of one energy; seeding works in free mode"
+            .into());
+    }
+    let names = [surface.column.name(), plane.0.name(), plane.1.name()];
+    let Some(unknown) = REDUCED.iter().find(|n| !names.contains(n)) else {
+        return Err("the surface and the plane must be three different ones of p1, p2, r, r_dot".into());
+    };
+    if names.iter().any(|n| !REDUCED.contains(n))
+        || names[0] == names[1]
+        || names[1] == names[2]
+        || names[0] == names[2]
+    {
+        return Err(format!(
+            "seeding needs the surface and the plane among p1, p2, r, r_dot (got {})",
+            names.join(", ")
+        ));
+    }
+    let model = super::Model::new(base.params);
+    let mut initial = base.initial;
+    let set = |i: &mut super::Initial, name: &str, v: f64| match name {
+        "p1" => i.p1 = v,
+        "p2" => i.p2 = v,
+        "r" => i.r = v,
+        _ => i.r_dot = v,
+    };
+    set(&mut initial, names[0], surface.value);
+    set(&mut initial, names[1], at.0);
+    set(&mut initial, names[2], at.1);
+    let drive = if base.params.m > 0.0 { super::Drive::Spring } else { super::Drive::Held };
+    let state = |i: &super::Initial| model.state_from_momenta(&drive, (i.x, i.y, i.theta), i.r, i.r_dot, i.p1, i.p2);
+    let g = |v: f64| {
+        let mut i = initial;
+        set(&mut i, unknown, v);
+        model.observe(&state(&i), &drive).energy - energy
+    };
+    // The energy grows without bound in every reduced number: scan outwards.
+    let scale = (energy.abs().max(1e-3)).sqrt() * 10.0 + 10.0;
+    let n = 4000;
+    let mut roots = Vec::new();
+    let mut prev = (-scale, g(-scale));
+    for k in 1..=n {
+        let v = -scale + 2.0 * scale * k as f64 / n as f64;
+        let gv = g(v);
+        if prev.1 == 0.0 || prev.1 * gv < 0.0 {
+            let (mut lo, mut hi) = (prev.0, v);
+            for _ in 0..100 {
+                let m = 0.5 * (lo + hi);
+                if g(m) * g(lo) > 0.0 { lo = m } else { hi = m }
+            }
+            roots.push(0.5 * (lo + hi));
+        }
+        prev = (v, gv);
+    }
+    if roots.is_empty() {
+        return Err(format!(
+            "no state of energy {energy:.6} has {} = {:.4}, {} = {:.4} on this section",
+            names[1], at.0, names[2], at.1
+        ));
+    }
+    // The one crossing the surface the section's way.
+    let rate = |v: f64| {
+        let mut i = initial;
+        set(&mut i, unknown, v);
+        let y = state(&i);
+        let d = model.rhs(&y, &drive);
+        let o = model.observe(&y, &drive);
+        match names[0] {
+            "p1" => d[super::dynamics::slot::P1],
+            "p2" => d[super::dynamics::slot::P2],
+            "r" => o.r_dot,
+            _ => f64::NAN,
+        }
+    };
+    let fits = |v: &&f64| {
+        let r = rate(**v);
+        r.is_nan() || direction.between(-r.signum(), r.signum()) || direction == Crossing::Both
+    };
+    let v = roots.iter().find(fits).ok_or_else(|| "the states of that energy there cross the other way".to_string())?;
+    set(&mut initial, unknown, *v);
+    Ok(initial)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,5 +325,24 @@ mod tests {
         }
         let both = section(&s, surface, Crossing::Both, 3, 60.0, tol).unwrap();
         assert_eq!(both.samples.len(), 3, "stops at the count");
+    }
+
+    /// A seed at a crossing's own point is that crossing's state: clicking where
+    /// the orbit passed starts the same orbit.
+    #[test]
+    fn a_seed_at_a_crossing_is_that_crossing() {
+        let s = presets::find("fig-3.4.7").unwrap().scenario;
+        let tol = Tolerance::new(1e-10, 1e-12);
+        let surface = Surface::parse("r=0").unwrap();
+        let crossings = section(&s, surface, Crossing::Up, 3, 100.0, tol).unwrap();
+        let c = crossings.samples[2].obs;
+        let plane = (RunColumn::parse("p1").unwrap(), RunColumn::parse("p2").unwrap());
+        let i = seed(&s, surface, Crossing::Up, plane, (c.p1, c.p2), c.energy).unwrap();
+        assert!((i.r_dot - c.r_dot).abs() < 1e-9, "{} vs {}", i.r_dot, c.r_dot);
+        assert_eq!((i.p1, i.p2, i.r), (c.p1, c.p2, 0.0));
+        let far = seed(&s, surface, Crossing::Up, plane, (50.0, 50.0), c.energy).unwrap_err();
+        assert!(far.contains("no state of energy"), "{far}");
+        let driven = presets::find("fig-4.2.1").unwrap().scenario;
+        assert!(seed(&driven, surface, Crossing::Up, plane, (1.0, 1.0), 1.0).unwrap_err().contains("driven mode"));
     }
 }
