@@ -37,10 +37,6 @@ fn targets() -> Vec<Target> {
     t
 }
 
-fn short(t: &Target) -> String {
-    t.path().rsplit('.').next().unwrap_or_default().to_string()
-}
-
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut out = Vec::new();
     if !app.ui.show_map {
@@ -63,8 +59,8 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 ui.label(format!(
                     "{} over {} × {}: {text}",
                     map.spec.observe.name(),
-                    short(&map.spec.x.target),
-                    short(&map.spec.y.target)
+                    map.spec.x.target.key(),
+                    map.spec.y.target.key()
                 ));
                 if let Some(g) = map.shown() {
                     picture(app, ui, &map.spec, g, &mut out);
@@ -89,9 +85,9 @@ fn form(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let mut f = before;
     for (label, axis) in [("across", &mut f.x), ("up", &mut f.y)] {
         ui.horizontal(|ui| {
-            egui::ComboBox::new(label, label).width(70.0).selected_text(short(&axis.target)).show_ui(ui, |ui| {
+            egui::ComboBox::new(label, label).width(70.0).selected_text(axis.target.key()).show_ui(ui, |ui| {
                 for t in targets() {
-                    if ui.selectable_label(t.path() == axis.target.path(), short(&t)).clicked() {
+                    if ui.selectable_label(t.path() == axis.target.path(), t.key()).clicked() {
                         axis.target = t;
                     }
                 }
@@ -201,8 +197,8 @@ fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, g: &Grid, out: &m
         );
         ui.label(format!(
             "{} = {x:.4}, {} = {y:.4}: {} = {:.6}",
-            short(&spec.x.target),
-            short(&spec.y.target),
+            spec.x.target.key(),
+            spec.y.target.key(),
             spec.observe.name(),
             g.at(i, j)
         ));

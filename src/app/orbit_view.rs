@@ -39,10 +39,9 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         let before = app.ui.orbit_form;
         let mut f = before;
         ui.horizontal(|ui| {
-            let name = |t: &Target| t.path().rsplit('.').next().unwrap_or_default().to_string();
-            egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(name(&f.x.target)).show_ui(ui, |ui| {
+            egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(f.x.target.key()).show_ui(ui, |ui| {
                 for t in PARAMS.iter().map(Target::Param) {
-                    if ui.selectable_label(t == f.x.target, name(&t)).clicked() {
+                    if ui.selectable_label(t == f.x.target, t.key()).clicked() {
                         f.x.target = t;
                     }
                 }

@@ -179,7 +179,7 @@ pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         ui.add(egui::DragValue::new(&mut f.n).range(1..=MAX_MEMBERS).prefix("N "));
         let name = |s: &Spread| match s {
-            Spread::Along(t, _) => t.path().rsplit('.').next().unwrap_or_default().to_string(),
+            Spread::Along(t, _) => t.key().to_string(),
             Spread::Disc(_) => "disc p1, p2".to_string(),
         };
         egui::ComboBox::new("ensemble spread", "±").width(70.0).selected_text(name(&f.spread)).show_ui(ui, |ui| {

@@ -48,7 +48,7 @@ impl EnsembleSpec {
     /// As a link's `spread=` value: `p1:0.1`, `disc:0.1`.
     pub fn spread_to_link(&self, num: impl Fn(f64) -> String) -> String {
         match self.spread {
-            Spread::Along(t, w) => format!("{}:{}", t.path().rsplit('.').next().unwrap_or_default(), num(w)),
+            Spread::Along(t, w) => format!("{}:{}", t.key(), num(w)),
             Spread::Disc(r) => format!("disc:{}", num(r)),
         }
     }

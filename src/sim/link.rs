@@ -145,9 +145,7 @@ impl Link {
             q.push(("spread", e.spread_to_link(num)));
         }
         if let Some(m) = &self.map {
-            let axis = |a: &Axis| {
-                format!("{}:{}:{}", a.target.path().rsplit('.').next().unwrap_or_default(), num(a.from), num(a.to))
-            };
+            let axis = |a: &Axis| format!("{}:{}:{}", a.target.key(), num(a.from), num(a.to));
             q.push(("view", "map".into()));
             q.push(("map_x", axis(&m.x)));
             q.push(("map_y", axis(&m.y)));

@@ -176,13 +176,10 @@ impl Map {
     pub fn cell_scenario(&self, i: usize, j: usize) -> Option<Scenario> {
         let g = self.shown.as_ref()?;
         let (x, y) = (self.spec.x.centres(g.n).value(i), self.spec.y.centres(g.n).value(j));
+        // The base's own time span and samples: only the two numbers change.
         let mut s = self.base.clone();
-        let sweep = Self::sweep_of(&self.base, &self.spec, self.tol, g.n);
-        let cell = sweep.scenario(&[y, x]);
-        // Keep the base's own time span and samples: only the two numbers change.
-        s.params = cell.params;
-        s.initial = cell.initial;
-        s.mode = cell.mode;
+        self.spec.x.target.set(&mut s, x);
+        self.spec.y.target.set(&mut s, y);
         Some(s)
     }
 

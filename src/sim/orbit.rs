@@ -89,20 +89,9 @@ impl Orbit {
 
     /// The scenario of column `c` (what a click loads).
     pub fn column_scenario(&self, c: usize) -> Scenario {
-        let sweep = super::sweep::Sweep {
-            base: self.base.clone(),
-            vary: vec![super::sweep::Vary {
-                target: self.spec.x.target,
-                from: self.spec.x_of(c),
-                to: self.spec.x_of(c),
-                n: 1,
-            }],
-            observe: Vec::new(),
-            t_end: self.spec.t_end,
-            tol: self.tol,
-        };
-        let cell = sweep.scenario(&[self.spec.x_of(c)]);
-        Scenario { params: cell.params, initial: cell.initial, mode: cell.mode, ..self.base.clone() }
+        let mut s = self.base.clone();
+        self.spec.x.target.set(&mut s, self.spec.x_of(c));
+        s
     }
 
     /// Computes columns until `out_of_time()` says stop (at least one per call).

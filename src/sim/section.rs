@@ -6,7 +6,6 @@
 //! the time is corrected by secant steps until the surface's value there is below
 //! [`SURFACE_TOL`]. The run itself is not disturbed: it goes on from its own steps.
 
-use super::FieldError;
 use super::run::{MAX_STEPS, RunError, Sample, Trajectory};
 use super::scenario::{Mode, Scenario};
 use super::simulation::{Direction, Simulation};
@@ -118,9 +117,7 @@ pub fn section(
 ) -> Result<Trajectory, RunError> {
     s.validate()?;
     tol.validate()?;
-    if !(t_end.is_finite() && t_end > 0.0 && t_end <= super::scenario::TIME_LIMIT) {
-        return Err(FieldError::new("t-end", format!("must be in (0, 1e6], got {t_end}")).into());
-    }
+    super::sweep::check_t_end(t_end)?;
     let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, t_end, tol);
     sim.set_max_steps(MAX_STEPS);
     let driven = matches!(s.mode, Mode::Driven(_));
@@ -212,11 +209,11 @@ pub fn seed(
     }
     let model = super::Model::new(base.params);
     let mut initial = base.initial;
-    let set = |i: &mut super::Initial, name: &str, v: f64| match name {
-        "p1" => i.p1 = v,
-        "p2" => i.p2 = v,
-        "r" => i.r = v,
-        _ => i.r_dot = v,
+    // The reduced numbers are initial conditions: set them through their table.
+    let set = |i: &mut super::Initial, name: &str, v: f64| {
+        if let Some(f) = super::scenario::INITIAL.iter().find(|f| f.name == name) {
+            (f.set)(i, v);
+        }
     };
     set(&mut initial, names[0], surface.value);
     set(&mut initial, names[1], at.0);

@@ -46,6 +46,15 @@ impl Target {
         (bare.is_none() || found.path() == name).then_some(found)
     }
 
+    /// Its bare key, as links and the app's menus name it (`alpha`, `r`, `wn`).
+    pub fn key(&self) -> &'static str {
+        match self {
+            Target::Param(f) => f.name,
+            Target::Initial(f) => f.name,
+            Target::Wn => WN.name,
+        }
+    }
+
     pub fn path(&self) -> String {
         match self {
             Target::Param(f) => format!("params.{}", f.name),
@@ -235,10 +244,7 @@ impl Sweep {
     /// `wn` is varied only in driven mode.
     pub fn validate(&self) -> Result<(), FieldError> {
         self.tol.validate()?;
-        let (lo, hi) = (0.0, super::scenario::TIME_LIMIT);
-        if !(self.t_end.is_finite() && self.t_end > lo && self.t_end <= hi) {
-            return Err(FieldError::new("t-end", format!("must be in (0, {hi:e}], got {}", self.t_end)));
-        }
+        check_t_end(self.t_end)?;
         if matches!(self.base.mode, Mode::Free) && self.vary.iter().any(|v| matches!(v.target, Target::Wn)) {
             return Err(FieldError::new("vary", "mode.driven.wn: the scenario is in free mode (no actuator)"));
         }
@@ -459,6 +465,16 @@ fn run_column(o: &super::Observables, c: RunColumn) -> f64 {
         RunColumn::P1 => o.p1,
         RunColumn::P2 => o.p2,
         RunColumn::Energy => o.energy,
+    }
+}
+
+/// An end time T for runs from 0 (sweeps, sections): in (0, TIME_LIMIT].
+pub fn check_t_end(t_end: f64) -> Result<(), FieldError> {
+    let hi = super::scenario::TIME_LIMIT;
+    if t_end.is_finite() && t_end > 0.0 && t_end <= hi {
+        Ok(())
+    } else {
+        Err(FieldError::new("t-end", format!("must be in (0, {hi:e}], got {t_end}")))
     }
 }
 
