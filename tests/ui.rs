@@ -504,6 +504,7 @@ fn an_ensemble_starts_from_the_panel_and_runs_with_the_sleigh() {
     assert_eq!(ens.members.len(), 100, "the default: 100 members");
     assert!(ens.members.iter().all(|(r, _)| r.sim().t() == h.state().lab.t()), "in lockstep");
     assert!(h.query_by_label_contains("Ensemble: 100 members").is_some());
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/ensemble.png")).unwrap();
     h.get_by_label("Stop ensemble").click();
     h.run_steps(1);
     assert!(h.state().lab.ensemble().is_none());

@@ -129,6 +129,9 @@ impl Lab {
         for run in self.runs_mut() {
             run.trail().clear();
         }
+        if let Some(ens) = &mut self.ensemble {
+            ens.clear_trail();
+        }
     }
 
     /// Click-to-go: a controller moves the mass's target to bring the contact

@@ -5,7 +5,10 @@
 
 use std::collections::VecDeque;
 
+use glam::DVec2;
+
 use super::run::{Edit, Run};
+use super::trail::{SharedTrail, Trail};
 use crate::sim::ensemble::{EnsembleSpec, Spread};
 use crate::sim::simulation::Direction;
 use crate::sim::sweep::Target;
@@ -33,7 +36,19 @@ pub struct Ensemble {
     /// Members whose scenario was invalid (a parameter pushed out of range).
     pub skipped: usize,
     pub bands: VecDeque<Band>,
+    /// Every member's trail in one ring of tagged points (the tag is the
+    /// member's colour value), drawn as fading dots in one instanced draw.
+    trail: SharedTrail,
+    /// Each member's last kept trail point, for thinning member by member.
+    last: Vec<Option<DVec2>>,
 }
+
+/// Points the members' trails keep between them: a few seconds of 10,000
+/// members, minutes of a hundred (4 MiB on the GPU).
+pub const TRAIL_POINTS: usize = 1 << 18;
+
+/// Up to this many members are also drawn as faint bodies; more are dots.
+pub const FAINT_BODIES: usize = 30;
 
 fn percentiles(v: &mut [f64]) -> [f64; 3] {
     v.sort_by(f64::total_cmp);
@@ -60,7 +75,9 @@ impl Ensemble {
         if members.is_empty() {
             return Err(FieldError::new("spread", "no member's scenario is valid"));
         }
-        Ok(Self { spec, members, skipped, bands: VecDeque::new() })
+        let last = vec![None; members.len()];
+        let trail = std::sync::Arc::new(std::sync::Mutex::new(Trail::new(TRAIL_POINTS)));
+        Ok(Self { spec, members, skipped, bands: VecDeque::new(), trail, last })
     }
 
     /// Every member to `t` (a failed member stops where it failed).
@@ -101,6 +118,36 @@ impl Ensemble {
         }
     }
 
+    /// A trail point for every member that moved `min_distance` since its last,
+    /// relative to `origin` (the sleigh's trail's, so both draw in one frame).
+    pub fn record_trail(&mut self, origin: DVec2, min_distance: f64) {
+        let (lo, hi) = self.value_range();
+        let mut trail = self.trail.lock().unwrap_or_else(|e| e.into_inner());
+        if trail.origin != origin {
+            trail.clear();
+            trail.origin = origin;
+            self.last.iter_mut().for_each(|l| *l = None);
+        }
+        for ((run, v), last) in self.members.iter().zip(&mut self.last) {
+            let (at, t) = (run.observe().position(), run.sim().t());
+            if last.is_some_and(|l| l.distance(at) < min_distance) {
+                continue;
+            }
+            *last = Some(at);
+            trail.push_tagged(at, t, colour_value(*v, lo, hi) as f32);
+        }
+    }
+
+    pub fn clear_trail(&mut self) {
+        self.trail.lock().unwrap_or_else(|e| e.into_inner()).clear();
+        self.last.iter_mut().for_each(|l| *l = None);
+    }
+
+    /// The members' trail ring, for the renderer.
+    pub fn trail_handle(&self) -> SharedTrail {
+        self.trail.clone()
+    }
+
     /// The spread's exponential growth rate over the last [`GROWTH_WINDOW`]
     /// seconds: d ln(spread) / dt.
     pub fn growth_rate(&self) -> Option<f64> {
@@ -110,8 +157,21 @@ impl Ensemble {
             .then(|| (last.spread / then.spread).ln() / (last.t - then.t))
     }
 
+    /// What the colours mean: the spread number, or the angle on the disc.
+    pub fn colour_label(&self) -> String {
+        match self.spec.spread {
+            Spread::Along(t, _) => t.key().to_string(),
+            Spread::Disc(_) => "angle on the (p1, p2) disc".to_string(),
+        }
+    }
+
     /// The range of the members' colour values.
     pub fn value_range(&self) -> (f64, f64) {
         self.members.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)))
     }
+}
+
+/// Where `v` sits in the colour map over [lo, hi] (the middle when they are equal).
+pub fn colour_value(v: f64, lo: f64, hi: f64) -> f64 {
+    if hi > lo { ((v - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 }
 }

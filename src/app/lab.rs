@@ -317,6 +317,8 @@ impl Lab {
         let t = self.t();
         if let Some(ens) = &mut self.ensemble {
             ens.record(t, HISTORY_SPAN);
+            let trail = self.main.trail();
+            ens.record_trail(trail.origin, trail.min_distance);
         }
     }
 

@@ -150,6 +150,44 @@ fn ensemble_members_are_runs_of_their_own_scenarios() {
     );
 }
 
+/// The members leave trails (dots tagged with their colour value, thinned member
+/// by member); a few are drawn as faint bodies, many as dots only.
+#[test]
+fn ensemble_members_leave_trails_and_few_are_drawn_as_bodies() {
+    use crate::sim::ensemble::EnsembleSpec;
+    let shapes_with = |n: usize| {
+        let mut lab = Lab::from_preset("fig-3.4.15");
+        lab.start_ensemble(EnsembleSpec { n, spread: EnsembleSpec::spread_from_link("p1:0.2").unwrap() }).unwrap();
+        lab.playing = true;
+        for _ in 0..20 {
+            lab.frame(0.1, Duration::from_secs(5));
+        }
+        let camera = crate::app::scene::Camera::default();
+        let frame = crate::app::viewport::scene_frame(&lab, &camera, 30.0, glam::Vec2::splat(500.0), 1.0);
+        (lab, frame.shapes.len())
+    };
+    let (alone, _) = shapes_with(1);
+    let (lab, few) = shapes_with(7);
+    let (_, many) = shapes_with(100);
+    let ens = lab.ensemble().unwrap();
+    let trail = ens.trail_handle();
+    let trail = trail.lock().unwrap();
+    let (points, _) = trail.uploads_since(0);
+    let tags: Vec<f32> = points.iter().flat_map(|u| u.points.iter().map(|p| p.tag)).collect();
+    let samples = (lab.t() / crate::app::lab::SAMPLE_DT).round() as usize;
+    assert!(trail.len() > 7 * samples / 2 && trail.len() <= 7 * (samples + 1), "{} points", trail.len());
+    assert!(tags.iter().all(|t| (0.0..=1.0).contains(t)) && tags.contains(&0.0) && tags.contains(&1.0));
+    drop(trail);
+    let bare = {
+        let camera = crate::app::scene::Camera::default();
+        let mut lab = alone;
+        lab.stop_ensemble();
+        crate::app::viewport::scene_frame(&lab, &camera, 30.0, glam::Vec2::splat(500.0), 1.0).shapes.len()
+    };
+    assert!(few > bare + 7 * 5, "7 faint bodies and their dots: {few} shapes, {bare} without");
+    assert_eq!(many, bare + 100, "100 members: a dot each");
+}
+
 /// A click on the section starts a sleigh there at the same energy; its orbit's
 /// points join the section's.
 #[test]

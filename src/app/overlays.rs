@@ -86,6 +86,9 @@ pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rec
         painter.line_segment([g - egui::vec2(0.0, 6.0), g + egui::vec2(0.0, 6.0)], stroke);
     }
     scale_bar(painter, rect, camera);
+    if let Some(ens) = lab.ensemble() {
+        legend(painter, rect, ens);
+    }
     if lab.lagging() {
         painter.text(
             rect.right_top() + egui::vec2(-10.0, 10.0),
@@ -120,6 +123,41 @@ fn heading(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, at: &dyn 
             painter.text(ahead, egui::Align2::LEFT_BOTTOM, "heading: straight line", font, HEADING_COLOUR);
         }
     }
+}
+
+/// The ensemble's colour key, at the scene's lower right: what the colour is,
+/// and the viridis bar from its lowest to its highest value.
+fn legend(painter: &egui::Painter, rect: egui::Rect, ens: &super::ensemble::Ensemble) {
+    let (lo, hi) = ens.value_range();
+    let (w, h) = (140.0, 10.0);
+    let bar = egui::Rect::from_min_size(rect.right_bottom() + egui::vec2(-w - 16.0, -30.0), egui::vec2(w, h));
+    let steps = 28;
+    for k in 0..steps {
+        let f = (k as f64 + 0.5) / steps as f64;
+        let [r, g, b] = super::viewport::viridis(f);
+        let x0 = bar.left() + bar.width() * k as f32 / steps as f32;
+        let cell = egui::Rect::from_min_max(
+            egui::pos2(x0, bar.top()),
+            egui::pos2(x0 + bar.width() / steps as f32 + 0.5, bar.bottom()),
+        );
+        painter.rect_filled(
+            cell,
+            0.0,
+            egui::Color32::from_rgb((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8),
+        );
+    }
+    let font = egui::FontId::proportional(12.0);
+    let text = egui::Color32::from_gray(220);
+    let title = format!("ensemble of {}, coloured by {}", ens.members.len(), ens.colour_label());
+    painter.text(bar.right_top() - egui::vec2(0.0, 3.0), egui::Align2::RIGHT_BOTTOM, title, font.clone(), text);
+    painter.text(
+        bar.left_bottom() + egui::vec2(0.0, 2.0),
+        egui::Align2::LEFT_TOP,
+        format!("{lo:.4}"),
+        font.clone(),
+        text,
+    );
+    painter.text(bar.right_bottom() + egui::vec2(0.0, 2.0), egui::Align2::RIGHT_TOP, format!("{hi:.4}"), font, text);
 }
 
 fn scale_bar(painter: &egui::Painter, rect: egui::Rect, camera: &Camera) {

@@ -107,6 +107,22 @@ pub const TWIN: Palette = Palette {
     trail: [1.0, 0.6, 0.25, 0.9],
 };
 
+/// An ensemble member's faint body, tinted by its colour value's `rgb`.
+pub fn faint(rgb: [f32; 3]) -> Palette {
+    let [r, g, b] = rgb;
+    Palette {
+        body: [r, g, b, 0.10],
+        outline: [r, g, b, 0.45],
+        axes: [0.0; 4],
+        blade: [r, g, b, 0.6],
+        mass: [r, g, b, 0.5],
+        spring: [0.0; 4],
+        com: [0.0; 4],
+        grid: [0.0; 4],
+        trail: [0.0; 4],
+    }
+}
+
 /// World-space geometry of the sleigh at one state (f64, for hit tests too).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geometry {
@@ -208,6 +224,7 @@ pub fn frame(
     fade: f64,
     shapes: Vec<ShapeInstance>,
     trail: crate::app::trail::SharedTrail,
+    dots: Option<crate::app::trail::SharedTrail>,
 ) -> SceneFrame {
     let scale = camera.zoom * pixels_per_point as f64;
     SceneFrame {
@@ -224,6 +241,7 @@ pub fn frame(
         trail_color: DARK.trail,
         trail_width_px: 2.5 * pixels_per_point,
         trail,
+        dots,
     }
 }
 

@@ -168,7 +168,7 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 /// Ensembles: N sleighs from a spread in one number (or a disc in p1, p2),
 /// started with the sleigh at t = 0, drawn as dots coloured by their value.
 pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
-    use crate::sim::ensemble::{EnsembleSpec, MAX_MEMBERS, Spread};
+    use crate::sim::ensemble::{MAX_MEMBERS, Spread};
     use crate::sim::sweep::Target;
     ui.label(egui::RichText::new("Ensemble").strong()).on_hover_text(
         "Many sleighs started from a cloud around the scenario, run in lockstep with it: watch nearby starts \
@@ -219,11 +219,10 @@ pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         let spread = e.bands.back().map_or(0.0, |b| b.spread);
         let growth = e.growth_rate().map_or("—".to_string(), |g| format!("{g:+.4}/s"));
         let skipped = if e.skipped > 0 { format!(" ({} out of range, left out)", e.skipped) } else { String::new() };
-        let spec: EnsembleSpec = e.spec;
         ui.label(format!(
-            "Ensemble: {} members{skipped}, spread of positions {spread:.4}, growth {growth}; coloured by {}",
+            "Ensemble: {} members{skipped}, spread of positions {spread:.4}, growth {growth}; coloured by {} (legend in the scene)",
             e.members.len(),
-            spec.spread_to_link(|v| format!("{v}")).split(':').next().unwrap_or_default()
+            e.colour_label()
         ));
     }
 }

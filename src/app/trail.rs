@@ -17,14 +17,15 @@ pub const DEFAULT_CAPACITY: usize = 1 << 20;
 pub type SharedTrail = std::sync::Arc<std::sync::Mutex<Trail>>;
 
 /// One trail point as the GPU reads it: world position and the simulated time it
-/// was passed (for fading with age). 16 bytes, WebGL2-friendly.
+/// was passed (for fading with age), and a tag (an ensemble dot's colour value
+/// in [0, 1]). 16 bytes, WebGL2-friendly.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct TrailPoint {
     pub x: f32,
     pub y: f32,
     pub t: f32,
-    pub _pad: f32,
+    pub tag: f32,
 }
 
 /// A run of slots to upload: `points` go to slots `first..first + points.len()`.
@@ -68,6 +69,10 @@ impl Trail {
         }
     }
 
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
     pub fn len(&self) -> usize {
         self.len
     }
@@ -97,11 +102,18 @@ impl Trail {
         } else if self.len == 0 {
             self.origin = at;
         }
+        self.push_tagged(at, t, 0.0);
+        true
+    }
+
+    /// Adds a point unthinned, with a tag the shader reads (an ensemble's dots
+    /// keep each member's colour value there; the ensemble thins per member).
+    pub fn push_tagged(&mut self, at: DVec2, t: f64, tag: f32) {
         if self.slots.is_empty() {
             self.slots = vec![TrailPoint::default(); self.capacity + 1];
         }
         let rel = (at - self.origin).as_vec2();
-        let p = TrailPoint { x: rel.x, y: rel.y, t: t as f32, _pad: 0.0 };
+        let p = TrailPoint { x: rel.x, y: rel.y, t: t as f32, tag };
         self.slots[self.head] = p;
         if self.head == 0 {
             self.slots[self.capacity] = p;
@@ -112,7 +124,6 @@ impl Trail {
         self.last = Some(at);
         let b = self.bounds.get_or_insert((at, at));
         *b = (b.0.min(at), b.1.max(at));
-        true
     }
 
     pub fn written(&self) -> u64 {

@@ -6,6 +6,7 @@ use eframe::egui;
 use glam::{DVec2, Vec2};
 
 use super::actions::Action;
+use super::ensemble::{FAINT_BODIES, colour_value};
 use super::lab::Lab;
 use super::scene::{self, Camera, Geometry};
 use super::{SleighApp, overlays};
@@ -111,16 +112,35 @@ pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, p
         &scene::DARK,
     ));
     if let Some(ens) = lab.ensemble() {
-        // Over the sleigh, so a tight cloud still shows: dots coloured by each
-        // member's value (viridis over their range).
+        // Over the sleigh, so a tight cloud still shows: a few members as faint
+        // bodies, many as dots, coloured by each member's value (viridis).
         let (lo, hi) = ens.value_range();
         let dot = glam::Vec2::splat((2.5 / camera.zoom) as f32);
+        let bodies = ens.members.len() <= FAINT_BODIES;
         for (run, v) in &ens.members {
-            let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-            let c = colorous::VIRIDIS.eval_continuous(f.clamp(0.0, 1.0));
-            let rgba = [c.r as f32 / 255.0, c.g as f32 / 255.0, c.b as f32 / 255.0, 0.9];
-            shapes.push(ShapeInstance::ellipse((run.observe().position() - origin).as_vec2(), dot, 0.0, rgba));
+            let rgb = viridis(colour_value(*v, lo, hi));
+            if bodies {
+                let sim = run.sim();
+                let faint = scene::faint(rgb);
+                let shapes_of =
+                    scene::sleigh_shapes(&sim.model().params, &sim.observe(), false, origin, camera.zoom, &faint);
+                shapes.extend(shapes_of.into_iter().filter(|s| s.color[3] > 0.0));
+            }
+            let [r, g, b] = rgb;
+            shapes.push(ShapeInstance::ellipse(
+                (run.observe().position() - origin).as_vec2(),
+                dot,
+                0.0,
+                [r, g, b, 0.9],
+            ));
         }
     }
-    scene::frame(camera, origin, size_px, ppp, lab.t(), trail_fade, shapes, lab.main().trail_handle())
+    let dots = lab.ensemble().map(|e| e.trail_handle());
+    scene::frame(camera, origin, size_px, ppp, lab.t(), trail_fade, shapes, lab.main().trail_handle(), dots)
+}
+
+/// The viridis colour at `f` in [0, 1] (the scene's dots, the legend).
+pub fn viridis(f: f64) -> [f32; 3] {
+    let c = colorous::VIRIDIS.eval_continuous(f.clamp(0.0, 1.0));
+    [c.r as f32 / 255.0, c.g as f32 / 255.0, c.b as f32 / 255.0]
 }

@@ -85,6 +85,8 @@ pub struct SceneFrame {
     pub trail_width_px: f32,
     /// The trail; `prepare` uploads only the points the GPU has not seen.
     pub trail: SharedTrail,
+    /// An ensemble's trails as tagged points, drawn as dots over the trail.
+    pub dots: Option<SharedTrail>,
 }
 
 /// The per-frame paint callback.
@@ -106,6 +108,12 @@ pub struct SceneRenderer {
     trail_slots: u64,
     /// Trail points uploaded so far (the trail's own count).
     uploaded: u64,
+    dots_pipeline: wgpu::RenderPipeline,
+    /// The ensemble's dot ring (made when one is first drawn), the points sent so
+    /// far, and how many slots hold points.
+    dots: Option<(wgpu::Buffer, u64)>,
+    dots_uploaded: u64,
+    dots_count: u32,
     background_count: u32,
     shape_count: u32,
     runs: Vec<(usize, usize)>,
@@ -209,6 +217,8 @@ impl SceneRenderer {
         let trail_module = shader(device, "trail", include_str!("../../shaders/trail.wgsl"));
         let trail_pipeline =
             pipeline("trail", &trail_module, &[instances(POINT_STRIDE, &P0), instances(POINT_STRIDE, &P1)]);
+        let dots_module = shader(device, "dots", include_str!("../../shaders/dots.wgsl"));
+        let dots_pipeline = pipeline("dots", &dots_module, &[instances(POINT_STRIDE, &P0)]);
 
         let shape_capacity = 256;
         let trail_slots = trail_capacity as u64 + 1;
@@ -228,6 +238,10 @@ impl SceneRenderer {
             }),
             trail_slots,
             uploaded: 0,
+            dots_pipeline,
+            dots: None,
+            dots_uploaded: 0,
+            dots_count: 0,
             background_count: 0,
             shape_count: 0,
             runs: Vec::new(),
@@ -280,6 +294,40 @@ impl SceneRenderer {
         }
         self.runs =
             trail.segment_runs().into_iter().filter(|&(first, n)| ((first + n) as u64) < self.trail_slots).collect();
+        drop(trail);
+        self.prepare_dots(device, queue, frame.dots.as_ref());
+    }
+
+    /// Uploads the ensemble's new dots (a ring like the trail's; every kept slot
+    /// is drawn, so their order does not matter).
+    fn prepare_dots(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, dots: Option<&SharedTrail>) {
+        let Some(dots) = dots else {
+            self.dots_count = 0;
+            return;
+        };
+        let dots = dots.lock().unwrap_or_else(|e| e.into_inner());
+        let slots = dots.capacity() as u64 + 1;
+        if self.dots.as_ref().is_none_or(|(_, n)| *n != slots) {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("ensemble dots"),
+                size: slots * POINT_STRIDE,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            self.dots = Some((buffer, slots));
+            self.dots_uploaded = 0;
+        }
+        if dots.written() < self.dots_uploaded {
+            self.dots_uploaded = 0;
+        }
+        let (uploads, cursor) = dots.uploads_since(self.dots_uploaded);
+        self.dots_uploaded = cursor;
+        if let Some((buffer, _)) = &self.dots {
+            for u in uploads.iter().filter(|u| !u.points.is_empty()) {
+                queue.write_buffer(buffer, u.first as u64 * POINT_STRIDE, bytemuck::cast_slice(&u.points));
+            }
+        }
+        self.dots_count = dots.len() as u32;
     }
 
     fn paint(&self, pass: &mut wgpu::RenderPass<'static>) {
@@ -298,6 +346,11 @@ impl SceneRenderer {
                 pass.set_vertex_buffer(1, self.trail_buffer.slice(a + POINT_STRIDE..));
                 pass.draw(0..6, 0..count as u32);
             }
+        }
+        if let Some((buffer, _)) = self.dots.as_ref().filter(|_| self.dots_count > 0) {
+            pass.set_pipeline(&self.dots_pipeline);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..6, 0..self.dots_count);
         }
         if self.shape_count > 0 {
             pass.set_pipeline(&self.shapes_pipeline);
