@@ -412,6 +412,26 @@ fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
     let a = -1.0 + 16.5 * 2.0 / 64.0;
     assert!((p.alpha - alpha).abs() < 1e-9 && (p.a - a).abs() < 1e-9, "the cell's sleigh: alpha {} a {}", p.alpha, p.a);
     assert_eq!(h.state().lab.preset(), None, "an edited scenario");
+
+    // A box dragged from a quarter to three quarters across, the lower half up,
+    // is recomputed over those ranges; Zoom out goes back.
+    let whole = h.state().lab.map().unwrap().spec;
+    let at = |fx: f32, fy: f32| egui::pos2(rect.left() + rect.width() * fx, rect.bottom() - rect.height() * fy);
+    h.drag_at(at(0.25, 0.5));
+    h.run_steps(1);
+    h.hover_at(at(0.5, 0.25));
+    h.run_steps(1);
+    h.drop_at(at(0.75, 0.0));
+    h.run_steps(2);
+    let zoomed = h.state().lab.map().unwrap().spec;
+    let (x, y) = (zoomed.x, zoomed.y);
+    let pi = std::f64::consts::PI;
+    assert!((x.from + pi / 2.0).abs() < 0.02 && (x.to - pi / 2.0).abs() < 0.02, "alpha {}..{}", x.from, x.to);
+    assert!((y.from + 1.0).abs() < 0.01 && y.to.abs() < 0.01, "a {}..{}", y.from, y.to);
+    assert_eq!(h.state().ui.map_form, zoomed, "the form shows the box");
+    h.get_by_label("Zoom out").click();
+    h.run_steps(2);
+    assert_eq!(h.state().lab.map().unwrap().spec, whole);
 }
 
 /// The orbit diagram: column by column over frames; a click loads the sleigh

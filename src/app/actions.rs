@@ -93,6 +93,11 @@ pub enum Action {
         j: usize,
     },
     ExportMapCsv,
+    ExportMapPng,
+    /// Recompute the map over a dragged box (the map before it is kept for Zoom out).
+    ZoomMap(crate::sim::map::MapSpec),
+    /// Back to the map before the last box.
+    MapBack,
     ShowOrbit(bool),
     SetOrbitForm(crate::sim::orbit::OrbitSpec),
     OpenOrbit(crate::sim::orbit::OrbitSpec),
@@ -298,6 +303,21 @@ impl SleighApp {
             }
             Action::LoadMapCell { i, j } => lab.load_map_cell(i, j).map_err(|e| e.to_string()),
             Action::ExportMapCsv => files::save_map_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
+            Action::ExportMapPng => files::save_map_png(lab).map(|msg| self.ui.file_status = Some(msg)),
+            Action::ZoomMap(spec) => {
+                let before = lab.map().map(|m| m.spec);
+                lab.open_map(spec).map_err(|e| e.to_string()).map(|()| {
+                    self.ui.map_history.extend(before);
+                    self.ui.map_form = spec;
+                })
+            }
+            Action::MapBack => match self.ui.map_history.pop() {
+                Some(spec) => {
+                    self.ui.map_form = spec;
+                    lab.open_map(spec).map_err(|e| e.to_string())
+                }
+                None => Ok(()),
+            },
             Action::ShowOrbit(on) => {
                 self.ui.show_orbit = on;
                 Ok(())

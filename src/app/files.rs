@@ -62,6 +62,17 @@ pub fn save_map_csv(lab: &Lab) -> Result<String, String> {
     saved(share::save(&format!("{}-map.csv", stem(lab)), "text/csv", text.as_bytes()))
 }
 
+/// The parameter map's picture as PNG: 8 pixels a cell, the colour bar under
+/// it, and what it shows in its "Description" text chunk.
+pub fn save_map_png(lab: &Lab) -> Result<String, String> {
+    let map = lab.map().ok_or("no map to export")?;
+    let g = map.shown().ok_or("the map has no complete level yet")?;
+    let (w, h, rgba) = super::map_view::image(g, 8);
+    let text = super::map_view::description(&map.spec, g);
+    let bytes = share::encode_png(w, h, &rgba, &[("Title", "chaplygin-sleigh parameter map"), ("Description", &text)]);
+    saved(bytes.and_then(|b| share::save(&format!("{}-map.png", stem(lab)), "image/png", &b)))
+}
+
 /// The section's points as CSV: time, the plane's two columns, which run.
 pub fn save_section_csv(lab: &Lab) -> Result<String, String> {
     let s = lab.section().ok_or("no section to export")?;

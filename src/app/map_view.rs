@@ -67,9 +67,24 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                     if let Some((why, n)) = &g.failed {
                         ui.label(egui::RichText::new(format!("{n} cells failed (grey): {why}")).small());
                     }
-                    if ui.button("Export map CSV").on_hover_text("The cells as `sleigh sweep` rows").clicked() {
-                        out.push(Action::ExportMapCsv);
-                    }
+                    ui.horizontal(|ui| {
+                        if ui.button("Export map CSV").on_hover_text("The cells as `sleigh sweep` rows").clicked() {
+                            out.push(Action::ExportMapCsv);
+                        }
+                        let png =
+                            "One pixel block per cell and the colour bar; the axes and scale are in its text chunks";
+                        if ui.button("Export map PNG").on_hover_text(png).clicked() {
+                            out.push(Action::ExportMapPng);
+                        }
+                        let back = !app.ui.map_history.is_empty();
+                        if ui
+                            .add_enabled(back, egui::Button::new("Zoom out"))
+                            .on_hover_text("Back to the map before the last box")
+                            .clicked()
+                        {
+                            out.push(Action::MapBack);
+                        }
+                    });
                 }
             }
         }
@@ -149,7 +164,7 @@ pub fn scale(g: &Grid) -> ((f64, f64), bool) {
 }
 
 fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, g: &Grid, out: &mut Vec<Action>) {
-    let (rect, response) = ui.allocate_exact_size(egui::vec2(SIDE, SIDE), egui::Sense::click());
+    let (rect, response) = ui.allocate_exact_size(egui::vec2(SIDE, SIDE), egui::Sense::click_and_drag());
     super::hook::track("map", rect);
     let (range, diverging) = scale(g);
     let cell = SIDE / g.n as f32;
@@ -203,11 +218,116 @@ fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, g: &Grid, out: &m
             g.at(i, j)
         ));
     } else {
-        ui.label("Hover to read a cell; click to load its sleigh.");
+        ui.label("Hover to read a cell; click to load its sleigh; drag a box to zoom in.");
     }
     if response.clicked()
         && let Some((i, j)) = response.interact_pointer_pos().and_then(under)
     {
         out.push(Action::LoadMapCell { i, j });
+    }
+    if let Some(zoom) = dragged_box(ui, &response, rect, &painter) {
+        out.push(Action::ZoomMap(spec.zoomed(zoom.0, zoom.1)));
+    }
+}
+
+/// A box dragged on the map, drawn while it is dragged; when it is let go (and
+/// is more than a few points wide and high), its corners as fractions of the
+/// ranges across and up.
+type Fractions = ((f64, f64), (f64, f64));
+fn dragged_box(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    rect: egui::Rect,
+    painter: &egui::Painter,
+) -> Option<Fractions> {
+    let id = response.id.with("box");
+    if response.drag_started()
+        && let Some(p) = ui.input(|i| i.pointer.press_origin())
+    {
+        ui.data_mut(|d| d.insert_temp(id, p));
+    }
+    let start: egui::Pos2 = ui.data(|d| d.get_temp(id))?;
+    let now = response.interact_pointer_pos().or(response.hover_pos())?;
+    let boxed = egui::Rect::from_two_pos(start, now).intersect(rect);
+    painter.rect_stroke(boxed, 0.0, egui::Stroke::new(1.5, egui::Color32::WHITE), egui::StrokeKind::Middle);
+    if !response.drag_stopped() {
+        return None;
+    }
+    ui.data_mut(|d| d.remove::<egui::Pos2>(id));
+    let fx = |x: f32| ((x - rect.left()) / rect.width()) as f64;
+    let fy = |y: f32| ((rect.bottom() - y) / rect.height()) as f64;
+    (boxed.width() >= 6.0 && boxed.height() >= 6.0)
+        .then(|| ((fx(boxed.left()), fx(boxed.right())), (fy(boxed.bottom()), fy(boxed.top()))))
+}
+
+/// The map as an image: `px` pixels a cell, and under it a colour bar from the
+/// scale's low end to its high end; RGBA rows, top first.
+pub fn image(g: &Grid, px: usize) -> (usize, usize, Vec<u8>) {
+    let (range, diverging) = scale(g);
+    let (w, bar) = (g.n * px, 3 * px.max(4));
+    let h = w + bar;
+    let mut rgba = Vec::with_capacity(w * h * 4);
+    for y in 0..h {
+        for x in 0..w {
+            let c = if y < w {
+                colour(g.at(x / px, g.n - 1 - y / px), range, diverging)
+            } else {
+                let f = x as f64 / (w - 1).max(1) as f64;
+                colour(range.0 + f * (range.1 - range.0), range, diverging)
+            };
+            rgba.extend_from_slice(&[c.r(), c.g(), c.b(), 255]);
+        }
+    }
+    (w, h, rgba)
+}
+
+/// What the map's PNG says about itself (its text chunks).
+pub fn description(spec: &MapSpec, g: &Grid) -> String {
+    let ((lo, hi), _) = scale(g);
+    format!(
+        "{} over {} from {} to {} (across) and {} from {} to {} (up), {}x{} cells, T = {}; colour bar {} to {}",
+        spec.observe.name(),
+        spec.x.target.path(),
+        spec.x.from,
+        spec.x.to,
+        spec.y.target.path(),
+        spec.y.from,
+        spec.y.to,
+        g.n,
+        g.n,
+        spec.t_end,
+        lo,
+        hi
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exported picture: a block of pixels per cell, row 0 at the bottom,
+    /// the colour bar from the scale's low end to its high end under it; its
+    /// PNG decodes with the description in its text chunk.
+    #[test]
+    fn the_map_png_shows_the_cells_the_right_way_up_with_its_scale() {
+        let n = 16;
+        let values: Vec<f64> = (0..n * n).map(|k| (k / n) as f64).collect(); // grows upwards
+        let g = Grid { n, values, failed: None };
+        let (w, h, rgba) = image(&g, 4);
+        assert_eq!((w, h, rgba.len()), (64, 64 + 12, 64 * 76 * 4));
+        let px = |x: usize, y: usize| [rgba[4 * (y * w + x)], rgba[4 * (y * w + x) + 1], rgba[4 * (y * w + x) + 2]];
+        let (range, diverging) = scale(&g);
+        let top = colour(g.at(0, n - 1), range, diverging);
+        assert_eq!(px(0, 0), [top.r(), top.g(), top.b()], "the top row is the last row up");
+        assert_ne!(px(0, 0), px(0, 63));
+        assert_eq!(px(0, 70), px(0, 63), "the bar starts at the low end");
+        assert_eq!(px(63, 70), px(63, 0), "and ends at the high end");
+        let text = description(&default_spec(), &g);
+        let bytes = super::super::share::encode_png(w, h, &rgba, &[("Description", &text)]).unwrap();
+        let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+        let reader = decoder.read_info().unwrap();
+        assert_eq!((reader.info().width, reader.info().height), (64, 76));
+        let chunk = &reader.info().uncompressed_latin1_text[0];
+        assert!(chunk.text.contains("params.alpha from") && chunk.text.contains("16x16"), "{}", chunk.text);
     }
 }

@@ -66,6 +66,8 @@ pub struct UiState {
     /// The parameter map window, and its choices before Compute.
     pub show_map: bool,
     pub map_form: crate::sim::map::MapSpec,
+    /// The maps before each dragged box, for Zoom out.
+    pub map_history: Vec<crate::sim::map::MapSpec>,
     /// The orbit diagram window, and its choices before Compute.
     pub show_orbit: bool,
     pub orbit_form: crate::sim::orbit::OrbitSpec,
@@ -88,6 +90,7 @@ impl Default for UiState {
             scene_rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
             show_map: false,
             map_form: map_view::default_spec(),
+            map_history: Vec::new(),
             show_orbit: false,
             orbit_form: orbit_view::default_spec(),
             show_section: false,

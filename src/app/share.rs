@@ -45,12 +45,20 @@ pub fn png(image: &egui::ColorImage, rect: egui::Rect, pixels_per_point: f32) ->
             rgba.extend_from_slice(&[p.r(), p.g(), p.b(), 255]);
         }
     }
+    encode_png(x1 - x0, y1 - y0, &rgba, &[])
+}
+
+/// RGBA rows (top first) as PNG, with `(keyword, text)` chunks.
+pub fn encode_png(w: usize, h: usize, rgba: &[u8], texts: &[(&str, &str)]) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
-    let mut encoder = png::Encoder::new(&mut out, (x1 - x0) as u32, (y1 - y0) as u32);
+    let mut encoder = png::Encoder::new(&mut out, w as u32, h as u32);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
+    for (k, v) in texts {
+        encoder.add_text_chunk(k.to_string(), v.to_string()).map_err(|e| e.to_string())?;
+    }
     let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-    writer.write_image_data(&rgba).map_err(|e| e.to_string())?;
+    writer.write_image_data(rgba).map_err(|e| e.to_string())?;
     writer.finish().map_err(|e| e.to_string())?;
     Ok(out)
 }

@@ -58,6 +58,20 @@ impl MapSpec {
     }
 }
 
+impl MapSpec {
+    /// The box between fractions `fx` and `fy` of the ranges (0 = from, 1 = to,
+    /// in either order): a dragged box, recomputed coarse to fine over its own
+    /// ranges, so at four times the resolution when it spans a quarter.
+    pub fn zoomed(&self, fx: (f64, f64), fy: (f64, f64)) -> MapSpec {
+        let sub = |a: &Axis, (f0, f1): (f64, f64)| {
+            let (f0, f1) = (f0.min(f1).clamp(0.0, 1.0), f0.max(f1).clamp(0.0, 1.0));
+            let at = |f: f64| a.from + f * (a.to - a.from);
+            Axis { target: a.target, from: at(f0), to: at(f1) }
+        };
+        MapSpec { x: sub(&self.x, fx), y: sub(&self.y, fy), ..*self }
+    }
+}
+
 impl Axis {
     /// The centres of `n` equal cells over the range, as a sweep's values.
     fn centres(&self, n: usize) -> Vary {
@@ -210,6 +224,18 @@ mod tests {
             observe: Observable::parse_list(observe).unwrap()[0],
             t_end: 5.0,
         }
+    }
+
+    #[test]
+    fn a_dragged_box_is_the_sub_range_in_either_drag_direction() {
+        let s = spec("R_limit");
+        let z = s.zoomed((0.75, 0.25), (0.0, 0.5));
+        assert_eq!((z.x.from, z.x.to), (-0.5, 0.5));
+        assert_eq!((z.y.from, z.y.to), (-0.5, 0.0));
+        assert_eq!((z.observe, z.t_end, z.x.target, z.y.target), (s.observe, s.t_end, s.x.target, s.y.target));
+        let out = s.zoomed((-1.0, 2.0), (0.5, 0.5));
+        assert_eq!((out.x.from, out.x.to), (-1.0, 1.0), "clamped to the map");
+        assert!(out.validate(&presets::find("fig-3.4.15").unwrap().scenario).is_err(), "an empty box is refused");
     }
 
     /// Coarse to fine, a whole level shown at a time; each cell is its sweep cell.
