@@ -233,6 +233,29 @@ fn a_link_opens_its_scenario_and_a_bad_one_says_why() {
     assert!(h.query_by_label_contains("This link could not be opened").is_some(), "shown");
 }
 
+/// A link opens an orbit diagram and records a section, with their windows;
+/// the link to what is then on screen carries both back.
+#[test]
+fn a_link_opens_an_orbit_diagram_and_a_section_and_copies_them_back() {
+    let q =
+        "preset=fig-3.4.7&view=orbit&orbit_x=k:0.5:2&orbit_count=5&orbit_t=150&section=p1:0:down&section_plane=r:r_dot";
+    let mut h = harness_of_height(1400.0);
+    act(&mut h, Action::OpenLink(q.into()));
+    h.run_steps(4);
+    let app = h.state();
+    assert!(app.ui.notice.is_none(), "{:?}", app.ui.notice);
+    let orbit = app.lab.orbit().expect("the orbit diagram").spec;
+    assert_eq!((orbit.x.target.key(), orbit.x.from, orbit.x.to, orbit.count, orbit.t_end), ("k", 0.5, 2.0, 5, 150.0));
+    let section = app.lab.section().expect("the section").spec;
+    assert_eq!((section.surface.column.name(), section.direction.name(), section.x.name()), ("p1", "down", "r"));
+    assert!(app.ui.show_orbit && app.ui.show_section, "both windows are open");
+    assert!(h.query_by_label_contains("Compute orbit").is_some());
+    let link = h.state().current_link();
+    assert_eq!((link.views.orbit, link.views.section), (Some(orbit), Some(section)));
+    let back = link.to_query();
+    assert!(back.contains("view=orbit&orbit_x=k:0.5:2") && back.contains("section=p1:0:down"), "{back}");
+}
+
 /// "Copy link" gives a link that opens the same scenario, speed and view.
 #[test]
 fn copy_link_makes_a_link_to_what_is_on_screen() {

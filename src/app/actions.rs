@@ -376,7 +376,11 @@ impl SleighApp {
             scenario: self.lab.scenario().clone(),
             preset: self.lab.preset().map(str::to_string),
             twin: self.lab.twin().map(|t| t.change),
-            map: self.lab.map().map(|m| m.spec),
+            views: crate::sim::views::Views {
+                map: self.lab.map().map(|m| m.spec),
+                orbit: self.lab.orbit().map(|o| o.spec),
+                section: self.lab.section().map(|s| s.spec),
+            },
             ensemble: self.lab.ensemble().map(|e| e.spec),
             view: crate::sim::link::View { speed: self.lab.speed(), center: c.center, zoom: c.zoom, follow: c.follow },
         }
@@ -397,9 +401,19 @@ impl SleighApp {
                 self.ui.notice = Some(format!("ensemble: {e}"));
             }
         }
-        if let Some(spec) = link.map {
+        let views = link.views;
+        if let Some(spec) = views.map {
             self.ui.map_form = spec;
             self.ui.show_map = self.lab.open_map(spec).is_ok();
+        }
+        if let Some(spec) = views.orbit {
+            self.ui.orbit_form = spec;
+            self.ui.show_orbit = self.lab.open_orbit(spec).is_ok();
+        }
+        if let Some(spec) = views.section {
+            self.ui.section_form = spec;
+            self.lab.record_section(spec);
+            self.ui.show_section = true;
         }
         if let Some(e) = problem {
             self.ui.notice = Some(format!(

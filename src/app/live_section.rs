@@ -4,25 +4,9 @@
 //! plane of two run columns and accumulated until cleared.
 
 use crate::sim::Observables;
-use crate::sim::section::{Crossing, Surface, crossings_in_step};
-use crate::sim::sweep::RunColumn;
+use crate::sim::section::crossings_in_step;
 
-/// The surface, the direction and the plane the points are shown in.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SectionSpec {
-    pub surface: Surface,
-    pub direction: Crossing,
-    pub x: RunColumn,
-    pub y: RunColumn,
-}
-
-impl Default for SectionSpec {
-    /// r = 0 going up, shown in the p1–p2 plane (the issue's default).
-    fn default() -> Self {
-        let c = |n: &str| RunColumn::parse(n).unwrap_or(RunColumn::R);
-        Self { surface: Surface { column: c("r"), value: 0.0 }, direction: Crossing::Up, x: c("p1"), y: c("p2") }
-    }
-}
+pub use crate::sim::section::SectionSpec;
 
 /// Points of one run on the section, in the plane.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -9,24 +9,13 @@ use egui_plot::{Plot, Points, VLine};
 use super::SleighApp;
 use super::actions::Action;
 use super::controls::run_column_menu;
-use crate::sim::map::Axis;
 use crate::sim::orbit::{COLUMNS, OrbitSpec};
 use crate::sim::params::PARAMS;
-use crate::sim::section::Surface;
-use crate::sim::sweep::{RunColumn, Target};
+use crate::sim::sweep::Target;
 
 /// The form's defaults: fig-3.4.7's spring stiffness across, p1 at r = 0 going up.
 pub fn default_spec() -> OrbitSpec {
-    let k = Target::parse("k").unwrap_or(Target::Param(&PARAMS[0]));
-    let column = |n: &str| RunColumn::parse(n).unwrap_or(RunColumn::R);
-    OrbitSpec {
-        x: Axis { target: k, from: 0.2, to: 3.0 },
-        surface: Surface { column: column("r"), value: 0.0 },
-        y: column("p1"),
-        transient: 100.0,
-        count: 30,
-        t_end: 400.0,
-    }
+    OrbitSpec::default()
 }
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {

@@ -8,11 +8,10 @@
 use super::FieldError;
 use super::actuator::Schedule;
 use super::ensemble::EnsembleSpec;
-use super::map::{Axis, MapSpec};
 use super::params::PARAMS;
 use super::presets;
 use super::scenario::{Driven, Grid, INITIAL, Mode, Samples, Scenario, WN};
-use super::sweep::{Observable, Target};
+use super::views::Views;
 use super::whatif::Change;
 
 /// Simulated seconds per real second.
@@ -48,8 +47,10 @@ pub struct Link {
     /// A "what if" twin running beside the sleigh (`twin=mass:1`); a preset's own
     /// twin (fig-4.2.4's other future) unless the link says `twin=none`.
     pub twin: Option<Change>,
-    /// A parameter map to open beside the scene (`view=map&map_x=alpha:-3.14:3.14&…`).
-    pub map: Option<MapSpec>,
+    /// The windows to open beside the scene: a parameter map
+    /// (`view=map&map_x=alpha:-3.14:3.14&…`), an orbit diagram (`view=orbit&orbit_x=…`),
+    /// a section to record (`section=r:0:up`); see `sim::views`.
+    pub views: Views,
     /// An ensemble around the scenario (`ensemble=100&spread=p1:0.1`).
     pub ensemble: Option<EnsembleSpec>,
     pub view: View,
@@ -69,7 +70,7 @@ impl Link {
             scenario: p.scenario,
             preset: Some(p.name),
             twin: p.twin,
-            map: None,
+            views: Views::default(),
             ensemble: None,
             view: View::default(),
         }
@@ -83,7 +84,8 @@ pub fn keys() -> Vec<&'static str> {
     k.extend(PARAMS.iter().map(|f| f.name));
     k.extend(INITIAL.iter().map(|f| f.name));
     k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "ensemble", "spread"]);
-    k.extend(["view", "map_x", "map_y", "map_observe", "map_t", "speed", "cx", "cy", "zoom", "follow"]);
+    k.extend(super::views::KEYS);
+    k.extend(["speed", "cx", "cy", "zoom", "follow"]);
     k
 }
 
@@ -144,14 +146,7 @@ impl Link {
             q.push(("ensemble", e.n.to_string()));
             q.push(("spread", e.spread_to_link(num)));
         }
-        if let Some(m) = &self.map {
-            let axis = |a: &Axis| format!("{}:{}:{}", a.target.key(), num(a.from), num(a.to));
-            q.push(("view", "map".into()));
-            q.push(("map_x", axis(&m.x)));
-            q.push(("map_y", axis(&m.y)));
-            q.push(("map_observe", m.observe.name().into()));
-            q.push(("map_t", num(m.t_end)));
-        }
+        self.views.write(&mut q, num);
         let v = &self.view;
         q.push(("speed", num(v.speed)));
         q.push(("cx", num(v.center.x)));
@@ -244,7 +239,7 @@ impl Link {
         }
         s.validate().map_err(link_field)?;
         view_ok(&view)?;
-        let map = map(&s, get("view"), [get("map_x"), get("map_y"), get("map_observe"), get("map_t")])?;
+        let views = Views::read(&s, &get)?;
         let ensemble = match (get("ensemble"), get("spread")) {
             (None, None) => None,
             (None, Some(_)) => return Err(FieldError::new("spread", "only with ensemble=N")),
@@ -261,7 +256,7 @@ impl Link {
             }
         };
         let preset = base.preset.filter(|name| presets::find(name).is_some_and(|p| p.scenario == s));
-        Ok(Link { scenario: s, preset, twin, map, ensemble, view })
+        Ok(Link { scenario: s, preset, twin, views, ensemble, view })
     }
 
     /// What opening a link gives: the link, or the default and why the link was
@@ -364,46 +359,6 @@ fn link_field(mut e: FieldError) -> FieldError {
     e
 }
 
-/// The map from `view=map` and its keys: `map_x=NAME:FROM:TO` (likewise `map_y`),
-/// `map_observe` (a sweep observable, default R_limit), `map_t` (default 200).
-fn map(s: &Scenario, view: Option<&str>, keys: [Option<&str>; 4]) -> Result<Option<MapSpec>, FieldError> {
-    let [x, y, observe, t] = keys;
-    match view {
-        None | Some("scene") => {
-            if let Some((k, _)) = ["map_x", "map_y", "map_observe", "map_t"].iter().zip(keys).find(|(_, v)| v.is_some())
-            {
-                return Err(FieldError::new(*k, "only with view=map"));
-            }
-            return Ok(None);
-        }
-        Some("map") => {}
-        Some(other) => return Err(FieldError::new("view", format!("must be scene or map, got {:?}", shorten(other)))),
-    }
-    let axis = |key: &str, v: Option<&str>| -> Result<Axis, FieldError> {
-        let v = v.ok_or_else(|| FieldError::new(key, "needed with view=map: NAME:FROM:TO, e.g. alpha:-3.14:3.14"))?;
-        let parts: Vec<&str> = v.split(':').collect();
-        let [name, from, to] = parts[..] else {
-            return Err(FieldError::new(key, format!("must be NAME:FROM:TO, got {:?}", shorten(v))));
-        };
-        let target = Target::parse(name)
-            .ok_or_else(|| FieldError::new(key, format!("{:?} is not a scenario number", shorten(name))))?;
-        Ok(Axis { target, from: number(key, from)?, to: number(key, to)? })
-    };
-    let observe = match observe {
-        None => Observable::RLimit,
-        Some(o) => Observable::parse_list(o).ok().filter(|l| l.len() == 1).map(|l| l[0]).ok_or_else(|| {
-            FieldError::new(
-                "map_observe",
-                format!("must be one observable of `sleigh sweep --observe`, got {:?}", shorten(o)),
-            )
-        })?,
-    };
-    let t_end = t.map(|v| number("map_t", v)).transpose()?.unwrap_or(200.0);
-    let spec = MapSpec { x: axis("map_x", x)?, y: axis("map_y", y)?, observe, t_end };
-    spec.validate(s).map_err(|e| if e.field == "t-end" { FieldError::new("map_t", e.message) } else { e })?;
-    Ok(Some(spec))
-}
-
 fn view_ok(v: &View) -> Result<(), FieldError> {
     let (lo, hi) = SPEED_RANGE;
     if !(lo..=hi).contains(&v.speed) {
@@ -495,7 +450,7 @@ mod tests {
     fn a_map_travels_in_links() {
         let q = "preset=fig-3.4.15&view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=50";
         let l = Link::from_query(q).unwrap();
-        let m = l.map.expect("a map");
+        let m = l.views.map.expect("a map");
         assert_eq!(
             (m.x.target.path(), m.y.target.path(), m.observe.name(), m.t_end),
             ("params.alpha".into(), "params.a".into(), "net", 50.0)

@@ -25,6 +25,7 @@ pub mod simulation;
 pub mod steer;
 pub mod sweep;
 pub mod texts;
+pub mod views;
 pub mod whatif;
 
 pub use actuator::Schedule;

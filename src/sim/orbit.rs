@@ -27,6 +27,22 @@ pub struct OrbitSpec {
     pub t_end: f64,
 }
 
+impl Default for OrbitSpec {
+    /// The spring's stiffness k from 0.2 to 3 across, p1 at r = 0 going up, after
+    /// 100 s, 30 crossings a column, to t = 400.
+    fn default() -> Self {
+        let k = super::params::PARAMS.iter().find(|f| f.name == "k").unwrap_or(&super::params::PARAMS[0]);
+        OrbitSpec {
+            x: Axis { target: super::sweep::Target::Param(k), from: 0.2, to: 3.0 },
+            surface: Surface { column: RunColumn::R, value: 0.0 },
+            y: RunColumn::P1,
+            transient: 100.0,
+            count: 30,
+            t_end: 400.0,
+        }
+    }
+}
+
 impl OrbitSpec {
     pub fn validate(&self) -> Result<(), FieldError> {
         for v in [self.x.from, self.x.to] {

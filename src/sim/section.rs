@@ -37,6 +37,14 @@ impl Crossing {
         }
     }
 
+    pub fn name(self) -> &'static str {
+        match self {
+            Crossing::Up => "up",
+            Crossing::Down => "down",
+            Crossing::Both => "both",
+        }
+    }
+
     /// Whether going from g(a) to g(b) (g = column − value) is such a crossing.
     fn between(self, ga: f64, gb: f64) -> bool {
         let up = ga < 0.0 && gb >= 0.0;
@@ -46,6 +54,24 @@ impl Crossing {
             Crossing::Down => down,
             Crossing::Both => up || down,
         }
+    }
+}
+
+/// A section as the app records it live: the surface, the direction, and the
+/// plane of two run columns its points are shown in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SectionSpec {
+    pub surface: Surface,
+    pub direction: Crossing,
+    pub x: RunColumn,
+    pub y: RunColumn,
+}
+
+impl Default for SectionSpec {
+    /// r = 0 going up, shown in the p1–p2 plane.
+    fn default() -> Self {
+        let surface = Surface { column: RunColumn::R, value: 0.0 };
+        Self { surface, direction: Crossing::Up, x: RunColumn::P1, y: RunColumn::P2 }
     }
 }
 
