@@ -224,7 +224,7 @@ fn map() {
         observe: Observable::Net,
         t_end: 200.0,
     };
-    let mut map = Map::new(base, spec, TOL);
+    let mut map = Map::new(base.clone(), spec, TOL);
     let t0 = Instant::now();
     let mut cells = 0;
     let mut coarse = None;
@@ -242,11 +242,32 @@ fn map() {
         coarse.unwrap_or(f64::NAN),
         secs
     );
+    // The same cells on every core: each level is a sweep (`MapSpec::level_sweep`).
+    use rayon::prelude::*;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let t0 = Instant::now();
+    let mut all = 0;
+    for n in LEVELS {
+        let sweep = spec.level_sweep(&base, TOL, n);
+        let values: Vec<_> = (0..sweep.len())
+            .into_par_iter()
+            .map(|i| sweep.observe_cell(&sweep.scenario(&sweep.values(i))).ok())
+            .collect();
+        all += values.len();
+    }
+    let par = t0.elapsed().as_secs_f64();
+    println!(
+        "map: the same {all} cells on all {cores} threads (rayon): {:.0} cells/s, {:.2}x one thread ({:.0}% parallel efficiency)",
+        all as f64 / par,
+        secs / par,
+        100.0 * secs / par / cores as f64
+    );
 }
 
 fn wasm(native_secs: f64, native_rhs: f64) {
     let root = env!("CARGO_MANIFEST_DIR");
-    let target_dir = format!("{root}/target/wasm-bench");
+    let target_dir =
+        format!("{}/wasm-bench", std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| format!("{root}/target")));
     let build = Command::new(env!("CARGO"))
         .args(["build", "--release", "--target", "wasm32-unknown-unknown", "--manifest-path"])
         .arg(format!("{root}/bench/wasm/Cargo.toml"))
@@ -269,6 +290,10 @@ fn wasm(native_secs: f64, native_rhs: f64) {
     };
     let secs = v["run_seconds"].as_f64().unwrap_or(f64::NAN);
     let rhs = v["rhs_per_second"].as_f64().unwrap_or(f64::NAN);
+    println!(
+        "wasm32 under node: map cells (the 16x16 level of the map above, one thread): {:.0} cells/s",
+        v["map_cells_per_second"].as_f64().unwrap_or(f64::NAN)
+    );
     println!(
         "wasm32 under node: {:.3} ms for the run ({} evaluations), {:.1} M evaluations/s",
         secs * 1e3,

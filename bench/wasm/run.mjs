@@ -4,7 +4,7 @@ import { performance } from 'node:perf_hooks';
 
 const bytes = readFileSync(process.argv[2]);
 const { instance } = await WebAssembly.instantiate(bytes, {});
-const { run_fig_3_4_14, rhs_loop } = instance.exports;
+const { run_fig_3_4_14, rhs_loop, map_cells } = instance.exports;
 
 const best = (f, reps) => {
   let t = Infinity, out;
@@ -25,4 +25,14 @@ if (!(evaluations > 0)) {
   console.error(`wasm32 run failed: ${evaluations}`);
   process.exit(1);
 }
-console.log(JSON.stringify({ rhs_per_second: n / rhsSeconds, run_seconds: runSeconds, evaluations }));
+// The map's coarse level: a few seconds, so not in the smoke pass.
+let mapCellsPerSecond = null;
+if (!smoke) {
+  const [mapSeconds, cells] = best(() => map_cells(), 1);
+  if (!(cells > 0)) {
+    console.error(`wasm32 map failed: ${cells}`);
+    process.exit(1);
+  }
+  mapCellsPerSecond = cells / mapSeconds;
+}
+console.log(JSON.stringify({ rhs_per_second: n / rhsSeconds, run_seconds: runSeconds, evaluations, map_cells_per_second: mapCellsPerSecond }));

@@ -15,6 +15,11 @@ use crate::sim::whatif::Change;
 use crate::sim::{FieldError, Initial, Mode, Params, Scenario, Schedule, Tolerance, presets};
 
 impl Lab {
+    /// What a frame may spend on steering's re-plans (the rest wait a frame).
+    pub fn set_plan_budget(&mut self, budget: web_time::Duration) {
+        self.plan_budget = budget;
+    }
+
     pub fn set_speed(&mut self, speed: f64) {
         if speed.is_finite() {
             self.speed = speed.clamp(SPEED_RANGE.0, SPEED_RANGE.1);

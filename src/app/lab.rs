@@ -42,6 +42,8 @@ pub struct FrameReport {
     pub failure: Option<String>,
     /// CPU time the sleigh's advance took.
     pub spent: Duration,
+    /// The part of it the steering's re-plans took.
+    pub planning: Duration,
 }
 
 pub struct Lab {
@@ -63,6 +65,8 @@ pub struct Lab {
     pub(super) spent: Duration,
     pub(super) next_sample: f64,
     pub(super) steering: Steering,
+    /// What a frame may spend on steering's re-plans ([`super::steering::PLAN_BUDGET`]).
+    pub(super) plan_budget: Duration,
     pub(super) hints: Hints,
     /// A parameter map being computed (or done), over the scenario it was opened on.
     pub(super) map: Option<crate::sim::map::Map>,
@@ -92,6 +96,7 @@ impl Lab {
             spent: Duration::ZERO,
             next_sample: 0.0,
             steering: Steering::default(),
+            plan_budget: super::steering::PLAN_BUDGET,
             hints: Hints::default(),
             map: None,
             orbit: None,
@@ -368,6 +373,7 @@ impl Lab {
         let t0 = self.t();
         let goal = t0 + dt;
         let mut report = FrameReport::default();
+        let mut planning = super::steering::PlanBudget::new(self.plan_budget);
         while self.t() < goal {
             let t = self.next_sample.max(self.t()).min(goal);
             let section = self.section.as_mut().map(|s| (&s.spec, &mut s.main));
@@ -384,7 +390,7 @@ impl Lab {
             if let Some(ens) = &mut self.ensemble {
                 ens.advance_to(t);
             }
-            self.steering.after_sample(self.main.sim_mut());
+            self.steering.after_sample(self.main.sim_mut(), &mut planning);
             self.hints.after_sample(&self.scenario, self.main.sim(), self.steering.controller.is_some());
             if t >= self.next_sample {
                 self.record();
@@ -398,6 +404,7 @@ impl Lab {
         }
         report.advanced = self.t() - t0;
         report.spent = start.elapsed();
+        report.planning = planning.spent();
         self.spent = report.spent;
         self.lagging = report.lagging;
         report

@@ -58,6 +58,42 @@ fn steering_needs_the_mass_and_moving_it_by_hand_takes_over() {
     assert_eq!(lab.steer_to(DVec2::new(5.0, 5.0)).unwrap_err().field, "params.m");
 }
 
+/// With no planning budget left a frame predicts one candidate of a re-plan, so
+/// a re-plan takes as many frames as it has candidates, and the plan it starts is
+/// the one a whole re-plan at once chooses from the same state; with the default
+/// budget the sleigh arrives (how many frames a re-plan takes then depends on
+/// the machine: the frame benchmark prints it).
+#[test]
+fn steering_spreads_a_re_plan_over_frames_within_the_planning_budget() {
+    use crate::sim::steer::Controller;
+    let goal = DVec2::new(4.0, 3.0);
+    let mut lab = Lab::from_preset("fig-4.2.1");
+    lab.plan_budget = Duration::ZERO;
+    lab.steer_to(goal).unwrap();
+    let snapshot = lab.sim().clone();
+    let whole = Controller::new(goal, lab.steering().config).unwrap().plan(&snapshot);
+    let mut frames = 0;
+    while lab.steering().controller.as_ref().unwrap().prediction.is_none() {
+        assert!(lab.steering().controller.as_ref().unwrap().planning() || frames == 0);
+        lab.frame(1.0 / 600.0, Duration::from_secs(1));
+        frames += 1;
+        assert!(frames < 100, "the re-plan finishes");
+    }
+    let ctl = lab.steering().controller.as_ref().unwrap();
+    let candidates = lab.steering().config.levels + 1; // the levels and I13 = 0
+    assert_eq!(ctl.plan_frames, vec![candidates], "one candidate a frame");
+    assert_eq!(frames, candidates);
+    assert_eq!(ctl.prediction.as_ref().unwrap().commands, whole.commands, "the same choice");
+
+    let mut lab = Lab::from_preset("fig-4.2.1");
+    lab.steer_to(goal).unwrap();
+    for _ in 0..2000 {
+        lab.frame(0.1, Duration::from_secs(1));
+    }
+    let ctl = lab.steering().controller.as_ref().unwrap();
+    assert!(matches!(ctl.status, crate::sim::steer::Status::Reached { .. }), "reached: {:?}", ctl.status);
+}
+
 #[test]
 fn grabbing_the_mass_holds_it_until_release() {
     let mut lab = Lab::from_preset("fig-3.4.7");

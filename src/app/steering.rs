@@ -3,6 +3,7 @@
 //! best times. The controller itself is `sim::steer`.
 
 use glam::DVec2;
+use web_time::{Duration, Instant};
 
 use crate::sim::steer::{self, Controller, Status};
 use crate::sim::{FieldError, Simulation};
@@ -24,6 +25,30 @@ pub struct Challenge {
 pub const CHALLENGE_DISTANCE: (f64, f64) = (4.0, 8.0);
 /// Best challenge times kept.
 pub const BEST_TIMES: usize = 5;
+
+/// Steering's share of one frame: a re-plan's candidates are predicted while the
+/// frame has spent less than `limit` on planning (one at least, so a re-plan
+/// always moves on); the rest wait for the next frame.
+#[derive(Clone, Copy, Debug)]
+pub struct PlanBudget {
+    limit: Duration,
+    spent: Duration,
+    candidates: usize,
+}
+
+impl PlanBudget {
+    pub fn new(limit: Duration) -> Self {
+        Self { limit, spent: Duration::ZERO, candidates: 0 }
+    }
+
+    /// CPU time planning took this frame so far.
+    pub fn spent(&self) -> Duration {
+        self.spent
+    }
+}
+
+/// What a frame may spend planning by default: half the frame budget.
+pub const PLAN_BUDGET: Duration = Duration::from_millis(4);
 
 #[derive(Clone, Debug, Default)]
 pub struct Steering {
@@ -102,11 +127,20 @@ impl Steering {
         self.challenge = Some(Challenge { goal, started: t, assisted: self.active(), done: None });
     }
 
-    /// After every sample: the controller plans and moves the target; the
-    /// challenge's clock stops inside the ring.
-    pub fn after_sample(&mut self, sim: &mut Simulation) {
+    /// After every sample: the controller plans (a candidate at a time, within
+    /// the frame's planning budget) and moves the target; the challenge's clock
+    /// stops inside the ring.
+    pub fn after_sample(&mut self, sim: &mut Simulation, budget: &mut PlanBudget) {
         if let Some(c) = &mut self.controller {
-            c.update(sim);
+            let call = Instant::now();
+            let spent = budget.spent;
+            let (limit, candidates) = (budget.limit, &mut budget.candidates);
+            c.update_within(sim, &mut || {
+                let ok = *candidates == 0 || spent + call.elapsed() < limit;
+                *candidates += ok as usize;
+                ok
+            });
+            budget.spent += call.elapsed();
         }
         let (at, t) = (sim.observe().position(), sim.t());
         if let Some(c) = &mut self.challenge

@@ -59,6 +59,19 @@ impl MapSpec {
 }
 
 impl MapSpec {
+    /// The cells of the `n` × `n` level as a sweep (row-major with the last
+    /// fastest: y rows, x across): a map is this sweep, computed a cell at a time;
+    /// `sleigh sweep` or a thread pool can compute the same rows at once.
+    pub fn level_sweep(&self, base: &Scenario, tol: Tolerance, n: usize) -> Sweep {
+        Sweep {
+            base: base.clone(),
+            vary: vec![self.y.centres(n), self.x.centres(n)],
+            observe: vec![self.observe],
+            t_end: self.t_end,
+            tol,
+        }
+    }
+
     /// The box between fractions `fx` and `fy` of the ranges (0 = from, 1 = to,
     /// in either order): a dragged box, recomputed coarse to fine over its own
     /// ranges, so at four times the resolution when it spans a quarter.
@@ -116,23 +129,12 @@ pub struct Map {
 
 impl Map {
     pub fn new(base: Scenario, spec: MapSpec, tol: Tolerance) -> Self {
-        let sweep = Self::sweep_of(&base, &spec, tol, LEVELS[0]);
+        let sweep = spec.level_sweep(&base, tol, LEVELS[0]);
         Self { spec, base, tol, shown: None, level: 0, sweep, partial: Self::empty(LEVELS[0]) }
     }
 
     fn empty(n: usize) -> Grid {
         Grid { n, values: Vec::with_capacity(n * n), failed: None }
-    }
-
-    fn sweep_of(base: &Scenario, spec: &MapSpec, tol: Tolerance, n: usize) -> Sweep {
-        // Row-major with the last fastest: y rows, x across.
-        Sweep {
-            base: base.clone(),
-            vary: vec![spec.y.centres(n), spec.x.centres(n)],
-            observe: vec![spec.observe],
-            t_end: spec.t_end,
-            tol,
-        }
     }
 
     /// The picture to show: the finest level done (None before the first is).
@@ -176,7 +178,7 @@ impl Map {
                 let next = LEVELS.get(self.level).copied().unwrap_or(n);
                 self.shown = Some(std::mem::replace(&mut self.partial, Self::empty(next)));
                 if !self.complete() {
-                    self.sweep = Self::sweep_of(&self.base, &self.spec, self.tol, next);
+                    self.sweep = self.spec.level_sweep(&self.base, self.tol, next);
                 }
             }
             if out_of_time() {
@@ -200,7 +202,7 @@ impl Map {
     /// The shown grid as CSV, as `sleigh sweep` would write it for the cell centres.
     pub fn csv(&self) -> Option<String> {
         let g = self.shown.as_ref()?;
-        let sweep = Self::sweep_of(&self.base, &self.spec, self.tol, g.n);
+        let sweep = self.spec.level_sweep(&self.base, self.tol, g.n);
         let mut out = sweep.header();
         out.push('\n');
         for (k, v) in g.values.iter().enumerate() {

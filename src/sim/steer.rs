@@ -163,8 +163,26 @@ pub struct Controller {
     /// The plan being played, as predicted when it was chosen.
     pub prediction: Option<Prediction>,
     next_plan: f64,
-    /// CPU milliseconds of every re-plan so far (NaN where there is no clock).
+    /// CPU milliseconds of every re-plan so far (NaN where there is no clock),
+    /// summed over the frames a spread-out plan took.
     pub plan_ms: Vec<f64>,
+    /// Calls of [`Controller::update_within`] that predicted candidates, per
+    /// re-plan: the frames it was spread over (1 where it ran at once).
+    pub plan_frames: Vec<usize>,
+    /// The re-plan in progress, when a frame budget spreads it over frames.
+    planning: Option<Box<Planning>>,
+}
+
+/// A re-plan under way: the candidates still to predict from a snapshot of the
+/// sleigh taken when it was due, and the best so far.
+#[derive(Clone, Debug)]
+struct Planning {
+    from: Simulation,
+    /// In the order they are tried (the first of equal costs wins), reversed.
+    left: Vec<Vec<[f64; 2]>>,
+    best: Option<Prediction>,
+    ms: f64,
+    frames: usize,
 }
 
 impl Controller {
@@ -180,6 +198,8 @@ impl Controller {
             prediction: None,
             next_plan: f64::NEG_INFINITY,
             plan_ms: Vec::new(),
+            plan_frames: Vec::new(),
+            planning: None,
         })
     }
 
@@ -187,11 +207,20 @@ impl Controller {
         position(sim).distance(self.goal)
     }
 
-    /// Call after every advance of `sim` (the app at every sample, the command
-    /// line every few hundredths of a second): checks the goal, re-plans when due
-    /// and hands the chosen plan to the actuator. Does nothing unless the mass is
-    /// actuated.
+    /// Call after every advance of `sim` (the command line every few hundredths
+    /// of a second): checks the goal, re-plans when due and hands the chosen plan
+    /// to the actuator. Does nothing unless the mass is actuated.
     pub fn update(&mut self, sim: &mut Simulation) -> Event {
+        self.update_within(sim, &mut || true)
+    }
+
+    /// [`Controller::update`] with a say in how much planning it does now: before
+    /// each candidate it asks `more()`, and when told no it keeps the re-plan for
+    /// the next call (the app's frame scheduler spreads a re-plan over frames this
+    /// way). The candidates are predicted from the state when the re-plan fell
+    /// due, and the plan starts when the last is done; with `more` always true
+    /// this is one whole re-plan in one call.
+    pub fn update_within(&mut self, sim: &mut Simulation, more: &mut dyn FnMut() -> bool) -> Event {
         if self.status != Status::Steering || !matches!(sim.drive(), Drive::Actuated { .. }) {
             return Event::Nothing;
         }
@@ -202,23 +231,63 @@ impl Controller {
             let now = sim.r_target().unwrap_or(stop);
             sim.set_target_path(TargetPath::rate_limited(t, now, &[[t, stop]], self.config.limits.rate));
             self.prediction = None;
+            self.planning = None;
             return Event::Reached;
         }
-        if t < self.next_plan {
+        let mut p = match self.planning.take() {
+            Some(p) => p,
+            None if t < self.next_plan => return Event::Nothing,
+            None => {
+                let mut left = self.candidates(sim);
+                left.reverse();
+                Box::new(Planning { from: sim.clone(), left, best: None, ms: 0.0, frames: 0 })
+            }
+        };
+        let elapsed_ms = stopwatch();
+        let before = p.left.len();
+        while !p.left.is_empty() && more() {
+            let commands = p.left.pop().unwrap_or_default();
+            let pred = self.predict(&p.from, commands);
+            if p.best.as_ref().is_none_or(|b| pred.cost < b.cost) {
+                p.best = Some(pred);
+            }
+        }
+        p.ms += elapsed_ms();
+        p.frames += (p.left.len() < before) as usize;
+        if !p.left.is_empty() {
+            self.planning = Some(p);
             return Event::Nothing;
         }
-        let elapsed_ms = stopwatch();
-        let best = self.plan(sim);
-        self.plan_ms.push(elapsed_ms());
+        let Some(best) = p.best.take() else { return Event::Nothing };
+        self.plan_ms.push(p.ms);
+        self.plan_frames.push(p.frames);
         let now = sim.r_target().unwrap_or(0.0);
         sim.set_target_path(TargetPath::rate_limited(t, now, &best.commands, self.config.limits.rate));
         self.prediction = Some(best);
-        self.next_plan = t + self.config.replan_every;
+        self.next_plan = p.from.t() + self.config.replan_every;
         Event::Replanned
+    }
+
+    /// Whether a re-plan is under way (spread over frames).
+    pub fn planning(&self) -> bool {
+        self.planning.is_some()
     }
 
     /// The best candidate from the simulation's current state (it is not changed).
     pub fn plan(&self, sim: &Simulation) -> Prediction {
+        let mut best: Option<Prediction> = None;
+        for commands in self.candidates(sim) {
+            let p = self.predict(sim, commands);
+            if best.as_ref().is_none_or(|b| p.cost < b.cost) {
+                best = Some(p);
+            }
+        }
+        best.expect("at least two levels are always tried")
+    }
+
+    /// The command sequences a re-plan tries: the rest of the plan being played,
+    /// then each level held from now on.
+    fn candidates(&self, sim: &Simulation) -> Vec<Vec<[f64; 2]>> {
         let t = sim.t();
         let lim = self.config.limits;
         let mut levels: Vec<f64> = (0..self.config.levels.max(2))
@@ -240,14 +309,7 @@ impl Controller {
             }
         }
         candidates.extend(levels.iter().map(|&r| vec![[t, r]]));
-        let mut best: Option<Prediction> = None;
-        for commands in candidates {
-            let p = self.predict(sim, commands);
-            if best.as_ref().is_none_or(|b| p.cost < b.cost) {
-                best = Some(p);
-            }
-        }
-        best.expect("at least two levels are always tried")
+        candidates
     }
 
     /// Plays `commands` on a clone of `sim` over the horizon and scores the path.

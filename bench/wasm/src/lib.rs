@@ -29,3 +29,28 @@ pub extern "C" fn rhs_loop(n: u32) -> f64 {
     }
     sum
 }
+
+/// The 16×16 level of the parameter map the native benchmark times (fig-3.4.15,
+/// net displacement over alpha × a, T = 200); returns the cells computed
+/// (negative on failure).
+#[unsafe(no_mangle)]
+pub extern "C" fn map_cells() -> f64 {
+    use chaplygin_sleigh::sim::map::{Axis, Map, MapSpec};
+    use chaplygin_sleigh::sim::sweep::{Observable, Target};
+    let (Some(p), Some(alpha), Some(a)) = (presets::find("fig-3.4.15"), Target::parse("alpha"), Target::parse("a"))
+    else {
+        return -1.0;
+    };
+    let spec = MapSpec {
+        x: Axis { target: alpha, from: -std::f64::consts::PI, to: std::f64::consts::PI },
+        y: Axis { target: a, from: -1.0, to: 1.0 },
+        observe: Observable::Net,
+        t_end: 200.0,
+    };
+    let mut map = Map::new(p.scenario, spec, Tolerance::default());
+    let mut cells = 0;
+    while map.shown().is_none() {
+        cells += map.step(&mut || true);
+    }
+    cells as f64
+}
