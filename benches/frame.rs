@@ -73,7 +73,7 @@ fn steering_plans() {
     for (label, budget) in
         [("whole re-plan in one frame (before)", Duration::from_secs(1)), ("spread, 4 ms a frame (now)", PLAN_BUDGET)]
     {
-        for speed in [1.0, 10.0] {
+        for speed in [1.0, 10.0, 100.0] {
             let mut lab = Lab::from_preset("fig-4.2.1");
             lab.set_plan_budget(budget);
             lab.set_speed(speed);

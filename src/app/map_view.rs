@@ -43,31 +43,36 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         return out;
     }
     let mut open = true;
-    egui::Window::new("Parameter map").open(&mut open).default_width(SIDE + 40.0).resizable(false).show(ctx, |ui| {
-        form(app, ui, &mut out);
-        ui.separator();
-        match app.lab.map() {
-            None => {
-                ui.label("Choose two numbers and what to show, then Compute.");
-            }
-            Some(map) => {
-                let text = if map.complete() {
-                    "done (64 × 64)".to_string()
-                } else {
-                    format!("computing … {:.0}%", 100.0 * map.progress())
-                };
-                ui.label(format!(
-                    "{} over {} × {}: {text}",
-                    map.spec.observe.name(),
-                    map.spec.x.target.key(),
-                    map.spec.y.target.key()
-                ));
-                if let Some(g) = map.shown() {
-                    picture(app, ui, &map.spec, g, &mut out);
-                    if let Some((why, n)) = &g.failed {
-                        ui.label(egui::RichText::new(format!("{n} cells failed (grey): {why}")).small());
-                    }
-                    ui.horizontal(|ui| {
+    egui::Window::new("Parameter map")
+        .open(&mut open)
+        .default_pos(super::windows::over_scene(app, 0))
+        .default_width(SIDE + 40.0)
+        .resizable(false)
+        .show(ctx, |ui| {
+            form(app, ui, &mut out);
+            ui.separator();
+            match app.lab.map() {
+                None => {
+                    ui.label("Choose two numbers and what to show, then Compute.");
+                }
+                Some(map) => {
+                    let text = if map.complete() {
+                        "done (64 × 64)".to_string()
+                    } else {
+                        format!("computing … {:.0}%", 100.0 * map.progress())
+                    };
+                    ui.label(format!(
+                        "{} over {} × {}: {text}",
+                        map.spec.observe.name(),
+                        map.spec.x.target.key(),
+                        map.spec.y.target.key()
+                    ));
+                    if let Some(g) = map.shown() {
+                        picture(app, ui, &map.spec, g, &mut out);
+                        if let Some((why, n)) = &g.failed {
+                            ui.label(egui::RichText::new(format!("{n} cells failed (grey): {why}")).small());
+                        }
+                        ui.horizontal(|ui| {
                         if ui.button("Export map CSV").on_hover_text("The cells as `sleigh sweep` rows").clicked() {
                             out.push(Action::ExportMapCsv);
                         }
@@ -85,10 +90,10 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                             out.push(Action::MapBack);
                         }
                     });
+                    }
                 }
             }
-        }
-    });
+        });
     if !open {
         out.push(Action::ShowMap(false));
     }

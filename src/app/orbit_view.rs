@@ -24,76 +24,83 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         return out;
     }
     let mut open = true;
-    egui::Window::new("Orbit diagram").open(&mut open).default_width(420.0).show(ctx, |ui| {
-        let before = app.ui.orbit_form;
-        let mut f = before;
-        ui.horizontal(|ui| {
-            egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(f.x.target.key()).show_ui(ui, |ui| {
-                for t in PARAMS.iter().map(Target::Param) {
-                    if ui.selectable_label(t == f.x.target, t.key()).clicked() {
-                        f.x.target = t;
-                    }
+    egui::Window::new("Orbit diagram")
+        .open(&mut open)
+        .default_pos(super::windows::over_scene(app, 1))
+        .default_width(420.0)
+        .show(ctx, |ui| {
+            let before = app.ui.orbit_form;
+            let mut f = before;
+            ui.horizontal(|ui| {
+                egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(f.x.target.key()).show_ui(
+                    ui,
+                    |ui| {
+                        for t in PARAMS.iter().map(Target::Param) {
+                            if ui.selectable_label(t == f.x.target, t.key()).clicked() {
+                                f.x.target = t;
+                            }
+                        }
+                    },
+                );
+                ui.add(egui::DragValue::new(&mut f.x.from).speed(0.01).prefix("from "));
+                ui.add(egui::DragValue::new(&mut f.x.to).speed(0.01).prefix("to "));
+            });
+            ui.horizontal(|ui| {
+                ui.label("up:");
+                run_column_menu(ui, "orbit y", &mut f.y);
+                ui.label("where");
+                run_column_menu(ui, "orbit surface", &mut f.surface.column);
+                ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
+                ui.label("going up");
+            });
+            ui.horizontal(|ui| {
+                ui.add(egui::DragValue::new(&mut f.transient).range(0.0..=1e4).speed(1.0).prefix("after t = "));
+                ui.add(egui::DragValue::new(&mut f.count).range(1..=1000).prefix("keep "));
+                ui.add(egui::DragValue::new(&mut f.t_end).range(1.0..=1e5).speed(1.0).prefix("until "));
+            });
+            if f != before {
+                out.push(Action::SetOrbitForm(f));
+            }
+            ui.horizontal(|ui| {
+                if ui.button("Compute orbit").on_hover_text("Over the current scenario, column by column").clicked() {
+                    out.push(Action::OpenOrbit(f));
+                }
+                if ui.add_enabled(app.lab.orbit().is_some(), egui::Button::new("Clear orbit")).clicked() {
+                    out.push(Action::CloseOrbit);
                 }
             });
-            ui.add(egui::DragValue::new(&mut f.x.from).speed(0.01).prefix("from "));
-            ui.add(egui::DragValue::new(&mut f.x.to).speed(0.01).prefix("to "));
-        });
-        ui.horizontal(|ui| {
-            ui.label("up:");
-            run_column_menu(ui, "orbit y", &mut f.y);
-            ui.label("where");
-            run_column_menu(ui, "orbit surface", &mut f.surface.column);
-            ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
-            ui.label("going up");
-        });
-        ui.horizontal(|ui| {
-            ui.add(egui::DragValue::new(&mut f.transient).range(0.0..=1e4).speed(1.0).prefix("after t = "));
-            ui.add(egui::DragValue::new(&mut f.count).range(1..=1000).prefix("keep "));
-            ui.add(egui::DragValue::new(&mut f.t_end).range(1.0..=1e5).speed(1.0).prefix("until "));
-        });
-        if f != before {
-            out.push(Action::SetOrbitForm(f));
-        }
-        ui.horizontal(|ui| {
-            if ui.button("Compute orbit").on_hover_text("Over the current scenario, column by column").clicked() {
-                out.push(Action::OpenOrbit(f));
+            let Some(orbit) = app.lab.orbit() else {
+                ui.label("Choose the number across and the section, then Compute orbit.");
+                return;
+            };
+            let done = if orbit.complete() { "done".to_string() } else { format!("{:.0}%", 100.0 * orbit.progress()) };
+            ui.label(format!("{} points, {COLUMNS} columns: {done}", orbit.points.len()));
+            if let Some((why, n)) = &orbit.failed {
+                ui.label(egui::RichText::new(format!("{n} columns failed: {why}")).small());
             }
-            if ui.add_enabled(app.lab.orbit().is_some(), egui::Button::new("Clear orbit")).clicked() {
-                out.push(Action::CloseOrbit);
+            let spec = orbit.spec;
+            let here = match spec.x.target {
+                Target::Param(field) => Some((field.get)(&app.lab.scenario().params)),
+                _ => None,
+            };
+            let r = Plot::new("orbit").height(260.0).show(ui, |plot| {
+                plot.points(Points::new(spec.y.name(), orbit.points.clone()).radius(1.2));
+                if let Some(x) = here {
+                    plot.vline(VLine::new("the sleigh", x));
+                }
+                plot.pointer_coordinate()
+            });
+            super::hook::track("orbit", r.response.rect);
+            if r.response.clicked()
+                && let Some(p) = r.inner
+            {
+                let c = ((p.x - spec.x.from) / (spec.x.to - spec.x.from) * COLUMNS as f64).floor();
+                if (0.0..COLUMNS as f64).contains(&c) {
+                    out.push(Action::LoadOrbitColumn(c as usize));
+                }
             }
+            ui.label(egui::RichText::new("Click a column to load its sleigh.").small());
         });
-        let Some(orbit) = app.lab.orbit() else {
-            ui.label("Choose the number across and the section, then Compute orbit.");
-            return;
-        };
-        let done = if orbit.complete() { "done".to_string() } else { format!("{:.0}%", 100.0 * orbit.progress()) };
-        ui.label(format!("{} points, {COLUMNS} columns: {done}", orbit.points.len()));
-        if let Some((why, n)) = &orbit.failed {
-            ui.label(egui::RichText::new(format!("{n} columns failed: {why}")).small());
-        }
-        let spec = orbit.spec;
-        let here = match spec.x.target {
-            Target::Param(field) => Some((field.get)(&app.lab.scenario().params)),
-            _ => None,
-        };
-        let r = Plot::new("orbit").height(260.0).show(ui, |plot| {
-            plot.points(Points::new(spec.y.name(), orbit.points.clone()).radius(1.2));
-            if let Some(x) = here {
-                plot.vline(VLine::new("the sleigh", x));
-            }
-            plot.pointer_coordinate()
-        });
-        super::hook::track("orbit", r.response.rect);
-        if r.response.clicked()
-            && let Some(p) = r.inner
-        {
-            let c = ((p.x - spec.x.from) / (spec.x.to - spec.x.from) * COLUMNS as f64).floor();
-            if (0.0..COLUMNS as f64).contains(&c) {
-                out.push(Action::LoadOrbitColumn(c as usize));
-            }
-        }
-        ui.label(egui::RichText::new("Click a column to load its sleigh.").small());
-    });
     if !open {
         out.push(Action::ShowOrbit(false));
     }

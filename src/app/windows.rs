@@ -76,3 +76,9 @@ fn help(ctx: &egui::Context) -> bool {
     });
     open
 }
+
+/// Where the `k`-th tool window (map, orbit diagram, section) first opens: over
+/// the scene's upper left, a little apart from the others, not over the panel.
+pub fn over_scene(app: &SleighApp, k: usize) -> egui::Pos2 {
+    app.ui.scene_rect.left_top() + egui::vec2(16.0, 16.0) + k as f32 * egui::vec2(28.0, 36.0)
+}
