@@ -103,6 +103,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "progress": m.progress(),
             "shown": m.shown().map_or(0, |g| g.n),
             "x": m.spec.x.target.path(), "y": m.spec.y.target.path(), "observe": m.spec.observe.name(),
+            "x_range": [m.spec.x.from, m.spec.x.to], "y_range": [m.spec.y.from, m.spec.y.to],
         })),
     });
     if let (Some(all), serde_json::Value::Object(more)) = (json.as_object_mut(), extra) {

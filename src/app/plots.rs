@@ -74,6 +74,7 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
             }
             if let Some(e) = lab.ensemble() {
                 bands(plot, "p1", &e.bands, |b| b.p1);
+                bands(plot, "p2", &e.bands, |b| b.p2);
                 bands(plot, "r", &e.bands, |b| b.r);
             }
             if h.iter().any(|p| p.r_target.is_some()) {

@@ -31,6 +31,9 @@ test('a parameter map in the page', { timeout: 300_000 }, async () => {
     await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
     const fine = Date.now() - t0;
     console.log(`map of net over alpha x a, T = 200: window after ${opened} ms, 16x16 shown after ${coarse} ms, 64x64 done after ${fine} ms (from navigation)`);
+    // 16² + 32² + 64² cells between the window opening and the last level: the
+    // page's map throughput while it also draws (SwiftShader shares the cores).
+    console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing`);
     const s = await state(page);
     assert.equal(s.map.observe, 'net');
     assert.equal(s.map.x, 'params.alpha');
@@ -45,6 +48,18 @@ test('a parameter map in the page', { timeout: 300_000 }, async () => {
     const alpha = -3.14 + 48.5 * 6.28 / 64;
     const a = -1 + 16.5 * 2 / 64;
     assert.ok(Math.abs(after.params.alpha - alpha) < 1e-9 && Math.abs(after.params.a - a) < 1e-9, JSON.stringify(after.params));
+    // A box dragged from the middle to the upper right quarter is recomputed over
+    // those ranges.
+    await page.mouse.move(x0 + (x1 - x0) * 0.5, y1 - (y1 - y0) * 0.5);
+    await page.mouse.down();
+    await page.mouse.move(x0 + (x1 - x0) * 0.75, y1 - (y1 - y0) * 0.75, { steps: 5 });
+    await page.mouse.move(x0 + (x1 - x0) * 1.0, y1 - (y1 - y0) * 1.0, { steps: 5 });
+    await page.mouse.up();
+    await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).x_range[0] > -1, null, { timeout: 30_000 });
+    const zoomed = (await state(page)).map;
+    assert.ok(Math.abs(zoomed.x_range[0]) < 0.1 && Math.abs(zoomed.x_range[1] - 3.14) < 0.1, JSON.stringify(zoomed));
+    assert.ok(Math.abs(zoomed.y_range[0]) < 0.05 && Math.abs(zoomed.y_range[1] - 1) < 0.05, JSON.stringify(zoomed));
+    assert.ok(!zoomed.complete, 'the box is being computed');
     assert.deepEqual(errors, []);
   } finally {
     if (browser) await browser.close();
@@ -52,10 +67,11 @@ test('a parameter map in the page', { timeout: 300_000 }, async () => {
   }
 });
 
-// An ensemble link: 1,000 members run with the sleigh; the CPU time of each
-// frame's advance is sampled for a few seconds (printed: the benchmark figure for
-// the page; the target is 8 ms at 1×).
-test('an ensemble in the page', { timeout: 300_000 }, async () => {
+// Ensemble links: 100, 1,000 and 10,000 members at 1× and 10× run with the
+// sleigh; the CPU time of each frame's advance is sampled for a few seconds
+// (printed: the benchmark figures for the page; the target is 1,000 within 8 ms
+// at 1×).
+test('ensembles in the page', { timeout: 600_000 }, async () => {
   const server = await serve();
   const base = `http://127.0.0.1:${server.address().port}/`;
   let browser;
@@ -64,20 +80,25 @@ test('an ensemble in the page', { timeout: 300_000 }, async () => {
     browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
     const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
     page.on('pageerror', (e) => errors.push(String(e)));
-    await page.goto(`${base}?preset=fig-3.4.15&ensemble=1000&spread=p1:0.1&speed=1`);
-    await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 10, null, { timeout: 120_000 });
-    const samples = [];
-    for (let k = 0; k < 30; k++) {
-      const s = await state(page);
-      assert.equal(s.ensemble, 1000);
-      samples.push(s.advance_ms);
-      await page.waitForTimeout(100);
+    for (const members of [100, 1000, 10000]) {
+      for (const speed of [1, 10]) {
+        await page.goto(`${base}?preset=fig-3.4.15&ensemble=${members}&spread=p1:0.1&speed=${speed}`);
+        await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 10, null, { timeout: 120_000 });
+        const samples = [];
+        for (let k = 0; k < 20; k++) {
+          const s = await state(page);
+          assert.equal(s.ensemble, members);
+          samples.push(s.advance_ms);
+          await page.waitForTimeout(100);
+        }
+        samples.sort((a, b) => a - b);
+        const median = samples[samples.length >> 1];
+        const target = members === 1000 && speed === 1 ? ' (target: within 8 ms)' : '';
+        console.log(`ensemble of ${members} at ${speed}x: the advance takes ${median.toFixed(2)} ms a frame (median of 20 samples; max ${samples.at(-1).toFixed(2)} ms)${target}`);
+        assert.ok(Number.isFinite(median));
+        if (members === 1000 && speed === 1) await writeFile(join(SHOTS, 'ensemble.png'), await page.screenshot());
+      }
     }
-    samples.sort((a, b) => a - b);
-    const median = samples[samples.length >> 1];
-    console.log(`ensemble of 1000 at 1x: the advance takes ${median.toFixed(2)} ms a frame (median of 30 samples; max ${samples.at(-1).toFixed(2)} ms)`);
-    await writeFile(join(SHOTS, 'ensemble.png'), await page.screenshot());
-    assert.ok(Number.isFinite(median));
     assert.deepEqual(errors, []);
   } finally {
     if (browser) await browser.close();
