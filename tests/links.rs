@@ -46,6 +46,7 @@ fn params() -> impl Strategy<Value = Params> {
             m,
             k,
             eps,
+            body: Default::default(),
         })
 }
 

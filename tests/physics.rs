@@ -75,6 +75,7 @@ impl Rng {
             m: self.uniform(0.1, 2.0),
             k: self.uniform(0.0, 3.0),
             eps: self.uniform(0.0, 2.0),
+            body: Default::default(),
         }
     }
 }
@@ -120,7 +121,18 @@ fn blade_constraint_holds_along_the_trajectory() {
 /// Bloch's classical sleigh: u = V tanh(kappa (t - t0)), omega = w sech(kappa (t - t0)).
 #[test]
 fn classical_sleigh_matches_its_closed_form() {
-    let p = Params { M: 2.0, A: 1.5, B: 1.0, a: 0.3, b: 0.0, alpha: 0.0, m: 0.0, k: 1.0, eps: 0.0 };
+    let p = Params {
+        M: 2.0,
+        A: 1.5,
+        B: 1.0,
+        a: 0.3,
+        b: 0.0,
+        alpha: 0.0,
+        m: 0.0,
+        k: 1.0,
+        eps: 0.0,
+        body: Default::default(),
+    };
     let (w0, u0) = (0.8, -0.3);
     let model = Model::new(p);
     let i_p = p.M * (p.A * p.A + p.B * p.B) / 4.0 + p.M * p.a * p.a;
@@ -275,15 +287,27 @@ fn world_kinetic(p: &Params, q: &[f64; 4], qd: &[f64; 4]) -> f64 {
     let e1 = (theta.cos(), theta.sin());
     let e2 = (-theta.sin(), theta.cos());
     let vm = (qd[0] + qd[3] * e1.0 + r * w * e2.0, qd[1] + qd[3] * e1.1 + r * w * e2.1);
-    let i_c = p.M * (p.A * p.A + p.B * p.B) / 4.0;
-    let rho_f = p.eps * p.M / (std::f64::consts::PI * p.A * p.B);
-    let pi = std::f64::consts::PI;
-    let (ma, mb, jf) =
-        (pi * rho_f * p.B * p.B, pi * rho_f * p.A * p.A, pi * rho_f * (p.A * p.A - p.B * p.B).powi(2) / 8.0);
-    0.5 * p.M * (vc.0 * vc.0 + vc.1 * vc.1)
-        + 0.5 * i_c * w * w
-        + 0.5 * (ma * v1 * v1 + mb * v2 * v2 + jf * w * w)
-        + 0.5 * p.m * (vm.0 * vm.0 + vm.1 * vm.1)
+    let (i_c, f) = plate_and_fluid(p);
+    let xi = [w, v1, v2];
+    let fluid: f64 = (0..3).map(|i| (0..3).map(|j| xi[i] * f[i][j] * xi[j]).sum::<f64>()).sum();
+    0.5 * p.M * (vc.0 * vc.0 + vc.1 * vc.1) + 0.5 * i_c * w * w + 0.5 * fluid + 0.5 * p.m * (vm.0 * vm.0 + vm.1 * vm.1)
+}
+
+/// The plate's I_C and the fluid's Kirchhoff tensor, ordered (rotation, f1, f2):
+/// the ellipse's from Lamb's closed form, a tensor body's as given.
+fn plate_and_fluid(p: &Params) -> (f64, [[f64; 3]; 3]) {
+    use chaplygin_sleigh::sim::shape::Shape;
+    match p.body.shape {
+        Shape::Tensor { i_c, f } => (i_c, f),
+        _ => {
+            let i_c = p.M * (p.A * p.A + p.B * p.B) / 4.0;
+            let rho_f = p.eps * p.M / (std::f64::consts::PI * p.A * p.B);
+            let pi = std::f64::consts::PI;
+            let (ma, mb, jf) =
+                (pi * rho_f * p.B * p.B, pi * rho_f * p.A * p.A, pi * rho_f * (p.A * p.A - p.B * p.B).powi(2) / 8.0);
+            (i_c, [[jf, 0.0, 0.0], [0.0, ma, 0.0], [0.0, 0.0, mb]])
+        }
+    }
 }
 
 /// Mass matrix of T(q, .) by polarization (T is quadratic in q').
@@ -378,9 +402,36 @@ fn lagrange_dalembert(p: &Params, q: &[f64; 4], qd: &[f64; 4]) -> [f64; 4] {
 
 #[test]
 fn momentum_form_agrees_with_world_frame_lagrange_dalembert() {
+    agrees_with_lagrange_dalembert(|rng| rng.params());
+}
+
+/// The same with a full fluid tensor (every rotation–translation coupling, as an
+/// asymmetric outline has): a tensor body with a random symmetric positive
+/// definite F.
+#[test]
+fn a_full_fluid_tensor_agrees_with_world_frame_lagrange_dalembert() {
+    use chaplygin_sleigh::sim::shape::{Body, TensorBody, intern};
+    agrees_with_lagrange_dalembert(|rng| {
+        let mut p = rng.params();
+        let l: Vec<f64> = (0..6).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let lower = [[l[0].abs() + 0.3, 0.0, 0.0], [l[1], l[2].abs() + 0.3, 0.0], [l[3], l[4], l[5].abs() + 0.3]];
+        let mut f = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                f[i][j] = (0..3).map(|k| lower[i][k] * lower[j][k]).sum();
+            }
+        }
+        assert!(f[0][1].abs() > 1e-3 && f[0][2].abs() > 1e-3 && f[1][2].abs() > 1e-3, "couplings present");
+        let body = Body::Tensor(TensorBody { I_C: rng.uniform(0.2, 3.0), F: f, A: None, B: None });
+        p.body = intern(&body).expect("a valid tensor");
+        p
+    });
+}
+
+fn agrees_with_lagrange_dalembert(mut make: impl FnMut(&mut Rng) -> Params) {
     let mut rng = Rng(31337);
     for case in 0..40 {
-        let p = rng.params();
+        let p = make(&mut rng);
         let model = Model::new(p);
         let theta = rng.uniform(-3.0, 3.0);
         let r = rng.uniform(-1.5, 1.5);

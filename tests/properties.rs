@@ -26,6 +26,7 @@ fn params() -> impl Strategy<Value = Params> {
             m,
             k,
             eps,
+            body: Default::default(),
         })
 }
 

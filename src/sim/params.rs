@@ -5,34 +5,92 @@
 use glam::{DMat3, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
+use super::shape::{Body, BodyRef, Shape};
+
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
+/// The body is the ellipse of `A`, `B` unless `body` says otherwise (a file's
+/// `params.body`, see `sim::shape`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "ParamsFile", into = "ParamsFile")]
 pub struct Params {
-    /// Mass of the elliptic plate.
+    /// Mass of the plate.
     pub M: f64,
-    /// Semi-axis along the body axis f1.
+    /// Semi-axis along the body axis f1 (the ellipse's; another body's half
+    /// length along f1, used only to size what is drawn).
     pub A: f64,
     /// Semi-axis along f2.
     pub B: f64,
     /// Offset of the ellipse centre from the contact point along f1.
-    #[serde(default)]
     pub a: f64,
     /// Offset along f2.
-    #[serde(default)]
     pub b: f64,
     /// Angle of the blade from the body axis f1.
-    #[serde(default)]
     pub alpha: f64,
     /// The internal point mass on the blade line.
-    #[serde(default)]
     pub m: f64,
     /// Spring constant, U(r) = k r^2 / 2.
-    #[serde(default = "default_k")]
     pub k: f64,
     /// Fluid density as a multiple of the plate's (0: vacuum, 1: the dissertation).
-    #[serde(default = "default_eps")]
     pub eps: f64,
+    /// The body when it is not the ellipse of `A`, `B`.
+    pub body: BodyRef,
+}
+
+/// `Params` as a scenario file holds them: `A`, `B` for the ellipse, or a
+/// `body` of another shape (whose `A`, `B` may be left out).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParamsFile {
+    M: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    A: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    B: Option<f64>,
+    #[serde(default)]
+    a: f64,
+    #[serde(default)]
+    b: f64,
+    #[serde(default)]
+    alpha: f64,
+    #[serde(default)]
+    m: f64,
+    #[serde(default = "default_k")]
+    k: f64,
+    #[serde(default = "default_eps")]
+    eps: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    body: Option<Body>,
+}
+
+impl TryFrom<ParamsFile> for Params {
+    type Error = String;
+
+    fn try_from(f: ParamsFile) -> Result<Self, String> {
+        let missing = |k: &str| format!("missing field `{k}` (the ellipse's semi-axis; or give `body`)");
+        let (body, axes) = match &f.body {
+            None => (BodyRef::default(), None),
+            Some(Body::Ellipse { A, B }) => (BodyRef::default(), Some((*A, *B))),
+            Some(other) => {
+                let r = super::shape::intern(other).map_err(|e| format!("{}: {}", e.field, e.message))?;
+                let extent = r.shaped().map_or([1.0, 1.0], |s| s.half_extent);
+                (r, Some((f.A.unwrap_or(extent[0]), f.B.unwrap_or(extent[1]))))
+            }
+        };
+        let (A, B) = match axes {
+            Some(ab) => ab,
+            None => (f.A.ok_or_else(|| missing("A"))?, f.B.ok_or_else(|| missing("B"))?),
+        };
+        Ok(Params { M: f.M, A, B, a: f.a, b: f.b, alpha: f.alpha, m: f.m, k: f.k, eps: f.eps, body })
+    }
+}
+
+impl From<Params> for ParamsFile {
+    fn from(p: Params) -> Self {
+        let body = p.body.body();
+        // Another body's A, B only size the drawing: written only for the ellipse.
+        let (A, B) = if body.is_none() { (Some(p.A), Some(p.B)) } else { (None, None) };
+        ParamsFile { M: p.M, A, B, a: p.a, b: p.b, alpha: p.alpha, m: p.m, k: p.k, eps: p.eps, body }
+    }
 }
 
 fn default_k() -> f64 {
@@ -46,7 +104,7 @@ fn default_eps() -> f64 {
 impl Default for Params {
     /// The scenario-file example of the CLI: an elliptic sleigh with a blade offset.
     fn default() -> Self {
-        Self { M: 2.0, A: 2.0, B: 1.0, a: 0.2, b: 0.0, alpha: 0.0, m: 1.0, k: 1.0, eps: 1.0 }
+        Self { M: 2.0, A: 2.0, B: 1.0, a: 0.2, b: 0.0, alpha: 0.0, m: 1.0, k: 1.0, eps: 1.0, body: BodyRef::default() }
     }
 }
 
@@ -239,9 +297,9 @@ impl Params {
 /// parameter set so the right-hand side only adds the r-dependent terms.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia {
-    /// Plate moment of inertia about its centre, M (A^2 + B^2) / 4.
+    /// Plate moment of inertia about its centroid (the ellipse's M (A^2 + B^2) / 4).
     pub I_C: f64,
-    /// Kirchhoff added masses and added moment of inertia.
+    /// Kirchhoff added masses and added moment of inertia (the diagonal of F).
     pub mA: f64,
     pub mB: f64,
     pub J_F: f64,
@@ -265,13 +323,25 @@ pub struct Locked {
 
 impl Inertia {
     pub fn new(p: &Params) -> Self {
-        let I_C = p.M * (p.A * p.A + p.B * p.B) / 4.0;
-        let mA = p.eps * p.M * p.B / p.A;
-        let mB = p.eps * p.M * p.A / p.B;
-        let J_F = p.eps * p.M * (p.A * p.A - p.B * p.B).powi(2) / (8.0 * p.A * p.B);
-        // MODEL.md: D about the ellipse centre in (rotation, f1, f2), and J taking
-        // (omega, u, v) at P along the blade to the centre's twist.
-        let d = DMat3::from_diagonal(DVec3::new(I_C + J_F, p.M + mA, p.M + mB));
+        // MODEL.md: D about the centroid in (rotation, f1, f2): the plate's M and
+        // I_C and the fluid's Kirchhoff tensor F.
+        let (I_C, f) = match p.body.shape {
+            Shape::Ellipse => {
+                let mA = p.eps * p.M * p.B / p.A;
+                let mB = p.eps * p.M * p.A / p.B;
+                let J_F = p.eps * p.M * (p.A * p.A - p.B * p.B).powi(2) / (8.0 * p.A * p.B);
+                (p.M * (p.A * p.A + p.B * p.B) / 4.0, [[J_F, 0.0, 0.0], [0.0, mA, 0.0], [0.0, 0.0, mB]])
+            }
+            Shape::Outline { area, i_c, f } => {
+                let rho_f = p.eps * p.M / area;
+                (p.M * i_c, f.map(|row| row.map(|v| rho_f * v)))
+            }
+            Shape::Tensor { i_c, f } => (i_c, f),
+        };
+        let (mA, mB, J_F) = (f[1][1], f[2][2], f[0][0]);
+        let plate = DMat3::from_diagonal(DVec3::new(I_C, p.M, p.M));
+        // J takes (omega, u, v) at P along the blade to the centroid's twist.
+        let d = plate + DMat3::from_cols_array_2d(&f);
         let (s, c) = p.alpha.sin_cos();
         let j = DMat3::from_cols_array_2d(&[[1.0, 0.0, 0.0], [-p.b, c, -s], [p.a, s, c]]).transpose();
         Self { I_C, mA, mB, J_F, body: j.transpose() * d * j, m: p.m }

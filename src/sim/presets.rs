@@ -383,7 +383,18 @@ impl Fig {
             taken.push("r'(0) = 0".into());
         }
         taken.push("x = y = theta = 0 at t = 0".into());
-        let params = Params { M: g.m_body, A: g.a_axis, B: g.b_axis, a, b, alpha, m, k: 1.0, eps: 1.0 };
+        let params = Params {
+            M: g.m_body,
+            A: g.a_axis,
+            B: g.b_axis,
+            a,
+            b,
+            alpha,
+            m,
+            k: 1.0,
+            eps: 1.0,
+            body: Default::default(),
+        };
         let mode = match self.schedule {
             None => Mode::Free,
             Some(s) => {
