@@ -222,3 +222,34 @@ fn show_gives_the_corrected_windows() {
     let json = String::from_utf8(out.stdout).unwrap();
     assert!(json.contains("\"t_start\": -200"), "{json}");
 }
+
+/// `sleigh shape` prints a body's numbers; `run` and `sweep` take any body; a bad
+/// body exits 2 naming it.
+#[test]
+fn shape_prints_a_foils_numbers_and_run_takes_any_body() {
+    let foil = r#"{"params": {"M": 2, "a": 0.3, "m": 1, "k": 1, "eps": 1, "body": {"naca4": {"code": "0012", "chord": 4}}},
+        "initial": {"p1": 0.2, "p2": 1.0, "r": 0.5}, "t_end": 20}"#;
+    let path = write_temp("foil.json", foil);
+    let o = sleigh(&["shape", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["body"], "naca4");
+    let f = |i: usize, j: usize| v["F"][i][j].as_f64().unwrap();
+    let rho = v["rho_F"].as_f64().unwrap();
+    // A thin symmetric foil across the flow is nearly a flat plate: pi rho (c/2)².
+    assert!((f(2, 2) / (rho * std::f64::consts::PI * 4.0) - 1.0).abs() < 0.15, "{}", f(2, 2));
+    assert!(f(0, 1).abs() < 1e-9 && f(1, 2).abs() < 1e-9, "symmetric about f1");
+    assert_eq!(v["contact_inside"], true);
+    let ellipse = sleigh(&["shape", "--preset", "fig-3.4.15"]);
+    let e: serde_json::Value = serde_json::from_slice(&ellipse.stdout).unwrap();
+    assert_eq!((e["body"].as_str(), e["F"][2][2].as_f64()), (Some("ellipse"), Some(4.0)));
+    let run = sleigh(&["run", path.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(String::from_utf8_lossy(&run.stdout).lines().count() > 10);
+    let sweep = sleigh(&["sweep", path.to_str().unwrap(), "--vary", "alpha=0:1:2", "--observe", "net"]);
+    assert!(sweep.status.success(), "{}", stderr(&sweep));
+    let bad = write_temp("bad.json", &foil.replace(r#""code": "0012""#, r#""code": "12""#));
+    let o = sleigh(&["shape", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("body.naca4.code"), "{}", stderr(&o));
+}

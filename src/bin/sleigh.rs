@@ -57,6 +57,22 @@ enum Command {
     /// is stepped onto at its crossing time (to the run's tolerance), with
     /// |NAME − VALUE| <= 1e-9.
     Section(SectionArgs),
+    /// The body's numbers as JSON: area, centroid, M, I_C and F.
+    ///
+    /// F is the fluid's Kirchhoff tensor (the added masses), 3×3, about the
+    /// centroid, ordered (rotation, f1, f2), for the scenario's M and eps — not the
+    /// actuator force F of `sleigh run`'s CSV. An ellipse's comes from the closed
+    /// form, any other outline's from the panel method, a tensor body's as given.
+    /// Also: rho_F = eps M / area, and whether the blade's contact point lies
+    /// inside the outline (outside is allowed: a blade on a strut).
+    Shape {
+        /// Scenario JSON file (default: the default preset).
+        #[arg(conflicts_with = "preset")]
+        scenario: Option<PathBuf>,
+        /// A preset instead of a file.
+        #[arg(long)]
+        preset: Option<String>,
+    },
     /// List the presets: one per figure of the dissertation, with its caption.
     Presets {
         /// Also say what each figure shows and what to look for (the app's
@@ -261,6 +277,12 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Show { preset } => {
             let p = presets::find(&preset).ok_or_else(|| unknown_preset(&preset))?;
             to_stdout(|w| writeln!(w, "{}", p.scenario.to_json_pretty()))
+        }
+        Command::Shape { scenario, preset } => {
+            let s = load_scenario(&scenario, &preset, presets::DEFAULT_PRESET)?;
+            let report = chaplygin_sleigh::sim::shape::report(&s.params);
+            let text = serde_json::to_string_pretty(&report).map_err(|e| Failure(1, e.to_string()))?;
+            to_stdout(|w| writeln!(w, "{text}"))
         }
         Command::Run(args) => run_command(args),
         Command::Steer(args) => steer_command(args),

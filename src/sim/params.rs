@@ -308,6 +308,8 @@ pub struct Inertia {
     pub body: DMat3,
     /// The internal mass m (repeated for the r-dependent terms).
     pub m: f64,
+    /// D itself: plate and fluid about the centroid, ordered (rotation, f1, f2).
+    pub body_d: [[f64; 3]; 3],
 }
 
 /// The locked inertia I(r) restricted to what the constrained equations use.
@@ -344,7 +346,7 @@ impl Inertia {
         let d = plate + DMat3::from_cols_array_2d(&f);
         let (s, c) = p.alpha.sin_cos();
         let j = DMat3::from_cols_array_2d(&[[1.0, 0.0, 0.0], [-p.b, c, -s], [p.a, s, c]]).transpose();
-        Self { I_C, mA, mB, J_F, body: j.transpose() * d * j, m: p.m }
+        Self { I_C, mA, mB, J_F, body: j.transpose() * d * j, m: p.m, body_d: d.transpose().to_cols_array_2d() }
     }
 
     /// I(r) on the constraint v = 0: the internal mass adds m r^2, m r and m.

@@ -537,3 +537,85 @@ pub fn from_surge_sway_yaw(f: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
     }
     out
 }
+
+/// What `sleigh shape` prints and the app's model info shows: the body's numbers
+/// for the scenario's `M` and `eps`.
+#[allow(non_snake_case)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// The body's kind (`ellipse`, `polygon`, `naca4`, …).
+    pub body: &'static str,
+    /// How F was found: the closed form, the panel method, or given.
+    pub method: String,
+    pub area: f64,
+    /// In the body's given coordinates (null for a tensor body).
+    pub centroid: Option<[f64; 2]>,
+    pub M: f64,
+    pub I_C: f64,
+    /// The fluid's Kirchhoff tensor about the centroid, ordered (rotation, f1, f2).
+    pub F: [[f64; 3]; 3],
+    /// The fluid's density, eps M / area (null for a tensor body).
+    pub rho_F: Option<f64>,
+    /// Whether the blade's contact point (the centroid − (a, b)) lies inside the
+    /// outline (null for a tensor body). Outside is allowed, as for the ellipse:
+    /// the blade is then on a strut.
+    pub contact_inside: Option<bool>,
+}
+
+/// The body of `p` reported for its `M` and `eps`.
+pub fn report(p: &super::Params) -> Report {
+    let inertia = super::Inertia::new(p);
+    let d = inertia.body_d;
+    let f = [
+        [d[0][0] - inertia.I_C, d[0][1], d[0][2]],
+        [d[1][0], d[1][1] - p.M, d[1][2]],
+        [d[2][0], d[2][1], d[2][2] - p.M],
+    ];
+    let contact = [-p.a, -p.b];
+    match p.body.shaped() {
+        None => {
+            let area = std::f64::consts::PI * p.A * p.B;
+            Report {
+                body: "ellipse",
+                method: "closed form (Lamb)".into(),
+                area,
+                centroid: Some([0.0, 0.0]),
+                M: p.M,
+                I_C: inertia.I_C,
+                F: f,
+                rho_F: Some(p.eps * p.M / area),
+                contact_inside: Some((p.a / p.A).powi(2) + (p.b / p.B).powi(2) < 1.0),
+            }
+        }
+        Some(s) => {
+            let tensor = matches!(s.shape, Shape::Tensor { .. });
+            Report {
+                body: s.body.kind(),
+                method: if tensor {
+                    "given".into()
+                } else {
+                    format!("panel method, {} and {} panels, Richardson-extrapolated", panel::PANELS / 2, panel::PANELS)
+                },
+                area: s.area,
+                centroid: s.centroid,
+                M: p.M,
+                I_C: inertia.I_C,
+                F: f,
+                rho_F: (!tensor).then(|| p.eps * p.M / s.area),
+                contact_inside: (!tensor).then(|| inside(&s.outline, contact)),
+            }
+        }
+    }
+}
+
+/// Whether `q` lies inside the closed polygon (even–odd rule).
+pub fn inside(poly: &[[f64; 2]], q: [f64; 2]) -> bool {
+    let mut c = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a[1] > q[1]) != (b[1] > q[1]) && q[0] < a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]) {
+            c = !c;
+        }
+    }
+    c
+}
