@@ -82,6 +82,7 @@ impl Link {
 pub fn keys() -> Vec<&'static str> {
     let mut k = vec!["preset"];
     k.extend(PARAMS.iter().map(|f| f.name));
+    k.push("body");
     k.extend(INITIAL.iter().map(|f| f.name));
     k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "ensemble", "spread"]);
     k.extend(super::views::KEYS);
@@ -115,6 +116,9 @@ impl Link {
             q.push(("preset", p.name.clone()));
         }
         q.extend(PARAMS.iter().map(|f| (f.name, num((f.get)(&s.params)))));
+        if let Some(body) = s.params.body.body() {
+            q.push(("body", body.to_link(num)));
+        }
         q.extend(INITIAL.iter().map(|f| (f.name, num((f.get)(&s.initial)))));
         match &s.mode {
             Mode::Free => q.push(("mode", "free".into())),
@@ -202,6 +206,14 @@ impl Link {
         for f in PARAMS {
             if let Some(v) = get(f.name) {
                 (f.set)(&mut s.params, number(f.name, v)?);
+            }
+        }
+        if let Some(v) = get("body") {
+            let body = super::shape::Body::from_link(v)?;
+            s.params.body = super::shape::intern(&body).map_err(|e| FieldError::new("body", e.message))?;
+            if get("A").is_none() && get("B").is_none() {
+                let extent = s.params.body.shaped().map_or([s.params.A, s.params.B], |b| b.half_extent);
+                (s.params.A, s.params.B) = (extent[0], extent[1]);
             }
         }
         for f in INITIAL {
@@ -388,6 +400,30 @@ mod tests {
             assert!(q.starts_with(&format!("preset={}&", p.name)), "{q}");
             assert_eq!(Link::from_query(&q).unwrap(), link, "{q}");
         }
+    }
+
+    #[test]
+    fn a_body_travels_in_links() {
+        for body in [
+            "naca4:2412:3",
+            "naca4:0.15,0.02,0.3:2",
+            "polygon:0,0;3,0.4;2,1.5;0.3,1",
+            "fish:3:0.25",
+            "stadium:2:0.5",
+            "rounded_rectangle:3:1:0.2",
+            "joukowski:0.5:0.1:0.05",
+            "tensor:1.2:0.5,0.1,-0.2,1.5,0.3,2:1.5:0.8",
+        ] {
+            let l =
+                Link::from_query(&format!("preset=fig-3.4.15&body={body}")).unwrap_or_else(|e| panic!("{body}: {e}"));
+            assert!(!l.scenario.params.body.is_ellipse(), "{body}");
+            assert_eq!(l.scenario.params.body.body().unwrap().to_link(num), body);
+            assert_eq!(Link::from_query(&l.to_query()).unwrap(), l, "{body}");
+        }
+        let field = |q: &str| Link::from_query(q).unwrap_err();
+        assert_eq!(field("body=blob").field, "body");
+        let crossing = field("body=polygon:0,0;1,1;1,0;0,1");
+        assert!(crossing.field == "body" && crossing.message.contains("crosses itself"), "{crossing}");
     }
 
     #[test]
