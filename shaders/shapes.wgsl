@@ -6,6 +6,7 @@ struct Shape {
     // kind 0 ellipse fill, 1 ellipse outline: (cx, cy, semi-axis 1, semi-axis 2)
     // kind 2 capsule: (x0, y0, x1, y1)
     // kind 3 grid: unused
+    // kind 4 triangle: (x0, y0, x1, y1), corner 2 in extra.xy
     @location(0) geom: vec4<f32>,
     // kind 0/1: (angle of axis 1, outline width px, -, -); kind 2: (width px, -, -, -)
     @location(1) extra: vec4<f32>,
@@ -36,8 +37,12 @@ fn vs_main(@builtin(vertex_index) vi: u32, s: Shape) -> VsOut {
         let lo = min(a, b) - vec2<f32>(s.extra.x + 2.0);
         let hi = max(a, b) + vec2<f32>(s.extra.x + 2.0);
         px = mix(lo, hi, c * 0.5 + vec2<f32>(0.5));
-    } else {
+    } else if (s.kind < 3.5) {
         px = (c * 0.5 + vec2<f32>(0.5)) * cam.viewport;
+    } else {
+        // A triangle: corners 0, 1, 2, then three copies of corner 2 (nothing drawn).
+        var corners = array<vec2<f32>, 3>(s.geom.xy, s.geom.zw, s.extra.xy);
+        px = world_to_px(corners[min(vi, 2u)]);
     }
     var out: VsOut;
     out.clip = px_to_clip(px);
@@ -79,6 +84,8 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     } else if (in.kind < 2.5) {
         let dist = segment_distance(in.px, world_to_px(in.geom.xy), world_to_px(in.geom.zw));
         a = coverage(dist - 0.5 * in.extra.x);
+    } else if (in.kind > 3.5) {
+        a = 1.0;
     } else {
         let w = vec2<f32>(in.px.x - 0.5 * cam.viewport.x, 0.5 * cam.viewport.y - in.px.y) / cam.scale + cam.center + in.geom.xy;
         let minor = min(grid_line(w.x, cam.grid), grid_line(w.y, cam.grid));

@@ -552,3 +552,79 @@ fn an_ensemble_starts_from_the_panel_and_runs_with_the_sleigh() {
     h.run_steps(1);
     assert!(h.state().lab.ensemble().is_none());
 }
+
+/// The shape picker: a foil from the panel, its sliders change it live, the
+/// sleigh keeps running; "Edit as polygon" and a vertex dragged in the scene
+/// moves that vertex alone; a click on an edge adds one.
+#[test]
+fn a_foil_is_picked_and_an_outline_is_edited_in_the_scene() {
+    use chaplygin_sleigh::app::scene::Geometry;
+    use chaplygin_sleigh::sim::shape::Body;
+    let mut h = harness_of_height(1600.0);
+    h.run_steps(1);
+    h.get_by_label("shape").click();
+    h.run_steps(2);
+    h.get_by_label("foil (NACA)").click();
+    h.run_steps(3);
+    let params = h.state().lab.sim().model().params;
+    assert!(matches!(params.body.body(), Some(Body::Naca4(_))), "a foil");
+    assert!(h.query_by_label("A").is_none(), "the ellipse's A slider is gone");
+    h.get_by_role_and_label(Role::Slider, "thickness").set_value_accesskit(0.2);
+    h.run_steps(2);
+    let Some(Body::Naca4(n)) = h.state().lab.sim().model().params.body.body() else { panic!("a foil") };
+    assert_eq!(n.thickness, Some(0.2));
+    h.state_mut().lab.playing = true;
+    for _ in 0..20 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    assert!(h.state().lab.sim().t() > 1.0 && h.state().lab.main().error.is_none(), "it runs");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/foil.png")).unwrap();
+
+    h.get_by_label("Edit as polygon").click();
+    h.run_steps(3);
+    assert!(h.state().ui.edit_outline);
+    let screen = |h: &Harness<'static, SleighApp>, k: usize| {
+        let app = h.state();
+        let p = app.lab.sim().model().params;
+        let s = p.body.shaped().unwrap();
+        let Body::Polygon(v) = &s.body else { panic!("a polygon") };
+        let c = s.centroid.unwrap();
+        let g = Geometry::new(&p, &app.lab.observe());
+        let f1 = glam::DVec2::from_angle(g.body_angle);
+        let d = glam::DVec2::new(v[k][0] - c[0], v[k][1] - c[1]);
+        let w = g.centre + d.x * f1 + d.y * f1.perp();
+        let at = app.view.camera.to_view(w);
+        (app.ui.scene_rect.center() + egui::vec2(at.x as f32, at.y as f32), v.clone())
+    };
+    let (from, before) = screen(&h, 0);
+    let (other_before, _) = screen(&h, 5);
+    let to = from + egui::vec2(30.0, -20.0);
+    h.drag_at(from);
+    h.run_steps(1);
+    h.hover_at(from + egui::vec2(15.0, -10.0));
+    h.run_steps(1);
+    h.drop_at(to);
+    h.run_steps(2);
+    let (moved, after) = screen(&h, 0);
+    assert_eq!(after.len(), before.len());
+    assert!(moved.distance(to) < 1.5, "the vertex follows the pointer: {moved:?} vs {to:?}");
+    let (other, _) = screen(&h, 5);
+    assert!(other.distance(other_before) < 0.05, "vertex 5 stays: {other:?} vs {other_before:?}");
+    // A click on the middle of the longest edge adds a vertex there.
+    let n = after.len();
+    let k = (0..n).max_by(|&i, &j| {
+        let len = |k: usize| screen(&h, k).0.distance(screen(&h, (k + 1) % n).0);
+        len(i).total_cmp(&len(j))
+    });
+    let (a, _) = screen(&h, k.unwrap());
+    let (b, _) = screen(&h, (k.unwrap() + 1) % n);
+    assert!(a.distance(b) > 25.0, "an edge long enough to click its middle: {}", a.distance(b));
+    h.drag_at(a + 0.5 * (b - a));
+    h.drop_at(a + 0.5 * (b - a));
+    h.run_steps(2);
+    let (_, added) = screen(&h, 0);
+    assert_eq!(added.len(), before.len() + 1, "a vertex was added");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/outline-edit.png")).unwrap();
+}

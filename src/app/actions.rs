@@ -31,6 +31,13 @@ pub enum Action {
     OpenFile(Opened),
     /// The running sleigh's parameters, changed live.
     SetParams(Params),
+    /// Another body (a, b and the rest kept); velocities kept.
+    SetBody(crate::sim::shape::Body),
+    /// The polygon's vertices edited: the rest of the outline stays where it is
+    /// in the scene (a, b follow the centroid).
+    SetOutline(Vec<[f64; 2]>),
+    /// Outline editing in the scene on or off.
+    EditOutline(bool),
     /// New initial conditions (the sleigh resets).
     SetInitial(Initial),
     /// Free spring, or the actuator (the sleigh resets).
@@ -160,6 +167,14 @@ impl SleighApp {
             }
             Action::OpenFile(file) => files::open(lab, file).map(|msg| self.ui.file_status = Some(msg)),
             Action::SetParams(p) => lab.set_params(p).map_err(|e| e.to_string()),
+            Action::SetBody(b) => lab.set_body(&b, false).map_err(|e| format!("params.{e}")),
+            Action::SetOutline(v) => {
+                lab.set_body(&crate::sim::shape::Body::Polygon(v), true).map_err(|e| format!("params.{e}"))
+            }
+            Action::EditOutline(on) => {
+                self.ui.edit_outline = on;
+                Ok(())
+            }
             Action::SetInitial(i) => lab.set_initial(i).map_err(|e| e.to_string()),
             Action::SetMode(m) => lab.set_mode(m).map_err(|e| e.to_string()),
             Action::SetWn(wn) => match lab.driven().cloned() {

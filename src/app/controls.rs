@@ -173,7 +173,10 @@ fn body_mass_fluid(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         }
     };
     ui.label(egui::RichText::new("Body").strong());
-    sliders(ui, &PARAMS[..6]);
+    if super::shape_view::picker(app, ui, out) {
+        sliders(ui, &PARAMS[..2]);
+    }
+    sliders(ui, &PARAMS[2..6]);
     ui.label(egui::RichText::new("Internal mass").strong());
     sliders(ui, &PARAMS[6..8]);
     mass_position(app, ui, out);

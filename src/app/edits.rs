@@ -67,6 +67,29 @@ impl Lab {
         Ok(())
     }
 
+    /// Another body for the running sleigh (its numbers computed once, see
+    /// `sim::shape`); another shape's A, B become its half extents (they size the
+    /// drawing). With `keep_place` (an outline edited in the scene) a, b follow the
+    /// centroid, so the vertices not moved stay where they are.
+    pub fn set_body(&mut self, body: &crate::sim::shape::Body, keep_place: bool) -> Result<(), FieldError> {
+        use crate::sim::shape::{Body, intern};
+        let before = self.sim().model().params;
+        let r = intern(body)?;
+        let mut p = Params { body: r, ..before };
+        match (body, r.shaped()) {
+            (Body::Ellipse { A, B }, _) => (p.A, p.B) = (*A, *B),
+            (_, Some(s)) => {
+                (p.A, p.B) = (s.half_extent[0].max(1e-3), s.half_extent[1].max(1e-3));
+                let old = before.body.shaped().and_then(|o| o.centroid);
+                if let (true, Some(old), Some(new)) = (keep_place, old, s.centroid) {
+                    (p.a, p.b) = (p.a + new[0] - old[0], p.b + new[1] - old[1]);
+                }
+            }
+            _ => {}
+        }
+        self.set_params(p)
+    }
+
     /// New initial conditions (a driven schedule holds the new r); the sleigh resets.
     pub fn set_initial(&mut self, initial: Initial) -> Result<(), FieldError> {
         let mut s = self.scenario.clone();

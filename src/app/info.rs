@@ -13,8 +13,42 @@ pub fn sections() -> &'static [Section] {
     ALL.get_or_init(|| crate::sim::texts::sections(include_str!("../../assets/model-info.md")))
 }
 
-/// Draws the sections (collapsing headers, the first open).
-pub fn show(ui: &mut egui::Ui) {
+/// The running sleigh's body: what it is, how its fluid tensor was found, F and
+/// the principal directions of its translational part (`sim::shape::report`).
+fn this_body(ui: &mut egui::Ui, params: &crate::sim::Params) {
+    let r = crate::sim::shape::report(params);
+    egui::CollapsingHeader::new(format!("This body: {}", r.body)).default_open(!params.body.is_ellipse()).show(
+        ui,
+        |ui| {
+            ui.label(format!("Added masses by the {}.", r.method));
+            let rho = r.rho_F.map_or("given".to_string(), |v| format!("{v:.4}"));
+            ui.monospace(format!("S = {:.4}   M = {:.4}   I_C = {:.4}   ρ_F = {rho}", r.area, r.M, r.I_C));
+            ui.label("F about the centroid, ordered (rotation, f1, f2):");
+            for row in r.F {
+                ui.monospace(format!("  [{:>10.4} {:>10.4} {:>10.4}]", row[0], row[1], row[2]));
+            }
+            let (f11, f12, f22) = (r.F[1][1], r.F[1][2], r.F[2][2]);
+            let angle = 0.5 * (2.0 * f12).atan2(f11 - f22);
+            let (mean, half) = (0.5 * (f11 + f22), (0.25 * (f11 - f22).powi(2) + f12 * f12).sqrt());
+            ui.label(format!(
+                "Sliding, the fluid adds {:.4} along {:.1}° from f1 and {:.4} across it (the principal directions).",
+                mean + half,
+                angle.to_degrees(),
+                mean - half
+            ));
+            if r.contact_inside == Some(false) {
+                ui.label(
+                    egui::RichText::new("The blade's contact point lies outside the outline (a blade on a strut).")
+                        .small(),
+                );
+            }
+        },
+    );
+}
+
+/// Draws the body's numbers, then the sections (collapsing headers, the first open).
+pub fn show(ui: &mut egui::Ui, params: &crate::sim::Params) {
+    this_body(ui, params);
     for (k, (heading, paragraphs)) in sections().iter().enumerate() {
         egui::CollapsingHeader::new(heading.as_str()).default_open(k == 0).show(ui, |ui| {
             for p in paragraphs {
@@ -44,7 +78,7 @@ mod tests {
 
     #[test]
     fn every_section_has_a_heading_and_text() {
-        assert_eq!(sections().len(), 8);
+        assert_eq!(sections().len(), 9);
         for (heading, paragraphs) in sections() {
             assert!(!heading.trim().is_empty());
             assert!(!paragraphs.is_empty(), "{heading}");

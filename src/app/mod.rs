@@ -19,12 +19,14 @@ pub mod lab;
 pub mod live_section;
 pub mod map_view;
 pub mod orbit_view;
+pub mod outline_edit;
 pub mod overlays;
 pub mod plots;
 pub mod prefs;
 pub mod run;
 pub mod scene;
 pub mod section_view;
+pub mod shape_view;
 pub mod share;
 mod shortcuts;
 pub mod steering;
@@ -76,6 +78,8 @@ pub struct UiState {
     pub section_form: live_section::SectionSpec,
     /// The ensemble's choices before Start.
     pub ensemble_form: crate::sim::ensemble::EnsembleSpec,
+    /// The scene edits the polygon body's outline (drag, add, remove vertices).
+    pub edit_outline: bool,
 }
 
 impl Default for UiState {
@@ -96,6 +100,7 @@ impl Default for UiState {
             show_section: false,
             section_form: live_section::SectionSpec::default(),
             ensemble_form: crate::sim::ensemble::EnsembleSpec::default(),
+            edit_outline: false,
         }
     }
 }

@@ -165,15 +165,11 @@ pub fn sleigh_shapes(
 ) -> Vec<ShapeInstance> {
     let g = Geometry::new(params, o);
     let rel = |w: DVec2| (w - origin).as_vec2();
-    let axes = Vec2::new(params.A as f32, params.B as f32);
     let f1 = DVec2::from_angle(g.body_angle);
     let f2 = f1.perp();
-    let mut v = vec![
-        ShapeInstance::ellipse(rel(g.centre), axes, g.body_angle as f32, pal.body),
-        ShapeInstance::outline(rel(g.centre), axes, g.body_angle as f32, 2.0, pal.outline),
-        ShapeInstance::capsule(rel(g.centre - params.A * f1), rel(g.centre + params.A * f1), 1.0, pal.axes),
-        ShapeInstance::capsule(rel(g.centre - params.B * f2), rel(g.centre + params.B * f2), 1.0, pal.axes),
-    ];
+    let mut v = body_shapes(params, &g, &rel, pal);
+    v.push(ShapeInstance::capsule(rel(g.centre - params.A * f1), rel(g.centre + params.A * f1), 1.0, pal.axes));
+    v.push(ShapeInstance::capsule(rel(g.centre - params.B * f2), rel(g.centre + params.B * f2), 1.0, pal.axes));
     // The blade: a thick segment along e1 at P with an arrow head pointing forward.
     let half = 0.3 * params.A.min(params.B).max(0.05);
     let tip = g.p + half * g.e1;
@@ -211,6 +207,52 @@ pub fn sleigh_shapes(
     let c = (3.0 / zoom) as f32;
     v.push(ShapeInstance::ellipse(rel(g.com), Vec2::splat(c), 0.0, pal.com));
     v
+}
+
+/// The plate: the ellipse (filled and outlined on the GPU), or another body's
+/// outline, triangulated (earcut) and outlined with capsules. A tensor body has
+/// no outline: the ellipse of its `A`, `B` stands for it.
+fn body_shapes(params: &Params, g: &Geometry, rel: &dyn Fn(DVec2) -> Vec2, pal: &Palette) -> Vec<ShapeInstance> {
+    let shaped = params.body.shaped().filter(|s| s.outline.len() >= 3);
+    let Some(shaped) = shaped else {
+        let axes = Vec2::new(params.A as f32, params.B as f32);
+        return vec![
+            ShapeInstance::ellipse(rel(g.centre), axes, g.body_angle as f32, pal.body),
+            ShapeInstance::outline(rel(g.centre), axes, g.body_angle as f32, 2.0, pal.outline),
+        ];
+    };
+    let (f1, f2) = (DVec2::from_angle(g.body_angle), DVec2::from_angle(g.body_angle).perp());
+    let world: Vec<Vec2> = shaped.outline.iter().map(|p| rel(g.centre + p[0] * f1 + p[1] * f2)).collect();
+    let mut v: Vec<ShapeInstance> = triangles(params.body.id(), &shaped.outline)
+        .chunks_exact(3)
+        .map(|t| ShapeInstance::triangle(world[t[0]], world[t[1]], world[t[2]], pal.body))
+        .collect();
+    for k in 0..world.len() {
+        v.push(ShapeInstance::capsule(world[k], world[(k + 1) % world.len()], 2.0, pal.outline));
+    }
+    v
+}
+
+thread_local! {
+    /// Triangulations by body, made once: outlines do not change under a body's id.
+    static TRIANGLES: std::cell::RefCell<Vec<(u32, std::rc::Rc<Vec<usize>>)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The outline's triangles as vertex indices (earcut; empty if it fails).
+pub fn triangles(id: u32, outline: &[[f64; 2]]) -> std::rc::Rc<Vec<usize>> {
+    TRIANGLES.with(|cache| {
+        if let Some((_, t)) = cache.borrow().iter().find(|(k, _)| *k == id) {
+            return t.clone();
+        }
+        let flat: Vec<f64> = outline.iter().flat_map(|p| [p[0], p[1]]).collect();
+        let t = std::rc::Rc::new(earcutr::earcut(&flat, &[], 2).unwrap_or_default());
+        let mut cache = cache.borrow_mut();
+        if cache.len() > 64 {
+            cache.remove(0);
+        }
+        cache.push((id, t.clone()));
+        t
+    })
 }
 
 /// The frame for the GPU: camera, grid, sleigh and trail state.

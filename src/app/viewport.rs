@@ -24,7 +24,7 @@ fn from_center(rect: egui::Rect, p: egui::Pos2) -> DVec2 {
 /// Draws the scene into `rect` and returns what the pointer asked for.
 pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action> {
     let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-    let actions = input(&app.lab, &app.view.camera, ui, rect, &response);
+    let actions = input(&app.lab, &app.view.camera, app.ui.edit_outline, ui, rect, &response);
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
     if app.gpu.available() {
@@ -42,16 +42,34 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
         );
     }
     overlays::draw(&app.lab, &app.view.camera, &painter, rect);
+    if app.ui.edit_outline {
+        let at = |w: glam::DVec2| {
+            let v = app.view.camera.to_view(w);
+            rect.center() + egui::vec2(v.x as f32, v.y as f32)
+        };
+        super::outline_edit::draw(&app.lab, &at, &painter, rect);
+    }
     actions
 }
 
 /// The pointer over the scene. Whether a drag holds the mass is the drag's own
 /// state, kept in egui's memory for this widget.
-fn input(lab: &Lab, camera: &Camera, ui: &egui::Ui, rect: egui::Rect, response: &egui::Response) -> Vec<Action> {
+fn input(
+    lab: &Lab,
+    camera: &Camera,
+    editing: bool,
+    ui: &egui::Ui,
+    rect: egui::Rect,
+    response: &egui::Response,
+) -> Vec<Action> {
     let mut out = Vec::new();
     let params = lab.sim().model().params;
     let g = Geometry::new(&params, &lab.observe());
     let world = |p: egui::Pos2| camera.to_world(from_center(rect, p));
+    wheel(ui, response, &mut out);
+    if editing && super::outline_edit::input(lab, camera, &world, ui, response, &mut out) {
+        return out;
+    }
     let id = response.id.with("dragging mass");
     let mut dragging_mass = ui.data(|d| d.get_temp::<bool>(id)).unwrap_or(false);
     if response.drag_started()
@@ -80,6 +98,11 @@ fn input(lab: &Lab, camera: &Camera, ui: &egui::Ui, rect: egui::Rect, response: 
     {
         out.push(Action::SteerTo(world(pos)));
     }
+    out
+}
+
+/// The wheel or a pinch over the scene zooms.
+fn wheel(ui: &egui::Ui, response: &egui::Response, out: &mut Vec<Action>) {
     if response.hovered() {
         let (zoom, scroll) = ui.ctx().input(|i| (i.zoom_delta() as f64, i.smooth_scroll_delta().y as f64));
         let factor = zoom * (scroll * 0.0015).exp();
@@ -87,7 +110,6 @@ fn input(lab: &Lab, camera: &Camera, ui: &egui::Ui, rect: egui::Rect, response: 
             out.push(Action::ZoomBy(factor));
         }
     }
-    out
 }
 
 /// What the GPU draws this frame: the twin first, so the sleigh itself is drawn

@@ -19,7 +19,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             .default_width(460.0)
             .vscroll(true)
             .default_height(520.0)
-            .show(ctx, info::show);
+            .show(ctx, |ui| info::show(ui, &app.lab.sim().model().params));
         if !open {
             out.push(Action::ToggleInfo);
         }

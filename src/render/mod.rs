@@ -43,6 +43,7 @@ impl ShapeInstance {
     pub const ELLIPSE_OUTLINE: f32 = 1.0;
     pub const CAPSULE: f32 = 2.0;
     pub const GRID: f32 = 3.0;
+    pub const TRIANGLE: f32 = 4.0;
 
     pub fn ellipse(center: Vec2, axes: Vec2, angle: f32, color: [f32; 4]) -> Self {
         Self {
@@ -64,6 +65,12 @@ impl ShapeInstance {
 
     pub fn capsule(a: Vec2, b: Vec2, width_px: f32, color: [f32; 4]) -> Self {
         Self { geom: [a.x, a.y, b.x, b.y], extra: [width_px, 0.0, 0.0, 0.0], color, kind: Self::CAPSULE }
+    }
+
+    /// A filled triangle (a body's outline, triangulated); its edges are left to
+    /// the outline drawn over it.
+    pub fn triangle(a: Vec2, b: Vec2, c: Vec2, color: [f32; 4]) -> Self {
+        Self { geom: [a.x, a.y, b.x, b.y], extra: [c.x, c.y, 0.0, 0.0], color, kind: Self::TRIANGLE }
     }
 
     /// The background grid; `origin` is the world point the camera's coordinates

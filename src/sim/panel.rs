@@ -20,6 +20,9 @@
 /// Panels at the default resolution (Richardson with half as many).
 pub const PANELS: usize = 256;
 
+/// A flat panel: its midpoint, unit tangent, outward normal and length.
+type Panel = ([f64; 2], [f64; 2], [f64; 2], f64);
+
 /// Kirchhoff's tensor for unit fluid density about `centroid`, from the panels
 /// between consecutive points of `outline` (closed, counter-clockwise), ordered
 /// (rotation, f1, f2).
@@ -27,7 +30,7 @@ pub fn tensor_of_panels(outline: &[[f64; 2]], centroid: [f64; 2]) -> [[f64; 3]; 
     let n = outline.len();
     let seg = |i: usize| (outline[i], outline[(i + 1) % n]);
     // Per panel: midpoint, unit tangent, outward normal (into the fluid), length.
-    let panels: Vec<([f64; 2], [f64; 2], [f64; 2], f64)> = (0..n)
+    let panels: Vec<Panel> = (0..n)
         .map(|i| {
             let (a, b) = seg(i);
             let (dx, dy) = (b[0] - a[0], b[1] - a[1]);

@@ -123,6 +123,11 @@ impl BodyRef {
         self.id == 0
     }
 
+    /// The body's index in the table (0: the ellipse): equal ids, equal outlines.
+    pub fn id(&self) -> u32 {
+        self.id
+    }
+
     /// The body and what was computed from it (None for the ellipse).
     pub fn shaped(&self) -> Option<Arc<Shaped>> {
         if self.id == 0 {
@@ -266,7 +271,7 @@ impl Body {
                 }
                 let (area, ..) = mass_properties(v);
                 let extent = v.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
-                let flat = !(area.abs() > 1e-12 * extent.max(1e-300).powi(2));
+                let flat = area.is_nan() || area.abs() <= 1e-12 * extent.max(1e-300).powi(2);
                 if let Some((i, j)) = crossing(v).filter(|_| !flat || v.len() > 3) {
                     return Err(bad(
                         "polygon",
@@ -719,8 +724,8 @@ impl Body {
                     _ => return Err(bad()),
                 };
                 let [ww, w1, w2, f11, f12, f22] = nums(f, ',')?[..] else { return Err(bad()) };
-                let F = [[ww, w1, w2], [w1, f11, f12], [w2, f12, f22]];
-                Body::Tensor(TensorBody { I_C: num(ic)?, F, A: ab.map(|x| x.0), B: ab.map(|x| x.1) })
+                let f = [[ww, w1, w2], [w1, f11, f12], [w2, f12, f22]];
+                Body::Tensor(TensorBody { I_C: num(ic)?, F: f, A: ab.map(|x| x.0), B: ab.map(|x| x.1) })
             }
             _ => return Err(bad()),
         };
