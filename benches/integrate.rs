@@ -64,6 +64,7 @@ fn main() {
     let scipy_secs = scipy(s, &y_end, native_secs, stats.evaluations);
     sweep(s, scipy_secs);
     map();
+    shapes();
     wasm(native_secs, native_rhs);
     steer_plans();
     teaching_aids();
@@ -264,6 +265,45 @@ fn map() {
     );
 }
 
+/// The panel method: its convergence on a 4:1 ellipse against the closed form
+/// (the README's table), and the time to find a body's numbers at the default
+/// resolution (a NACA foil; each repetition a new chord, so nothing is reused).
+fn shapes() {
+    use chaplygin_sleigh::sim::panel::{self, PANELS, tensor_of_panels};
+    use chaplygin_sleigh::sim::shape::{Body, Naca4, intern};
+    let (a, b) = (2.0, 0.5);
+    let pi = std::f64::consts::PI;
+    let exact =
+        [[pi * (a * a - b * b) * (a * a - b * b) / 8.0, 0.0, 0.0], [0.0, pi * b * b, 0.0], [0.0, 0.0, pi * a * a]];
+    let ellipse = |n: usize| -> Vec<[f64; 2]> {
+        (0..n).map(|k| std::f64::consts::TAU * k as f64 / n as f64).map(|t| [a * t.cos(), b * t.sin()]).collect()
+    };
+    let err = |f: [[f64; 3]; 3]| {
+        let worst = (0..9).map(|k| (f[k / 3][k % 3] - exact[k / 3][k % 3]).abs()).fold(0.0, f64::max);
+        worst / (pi * a * a)
+    };
+    println!(
+        "panel method on a 4:1 ellipse, largest error of F / largest entry: panels | flat panels | Richardson (N/2, N)"
+    );
+    for n in [32, 64, 128, 256, 512] {
+        let plain = err(tensor_of_panels(&ellipse(n), [0.0, 0.0]));
+        let rich = err(panel::added_mass(ellipse, [0.0, 0.0], n));
+        println!("  {n:>4} | {plain:.2e} | {rich:.2e}");
+    }
+    let mut chord = 3.0;
+    let (secs, _) = best_of(10, || {
+        chord += 1e-3;
+        let foil =
+            Body::Naca4(Naca4 { code: Some("2412".into()), thickness: None, camber: None, camber_at: None, chord });
+        intern(&foil).expect("a valid foil")
+    });
+    println!(
+        "panel method: a NACA 2412's numbers at the default {PANELS} (+{}) panels: {:.2} ms natively (target in the page: <= 15 ms)",
+        PANELS / 2,
+        secs * 1e3
+    );
+}
+
 fn wasm(native_secs: f64, native_rhs: f64) {
     let root = env!("CARGO_MANIFEST_DIR");
     let target_dir =
@@ -293,6 +333,10 @@ fn wasm(native_secs: f64, native_rhs: f64) {
     println!(
         "wasm32 under node: map cells (the 16x16 level of the map above, one thread): {:.0} cells/s",
         v["map_cells_per_second"].as_f64().unwrap_or(f64::NAN)
+    );
+    println!(
+        "wasm32 under node: panel method, a NACA 2412's numbers: {:.2} ms (target in the page: <= 15 ms)",
+        v["panel_ms"].as_f64().unwrap_or(f64::NAN)
     );
     println!(
         "wasm32 under node: {:.3} ms for the run ({} evaluations), {:.1} M evaluations/s",

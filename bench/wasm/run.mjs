@@ -4,7 +4,7 @@ import { performance } from 'node:perf_hooks';
 
 const bytes = readFileSync(process.argv[2]);
 const { instance } = await WebAssembly.instantiate(bytes, {});
-const { run_fig_3_4_14, rhs_loop, map_cells } = instance.exports;
+const { run_fig_3_4_14, rhs_loop, map_cells, panel_foil } = instance.exports;
 
 const best = (f, reps) => {
   let t = Infinity, out;
@@ -35,4 +35,10 @@ if (!smoke) {
   }
   mapCellsPerSecond = cells / mapSeconds;
 }
-console.log(JSON.stringify({ rhs_per_second: n / rhsSeconds, run_seconds: runSeconds, evaluations, map_cells_per_second: mapCellsPerSecond }));
+let chord = 3;
+const [panelSeconds, f22] = best(() => panel_foil((chord += 1e-3)), smoke ? 1 : 10);
+if (!(f22 > 0)) {
+  console.error(`wasm32 panel method failed: ${f22}`);
+  process.exit(1);
+}
+console.log(JSON.stringify({ rhs_per_second: n / rhsSeconds, run_seconds: runSeconds, evaluations, map_cells_per_second: mapCellsPerSecond, panel_ms: panelSeconds * 1e3 }));

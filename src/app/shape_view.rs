@@ -90,7 +90,9 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
                 (&mut c, (0.0, 0.09), "camber"),
                 (&mut at, (0.1, 0.9), "camber at"),
             ] {
-                changed |= add(ui, label, slider(v, range, label)).changed();
+                let r = add(ui, label, slider(v, range, label));
+                super::hook::track(label, r.rect);
+                changed |= r.changed();
             }
             if changed {
                 *n = Naca4 { code: None, thickness: Some(t), camber: Some(c), camber_at: Some(at), chord: n.chord };

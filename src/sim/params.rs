@@ -20,7 +20,7 @@ pub struct Params {
     pub A: f64,
     /// Semi-axis along f2.
     pub B: f64,
-    /// Offset of the ellipse centre from the contact point along f1.
+    /// Offset of the centroid (the ellipse's centre) from the contact point along f1.
     pub a: f64,
     /// Offset along f2.
     pub b: f64,
@@ -232,15 +232,29 @@ pub(crate) use field;
 /// MODEL.md's parameters, in the order the panel, the link and the docs show them:
 /// the body (A … M), the internal mass (m, k), the fluid (eps).
 pub const PARAMS: &[Field<Params>] = &[
-    field!(Params, A, Allowed::Positive, Some((0.1, 5.0)), "length", "Semi-axis of the plate along its body axis f1"),
-    field!(Params, B, Allowed::Positive, Some((0.1, 5.0)), "length", "Semi-axis of the plate along f2"),
+    field!(
+        Params,
+        A,
+        Allowed::Positive,
+        Some((0.1, 5.0)),
+        "length",
+        "Semi-axis of the elliptic plate along its body axis f1 (the ellipse only)"
+    ),
+    field!(
+        Params,
+        B,
+        Allowed::Positive,
+        Some((0.1, 5.0)),
+        "length",
+        "Semi-axis of the elliptic plate along f2 (the ellipse only)"
+    ),
     field!(
         Params,
         a,
         Allowed::Signed,
         Some((-3.0, 3.0)),
         "length",
-        "Offset of the ellipse centre from the blade contact point along f1 (the body's principal axes)"
+        "Offset of the body's centroid (the ellipse's centre) from the blade contact point along the body axis f1"
     ),
     field!(
         Params,
@@ -248,7 +262,7 @@ pub const PARAMS: &[Field<Params>] = &[
         Allowed::Signed,
         Some((-3.0, 3.0)),
         "length",
-        "Offset of the ellipse centre from the contact point along f2"
+        "Offset of the body's centroid from the contact point along f2"
     ),
     field!(
         Params,
@@ -258,7 +272,7 @@ pub const PARAMS: &[Field<Params>] = &[
         "rad",
         "Angle of the blade from the body axis f1"
     ),
-    field!(Params, M, Allowed::Positive, Some((0.1, 10.0)), "mass", "Mass of the elliptic plate"),
+    field!(Params, M, Allowed::Positive, Some((0.1, 10.0)), "mass", "Mass of the plate"),
     field!(
         Params,
         m,

@@ -107,6 +107,8 @@ pub struct Shaped {
     pub shape: Shape,
     /// Half the outline's extent along f1 and f2 (a tensor body's A, B).
     pub half_extent: [f64; 2],
+    /// CPU milliseconds its numbers took (NaN where there is no clock).
+    pub compute_ms: f64,
 }
 
 static TABLE: Mutex<Vec<Arc<Shaped>>> = Mutex::new(Vec::new());
@@ -479,6 +481,7 @@ fn rounded_rectangle(w: f64, h: f64, r: f64, n: usize) -> Vec<[f64; 2]> {
 }
 
 fn compute(body: &Body) -> Result<Shaped, FieldError> {
+    let elapsed = super::steer::stopwatch();
     body.validate()?;
     if let Body::Tensor(t) = body {
         let f = t.F;
@@ -490,6 +493,7 @@ fn compute(body: &Body) -> Result<Shaped, FieldError> {
             area: std::f64::consts::PI * half_extent[0] * half_extent[1],
             shape: Shape::Tensor { i_c: t.I_C, f },
             half_extent,
+            compute_ms: elapsed(),
         });
     }
     let fine = body.outline(MASS_POINTS).unwrap_or_default();
@@ -512,6 +516,7 @@ fn compute(body: &Body) -> Result<Shaped, FieldError> {
         area,
         shape: Shape::Outline { area, i_c: polar, f },
         half_extent,
+        compute_ms: elapsed(),
     })
 }
 

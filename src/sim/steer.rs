@@ -399,13 +399,13 @@ impl Controller {
 /// gives the browser's clock); the bare wasm32 core (the benchmark under Node)
 /// imports nothing from JavaScript, so it has no clock and reports NaN.
 #[cfg(any(not(target_arch = "wasm32"), feature = "app"))]
-fn stopwatch() -> impl FnOnce() -> f64 {
+pub(crate) fn stopwatch() -> impl FnOnce() -> f64 {
     let start = web_time::Instant::now();
     move || start.elapsed().as_secs_f64() * 1e3
 }
 
 #[cfg(all(target_arch = "wasm32", not(feature = "app")))]
-fn stopwatch() -> impl FnOnce() -> f64 {
+pub(crate) fn stopwatch() -> impl FnOnce() -> f64 {
     || f64::NAN
 }
 

@@ -105,3 +105,53 @@ test('ensembles in the page', { timeout: 600_000 }, async () => {
     server.close();
   }
 });
+
+// A foil body from a link: the page computes its added masses (the time is
+// printed: the benchmark figure for the page; the target is 15 ms), draws it and
+// runs it.
+test('a foil body in the page', { timeout: 300_000 }, async () => {
+  const server = await serve();
+  const base = `http://127.0.0.1:${server.address().port}/`;
+  let browser;
+  const errors = [];
+  try {
+    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
+    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    const times = [];
+    for (const chord of [4, 4.1, 4.2]) {
+      await page.goto(`${base}?preset=fig-3.4.15&body=naca4:2412:${chord}&speed=4`);
+      await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 10, null, { timeout: 120_000 });
+      const s = await state(page);
+      assert.equal(s.body, 'naca4');
+      times.push(s.body_ms);
+    }
+    times.sort((a, b) => a - b);
+    console.log(`panel method in the page, on opening a link: a NACA 2412's numbers in ${times[1].toFixed(1)} ms (median of 3)`);
+    // Dragging the foil's thickness slider: every new thickness is a new body.
+    const r = (await state(page)).rects.thickness;
+    assert.ok(r, 'the thickness slider is on screen');
+    const [x0, y0, x1, y1] = r;
+    const y = (y0 + y1) / 2;
+    await page.mouse.move(x0 + 20, y);
+    await page.mouse.down();
+    const dragged = [];
+    for (let k = 1; k <= 12; k++) {
+      await page.mouse.move(x0 + 20 + k * 4, y);
+      await page.waitForTimeout(150);
+      dragged.push((await state(page)).body_ms);
+    }
+    await page.mouse.up();
+    const fresh = [...new Set(dragged)].sort((a, b) => a - b);
+    assert.ok(fresh.length >= 3, `the slider made new bodies: ${dragged}`);
+    console.log(`panel method in the page, dragging the thickness slider: ${fresh[fresh.length >> 1].toFixed(1)} ms per new foil (median of ${fresh.length}; max ${fresh.at(-1).toFixed(1)}; target 15 ms)`);
+    const t0 = (await state(page)).t;
+    await page.waitForTimeout(1000);
+    assert.ok((await state(page)).t > t0, 'the foil sleigh runs');
+    await writeFile(join(SHOTS, 'foil.png'), await page.screenshot());
+    assert.deepEqual(errors, []);
+  } finally {
+    if (browser) await browser.close();
+    server.close();
+  }
+});

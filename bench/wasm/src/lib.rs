@@ -54,3 +54,18 @@ pub extern "C" fn map_cells() -> f64 {
     }
     cells as f64
 }
+
+/// A NACA 2412 foil's numbers (the panel method at its default resolution), for
+/// chord `chord` (vary it so nothing is reused); returns F_22 (negative on failure).
+#[unsafe(no_mangle)]
+pub extern "C" fn panel_foil(chord: f64) -> f64 {
+    use chaplygin_sleigh::sim::shape::{Body, Naca4, Shape, intern};
+    let foil = Body::Naca4(Naca4 { code: Some("2412".into()), thickness: None, camber: None, camber_at: None, chord });
+    match intern(&foil) {
+        Ok(r) => match r.shape {
+            Shape::Outline { f, .. } => f[2][2],
+            _ => -2.0,
+        },
+        Err(_) => -1.0,
+    }
+}
