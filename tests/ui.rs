@@ -183,7 +183,7 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
 /// shown; a click-to-go run would not count.
 #[test]
 fn a_reached_challenge_keeps_its_best_time() {
-    let mut h = harness();
+    let mut h = harness_of_height(1400.0);
     h.run_steps(1);
     let ahead = {
         let mut lab = chaplygin_sleigh::app::Lab::from_preset(chaplygin_sleigh::sim::presets::DEFAULT_PRESET);
