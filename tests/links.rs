@@ -118,11 +118,18 @@ fn twin() -> impl Strategy<Value = Option<Change>> {
 fn mutated() -> impl Strategy<Value = String> {
     (scenario(), view(), twin(), any::<prop::sample::Index>(), 0u8..3, prop::char::any()).prop_map(
         |(s, v, twin, at, op, c)| {
-            let mut chars: Vec<char> =
-                Link { scenario: s, preset: None, twin, views: Default::default(), ensemble: None, view: v }
-                    .to_query()
-                    .chars()
-                    .collect();
+            let mut chars: Vec<char> = Link {
+                scenario: s,
+                preset: None,
+                twin,
+                views: Default::default(),
+                ensemble: None,
+                view: v,
+                show: Default::default(),
+            }
+            .to_query()
+            .chars()
+            .collect();
             let i = at.index(chars.len());
             match op {
                 0 => chars[i] = c,
@@ -142,7 +149,7 @@ proptest! {
     #[test]
     fn every_valid_scenario_survives_a_link(s in scenario(), v in view(), twin in twin()) {
         prop_assume!(s.validate().is_ok());
-        let link = Link { scenario: s, preset: None, twin, views: Default::default(), ensemble: None, view: v };
+        let link = Link { scenario: s, preset: None, twin, views: Default::default(), ensemble: None, view: v, show: Default::default() };
         let q = link.to_query();
         let back = Link::from_query(&q);
         prop_assert_eq!(back.as_ref(), Ok(&link), "{}", q);

@@ -83,6 +83,7 @@ fn the_scene_matches_its_snapshot() {
     }
     h.state_mut().lab.playing = false;
     h.run_steps(2);
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/scene.png")).unwrap();
     h.snapshot("scene_fig_3_4_15");
 }
 
@@ -627,4 +628,75 @@ fn a_foil_is_picked_and_an_outline_is_edited_in_the_scene() {
     let (_, added) = screen(&h, 0);
     assert_eq!(added.len(), before.len() + 1, "a vertex was added");
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/outline-edit.png")).unwrap();
+}
+
+/// Esc closes the window on top first, then the next, then the figure note, and
+/// only then cancels steering; a click on the scene folds the note to its title.
+#[test]
+fn escape_closes_the_topmost_window_first_and_a_scene_click_folds_the_note() {
+    let mut h = harness_of_height(1000.0);
+    h.run_steps(2);
+    assert!(h.state().ui.figure_note_open);
+    act(&mut h, Action::ToggleHelp);
+    h.run_steps(2);
+    act(&mut h, Action::ShowMap(true));
+    h.run_steps(4);
+    assert!(h.state().ui.show_help && h.state().ui.show_map);
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    let (help, map, note) = (h.state().ui.show_help, h.state().ui.show_map, h.state().view.show_figure_note);
+    assert!(help && !map, "the map, opened last, is on top: help {help}, map {map}, note {note}");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(!h.state().ui.show_help);
+    assert!(h.state().view.show_figure_note);
+    // A drag on the scene (it pans): the note folds out of the way.
+    let rect = h.state().ui.scene_rect;
+    h.drag_at(rect.center() + egui::vec2(-100.0, 80.0));
+    h.run_steps(1);
+    h.hover_at(rect.center() + egui::vec2(-60.0, 60.0));
+    h.run_steps(1);
+    h.drop_at(rect.center() + egui::vec2(-40.0, 50.0));
+    h.run_steps(2);
+    assert!(!h.state().ui.figure_note_open, "folded");
+    assert!(h.state().view.show_figure_note, "folded, not closed");
+    assert!(h.query_by_label_contains("+ About fig-").is_some(), "its title stays");
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(!h.state().view.show_figure_note, "Esc closes the note");
+}
+
+/// `embed=1`: the scene under one bar (play/pause, reset, preset, speed), no
+/// panel, no plots. Presenter mode (P): everything 1.5× larger, the expert
+/// panels hidden, a fullscreen button; P again leaves it.
+#[test]
+fn embed_and_presenter_modes_show_what_they_promise() {
+    let mut h = harness();
+    act(&mut h, Action::OpenLink("preset=fig-4.2.1&embed=1".into()));
+    h.run_steps(3);
+    assert!(h.query_by_label("Copy link").is_none() && h.query_by_label("Start twin").is_none(), "no panel");
+    assert!(h.query_by_label("Pause").or(h.query_by_label("Play")).is_some() && h.query_by_label("Reset").is_some());
+    assert!(h.query_by_label_contains("Fullscreen").is_some(), "the bar's fullscreen button");
+    let scene = h.state().ui.scene_rect;
+    assert!(scene.width() >= 1279.0 && scene.height() > 700.0, "the scene fills the page: {scene:?}");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/embed.png")).unwrap();
+
+    let mut h = harness_of_height(1000.0);
+    h.run_steps(2);
+    assert!(h.query_by_label("Copy link").is_some());
+    h.key_press(egui::Key::P);
+    h.run_steps(3);
+    assert!(h.state().ui.show.present);
+    assert_eq!(h.ctx.zoom_factor(), 1.5);
+    assert!(
+        h.query_by_label("Copy link").is_none() && h.query_by_label("Start twin").is_none(),
+        "expert panels hidden"
+    );
+    assert!(h.query_by_label_contains("Fullscreen").is_some() && h.query_by_label("Leave presenter mode").is_some());
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/presenter.png")).unwrap();
+    assert!(h.state().current_link().to_query().contains("present=1"));
+    h.key_press(egui::Key::P);
+    h.run_steps(3);
+    assert_eq!(h.ctx.zoom_factor(), 1.0);
+    assert!(h.query_by_label("Copy link").is_some());
 }

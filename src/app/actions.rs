@@ -76,6 +76,12 @@ pub enum Action {
     ShowFigureNote(bool),
     /// Esc: closes the topmost window, else cancels steering.
     Escape,
+    /// Fold the figure note to its title line (true) or open it (false).
+    FoldFigureNote(bool),
+    /// Presenter mode on or off (P, `present=1`).
+    TogglePresent,
+    /// The page (or window) fills the screen.
+    Fullscreen,
     DismissNotice,
     CopyLink,
     ExportJson,
@@ -133,6 +139,8 @@ impl SleighApp {
     /// Carries out one action. Bad values are refused with the field's message in
     /// the notice; the lab stays on its last valid state.
     pub fn apply(&mut self, action: Action, ctx: &egui::Context) {
+        // Esc closes what is on top, found before the lab is borrowed.
+        let top = if matches!(action, Action::Escape) { super::windows::topmost(self, ctx) } else { None };
         let lab = &mut self.lab;
         let problem: Result<(), String> = match action {
             Action::TogglePlay => {
@@ -162,7 +170,7 @@ impl SleighApp {
                 Ok(())
             }
             Action::OpenLink(query) => {
-                self.open_link(&query);
+                self.open_link(&query, ctx);
                 Ok(())
             }
             Action::OpenFile(file) => files::open(lab, file).map(|msg| self.ui.file_status = Some(msg)),
@@ -263,11 +271,27 @@ impl SleighApp {
                 self.view.show_figure_note = on;
                 Ok(())
             }
+            Action::TogglePresent => {
+                self.ui.show.present = !self.ui.show.present;
+                super::presenter::apply_style(ctx, self.ui.show.present);
+                Ok(())
+            }
+            Action::Fullscreen => share::fullscreen(ctx),
+            Action::FoldFigureNote(fold) => {
+                self.ui.figure_note_open = !fold;
+                Ok(())
+            }
             Action::Escape => {
-                if self.ui.show_help || self.ui.show_info {
-                    (self.ui.show_help, self.ui.show_info) = (false, false);
-                } else {
-                    lab.cancel_steering();
+                use super::windows::Topmost;
+                match top {
+                    Some(Topmost::Notice) => self.ui.notice = None,
+                    Some(Topmost::Help) => self.ui.show_help = false,
+                    Some(Topmost::Info) => self.ui.show_info = false,
+                    Some(Topmost::Map) => self.ui.show_map = false,
+                    Some(Topmost::Orbit) => self.ui.show_orbit = false,
+                    Some(Topmost::Section) => self.ui.show_section = false,
+                    Some(Topmost::FigureNote) => self.view.show_figure_note = false,
+                    None => lab.cancel_steering(),
                 }
                 Ok(())
             }
@@ -398,12 +422,13 @@ impl SleighApp {
             },
             ensemble: self.lab.ensemble().map(|e| e.spec),
             view: crate::sim::link::View { speed: self.lab.speed(), center: c.center, zoom: c.zoom, follow: c.follow },
+            show: self.ui.show,
         }
     }
 
     /// Opens a link's query string. A malformed or out-of-range link opens the
     /// default scenario and says which key was wrong and what it allows.
-    fn open_link(&mut self, query: &str) {
+    fn open_link(&mut self, query: &str, ctx: &egui::Context) {
         let (link, problem) = Link::open(query);
         self.lab.load_scenario(link.scenario, link.preset, link.twin);
         self.lab.set_speed(link.view.speed);
@@ -416,6 +441,10 @@ impl SleighApp {
                 self.ui.notice = Some(format!("ensemble: {e}"));
             }
         }
+        self.ui.show = link.show;
+        // An embedded scene is small: its figure note starts folded.
+        self.ui.figure_note_open = !link.show.embed;
+        super::presenter::apply_style(ctx, link.show.present);
         let views = link.views;
         if let Some(spec) = views.map {
             self.ui.map_form = spec;

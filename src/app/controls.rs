@@ -55,6 +55,19 @@ pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     ui.separator();
     playback(app, ui, &mut out);
     ui.separator();
+    if app.ui.show.present {
+        // Presenter mode: what a class watches; the expert panels wait.
+        ui.horizontal(|ui| {
+            super::presenter::fullscreen_button(ui, &mut out);
+            if ui.button("Leave presenter mode").on_hover_text("P").clicked() {
+                out.push(Action::TogglePresent);
+            }
+        });
+        ui.separator();
+        body_mass_fluid(app, ui, &mut out);
+        caption(app, ui);
+        return out;
+    }
     tools::share(app, ui, &mut out);
     ui.separator();
     body_mass_fluid(app, ui, &mut out);

@@ -98,6 +98,8 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "advance_ms": lab.spent().as_secs_f64() * 1e3,
         "lagging": lab.lagging(),
         "ensemble": lab.ensemble().map_or(0, |e| e.members.len()),
+        "present": app.ui.show.present,
+        "embed": app.ui.show.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),
         "body_ms": p.body.shaped().map(|s| s.compute_ms),
         "map": lab.map().map(|m| serde_json::json!({

@@ -23,6 +23,7 @@ pub mod outline_edit;
 pub mod overlays;
 pub mod plots;
 pub mod prefs;
+pub mod presenter;
 pub mod run;
 pub mod scene;
 pub mod section_view;
@@ -80,6 +81,10 @@ pub struct UiState {
     pub ensemble_form: crate::sim::ensemble::EnsembleSpec,
     /// The scene edits the polygon body's outline (drag, add, remove vertices).
     pub edit_outline: bool,
+    /// The figure note shows its text (else only its title line).
+    pub figure_note_open: bool,
+    /// Presenter and embed mode (`present=1`, `embed=1`, P).
+    pub show: crate::sim::link::Show,
 }
 
 impl Default for UiState {
@@ -101,6 +106,8 @@ impl Default for UiState {
             section_form: live_section::SectionSpec::default(),
             ensemble_form: crate::sim::ensemble::EnsembleSpec::default(),
             edit_outline: false,
+            figure_note_open: true,
+            show: Default::default(),
         }
     }
 }
@@ -238,10 +245,14 @@ impl eframe::App for SleighApp {
         let ctx = ui.ctx().clone();
         hook::begin_frame();
         let mut actions = Vec::new();
-        egui::Panel::left("controls").resizable(false).exact_size(300.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| actions.extend(controls::panel(self, ui)));
-        });
-        if self.view.show_plots {
+        if self.ui.show.embed {
+            egui::Panel::top("embed bar").show(ui, |ui| actions.extend(presenter::embed_bar(self, ui)));
+        } else {
+            egui::Panel::left("controls").resizable(false).exact_size(300.0).show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| actions.extend(controls::panel(self, ui)));
+            });
+        }
+        if self.view.show_plots && !self.ui.show.embed {
             egui::Panel::bottom("plots").resizable(true).default_size(220.0).show(ui, |ui| plots::panel(&self.lab, ui));
         }
         let scene = egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {

@@ -25,6 +25,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     }
     let mut open = true;
     egui::Window::new("Orbit diagram")
+        .id(super::windows::id("Orbit diagram"))
         .open(&mut open)
         .default_pos(super::windows::over_scene(app, 1))
         .default_width(420.0)

@@ -44,14 +44,45 @@ fn bands(
     }
 }
 
+/// The energy axis spans at least this fraction of |E|: a conserved energy's
+/// rounding (1e-13) would otherwise fill the plot and read as jumps.
+pub const ENERGY_FLOOR: f64 = 1e-6;
+
+/// Bounds that give the energy axis its floor, and the note that says how
+/// constant E is, when its variation is below the floor.
+pub fn energy_floor(h: &VecDeque<HistoryPoint>) -> (Option<(f64, f64)>, Option<String>) {
+    let (lo, hi) =
+        h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.energy), hi.max(p.energy)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (None, None);
+    }
+    let mid = 0.5 * (lo + hi);
+    let floor = ENERGY_FLOOR * mid.abs().max(1e-300);
+    if hi - lo >= floor {
+        return (None, None);
+    }
+    let rel = (hi - lo) / mid.abs().max(1e-300);
+    (Some((mid - 0.5 * floor, mid + 0.5 * floor)), Some(format!("E constant to {rel:.0e} (relative)")))
+}
+
 pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
     let h = &lab.main().history;
     let twin = lab.twin().map(|t| &t.run.history);
     let height = ui.available_height();
     let width = ui.available_width();
     ui.horizontal(|ui| {
-        Plot::new("energy").legend(Legend::default()).width(width * 0.3).height(height).show(ui, |plot| {
+        let (floor, note) = energy_floor(h);
+        let mut energy = Plot::new("energy").legend(Legend::default()).width(width * 0.3).height(height);
+        if let Some((lo, hi)) = floor {
+            energy = energy.include_y(lo).include_y(hi);
+        }
+        energy.show(ui, |plot| {
             plot.line(Line::new("E", series(h, |p| p.energy)));
+            if let (Some(note), Some(last)) = (note, h.back()) {
+                // The axis' floor in words, as a legend entry (an empty text at the
+                // last point, which leaves the bounds alone).
+                plot.text(egui_plot::Text::new(note, egui_plot::PlotPoint::new(last.t, last.energy), " "));
+            }
             if let Some(th) = twin {
                 plot.line(twin_line("E", series(th, |p| p.energy)));
             }
@@ -117,4 +148,28 @@ fn schedule_steps(lab: &Lab) -> Option<Vec<[f64; 2]>> {
     }
     pts.push([end, d.schedule.target_at(end)]);
     Some(pts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn history(energies: &[f64]) -> VecDeque<HistoryPoint> {
+        energies
+            .iter()
+            .enumerate()
+            .map(|(k, &energy)| HistoryPoint { t: k as f64, energy, p1: 0.0, p2: 0.0, r: 0.0, r_target: None })
+            .collect()
+    }
+
+    #[test]
+    fn a_conserved_energy_gets_a_floor_and_a_note_a_changing_one_does_not() {
+        let e = 0.594463290581;
+        let (bounds, note) = energy_floor(&history(&[e, e + 3e-14, e - 2e-14]));
+        let (lo, hi) = bounds.expect("a floor");
+        assert!(((hi - lo) / e - ENERGY_FLOOR).abs() < 1e-12 && lo < e && hi > e);
+        assert_eq!(note.as_deref(), Some("E constant to 8e-14 (relative)"));
+        assert_eq!(energy_floor(&history(&[1.0, 1.1, 0.9])), (None, None), "a driven energy keeps its own scale");
+        assert_eq!(energy_floor(&history(&[])), (None, None));
+    }
 }

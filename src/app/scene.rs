@@ -94,6 +94,20 @@ pub const DARK: Palette = Palette {
     trail: [0.35, 0.85, 1.0, 0.9],
 };
 
+/// Presenter mode: saturated, opaque colours and a stronger grid, which survive
+/// a washed-out projector.
+pub const BRIGHT: Palette = Palette {
+    body: [0.2, 0.5, 1.0, 0.85],
+    outline: [1.0, 1.0, 1.0, 1.0],
+    axes: [1.0, 1.0, 1.0, 0.6],
+    blade: [1.0, 0.9, 0.0, 1.0],
+    mass: [1.0, 0.2, 0.2, 1.0],
+    spring: [1.0, 1.0, 1.0, 1.0],
+    com: [0.2, 1.0, 0.3, 1.0],
+    grid: [0.8, 0.85, 0.9, 0.45],
+    trail: [0.2, 1.0, 1.0, 1.0],
+};
+
 /// The "what if" twin: the same shapes in warm colours, lighter.
 pub const TWIN: Palette = Palette {
     body: [0.85, 0.45, 0.15, 0.35],
@@ -267,6 +281,7 @@ pub fn frame(
     shapes: Vec<ShapeInstance>,
     trail: crate::app::trail::SharedTrail,
     dots: Option<crate::app::trail::SharedTrail>,
+    pal: &Palette,
 ) -> SceneFrame {
     let scale = camera.zoom * pixels_per_point as f64;
     SceneFrame {
@@ -278,9 +293,9 @@ pub fn frame(
             fade: fade as f32,
             grid: grid_spacing(camera.zoom, 24.0) as f32,
         },
-        background: vec![ShapeInstance::grid(origin.as_vec2(), DARK.grid)],
+        background: vec![ShapeInstance::grid(origin.as_vec2(), pal.grid)],
         shapes,
-        trail_color: DARK.trail,
+        trail_color: pal.trail,
         trail_width_px: 2.5 * pixels_per_point,
         trail,
         dots,

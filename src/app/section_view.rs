@@ -20,6 +20,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     }
     let mut open = true;
     egui::Window::new("Poincaré section")
+        .id(super::windows::id("Poincaré section"))
         .open(&mut open)
         .default_pos(super::windows::over_scene(app, 2))
         .default_width(380.0)

@@ -200,6 +200,23 @@ pub use platform::{page_link, page_query, pick, picked, save};
 /// Whether this platform has a file picker (else: drop a file on the window).
 pub const HAS_PICKER: bool = cfg!(target_arch = "wasm32");
 
+/// Fills the screen: the page's element through the Fullscreen API on the web,
+/// the window natively.
+pub fn fullscreen(ctx: &egui::Context) -> Result<(), String> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = ctx;
+        let element = web_sys::window().and_then(|w| w.document()).and_then(|d| d.document_element());
+        let element = element.ok_or("no document to show fullscreen")?;
+        element.request_fullscreen().map_err(|e| format!("fullscreen: {e:?}"))
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(true));
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

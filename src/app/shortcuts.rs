@@ -13,7 +13,8 @@ pub const KEYS: &[(&str, &str)] = &[
     ("R", "reset to the initial conditions"),
     ("← / →", "move the mass (its target when driven)"),
     ("click / tap", "steer the sleigh there (click-to-go)"),
-    ("Esc", "cancel click-to-go (or close this help)"),
+    ("Esc", "close the window on top, else cancel click-to-go"),
+    ("P", "presenter mode: larger, high contrast, expert panels hidden"),
     ("I", "about the model"),
     ("+ / −", "speed ×2 / ÷2"),
     ("F", "follow the sleigh"),
@@ -38,6 +39,7 @@ pub fn read(ctx: &egui::Context, lab: &Lab, follow: bool) -> Vec<Action> {
         (&[Key::C], Action::ClearTrail),
         (&[Key::Questionmark, Key::Slash], Action::ToggleHelp),
         (&[Key::I], Action::ToggleInfo),
+        (&[Key::P], Action::TogglePresent),
         (&[Key::Escape], Action::Escape),
     ] {
         if pressed(keys) {

@@ -24,13 +24,18 @@ fn from_center(rect: egui::Rect, p: egui::Pos2) -> DVec2 {
 /// Draws the scene into `rect` and returns what the pointer asked for.
 pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action> {
     let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-    let actions = input(&app.lab, &app.view.camera, app.ui.edit_outline, ui, rect, &response);
+    let mut actions = input(&app.lab, &app.view.camera, app.ui.edit_outline, ui, rect, &response);
+    // The first click or drag on the scene folds the figure note out of the way.
+    if (response.clicked() || response.drag_started()) && app.view.show_figure_note && app.ui.figure_note_open {
+        actions.push(Action::FoldFigureNote(true));
+    }
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
     if app.gpu.available() {
         let ppp = ui.ctx().pixels_per_point();
         let size_px = Vec2::new(rect.width() * ppp, rect.height() * ppp);
-        let frame = scene_frame(&app.lab, &app.view.camera, app.view.trail_fade, size_px, ppp);
+        let pal = if app.ui.show.present { &scene::BRIGHT } else { &scene::DARK };
+        let frame = scene_frame_in(&app.lab, &app.view.camera, app.view.trail_fade, size_px, ppp, pal);
         painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, SceneCallback(frame)));
     } else {
         painter.text(
@@ -116,6 +121,19 @@ fn wheel(ui: &egui::Ui, response: &egui::Response, out: &mut Vec<Action>) {
 /// over it, then an ensemble's dots over both; the grid, and the trail the
 /// renderer uploads from.
 pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, ppp: f32) -> SceneFrame {
+    scene_frame_in(lab, camera, trail_fade, size_px, ppp, &scene::DARK)
+}
+
+/// [`scene_frame`] with the sleigh, its trail and the grid in `pal` (presenter
+/// mode's is brighter).
+pub fn scene_frame_in(
+    lab: &Lab,
+    camera: &Camera,
+    trail_fade: f64,
+    size_px: Vec2,
+    ppp: f32,
+    pal: &scene::Palette,
+) -> SceneFrame {
     let origin = lab.main().trail().origin;
     let shapes_of = |run: &super::run::Run, palette| {
         let sim = run.sim();
@@ -125,14 +143,7 @@ pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, p
     let mut shapes: Vec<ShapeInstance> = lab.twin().map(|t| shapes_of(&t.run, &scene::TWIN)).unwrap_or_default();
     let main_free = matches!(lab.scenario().mode, Mode::Free) && lab.sim().r_target().is_none();
     let sim = lab.sim();
-    shapes.extend(scene::sleigh_shapes(
-        &sim.model().params,
-        &sim.observe(),
-        main_free,
-        origin,
-        camera.zoom,
-        &scene::DARK,
-    ));
+    shapes.extend(scene::sleigh_shapes(&sim.model().params, &sim.observe(), main_free, origin, camera.zoom, pal));
     if let Some(ens) = lab.ensemble() {
         // Over the sleigh, so a tight cloud still shows: a few members as faint
         // bodies, many as dots, coloured by each member's value (viridis).
@@ -158,7 +169,7 @@ pub fn scene_frame(lab: &Lab, camera: &Camera, trail_fade: f64, size_px: Vec2, p
         }
     }
     let dots = lab.ensemble().map(|e| e.trail_handle());
-    scene::frame(camera, origin, size_px, ppp, lab.t(), trail_fade, shapes, lab.main().trail_handle(), dots)
+    scene::frame(camera, origin, size_px, ppp, lab.t(), trail_fade, shapes, lab.main().trail_handle(), dots, pal)
 }
 
 /// The viridis colour at `f` in [0, 1] (the scene's dots, the legend).

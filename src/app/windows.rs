@@ -15,6 +15,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     if app.ui.show_info {
         let mut open = true;
         egui::Window::new("About the model")
+            .id(id("About the model"))
             .open(&mut open)
             .default_width(460.0)
             .vscroll(true)
@@ -28,23 +29,10 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         && let Some(name) = app.lab.preset()
         && let Some(text) = crate::sim::explanations::for_preset(name)
     {
-        let mut open = true;
-        egui::Window::new(format!("About {name}"))
-            .id(egui::Id::unique("figure note"))
-            .open(&mut open)
-            .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-10.0, 34.0))
-            .default_width(320.0)
-            .collapsible(true)
-            .resizable(false)
-            .show(ctx, |ui| {
-                ui.label(text);
-            });
-        if !open {
-            out.push(Action::ShowFigureNote(false));
-        }
+        out.extend(figure_note(app, ctx, name, text));
     }
     if let Some(msg) = &app.ui.notice {
-        egui::Window::new("Notice").collapsible(false).show(ctx, |ui| {
+        egui::Window::new("Notice").id(id("Notice")).collapsible(false).show(ctx, |ui| {
             ui.label(msg.as_str());
             if ui.button("OK").clicked() {
                 out.push(Action::DismissNotice);
@@ -54,10 +42,81 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     out
 }
 
+/// The preset's teaching note: a small card at the scene's upper right that
+/// folds to its title line (the first click on the scene folds it, so it does
+/// not take clicks meant for steering) and closes with its Close button or Esc.
+fn figure_note(app: &SleighApp, ctx: &egui::Context, name: &str, text: &str) -> Vec<Action> {
+    let mut out = Vec::new();
+    let open = app.ui.figure_note_open;
+    let rect = app.ui.scene_rect;
+    egui::Area::new(egui::Id::unique(FIGURE_NOTE))
+        .order(egui::Order::Middle)
+        .pivot(egui::Align2::RIGHT_TOP)
+        .fixed_pos(rect.right_top() + egui::vec2(-10.0, 10.0))
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.set_max_width(if open { 320.0_f32.min(rect.width() - 40.0) } else { 220.0 });
+                ui.horizontal(|ui| {
+                    let arrow = if open { "−" } else { "+" };
+                    let tip = if open { "Fold the note to its title" } else { "Show what the figure shows" };
+                    if ui.button(format!("{arrow} About {name}")).on_hover_text(tip).clicked() {
+                        out.push(Action::FoldFigureNote(open));
+                    }
+                    if ui.small_button("Close").on_hover_text("Esc").clicked() {
+                        out.push(Action::ShowFigureNote(false));
+                    }
+                });
+                if open {
+                    ui.label(text);
+                }
+            });
+        });
+    out
+}
+
+/// A window's id from its title: set explicitly, so Esc can find which is on top.
+pub fn id(title: &str) -> egui::Id {
+    egui::Id::unique(("window", title))
+}
+
+/// The figure note's layer id (an `Area`).
+pub const FIGURE_NOTE: &str = "figure note";
+
+/// What Esc closes: the window on top.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Topmost {
+    Notice,
+    Help,
+    Info,
+    Map,
+    Orbit,
+    Section,
+    FigureNote,
+}
+
+/// The open window drawn on top of the others (egui's layer order), if any.
+pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
+    let note = app.view.show_figure_note && app.lab.preset().and_then(crate::sim::explanations::for_preset).is_some();
+    let open = [
+        (app.ui.notice.is_some(), "Notice", Topmost::Notice),
+        (app.ui.show_help, "Help", Topmost::Help),
+        (app.ui.show_info, "About the model", Topmost::Info),
+        (app.ui.show_map, "Parameter map", Topmost::Map),
+        (app.ui.show_orbit, "Orbit diagram", Topmost::Orbit),
+        (app.ui.show_section, "Poincaré section", Topmost::Section),
+        (note, FIGURE_NOTE, Topmost::FigureNote),
+    ];
+    let order: Vec<egui::Id> = ctx.memory(|m| m.layer_ids().map(|l| l.id).collect());
+    let rank = |name: &str| {
+        order.iter().position(|l| *l == if name == FIGURE_NOTE { egui::Id::unique(name) } else { id(name) })
+    };
+    open.iter().filter(|(on, ..)| *on).max_by_key(|(_, name, _)| rank(name)).map(|(.., w)| *w)
+}
+
 /// The help window; returns whether it is still open.
 fn help(ctx: &egui::Context) -> bool {
     let mut open = true;
-    egui::Window::new("Help").open(&mut open).collapsible(false).show(ctx, |ui| {
+    egui::Window::new("Help").id(id("Help")).open(&mut open).collapsible(false).show(ctx, |ui| {
         egui::Grid::new("keys").show(ui, |ui| {
             for (k, what) in super::shortcuts::KEYS {
                 ui.monospace(*k);

@@ -38,6 +38,15 @@ impl Default for View {
     }
 }
 
+/// How the page presents itself: `present=1` (presenter mode: larger, high
+/// contrast, the expert panels hidden) and `embed=1` (the scene and a minimal
+/// bar, for an iframe).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Show {
+    pub present: bool,
+    pub embed: bool,
+}
+
 /// What a link carries.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
@@ -54,6 +63,7 @@ pub struct Link {
     /// An ensemble around the scenario (`ensemble=100&spread=p1:0.1`).
     pub ensemble: Option<EnsembleSpec>,
     pub view: View,
+    pub show: Show,
 }
 
 impl Default for Link {
@@ -73,6 +83,7 @@ impl Link {
             views: Views::default(),
             ensemble: None,
             view: View::default(),
+            show: Show::default(),
         }
     }
 }
@@ -86,7 +97,7 @@ pub fn keys() -> Vec<&'static str> {
     k.extend(INITIAL.iter().map(|f| f.name));
     k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "ensemble", "spread"]);
     k.extend(super::views::KEYS);
-    k.extend(["speed", "cx", "cy", "zoom", "follow"]);
+    k.extend(["speed", "cx", "cy", "zoom", "follow", "present", "embed"]);
     k
 }
 
@@ -157,6 +168,11 @@ impl Link {
         q.push(("cy", num(v.center.y)));
         q.push(("zoom", num(v.zoom)));
         q.push(("follow", if v.follow { "1" } else { "0" }.into()));
+        for (key, on) in [("present", self.show.present), ("embed", self.show.embed)] {
+            if on {
+                q.push((key, "1".into()));
+            }
+        }
         q.into_iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join("&")
     }
 
@@ -233,13 +249,15 @@ impl Link {
                 view.center[n] = number(k, v)?;
             }
         }
-        if let Some(v) = get("follow") {
-            view.follow = match v {
-                "1" | "true" => true,
-                "0" | "false" => false,
-                _ => return Err(FieldError::new("follow", format!("must be 1 or 0, got {v:?}"))),
-            };
+        let flag = |k: &str| match get(k) {
+            None | Some("0" | "false") => Ok(false),
+            Some("1" | "true") => Ok(true),
+            Some(v) => Err(FieldError::new(k, format!("must be 1 or 0, got {:?}", shorten(v)))),
+        };
+        if get("follow").is_some() {
+            view.follow = flag("follow")?;
         }
+        let show = Show { present: flag("present")?, embed: flag("embed")? };
         s.mode = mode(&s, get("mode"), get(WN.name), get("schedule"))?;
         let twin = match get("twin") {
             None => base.twin,
@@ -268,7 +286,7 @@ impl Link {
             }
         };
         let preset = base.preset.filter(|name| presets::find(name).is_some_and(|p| p.scenario == s));
-        Ok(Link { scenario: s, preset, twin, views, ensemble, view })
+        Ok(Link { scenario: s, preset, twin, views, ensemble, view, show })
     }
 
     /// What opening a link gives: the link, or the default and why the link was
@@ -400,6 +418,15 @@ mod tests {
             assert!(q.starts_with(&format!("preset={}&", p.name)), "{q}");
             assert_eq!(Link::from_query(&q).unwrap(), link, "{q}");
         }
+    }
+
+    #[test]
+    fn presenter_and_embed_modes_travel_in_links() {
+        let l = Link::from_query("preset=fig-4.2.1&present=1&embed=1").unwrap();
+        assert_eq!(l.show, Show { present: true, embed: true });
+        assert_eq!(Link::from_query(&l.to_query()).unwrap(), l);
+        assert!(!Link::default().to_query().contains("present"), "written only when on");
+        assert_eq!(Link::from_query("embed=yes").unwrap_err().field, "embed");
     }
 
     #[test]

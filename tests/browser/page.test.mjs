@@ -102,3 +102,30 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
     }
   });
 }
+
+// Embed and presenter modes from a link, in the page: the state says so, and
+// the screenshots are kept to be looked at.
+test('embed and presenter modes in the page', { timeout: 300_000 }, async () => {
+  const server = await serve();
+  const base = `http://127.0.0.1:${server.address().port}/`;
+  let browser;
+  const errors = [];
+  try {
+    await mkdir(SHOTS, { recursive: true });
+    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
+    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    for (const [mode, shot] of [['embed=1', 'embed.png'], ['present=1', 'presenter.png']]) {
+      await page.goto(`${base}?preset=fig-4.2.1&${mode}`);
+      await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 5, null, { timeout: 120_000 });
+      const s = await state(page);
+      assert.equal(s.embed, mode === 'embed=1');
+      assert.equal(s.present, mode === 'present=1');
+      await writeFile(join(SHOTS, shot), await page.screenshot());
+    }
+    assert.deepEqual(errors, []);
+  } finally {
+    if (browser) await browser.close();
+    server.close();
+  }
+});
