@@ -274,6 +274,7 @@ impl SleighApp {
             Action::TogglePresent => {
                 self.ui.show.present = !self.ui.show.present;
                 super::presenter::apply_style(ctx, self.ui.show.present);
+                self.ui.figure_note_open &= !self.ui.show.present;
                 Ok(())
             }
             Action::Fullscreen => share::fullscreen(ctx),
@@ -442,8 +443,9 @@ impl SleighApp {
             }
         }
         self.ui.show = link.show;
-        // An embedded scene is small: its figure note starts folded.
-        self.ui.figure_note_open = !link.show.embed;
+        // An embedded or presented scene's figure note starts folded: the class
+        // watches the scene, and the note opens with one click.
+        self.ui.figure_note_open = !(link.show.embed || link.show.present);
         super::presenter::apply_style(ctx, link.show.present);
         let views = link.views;
         if let Some(spec) = views.map {
