@@ -99,6 +99,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "lagging": lab.lagging(),
         "ensemble": lab.ensemble().map_or(0, |e| e.members.len()),
         "present": app.ui.show.present,
+        "spoken": app.ui.spoken,
         "embed": app.ui.show.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),
         "body_ms": p.body.shaped().map(|s| s.compute_ms),

@@ -18,6 +18,7 @@ pub mod info;
 pub mod lab;
 pub mod live_section;
 pub mod map_view;
+pub mod narrate;
 pub mod orbit_view;
 pub mod outline_edit;
 pub mod overlays;
@@ -85,6 +86,10 @@ pub struct UiState {
     pub figure_note_open: bool,
     /// Presenter and embed mode (`present=1`, `embed=1`, P).
     pub show: crate::sim::link::Show,
+    /// What the live region said last, and when.
+    pub narrator: narrate::Narrator,
+    /// The sentence said last (the page test reads it).
+    pub spoken: String,
 }
 
 impl Default for UiState {
@@ -108,6 +113,8 @@ impl Default for UiState {
             edit_outline: false,
             figure_note_open: true,
             show: Default::default(),
+            narrator: Default::default(),
+            spoken: String::new(),
         }
     }
 }
@@ -234,6 +241,11 @@ impl eframe::App for SleighApp {
         }
         if self.view.camera.follow {
             self.view.camera.center = self.lab.observe().position();
+        }
+        let now = ctx.input(|i| i.time);
+        if let Some(sentence) = self.ui.narrator.next(narrate::describe(&self.lab), now) {
+            share::announce(&sentence);
+            self.ui.spoken = sentence;
         }
         if self.lab.playing || self.lab.background_work() {
             ctx.request_repaint();

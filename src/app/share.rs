@@ -87,6 +87,14 @@ mod platform {
         (!s.is_empty()).then_some(s)
     }
 
+    /// Says `text` to screen readers: the page's `aria-live` region (index.html).
+    pub fn announce(text: &str) {
+        let region = web_sys::window().and_then(|w| w.document()).and_then(|d| d.get_element_by_id("sleigh-live"));
+        if let Some(region) = region {
+            region.set_text_content(Some(text));
+        }
+    }
+
     /// The page's address with this query; the address bar is updated to it.
     pub fn page_link(query: &str) -> String {
         let Some(window) = web_sys::window() else { return format!("?{query}") };
@@ -169,6 +177,9 @@ mod platform {
         None
     }
 
+    /// Natively there is no live region (the window's AccessKit tree has the widgets).
+    pub fn announce(_text: &str) {}
+
     /// Natively there is no page: the link is its query, to paste after the
     /// page's address (or to give to `chaplygin-sleigh --link`).
     pub fn page_link(query: &str) -> String {
@@ -195,7 +206,7 @@ mod platform {
     }
 }
 
-pub use platform::{page_link, page_query, pick, picked, save};
+pub use platform::{announce, page_link, page_query, pick, picked, save};
 
 /// Whether this platform has a file picker (else: drop a file on the window).
 pub const HAS_PICKER: bool = cfg!(target_arch = "wasm32");

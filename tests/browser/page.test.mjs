@@ -129,3 +129,30 @@ test('embed and presenter modes in the page', { timeout: 300_000 }, async () => 
     server.close();
   }
 });
+
+// The live region (aria-live, polite) says what the sleigh does, and says
+// something new as it turns.
+test('the live region narrates the sleigh', { timeout: 300_000 }, async () => {
+  const server = await serve();
+  const base = `http://127.0.0.1:${server.address().port}/`;
+  let browser;
+  const errors = [];
+  try {
+    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
+    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(`${base}?preset=fig-3.4.15&speed=8`);
+    const live = () => page.evaluate(() => document.getElementById('sleigh-live').textContent);
+    await page.waitForFunction(() => document.getElementById('sleigh-live').textContent.length > 0, null, { timeout: 120_000 });
+    const first = await live();
+    assert.equal(await page.evaluate(() => document.getElementById('sleigh-live').getAttribute('aria-live')), 'polite');
+    assert.match(first, /circling|spinning|going straight|at rest/);
+    await page.waitForFunction((f) => document.getElementById('sleigh-live').textContent !== f, first, { timeout: 60_000 });
+    const second = await live();
+    console.log(`live region: "${first}" then "${second}"`);
+    assert.deepEqual(errors, []);
+  } finally {
+    if (browser) await browser.close();
+    server.close();
+  }
+});
