@@ -235,3 +235,14 @@ fn an_ellipse_body_is_the_ellipse_of_a_and_b() {
     let p = Params { A: 2.0, B: 1.0, ..s.params };
     assert_eq!(p, s.params);
 }
+
+/// Threads interning the same new body at once get the same reference.
+#[test]
+fn a_body_met_on_several_threads_at_once_is_one_body() {
+    let body = Body::Fish { length: 2.345, thickness: 0.2 };
+    let refs: Vec<_> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..4).map(|_| s.spawn(|| intern(&body).unwrap())).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert!(refs.windows(2).all(|w| w[0] == w[1]), "{refs:?}");
+}

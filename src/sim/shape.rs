@@ -157,8 +157,13 @@ pub fn intern(body: &Body) -> Result<BodyRef, FieldError> {
             return Ok(BodyRef { id: k as u32 + 1, shape: table[k].shape });
         }
     }
+    // Computed without the lock (it takes milliseconds); another thread may have
+    // added the same body meanwhile, and then its entry is the one.
     let shaped = compute(body)?;
     let mut table = TABLE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(k) = table.iter().position(|s| s.body == *body) {
+        return Ok(BodyRef { id: k as u32 + 1, shape: table[k].shape });
+    }
     let shape = shaped.shape;
     table.push(Arc::new(shaped));
     Ok(BodyRef { id: table.len() as u32, shape })
