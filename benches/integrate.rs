@@ -275,9 +275,7 @@ fn shapes() {
     let pi = std::f64::consts::PI;
     let exact =
         [[pi * (a * a - b * b) * (a * a - b * b) / 8.0, 0.0, 0.0], [0.0, pi * b * b, 0.0], [0.0, 0.0, pi * a * a]];
-    let ellipse = |n: usize| -> Vec<[f64; 2]> {
-        (0..n).map(|k| std::f64::consts::TAU * k as f64 / n as f64).map(|t| [a * t.cos(), b * t.sin()]).collect()
-    };
+    let ellipse = |n: usize| Body::Ellipse { A: a, B: b }.outline(n).unwrap_or_default();
     let err = |f: [[f64; 3]; 3]| {
         let worst = (0..9).map(|k| (f[k / 3][k % 3] - exact[k / 3][k % 3]).abs()).fold(0.0, f64::max);
         worst / (pi * a * a)

@@ -28,13 +28,9 @@ fn unit_tensor(body: &Body) -> ([[f64; 3]; 3], f64) {
     }
 }
 
+/// The ellipse's outline of `n` panels, as the shape library samples it.
 fn ellipse_polygon(a: f64, b: f64, n: usize) -> Vec<[f64; 2]> {
-    (0..n)
-        .map(|k| {
-            let t = std::f64::consts::TAU * k as f64 / n as f64;
-            [a * t.cos(), b * t.sin()]
-        })
-        .collect()
+    Body::Ellipse { A: a, B: b }.outline(n).unwrap()
 }
 
 #[test]

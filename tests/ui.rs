@@ -167,6 +167,9 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
     h.drag_at(pos);
     h.drop_at(pos);
     h.run_steps(1);
+    // Budgets generous enough for a debug build under load (a whole re-plan in
+    // this frame), as the frame's own budget here is.
+    h.state_mut().lab.set_plan_budget(web_time::Duration::from_secs(5));
     h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
     h.run_steps(1);
     let app = h.state();

@@ -41,6 +41,8 @@ pub struct Ensemble {
     trail: SharedTrail,
     /// Each member's last kept trail point, for thinning member by member.
     last: Vec<Option<DVec2>>,
+    /// The lowest and highest colour value (fixed once the members are made).
+    range: (f64, f64),
 }
 
 /// Points the members' trails keep between them: a few seconds of 10,000
@@ -77,7 +79,9 @@ impl Ensemble {
         }
         let last = vec![None; members.len()];
         let trail = std::sync::Arc::new(std::sync::Mutex::new(Trail::new(TRAIL_POINTS)));
-        Ok(Self { spec, members, skipped, bands: VecDeque::new(), trail, last })
+        let range =
+            members.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
+        Ok(Self { spec, members, skipped, bands: VecDeque::new(), trail, last, range })
     }
 
     /// Every member to `t` (a failed member stops where it failed).
@@ -167,7 +171,7 @@ impl Ensemble {
 
     /// The range of the members' colour values.
     pub fn value_range(&self) -> (f64, f64) {
-        self.members.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)))
+        self.range
     }
 }
 

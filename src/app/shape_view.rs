@@ -75,14 +75,7 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
     match &mut body {
         Body::Ellipse { .. } => return true,
         Body::Naca4(n) => {
-            let (mut t, mut c, mut at) =
-                (n.thickness.unwrap_or(0.12), n.camber.unwrap_or(0.0), n.camber_at.unwrap_or(0.4));
-            if let Some(code) = &n.code {
-                let d: Vec<f64> = code.chars().filter_map(|c| c.to_digit(10)).map(f64::from).collect();
-                if d.len() == 4 {
-                    (t, c, at) = ((d[2] * 10.0 + d[3]) / 100.0, d[0] / 100.0, d[1] / 10.0);
-                }
-            }
+            let (mut t, mut c, mut at) = n.numbers().unwrap_or((0.12, 0.0, 0.4));
             let mut changed = false;
             for (v, range, label) in [
                 (&mut n.chord, (0.5, 8.0), "chord"),

@@ -49,7 +49,7 @@ fn figure_note(app: &SleighApp, ctx: &egui::Context, name: &str, text: &str) -> 
     let mut out = Vec::new();
     let open = app.ui.figure_note_open;
     let rect = app.ui.scene_rect;
-    egui::Area::new(egui::Id::unique(FIGURE_NOTE))
+    egui::Area::new(id(FIGURE_NOTE))
         .order(egui::Order::Middle)
         .pivot(egui::Align2::RIGHT_TOP)
         .fixed_pos(rect.right_top() + egui::vec2(-10.0, 10.0))
@@ -74,12 +74,13 @@ fn figure_note(app: &SleighApp, ctx: &egui::Context, name: &str, text: &str) -> 
     out
 }
 
-/// A window's id from its title: set explicitly, so Esc can find which is on top.
+/// A window's (or the figure note's) id from its title: set explicitly, so Esc
+/// can find which is on top.
 pub fn id(title: &str) -> egui::Id {
     egui::Id::unique(("window", title))
 }
 
-/// The figure note's layer id (an `Area`).
+/// The figure note's title for [`id`] (it is an `Area`, not a window).
 pub const FIGURE_NOTE: &str = "figure note";
 
 /// What Esc closes: the window on top.
@@ -107,9 +108,7 @@ pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
         (note, FIGURE_NOTE, Topmost::FigureNote),
     ];
     let order: Vec<egui::Id> = ctx.memory(|m| m.layer_ids().map(|l| l.id).collect());
-    let rank = |name: &str| {
-        order.iter().position(|l| *l == if name == FIGURE_NOTE { egui::Id::unique(name) } else { id(name) })
-    };
+    let rank = |name: &str| order.iter().position(|l| *l == id(name));
     open.iter().filter(|(on, ..)| *on).max_by_key(|(_, name, _)| rank(name)).map(|(.., w)| *w)
 }
 

@@ -307,14 +307,14 @@ fn decode(text: &str) -> Result<String, FieldError> {
         .map_err(|_| FieldError::new("link", "is not valid UTF-8 after percent-decoding"))
 }
 
-fn number(key: &str, v: &str) -> Result<f64, FieldError> {
+pub(super) fn number(key: &str, v: &str) -> Result<f64, FieldError> {
     match v.parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
         _ => Err(FieldError::new(key, format!("must be a finite number, got {:?}", shorten(v)))),
     }
 }
 
-fn shorten(v: &str) -> String {
+pub(super) fn shorten(v: &str) -> String {
     if v.chars().count() > 40 { format!("{}…", v.chars().take(40).collect::<String>()) } else { v.to_string() }
 }
 

@@ -182,14 +182,7 @@ mod tests {
     use super::*;
 
     fn ellipse(a: f64, b: f64) -> impl Fn(usize) -> Vec<[f64; 2]> {
-        move |n| {
-            (0..n)
-                .map(|k| {
-                    let t = std::f64::consts::TAU * k as f64 / n as f64;
-                    [a * t.cos(), b * t.sin()]
-                })
-                .collect()
-        }
+        move |n| crate::sim::shape::Body::Ellipse { A: a, B: b }.outline(n).unwrap_or_default()
     }
 
     #[test]

@@ -60,6 +60,22 @@ pub struct Naca4 {
     pub chord: f64,
 }
 
+impl Naca4 {
+    /// The foil's (thickness, camber, camber_at), from its code or its numbers.
+    pub fn numbers(&self) -> Result<(f64, f64, f64), FieldError> {
+        if let Some(code) = &self.code {
+            let d: Vec<u32> = code.chars().filter_map(|c| c.to_digit(10)).collect();
+            if code.len() != 4 || d.len() != 4 {
+                return Err(bad("naca4.code", format!("must be four digits such as \"2412\", got {code:?}")));
+            }
+            let t = (d[2] * 10 + d[3]) as f64 / 100.0;
+            return Ok((t, d[0] as f64 / 100.0, d[1] as f64 / 10.0));
+        }
+        let t = self.thickness.ok_or_else(|| bad("naca4", "needs a code or a thickness"))?;
+        Ok((t, self.camber.unwrap_or(0.0), self.camber_at.unwrap_or(0.4)))
+    }
+}
+
 #[allow(non_snake_case)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -245,20 +261,6 @@ impl Body {
         }
     }
 
-    /// The NACA foil's (thickness, camber, camber_at), from its code or its numbers.
-    fn naca(n: &Naca4) -> Result<(f64, f64, f64), FieldError> {
-        if let Some(code) = &n.code {
-            let d: Vec<u32> = code.chars().filter_map(|c| c.to_digit(10)).collect();
-            if code.len() != 4 || d.len() != 4 {
-                return Err(bad("naca4.code", format!("must be four digits such as \"2412\", got {code:?}")));
-            }
-            let t = (d[2] * 10 + d[3]) as f64 / 100.0;
-            return Ok((t, d[0] as f64 / 100.0, d[1] as f64 / 10.0));
-        }
-        let t = n.thickness.ok_or_else(|| bad("naca4", "needs a code or a thickness"))?;
-        Ok((t, n.camber.unwrap_or(0.0), n.camber_at.unwrap_or(0.4)))
-    }
-
     /// Checks the body's numbers; errors name the key (`body.naca4.chord`).
     pub fn validate(&self) -> Result<(), FieldError> {
         match self {
@@ -292,7 +294,7 @@ impl Body {
             }
             Body::Naca4(n) => {
                 positive("naca4", "chord", n.chord)?;
-                let (t, m, p) = Self::naca(n)?;
+                let (t, m, p) = n.numbers()?;
                 if !(t.is_finite() && t > 0.0 && t <= 0.5) {
                     return Err(bad("naca4", format!("thickness must be in (0, 0.5], got {t}")));
                 }
@@ -381,7 +383,7 @@ impl Body {
             Body::Ellipse { A, B } => ring(&|s| [A * (TAU * s).cos(), B * (TAU * s).sin()]),
             Body::Polygon(v) => panel::graded(&counter_clockwise(v), n),
             Body::Naca4(foil) => {
-                let (t, m, p) = Self::naca(foil).ok()?;
+                let (t, m, p) = foil.numbers().ok()?;
                 let c = foil.chord;
                 let half = n / 2;
                 let surface = |beta: f64, upper: bool| {

@@ -4,6 +4,7 @@
 //! `section=r:0:up&section_plane=p1:p2` records a section. Errors name the key.
 
 use super::FieldError;
+use super::link::{number, shorten};
 use super::map::{Axis, MapSpec};
 use super::orbit::OrbitSpec;
 use super::scenario::Scenario;
@@ -36,17 +37,6 @@ pub struct Views {
     pub map: Option<MapSpec>,
     pub orbit: Option<OrbitSpec>,
     pub section: Option<SectionSpec>,
-}
-
-fn shorten(v: &str) -> String {
-    v.chars().take(40).collect()
-}
-
-fn number(key: &str, v: &str) -> Result<f64, FieldError> {
-    v.parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| FieldError::new(key, format!("must be a finite number, got {:?}", shorten(v))))
 }
 
 fn column(key: &str, v: &str) -> Result<RunColumn, FieldError> {

@@ -1,10 +1,12 @@
 // What the page tests share: a static server for dist/, Chromium's flags per
 // graphics backend, and the app's test hook.
 
+import assert from 'node:assert/strict';
 import { createServer } from 'node:http';
-import { readFile } from 'node:fs/promises';
+import { mkdir, readFile } from 'node:fs/promises';
 import { extname, join, normalize } from 'node:path';
 import { tmpdir } from 'node:os';
+import { chromium } from 'playwright-core';
 
 export const DIST = new URL('../../dist/', import.meta.url).pathname;
 export const SHOTS = process.env.SLEIGH_SHOTS || join(tmpdir(), 'sleigh-shots');
@@ -32,6 +34,27 @@ export function serve() {
     }
   });
   return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve(server)));
+}
+
+/// Runs `body(page, base)` in a fresh headless Chromium (WebGL2 through
+/// SwiftShader, 1280×800) on a server for dist/ at `base`, then checks that the
+/// page raised no errors; the browser and the server are closed either way.
+export async function withPage(body) {
+  const server = await serve();
+  const base = `http://127.0.0.1:${server.address().port}/`;
+  let browser;
+  const errors = [];
+  try {
+    await mkdir(SHOTS, { recursive: true });
+    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
+    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await body(page, base);
+    assert.deepEqual(errors, []);
+  } finally {
+    if (browser) await browser.close();
+    server.close();
+  }
 }
 
 /// The app's state as its test hook publishes it each frame.

@@ -5,23 +5,14 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdir, writeFile } from 'node:fs/promises';
+import { writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
-import { chromium } from 'playwright-core';
-import { BACKENDS, COMMON, SHOTS, serve, state } from './common.mjs';
+import { SHOTS, state, withPage } from './common.mjs';
 
 const MAP = 'view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
 
-test('a parameter map in the page', { timeout: 300_000 }, async () => {
-  const server = await serve();
-  const base = `http://127.0.0.1:${server.address().port}/`;
-  let browser;
-  const errors = [];
-  try {
-    await mkdir(SHOTS, { recursive: true });
-    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
-    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
-    page.on('pageerror', (e) => errors.push(String(e)));
+test('a parameter map in the page', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
     const t0 = Date.now();
     await page.goto(`${base}?preset=fig-3.4.15&${MAP}`);
     await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
@@ -60,26 +51,14 @@ test('a parameter map in the page', { timeout: 300_000 }, async () => {
     assert.ok(Math.abs(zoomed.x_range[0]) < 0.1 && Math.abs(zoomed.x_range[1] - 3.14) < 0.1, JSON.stringify(zoomed));
     assert.ok(Math.abs(zoomed.y_range[0]) < 0.05 && Math.abs(zoomed.y_range[1] - 1) < 0.05, JSON.stringify(zoomed));
     assert.ok(!zoomed.complete, 'the box is being computed');
-    assert.deepEqual(errors, []);
-  } finally {
-    if (browser) await browser.close();
-    server.close();
-  }
-});
+  }));
 
 // Ensemble links: 100, 1,000 and 10,000 members at 1× and 10× run with the
 // sleigh; the CPU time of each frame's advance is sampled for a few seconds
 // (printed: the benchmark figures for the page; the target is 1,000 within 8 ms
 // at 1×).
-test('ensembles in the page', { timeout: 600_000 }, async () => {
-  const server = await serve();
-  const base = `http://127.0.0.1:${server.address().port}/`;
-  let browser;
-  const errors = [];
-  try {
-    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
-    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
-    page.on('pageerror', (e) => errors.push(String(e)));
+test('ensembles in the page', { timeout: 600_000 }, () =>
+  withPage(async (page, base) => {
     for (const members of [100, 1000, 10000]) {
       for (const speed of [1, 10]) {
         await page.goto(`${base}?preset=fig-3.4.15&ensemble=${members}&spread=p1:0.1&speed=${speed}`);
@@ -99,25 +78,13 @@ test('ensembles in the page', { timeout: 600_000 }, async () => {
         if (members === 1000 && speed === 1) await writeFile(join(SHOTS, 'ensemble.png'), await page.screenshot());
       }
     }
-    assert.deepEqual(errors, []);
-  } finally {
-    if (browser) await browser.close();
-    server.close();
-  }
-});
+  }));
 
 // A foil body from a link: the page computes its added masses (the time is
 // printed: the benchmark figure for the page; the target is 15 ms), draws it and
 // runs it.
-test('a foil body in the page', { timeout: 300_000 }, async () => {
-  const server = await serve();
-  const base = `http://127.0.0.1:${server.address().port}/`;
-  let browser;
-  const errors = [];
-  try {
-    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
-    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
-    page.on('pageerror', (e) => errors.push(String(e)));
+test('a foil body in the page', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
     const times = [];
     for (const chord of [4, 4.1, 4.2]) {
       await page.goto(`${base}?preset=fig-3.4.15&body=naca4:2412:${chord}&speed=4`);
@@ -149,9 +116,4 @@ test('a foil body in the page', { timeout: 300_000 }, async () => {
     await page.waitForTimeout(1000);
     assert.ok((await state(page)).t > t0, 'the foil sleigh runs');
     await writeFile(join(SHOTS, 'foil.png'), await page.screenshot());
-    assert.deepEqual(errors, []);
-  } finally {
-    if (browser) await browser.close();
-    server.close();
-  }
-});
+  }));

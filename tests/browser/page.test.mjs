@@ -10,7 +10,7 @@ import { mkdir, writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { BACKENDS, COMMON, SHOTS, census, serve, state } from './common.mjs';
+import { BACKENDS, COMMON, SHOTS, census, serve, state, withPage } from './common.mjs';
 
 function decode(buf) {
   return PNG.sync.read(buf);
@@ -105,16 +105,8 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
 
 // Embed and presenter modes from a link, in the page: the state says so, and
 // the screenshots are kept to be looked at.
-test('embed and presenter modes in the page', { timeout: 300_000 }, async () => {
-  const server = await serve();
-  const base = `http://127.0.0.1:${server.address().port}/`;
-  let browser;
-  const errors = [];
-  try {
-    await mkdir(SHOTS, { recursive: true });
-    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
-    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
-    page.on('pageerror', (e) => errors.push(String(e)));
+test('embed and presenter modes in the page', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
     for (const [mode, shot] of [['embed=1', 'embed.png'], ['present=1', 'presenter.png']]) {
       await page.goto(`${base}?preset=fig-4.2.1&${mode}`);
       await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 5, null, { timeout: 120_000 });
@@ -123,24 +115,12 @@ test('embed and presenter modes in the page', { timeout: 300_000 }, async () => 
       assert.equal(s.present, mode === 'present=1');
       await writeFile(join(SHOTS, shot), await page.screenshot());
     }
-    assert.deepEqual(errors, []);
-  } finally {
-    if (browser) await browser.close();
-    server.close();
-  }
-});
+  }));
 
 // The live region (aria-live, polite) says what the sleigh does, and says
 // something new as it turns.
-test('the live region narrates the sleigh', { timeout: 300_000 }, async () => {
-  const server = await serve();
-  const base = `http://127.0.0.1:${server.address().port}/`;
-  let browser;
-  const errors = [];
-  try {
-    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
-    const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
-    page.on('pageerror', (e) => errors.push(String(e)));
+test('the live region narrates the sleigh', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
     await page.goto(`${base}?preset=fig-3.4.15&speed=8`);
     const live = () => page.evaluate(() => document.getElementById('sleigh-live').textContent);
     await page.waitForFunction(() => document.getElementById('sleigh-live').textContent.length > 0, null, { timeout: 120_000 });
@@ -150,9 +130,4 @@ test('the live region narrates the sleigh', { timeout: 300_000 }, async () => {
     await page.waitForFunction((f) => document.getElementById('sleigh-live').textContent !== f, first, { timeout: 60_000 });
     const second = await live();
     console.log(`live region: "${first}" then "${second}"`);
-    assert.deepEqual(errors, []);
-  } finally {
-    if (browser) await browser.close();
-    server.close();
-  }
-});
+  }));
