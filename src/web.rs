@@ -57,3 +57,17 @@ pub fn start() {
 pub fn test_state() -> String {
     crate::app::hook::state()
 }
+
+/// A command from the page's HTML controls (index.html): `play`, `reset`,
+/// `preset NAME`, `speed V`, `r V`, `goal X,Y`. Returns "" when queued, else the
+/// message naming the field and its range (the page shows it by the control).
+#[wasm_bindgen]
+pub fn page_command(name: &str, value: &str) -> String {
+    crate::app::page_controls::push(name, value).err().unwrap_or_default()
+}
+
+/// What the page's HTML controls show (JSON; see `app::page_controls::state`).
+#[wasm_bindgen]
+pub fn page_controls_state() -> String {
+    crate::app::hook::controls_state()
+}

@@ -703,3 +703,93 @@ fn embed_and_presenter_modes_show_what_they_promise() {
     assert_eq!(h.ctx.zoom_factor(), 1.0);
     assert!(h.query_by_label("Copy link").is_some());
 }
+
+fn harness_of_size(w: f32, h: f32) -> Harness<'static, SleighApp> {
+    Harness::builder().with_size(egui::vec2(w, h)).wgpu().build_eframe(|cc| {
+        let mut app = SleighApp::new(cc);
+        app.lab.playing = false;
+        app
+    })
+}
+
+/// A phone (390×844): the scene fills the screen above a drawer of tabs,
+/// collapsed until a tab is tapped; a tab's slider works; on touch every tab is
+/// at least 44 points tall; a window fits the screen.
+#[test]
+fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
+    use chaplygin_sleigh::app::layout::{Layout, TOUCH_TARGET, Tab};
+    let mut h = harness_of_size(390.0, 844.0);
+    h.state_mut().ui.touch = true;
+    h.run_steps(3);
+    assert_eq!(h.state().ui.layout, Layout::Narrow);
+    let scene = h.state().ui.scene_rect;
+    let share = scene.area() / (390.0 * 844.0);
+    assert!(share > 0.85, "collapsed, the scene covers {:.0}% of the screen", share * 100.0);
+    assert!(h.query_by_label("A").is_none() && h.query_by_label("Copy link").is_none(), "the drawer is collapsed");
+    for t in ["Play", "Body", "Mass", "Fluid", "Steer", "Share"] {
+        let r = chaplygin_sleigh::app::hook::rect(&format!("tab {t}")).unwrap_or_else(|| panic!("tab {t}"));
+        assert!(r.height() >= TOUCH_TARGET, "tab {t} is {} tall", r.height());
+    }
+    h.get_by_label("Body").click();
+    h.run_steps(3);
+    assert_eq!(h.state().ui.drawer, Some(Tab::Body));
+    let a0 = h.state().lab.sim().model().params.A;
+    h.get_by_role_and_label(Role::Slider, "A").set_value_accesskit(a0 + 1.0);
+    h.run_steps(3);
+    assert!((h.state().lab.sim().model().params.A - (a0 + 1.0)).abs() < 1e-9, "the drawer's A slider works");
+    let open = h.state().ui.scene_rect;
+    assert!(open.area() / (390.0 * 844.0) > 0.5, "open, the drawer takes less than half: {open:?}");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/phone-drawer.png")).unwrap();
+    // The tab, not the tab's own "Body" heading.
+    h.query_all_by_label("Body").next().unwrap().click();
+    h.run_steps(2);
+    assert_eq!(h.state().ui.drawer, None, "tapping the open tab folds it");
+    // About the model fits the phone.
+    act(&mut h, Action::ToggleInfo);
+    h.run_steps(4);
+    let about = h.ctx.memory(|m| m.area_rect(chaplygin_sleigh::app::windows::id("About the model"))).expect("shown");
+    assert!(about.width() <= 390.0 && about.min.x >= 0.0 && about.max.y <= 844.0, "the window fits: {about:?}");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/phone-about.png")).unwrap();
+}
+
+/// A tablet (768×1024): the side panel folds away and comes back.
+#[test]
+fn a_tablets_side_panel_folds_away_and_back() {
+    let mut h = harness_of_size(768.0, 1024.0);
+    h.run_steps(3);
+    assert_eq!(h.state().ui.layout, chaplygin_sleigh::app::layout::Layout::Tablet);
+    let with_panel = h.state().ui.scene_rect.width();
+    h.get_by_label("Hide").click();
+    h.run_steps(3);
+    let folded = h.state().ui.scene_rect.width();
+    assert!(folded >= 767.0 && with_panel < 500.0, "folded: the scene is {folded} wide, was {with_panel}");
+    h.get_by_label("Controls").click();
+    h.run_steps(3);
+    assert_eq!(h.state().ui.scene_rect.width(), with_panel, "back");
+}
+
+/// A lesson link opens its step (its scenario, the window, the control to try
+/// highlighted); Next moves on and the link follows.
+#[test]
+fn lessons_open_from_a_link_and_step_on() {
+    use chaplygin_sleigh::app::lessons;
+    let mut h = harness_of_height(1000.0);
+    act(&mut h, Action::OpenLink("lesson=2&step=1".into()));
+    h.run_steps(3);
+    assert_eq!(h.state().ui.notice, None);
+    let step = lessons::step(lessons::At { lesson: 1, step: 0 }).unwrap();
+    let expected = chaplygin_sleigh::sim::link::Link::from_query(&step.link).unwrap();
+    assert_eq!(h.state().lab.scenario(), &expected.scenario, "the step's scenario");
+    assert!(h.query_by_label_contains("Step 1 of").is_some(), "the lesson window");
+    h.get_by_label("Next").click();
+    h.run_steps(3);
+    assert_eq!(h.state().ui.lesson, Some(lessons::At { lesson: 1, step: 1 }));
+    assert!(h.state().current_link().to_query().ends_with("lesson=2&step=2"));
+    h.key_press(egui::Key::OpenBracket);
+    h.run_steps(2);
+    assert_eq!(h.state().ui.lesson, Some(lessons::At { lesson: 1, step: 0 }), "[ goes back");
+    act(&mut h, Action::OpenLink("lesson=9".into()));
+    h.run_steps(2);
+    let notice = h.state().ui.notice.clone().unwrap_or_default();
+    assert!(notice.contains("lesson: 1 to"), "a lesson that is not there is named: {notice}");
+}

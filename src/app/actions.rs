@@ -56,6 +56,10 @@ pub enum Action {
     },
     ReleaseMass,
     SteerTo(DVec2),
+    /// A waypoint after the route's last (shift-click, route mode).
+    AddWaypoint(DVec2),
+    /// Taps on the scene add waypoints (on), or steer to one goal (off).
+    SetRouteMode(bool),
     CancelSteering,
     SetSteerConfig(steer::Config),
     StartChallenge,
@@ -133,6 +137,13 @@ pub enum Action {
     /// N sleighs from a cloud around the scenario (the lab resets to t = 0).
     StartEnsemble(crate::sim::ensemble::EnsembleSpec),
     StopEnsemble,
+    /// The phone drawer shows this tab (None: collapsed).
+    OpenDrawer(Option<super::layout::Tab>),
+    /// The tablet's side panel folded away (true) or back.
+    FoldPanel(bool),
+    ToggleLessons,
+    /// A lesson's step: its scenario opens and its control is highlighted.
+    OpenLesson(super::lessons::At),
 }
 
 impl SleighApp {
@@ -205,7 +216,13 @@ impl SleighApp {
                 lab.release_mass();
                 Ok(())
             }
+            Action::SteerTo(goal) if self.ui.route_mode => lab.add_waypoint(goal).map_err(|e| e.to_string()),
             Action::SteerTo(goal) => lab.steer_to(goal).map_err(|e| e.to_string()),
+            Action::AddWaypoint(goal) => lab.add_waypoint(goal).map_err(|e| e.to_string()),
+            Action::SetRouteMode(on) => {
+                self.ui.route_mode = on;
+                Ok(())
+            }
             Action::CancelSteering => {
                 lab.cancel_steering();
                 Ok(())
@@ -256,7 +273,11 @@ impl SleighApp {
                 Ok(())
             }
             Action::ShowPlots(on) => {
-                self.view.show_plots = on;
+                if self.ui.layout == super::layout::Layout::Narrow {
+                    self.ui.narrow_plots = on;
+                } else {
+                    self.view.show_plots = on;
+                }
                 Ok(())
             }
             Action::ToggleHelp => {
@@ -291,6 +312,7 @@ impl SleighApp {
                     Some(Topmost::Map) => self.ui.show_map = false,
                     Some(Topmost::Orbit) => self.ui.show_orbit = false,
                     Some(Topmost::Section) => self.ui.show_section = false,
+                    Some(Topmost::Lessons) => self.ui.show_lessons = false,
                     Some(Topmost::FigureNote) => self.view.show_figure_note = false,
                     None => lab.cancel_steering(),
                 }
@@ -403,6 +425,19 @@ impl SleighApp {
                 lab.stop_ensemble();
                 Ok(())
             }
+            Action::OpenDrawer(tab) => {
+                self.ui.drawer = tab;
+                Ok(())
+            }
+            Action::FoldPanel(folded) => {
+                self.ui.panel_folded = folded;
+                Ok(())
+            }
+            Action::ToggleLessons => {
+                self.ui.show_lessons = !self.ui.show_lessons;
+                Ok(())
+            }
+            Action::OpenLesson(at) => self.open_lesson(at, ctx),
         };
         if let Err(msg) = problem {
             self.ui.notice = Some(msg);
@@ -423,8 +458,31 @@ impl SleighApp {
             },
             ensemble: self.lab.ensemble().map(|e| e.spec),
             view: crate::sim::link::View { speed: self.lab.speed(), center: c.center, zoom: c.zoom, follow: c.follow },
-            show: self.ui.show,
+            show: crate::sim::link::Show {
+                lesson: self.ui.lesson.filter(|_| self.ui.show_lessons).map(|a| [a.lesson + 1, a.step + 1]),
+                ..self.ui.show
+            },
         }
+    }
+
+    /// A lesson's step: its scenario (the page's presenter or embed mode kept),
+    /// the lessons window on it, the drawer on the tab holding its control.
+    fn open_lesson(&mut self, at: super::lessons::At, ctx: &egui::Context) -> Result<(), String> {
+        let step = super::lessons::step(at)?;
+        let show = self.ui.show;
+        self.open_link(&step.link, ctx);
+        if self.ui.show != show {
+            self.ui.show = show;
+            super::presenter::apply_style(ctx, show.present);
+        }
+        self.ui.lesson = Some(at);
+        self.ui.show_lessons = true;
+        // The step's text takes the figure note's place.
+        self.view.show_figure_note = false;
+        if self.ui.layout == super::layout::Layout::Narrow {
+            self.ui.drawer = super::layout::Tab::holding(&step.try_control);
+        }
+        Ok(())
     }
 
     /// Opens a link's query string. A malformed or out-of-range link opens the
@@ -460,6 +518,15 @@ impl SleighApp {
             self.ui.section_form = spec;
             self.lab.record_section(spec);
             self.ui.show_section = true;
+        }
+        if let Some([lesson, step]) = link.show.lesson
+            && problem.is_none()
+        {
+            let at = super::lessons::At { lesson: lesson - 1, step: step - 1 };
+            if let Err(e) = self.open_lesson(at, ctx) {
+                self.ui.notice = Some(format!("This link's lesson could not be opened — {e}."));
+            }
+            return;
         }
         if let Some(e) = problem {
             self.ui.notice = Some(format!(

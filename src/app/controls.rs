@@ -45,12 +45,7 @@ fn field_slider<T>(ui: &mut egui::Ui, f: &Field<T>, of: &T) -> Option<f64> {
 
 pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     let mut out = Vec::new();
-    ui.horizontal(|ui| {
-        ui.heading("Chaplygin sleigh");
-        if ui.button("About the model").on_hover_text("I: the sleigh, the blade, the fluid, the equations").clicked() {
-            out.push(Action::ToggleInfo);
-        }
-    });
+    heading(app, ui, &mut out);
     preset_menu(app, ui, &mut out);
     ui.separator();
     playback(app, ui, &mut out);
@@ -83,6 +78,24 @@ pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     readouts(app, ui);
     caption(app, ui);
     out
+}
+
+/// The title line: the name, About the model, Lessons, and (on a tablet) Hide.
+fn heading(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    ui.horizontal_wrapped(|ui| {
+        ui.heading("Chaplygin sleigh");
+        if ui.button("About the model").on_hover_text("I: the sleigh, the blade, the fluid, the equations").clicked() {
+            out.push(Action::ToggleInfo);
+        }
+        if ui.button("Lessons").on_hover_text("L: guided lessons, step by step").clicked() {
+            out.push(Action::ToggleLessons);
+        }
+        if app.ui.layout == super::layout::Layout::Tablet
+            && ui.button("Hide").on_hover_text("Fold the panel away (the Controls button brings it back)").clicked()
+        {
+            out.push(Action::FoldPanel(true));
+        }
+    });
 }
 
 fn preset_menu(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
@@ -120,10 +133,12 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let lab = &app.lab;
     ui.horizontal(|ui| {
         let label = if lab.playing { "Pause" } else { "Play" };
-        if ui.button(label).on_hover_text("Space").clicked() {
+        let play = ui.button(label).on_hover_text("Space");
+        hook::track("play", play.rect);
+        if play.clicked() {
             out.push(Action::TogglePlay);
         }
-        if ui.button("Step").on_hover_text("Advance by one sample (0.02 s of simulated time)").clicked() {
+        if ui.button("Step").on_hover_text(". : advance by one sample (0.02 s of simulated time)").clicked() {
             out.push(Action::Step);
         }
         if ui.button("Reset").on_hover_text("R: back to the initial conditions").clicked() {
@@ -131,10 +146,10 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         }
     });
     let mut speed = lab.speed();
-    if add(ui, "speed", slider(&mut speed, SPEED_RANGE, "speed").logarithmic(true).suffix("×"))
-        .on_hover_text("Simulated seconds per real second (+ / − keys)")
-        .changed()
-    {
+    let r = add(ui, "speed", slider(&mut speed, SPEED_RANGE, "speed").logarithmic(true).suffix("×"))
+        .on_hover_text("Simulated seconds per real second (+ / − keys)");
+    hook::track("speed", r.rect);
+    if r.changed() {
         out.push(Action::SetSpeed(speed));
     }
     let mut fade = app.view.trail_fade;
@@ -156,7 +171,7 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     {
         out.push(Action::SetTolerance(rtol));
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let mut follow = app.view.camera.follow;
         if ui.checkbox(&mut follow, "Follow").on_hover_text("F: keep the sleigh in the centre").changed() {
             out.push(Action::SetFollow(follow));
@@ -167,7 +182,7 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         if ui.button("Clear trail").on_hover_text("C").clicked() {
             out.push(Action::ClearTrail);
         }
-        let mut plots = app.view.show_plots;
+        let mut plots = app.plots_shown();
         if ui.checkbox(&mut plots, "Plots").changed() {
             out.push(Action::ShowPlots(plots));
         }
@@ -175,31 +190,63 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 }
 
 fn body_mass_fluid(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    body(app, ui, out);
+    mass(app, ui, out);
+    fluid(app, ui, out);
+}
+
+/// The parameter table's sliders `fields` (the body's, the mass's, the fluid's);
+/// a live change of any is one `SetParams`.
+fn param_sliders(app: &SleighApp, ui: &mut egui::Ui, fields: &[Field<crate::sim::Params>], out: &mut Vec<Action>) {
     let before = app.lab.sim().model().params;
     let mut p = before;
-    // The table's order: the body (A … M), the internal mass (m, k), the fluid (eps).
-    let mut sliders = |ui: &mut egui::Ui, fields: &[Field<crate::sim::Params>]| {
-        for f in fields {
-            if let Some(v) = field_slider(ui, f, &before) {
-                (f.set)(&mut p, v);
-            }
+    for f in fields {
+        if let Some(v) = field_slider(ui, f, &before) {
+            (f.set)(&mut p, v);
         }
-    };
-    ui.label(egui::RichText::new("Body").strong());
-    if super::shape_view::picker(app, ui, out) {
-        sliders(ui, &PARAMS[..2]);
     }
-    sliders(ui, &PARAMS[2..6]);
-    ui.label(egui::RichText::new("Internal mass").strong());
-    sliders(ui, &PARAMS[6..8]);
-    mass_position(app, ui, out);
-    mode_choice(app, ui, out);
-    tools::heading_line(app, ui);
-    ui.label(egui::RichText::new("Fluid").strong());
-    sliders(ui, &PARAMS[8..]);
     if p != before {
         out.push(Action::SetParams(p));
     }
+}
+
+/// The body: its shape, its size (the ellipse's A, B), the contact point and the
+/// blade (a, b, alpha) and the plate's mass M, in the table's order.
+pub fn body(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    ui.label(egui::RichText::new("Body").strong());
+    if super::shape_view::picker(app, ui, out) {
+        param_sliders(app, ui, &PARAMS[..2], out);
+    }
+    param_sliders(app, ui, &PARAMS[2..6], out);
+}
+
+/// The internal mass: m, the spring k, where it is, free or driven, and where a
+/// held mass takes the sleigh.
+pub fn mass(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    ui.label(egui::RichText::new("Internal mass").strong());
+    param_sliders(app, ui, &PARAMS[6..8], out);
+    mass_position(app, ui, out);
+    mode_choice(app, ui, out);
+    tools::heading_line(app, ui);
+}
+
+/// The fluid (eps), and the model's explanation beside it.
+pub fn fluid(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    ui.label(egui::RichText::new("Fluid").strong());
+    param_sliders(app, ui, &PARAMS[8..], out);
+}
+
+/// The phone drawer's Play tab: the preset, playback, the initial conditions and
+/// the readouts.
+pub fn play_tab(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    heading(app, ui, out);
+    preset_menu(app, ui, out);
+    playback(app, ui, out);
+    ui.separator();
+    initial_conditions(app, ui, out);
+    ui.separator();
+    readouts(app, ui);
+    caption(app, ui);
 }
 
 fn mass_position(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
@@ -212,6 +259,7 @@ fn mass_position(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         "Position of the mass along the blade: dragging grabs and holds it, release hands it back to the spring"
     };
     let resp = add(ui, label, slider(&mut r, R_SLIDER, label)).on_hover_text(tip);
+    hook::track("r", resp.rect);
     if resp.changed() {
         out.push(Action::MoveMass { r, hold: resp.dragged() });
         if !resp.dragged() {

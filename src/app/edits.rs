@@ -180,6 +180,15 @@ impl Lab {
         Ok(())
     }
 
+    /// A route: the first waypoint is steered to at once, the others are visited
+    /// in order after it, in the same run.
+    pub fn add_waypoint(&mut self, goal: DVec2) -> Result<(), FieldError> {
+        if self.steering.add_waypoint(goal)? {
+            self.steer_to(goal)?;
+        }
+        Ok(())
+    }
+
     /// Escape: the controller lets go; the mass stays at its target of the moment.
     pub fn cancel_steering(&mut self) {
         self.steering.cancel(self.main.sim_mut());

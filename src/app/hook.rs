@@ -16,6 +16,8 @@ struct Probe {
     rects: Vec<(&'static str, egui::Rect)>,
     frames: u64,
     json: String,
+    /// What the page's HTML controls show (`page_controls::state`).
+    controls: String,
 }
 
 thread_local! {
@@ -92,6 +94,9 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "held_r": lab.held_r(),
         "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::explanations::for_preset).is_some(),
         "info_open": app.ui.show_info,
+        "layout": format!("{:?}", app.ui.layout),
+        "drawer": app.ui.drawer.map(|t| t.name()),
+        "touch": app.ui.touch,
     });
     // The newer keys apart: one json! call this long exceeds the macro's recursion limit.
     let extra = serde_json::json!({
@@ -103,6 +108,8 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "embed": app.ui.show.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),
         "body_ms": p.body.shaped().map(|s| s.compute_ms),
+        "route": { "left": lab.steering().route.len(), "reached": lab.steering().waypoints_reached, "mode": app.ui.route_mode },
+        "lesson": app.ui.lesson.filter(|_| app.ui.show_lessons).map(|a| [a.lesson + 1, a.step + 1]),
         "map": lab.map().map(|m| serde_json::json!({
             "complete": m.complete(),
             "progress": m.progress(),
@@ -114,7 +121,17 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     if let (Some(all), serde_json::Value::Object(more)) = (json.as_object_mut(), extra) {
         all.extend(more);
     }
-    PROBE.with(|probe| probe.borrow_mut().json = json.to_string());
+    let controls = super::page_controls::state(app);
+    PROBE.with(|probe| {
+        let mut probe = probe.borrow_mut();
+        probe.json = json.to_string();
+        probe.controls = controls;
+    });
+}
+
+/// The page controls' state, as published last.
+pub fn controls_state() -> String {
+    PROBE.with(|p| p.borrow().controls.clone())
 }
 
 /// The last published state (JSON).

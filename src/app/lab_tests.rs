@@ -250,3 +250,37 @@ fn seeding_the_section_starts_a_sleigh_of_the_same_energy_there() {
     let far = lab.seed_section(50.0, 50.0).unwrap_err();
     assert!(far.contains("no state of energy"), "{far}");
 }
+
+/// A route of three waypoints is visited in order in one run, each counted, and
+/// the actuator's target never leaves its bounds on the way.
+#[test]
+fn a_route_visits_its_waypoints_in_order() {
+    let mut lab = Lab::from_preset("fig-4.2.1");
+    let start = lab.observe().position();
+    let route = [start + DVec2::new(4.0, 2.0), start + DVec2::new(6.0, -2.0), start + DVec2::new(2.0, -5.0)];
+    for w in route {
+        lab.add_waypoint(w).unwrap();
+    }
+    assert_eq!(lab.steering().route.len(), 2, "the first is steered to, two wait");
+    let limits = lab.steering().config.limits;
+    let mut order = Vec::new();
+    for _ in 0..12_000 {
+        lab.frame(0.1, Duration::from_secs(1));
+        let s = lab.steering();
+        if order.len() < s.waypoints_reached {
+            order.push(lab.observe().position());
+        }
+        if let Some(r) = lab.sim().r_target() {
+            assert!(r >= limits.r_min - 1e-12 && r <= limits.r_max + 1e-12, "target {r} within bounds");
+        }
+        if s.waypoints_reached == 3 {
+            break;
+        }
+    }
+    assert_eq!(order.len(), 3, "all three reached within 1200 s (t = {:.0})", lab.t());
+    let capture = lab.steering().config.capture;
+    for (k, (at, w)) in order.iter().zip(route).enumerate() {
+        assert!(at.distance(w) <= capture + 0.05, "waypoint {} reached in order: at {at}, goal {w}", k + 1);
+    }
+    assert!(lab.add_waypoint(DVec2::new(f64::NAN, 0.0)).is_err());
+}

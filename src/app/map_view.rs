@@ -43,8 +43,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         return out;
     }
     let mut open = true;
-    egui::Window::new("Parameter map")
-        .id(super::windows::id("Parameter map"))
+    super::windows::fitted(egui::Window::new("Parameter map").id(super::windows::id("Parameter map")), ctx)
         .open(&mut open)
         .default_pos(super::windows::over_scene(app, 0))
         .default_width(SIDE + 40.0)

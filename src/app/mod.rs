@@ -16,12 +16,15 @@ pub mod hints;
 pub mod hook;
 pub mod info;
 pub mod lab;
+pub mod layout;
+pub mod lessons;
 pub mod live_section;
 pub mod map_view;
 pub mod narrate;
 pub mod orbit_view;
 pub mod outline_edit;
 pub mod overlays;
+pub mod page_controls;
 pub mod plots;
 pub mod prefs;
 pub mod presenter;
@@ -90,6 +93,23 @@ pub struct UiState {
     pub narrator: narrate::Narrator,
     /// The sentence said last (the page test reads it).
     pub spoken: String,
+    /// The layout the screen's width chose this frame.
+    pub layout: layout::Layout,
+    /// The phone drawer's open tab (None: collapsed to its row of tabs).
+    pub drawer: Option<layout::Tab>,
+    /// The tablet's side panel is folded away.
+    pub panel_folded: bool,
+    /// The screen is touched (a coarse pointer, or a touch seen): larger targets.
+    pub touch: bool,
+    /// The spacing set last was for touch (Some(true)) or not.
+    pub spaced_for_touch: Option<bool>,
+    /// On a phone the plots are off until asked for (the stored choice is the desktop's).
+    pub narrow_plots: bool,
+    /// Taps and clicks on the scene add waypoints to a route (shift-click does too).
+    pub route_mode: bool,
+    /// The lessons window, and the step it is on.
+    pub show_lessons: bool,
+    pub lesson: Option<lessons::At>,
 }
 
 impl Default for UiState {
@@ -115,6 +135,15 @@ impl Default for UiState {
             show: Default::default(),
             narrator: Default::default(),
             spoken: String::new(),
+            layout: layout::Layout::default(),
+            drawer: None,
+            panel_folded: false,
+            touch: false,
+            spaced_for_touch: None,
+            narrow_plots: false,
+            route_mode: false,
+            show_lessons: false,
+            lesson: None,
         }
     }
 }
@@ -216,6 +245,22 @@ impl SleighApp {
         Prefs { lab: self.lab.prefs(), view: self.view }
     }
 
+    /// Whether the plots are shown on this layout.
+    pub fn plots_shown(&self) -> bool {
+        if self.ui.layout == layout::Layout::Narrow { self.ui.narrow_plots } else { self.view.show_plots }
+    }
+
+    /// The layout for the screen and the spacing for its input, chosen afresh
+    /// every frame (a phone turns, a window is resized, a finger touches).
+    fn choose_layout(&mut self, ctx: &egui::Context) {
+        self.ui.layout = layout::Layout::of_width(ctx.content_rect().width());
+        self.ui.touch |= share::coarse_pointer() || ctx.input(|i| i.any_touches());
+        if self.ui.spaced_for_touch != Some(self.ui.touch) {
+            self.ui.spaced_for_touch = Some(self.ui.touch);
+            layout::apply_spacing(ctx, self.ui.touch);
+        }
+    }
+
     fn apply_all(&mut self, actions: Vec<Action>, ctx: &egui::Context) {
         for a in actions {
             self.apply(a, ctx);
@@ -227,7 +272,8 @@ impl eframe::App for SleighApp {
     /// Input that is not a widget's (keys, files, the screenshot), then the frame's
     /// simulation.
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
-        let mut actions = shortcuts::read(ctx, &self.lab, self.view.camera.follow);
+        let mut actions = shortcuts::read(ctx, self);
+        actions.extend(page_controls::take());
         actions.extend(share::dropped(ctx).into_iter().chain(share::picked()).map(Action::OpenFile));
         if let Some(image) = self.gpu.take_screenshot() {
             let saved = files::save_png(&self.lab, &image, self.ui.scene_rect, ctx.pixels_per_point());
@@ -257,15 +303,34 @@ impl eframe::App for SleighApp {
         let ctx = ui.ctx().clone();
         hook::begin_frame();
         let mut actions = Vec::new();
+        self.choose_layout(&ctx);
+        use layout::Layout;
         if self.ui.show.embed {
             egui::Panel::top("embed bar").show(ui, |ui| actions.extend(presenter::embed_bar(self, ui)));
         } else {
-            egui::Panel::left("controls").resizable(false).exact_size(300.0).show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| actions.extend(controls::panel(self, ui)));
-            });
+            match self.ui.layout {
+                Layout::Narrow => {
+                    let mut drawer = egui::Panel::bottom("drawer").resizable(false);
+                    if self.ui.drawer.is_some() {
+                        drawer = drawer.exact_size(ctx.content_rect().height() * layout::DRAWER_SHARE);
+                    }
+                    drawer.show(ui, |ui| actions.extend(layout::drawer(self, ui)));
+                }
+                Layout::Tablet if self.ui.panel_folded => {}
+                Layout::Tablet | Layout::Wide => {
+                    let width = if self.ui.layout == Layout::Wide { 300.0 } else { 280.0 };
+                    egui::Panel::left("controls").resizable(false).exact_size(width).show(ui, |ui| {
+                        egui::ScrollArea::vertical().show(ui, |ui| actions.extend(controls::panel(self, ui)));
+                    });
+                }
+            }
         }
-        if self.view.show_plots && !self.ui.show.embed {
-            egui::Panel::bottom("plots").resizable(true).default_size(220.0).show(ui, |ui| plots::panel(&self.lab, ui));
+        if self.plots_shown() && !self.ui.show.embed {
+            let height = if self.ui.layout == Layout::Narrow { 150.0 } else { 220.0 };
+            egui::Panel::bottom("plots")
+                .resizable(true)
+                .default_size(height)
+                .show(ui, |ui| plots::panel(&self.lab, ui));
         }
         let scene = egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
             let rect = ui.available_rect_before_wrap();
@@ -278,6 +343,11 @@ impl eframe::App for SleighApp {
         actions.extend(map_view::show(self, &ctx));
         actions.extend(orbit_view::show(self, &ctx));
         actions.extend(section_view::show(self, &ctx));
+        actions.extend(lessons::show(self, &ctx));
+        if self.ui.layout == Layout::Tablet && self.ui.panel_folded && !self.ui.show.embed {
+            actions.extend(layout::unfold_button(self, &ctx));
+        }
+        lessons::highlight(self, &ctx);
         self.apply_all(actions, &ctx);
         #[cfg(target_arch = "wasm32")]
         hook::publish(self, &ctx);

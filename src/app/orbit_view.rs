@@ -24,8 +24,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         return out;
     }
     let mut open = true;
-    egui::Window::new("Orbit diagram")
-        .id(super::windows::id("Orbit diagram"))
+    super::windows::fitted(egui::Window::new("Orbit diagram").id(super::windows::id("Orbit diagram")), ctx)
         .open(&mut open)
         .default_pos(super::windows::over_scene(app, 1))
         .default_width(420.0)

@@ -84,6 +84,23 @@ pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rec
         painter.circle_stroke(g, px(capture).max(4.0), stroke);
         painter.line_segment([g - egui::vec2(6.0, 0.0), g + egui::vec2(6.0, 0.0)], stroke);
         painter.line_segment([g - egui::vec2(0.0, 6.0), g + egui::vec2(0.0, 6.0)], stroke);
+        // The route's waypoints still to come, numbered, joined in order.
+        let mut from = g;
+        let dashed = egui::Stroke::new(1.5, GOAL_COLOUR.gamma_multiply(0.6));
+        for (k, &w) in steering.route.iter().enumerate() {
+            let p = at(w);
+            painter.add(egui::Shape::dashed_line(&[from, p], dashed, 6.0, 5.0));
+            painter.circle_stroke(p, px(capture).max(4.0), stroke);
+            let label = format!("{}", k + 2);
+            painter.text(
+                p + egui::vec2(8.0, -8.0),
+                egui::Align2::LEFT_BOTTOM,
+                label,
+                egui::FontId::proportional(13.0),
+                GOAL_COLOUR,
+            );
+            from = p;
+        }
     }
     scale_bar(painter, rect, camera);
     if let Some(ens) = lab.ensemble() {

@@ -19,8 +19,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         return out;
     }
     let mut open = true;
-    egui::Window::new("Poincaré section")
-        .id(super::windows::id("Poincaré section"))
+    super::windows::fitted(egui::Window::new("Poincaré section").id(super::windows::id("Poincaré section")), ctx)
         .open(&mut open)
         .default_pos(super::windows::over_scene(app, 2))
         .default_width(380.0)

@@ -87,6 +87,11 @@ mod platform {
         (!s.is_empty()).then_some(s)
     }
 
+    /// Whether the page's main pointer is a finger (CSS `pointer: coarse`).
+    pub fn coarse_pointer() -> bool {
+        web_sys::window().and_then(|w| w.match_media("(pointer: coarse)").ok().flatten()).is_some_and(|m| m.matches())
+    }
+
     /// Says `text` to screen readers: the page's `aria-live` region (index.html).
     pub fn announce(text: &str) {
         let region = web_sys::window().and_then(|w| w.document()).and_then(|d| d.get_element_by_id("sleigh-live"));
@@ -177,6 +182,11 @@ mod platform {
         None
     }
 
+    /// Natively a touch is seen when it happens (egui's input).
+    pub fn coarse_pointer() -> bool {
+        false
+    }
+
     /// Natively there is no live region (the window's AccessKit tree has the widgets).
     pub fn announce(_text: &str) {}
 
@@ -206,7 +216,7 @@ mod platform {
     }
 }
 
-pub use platform::{announce, page_link, page_query, pick, picked, save};
+pub use platform::{announce, coarse_pointer, page_link, page_query, pick, picked, save};
 
 /// Whether this platform has a file picker (else: drop a file on the window).
 pub const HAS_PICKER: bool = cfg!(target_arch = "wasm32");

@@ -4,8 +4,8 @@
 
 use eframe::egui::{self, Key};
 
+use super::SleighApp;
 use super::actions::Action;
-use super::lab::Lab;
 
 /// The keys and what they do, as the help window lists them.
 pub const KEYS: &[(&str, &str)] = &[
@@ -13,6 +13,12 @@ pub const KEYS: &[(&str, &str)] = &[
     ("R", "reset to the initial conditions"),
     ("← / →", "move the mass (its target when driven)"),
     ("click / tap", "steer the sleigh there (click-to-go)"),
+    ("shift-click", "add a waypoint to the route (visited in order)"),
+    ("W", "route mode: taps add waypoints (for touch screens)"),
+    (".", "step by one sample"),
+    ("L", "lessons"),
+    ("[ / ]", "the lesson's step before / after"),
+    ("Tab", "the next control (Space or Enter presses it, arrows move a slider)"),
     ("Esc", "close the window on top, else cancel click-to-go"),
     ("P", "presenter mode: larger, high contrast, expert panels hidden"),
     ("I", "about the model"),
@@ -22,7 +28,8 @@ pub const KEYS: &[(&str, &str)] = &[
     ("?", "this help"),
 ];
 
-pub fn read(ctx: &egui::Context, lab: &Lab, follow: bool) -> Vec<Action> {
+pub fn read(ctx: &egui::Context, app: &SleighApp) -> Vec<Action> {
+    let (lab, follow) = (&app.lab, app.view.camera.follow);
     let mut out = Vec::new();
     if ctx.egui_wants_keyboard_input() {
         return out;
@@ -41,9 +48,19 @@ pub fn read(ctx: &egui::Context, lab: &Lab, follow: bool) -> Vec<Action> {
         (&[Key::I], Action::ToggleInfo),
         (&[Key::P], Action::TogglePresent),
         (&[Key::Escape], Action::Escape),
+        (&[Key::Period], Action::Step),
+        (&[Key::L], Action::ToggleLessons),
+        (&[Key::W], Action::SetRouteMode(!app.ui.route_mode)),
     ] {
         if pressed(keys) {
             out.push(action);
+        }
+    }
+    for (key, forward) in [(Key::OpenBracket, false), (Key::CloseBracket, true)] {
+        if pressed(&[key])
+            && let Some(at) = super::lessons::neighbour(app.ui.lesson, forward)
+        {
+            out.push(Action::OpenLesson(at));
         }
     }
     // Whether the arrows held the mass last frame: the keys' own state, in egui's memory.

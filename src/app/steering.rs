@@ -60,7 +60,15 @@ pub struct Steering {
     /// Best unassisted challenge times, shortest first.
     pub best_times: Vec<f64>,
     challenges: u64,
+    /// A route's waypoints after the current goal, visited in order (shift-click
+    /// or route mode adds them).
+    pub route: Vec<DVec2>,
+    /// Waypoints of this route reached so far.
+    pub waypoints_reached: usize,
 }
+
+/// Most waypoints a route holds (a long route is better drawn again).
+pub const MAX_WAYPOINTS: usize = 32;
 
 impl Steering {
     /// Whether click-to-go is steering now (not yet reached).
@@ -89,6 +97,9 @@ impl Steering {
     /// A controller for `goal` (the caller has given the mass an actuator).
     pub fn start(&mut self, goal: DVec2) -> Result<(), FieldError> {
         let controller = Controller::new(goal, self.config)?;
+        // A goal of its own ends any route.
+        self.route.clear();
+        self.waypoints_reached = 0;
         if let Some(c) = &mut self.challenge {
             c.assisted = true;
         }
@@ -96,8 +107,28 @@ impl Steering {
         Ok(())
     }
 
+    /// A waypoint after the route's last: steered to at once when nothing is
+    /// being steered to (the caller then starts it), else queued. Returns whether
+    /// it is to be started now.
+    pub fn add_waypoint(&mut self, goal: DVec2) -> Result<bool, FieldError> {
+        if !goal.is_finite() {
+            return Err(FieldError::new("waypoint", "must be a finite point"));
+        }
+        if !self.active() {
+            self.route.clear();
+            self.waypoints_reached = 0;
+            return Ok(true);
+        }
+        if self.route.len() >= MAX_WAYPOINTS {
+            return Err(FieldError::new("waypoint", format!("a route holds at most {MAX_WAYPOINTS} waypoints")));
+        }
+        self.route.push(goal);
+        Ok(false)
+    }
+
     /// The controller lets go; the mass stays at its target of the moment.
     pub fn cancel(&mut self, sim: &mut Simulation) {
+        self.route.clear();
         if self.controller.take().is_some()
             && let Some(r) = sim.r_target()
         {
@@ -109,6 +140,8 @@ impl Steering {
     pub fn restart(&mut self) {
         self.controller = None;
         self.challenge = None;
+        self.route.clear();
+        self.waypoints_reached = 0;
     }
 
     /// A ring 4 to 8 from `from` in a direction drawn at random (seeded, so
@@ -135,12 +168,22 @@ impl Steering {
             let call = Instant::now();
             let spent = budget.spent;
             let (limit, candidates) = (budget.limit, &mut budget.candidates);
-            c.update_within(sim, &mut || {
+            let event = c.update_within(sim, &mut || {
                 let ok = *candidates == 0 || spent + call.elapsed() < limit;
                 *candidates += ok as usize;
                 ok
             });
             budget.spent += call.elapsed();
+            // A leg of a route reached: on to the next waypoint, in the same run.
+            if event == steer::Event::Reached {
+                self.waypoints_reached += 1;
+                if !self.route.is_empty() {
+                    let next = self.route.remove(0);
+                    if let Ok(ctl) = Controller::new(next, self.config) {
+                        *c = ctl;
+                    }
+                }
+            }
         }
         let (at, t) = (sim.observe().position(), sim.t());
         if let Some(c) = &mut self.challenge

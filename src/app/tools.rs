@@ -290,6 +290,21 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         },
     };
     ui.label(status);
+    let mut route = app.ui.route_mode;
+    let r = ui.checkbox(&mut route, "Route mode").on_hover_text(
+        "W: taps and clicks add waypoints, visited in order in one run (shift-click does this without the mode)",
+    );
+    hook::track("Route mode", r.rect);
+    if r.changed() {
+        out.push(Action::SetRouteMode(route));
+    }
+    if !steering.route.is_empty() || steering.waypoints_reached > 0 {
+        ui.label(format!(
+            "Route: {} waypoint(s) reached, {} to come",
+            steering.waypoints_reached,
+            steering.route.len() + steering.active() as usize
+        ));
+    }
     ui.horizontal(|ui| {
         if ui.add_enabled(steering.controller.is_some(), egui::Button::new("Cancel")).on_hover_text("Esc").clicked() {
             out.push(Action::CancelSteering);

@@ -75,6 +75,15 @@ fn input(
     if editing && super::outline_edit::input(lab, camera, &world, ui, response, &mut out) {
         return out;
     }
+    // Two fingers: the pinch zooms (in `wheel`) and their middle pans; neither
+    // grabs the mass nor steers.
+    if let Some(touch) = ui.input(|i| i.multi_touch()) {
+        let d = touch.translation_delta;
+        if d != egui::Vec2::ZERO {
+            out.push(Action::Pan(DVec2::new(d.x as f64, d.y as f64)));
+        }
+        return out;
+    }
     let id = response.id.with("dragging mass");
     let mut dragging_mass = ui.data(|d| d.get_temp::<bool>(id)).unwrap_or(false);
     if response.drag_started()
@@ -97,11 +106,13 @@ fn input(
         out.push(Action::ReleaseMass);
     }
     ui.data_mut(|d| d.insert_temp(id, dragging_mass));
-    // A click or tap (not a drag) is a goal for click-to-go.
+    // A click or tap (not a drag) is a goal for click-to-go; with shift, the
+    // next waypoint of a route (route mode does this for taps, in `apply`).
     if response.clicked()
         && let Some(pos) = response.interact_pointer_pos()
     {
-        out.push(Action::SteerTo(world(pos)));
+        let shift = ui.input(|i| i.modifiers.shift);
+        out.push(if shift { Action::AddWaypoint(world(pos)) } else { Action::SteerTo(world(pos)) });
     }
     out
 }

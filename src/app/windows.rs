@@ -14,8 +14,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     }
     if app.ui.show_info {
         let mut open = true;
-        egui::Window::new("About the model")
-            .id(id("About the model"))
+        fitted(egui::Window::new("About the model").id(id("About the model")), ctx)
             .open(&mut open)
             .default_width(460.0)
             .vscroll(true)
@@ -32,7 +31,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         out.extend(figure_note(app, ctx, name, text));
     }
     if let Some(msg) = &app.ui.notice {
-        egui::Window::new("Notice").id(id("Notice")).collapsible(false).show(ctx, |ui| {
+        fitted(egui::Window::new("Notice").id(id("Notice")), ctx).collapsible(false).show(ctx, |ui| {
             ui.label(msg.as_str());
             if ui.button("OK").clicked() {
                 out.push(Action::DismissNotice);
@@ -74,6 +73,13 @@ fn figure_note(app: &SleighApp, ctx: &egui::Context, name: &str, text: &str) -> 
     out
 }
 
+/// A window that fits the screen, however small: never wider or taller than
+/// the viewport (less a margin), kept inside it, scrolling what does not fit.
+pub fn fitted<'a>(w: egui::Window<'a>, ctx: &egui::Context) -> egui::Window<'a> {
+    let screen = ctx.content_rect().shrink(8.0);
+    w.constrain(true).max_width(screen.width()).max_height(screen.height()).vscroll(true)
+}
+
 /// A window's (or the figure note's) id from its title: set explicitly, so Esc
 /// can find which is on top.
 pub fn id(title: &str) -> egui::Id {
@@ -92,6 +98,7 @@ pub enum Topmost {
     Map,
     Orbit,
     Section,
+    Lessons,
     FigureNote,
 }
 
@@ -105,6 +112,7 @@ pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
         (app.ui.show_map, "Parameter map", Topmost::Map),
         (app.ui.show_orbit, "Orbit diagram", Topmost::Orbit),
         (app.ui.show_section, "Poincaré section", Topmost::Section),
+        (app.ui.show_lessons, "Lessons", Topmost::Lessons),
         (note, FIGURE_NOTE, Topmost::FigureNote),
     ];
     let order: Vec<egui::Id> = ctx.memory(|m| m.layer_ids().map(|l| l.id).collect());
@@ -115,7 +123,7 @@ pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
 /// The help window; returns whether it is still open.
 fn help(ctx: &egui::Context) -> bool {
     let mut open = true;
-    egui::Window::new("Help").id(id("Help")).open(&mut open).collapsible(false).show(ctx, |ui| {
+    fitted(egui::Window::new("Help").id(id("Help")), ctx).open(&mut open).collapsible(false).show(ctx, |ui| {
         egui::Grid::new("keys").show(ui, |ui| {
             for (k, what) in super::shortcuts::KEYS {
                 ui.monospace(*k);

@@ -20,6 +20,8 @@ pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
 pub const ZOOM_RANGE: (f64, f64) = (0.05, 5000.0);
 /// Largest camera coordinate.
 pub const CENTER_LIMIT: f64 = 1e9;
+/// Largest lesson or step number a link may name (the app has far fewer).
+pub const MAX_LESSON: usize = 99;
 /// Longest query string accepted (a long sample list is better sent as a file).
 pub const MAX_QUERY: usize = 64 * 1024;
 
@@ -45,6 +47,8 @@ impl Default for View {
 pub struct Show {
     pub present: bool,
     pub embed: bool,
+    /// A guided lesson's step, from 1 (`lesson=2&step=3`; the app checks that it exists).
+    pub lesson: Option<[usize; 2]>,
 }
 
 /// What a link carries.
@@ -97,7 +101,7 @@ pub fn keys() -> Vec<&'static str> {
     k.extend(INITIAL.iter().map(|f| f.name));
     k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "ensemble", "spread"]);
     k.extend(super::views::KEYS);
-    k.extend(["speed", "cx", "cy", "zoom", "follow", "present", "embed"]);
+    k.extend(["speed", "cx", "cy", "zoom", "follow", "present", "embed", "lesson", "step"]);
     k
 }
 
@@ -172,6 +176,10 @@ impl Link {
             if on {
                 q.push((key, "1".into()));
             }
+        }
+        if let Some([lesson, step]) = self.show.lesson {
+            q.push(("lesson", lesson.to_string()));
+            q.push(("step", step.to_string()));
         }
         q.into_iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join("&")
     }
@@ -257,7 +265,18 @@ impl Link {
         if get("follow").is_some() {
             view.follow = flag("follow")?;
         }
-        let show = Show { present: flag("present")?, embed: flag("embed")? };
+        let count = |k: &str, v: &str| match v.parse::<usize>() {
+            Ok(n) if (1..=MAX_LESSON).contains(&n) => Ok(n),
+            _ => {
+                Err(FieldError::new(k, format!("must be a whole number from 1 to {MAX_LESSON}, got {:?}", shorten(v))))
+            }
+        };
+        let lesson = match (get("lesson"), get("step")) {
+            (None, None) => None,
+            (None, Some(_)) => return Err(FieldError::new("step", "only with lesson=N")),
+            (Some(l), step) => Some([count("lesson", l)?, step.map_or(Ok(1), |k| count("step", k))?]),
+        };
+        let show = Show { present: flag("present")?, embed: flag("embed")?, lesson };
         s.mode = mode(&s, get("mode"), get(WN.name), get("schedule"))?;
         let twin = match get("twin") {
             None => base.twin,
@@ -423,9 +442,16 @@ mod tests {
     #[test]
     fn presenter_and_embed_modes_travel_in_links() {
         let l = Link::from_query("preset=fig-4.2.1&present=1&embed=1").unwrap();
-        assert_eq!(l.show, Show { present: true, embed: true });
+        assert_eq!(l.show, Show { present: true, embed: true, lesson: None });
         assert_eq!(Link::from_query(&l.to_query()).unwrap(), l);
         assert!(!Link::default().to_query().contains("present"), "written only when on");
+        let l = Link::from_query("preset=fig-4.2.1&lesson=2&step=3").unwrap();
+        assert_eq!(l.show.lesson, Some([2, 3]));
+        assert_eq!(Link::from_query(&l.to_query()).unwrap().show.lesson, Some([2, 3]));
+        assert_eq!(Link::from_query("lesson=4").unwrap().show.lesson, Some([4, 1]), "step 1 unless named");
+        assert_eq!(Link::from_query("step=2").unwrap_err().field, "step");
+        assert_eq!(Link::from_query("lesson=0").unwrap_err().field, "lesson");
+        assert_eq!(Link::from_query("lesson=1&step=x").unwrap_err().field, "step");
         assert_eq!(Link::from_query("embed=yes").unwrap_err().field, "embed");
     }
 

@@ -1,0 +1,195 @@
+//! Which layout the screen gets, and the controls as they are laid out on it:
+//! a wide screen has the side panel, a tablet a side panel that folds away, a
+//! phone the scene on the whole screen with the controls in a bottom drawer of
+//! tabs (collapsed until a tab is tapped). On touch, every control is at least
+//! [`TOUCH_TARGET`] tall.
+
+use eframe::egui;
+
+use super::SleighApp;
+use super::actions::Action;
+use super::{controls, hook, tools};
+
+/// Below this width (points) the controls move into the bottom drawer.
+pub const NARROW_BELOW: f32 = 700.0;
+/// Below this width (and at least [`NARROW_BELOW`]) the side panel folds away.
+pub const TABLET_BELOW: f32 = 1100.0;
+/// The smallest a control is on touch (CSS pixels; WCAG's and Apple's 44).
+pub const TOUCH_TARGET: f32 = 44.0;
+/// The open drawer's share of the screen's height.
+pub const DRAWER_SHARE: f32 = 0.45;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Layout {
+    Narrow,
+    Tablet,
+    #[default]
+    Wide,
+}
+
+impl Layout {
+    pub fn of_width(points: f32) -> Self {
+        if points < NARROW_BELOW {
+            Self::Narrow
+        } else if points < TABLET_BELOW {
+            Self::Tablet
+        } else {
+            Self::Wide
+        }
+    }
+}
+
+/// The drawer's tabs, in order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tab {
+    Play,
+    Body,
+    Mass,
+    Fluid,
+    Steer,
+    Share,
+}
+
+pub const TABS: [Tab; 6] = [Tab::Play, Tab::Body, Tab::Mass, Tab::Fluid, Tab::Steer, Tab::Share];
+
+impl Tab {
+    pub fn name(self) -> &'static str {
+        match self {
+            Tab::Play => "Play",
+            Tab::Body => "Body",
+            Tab::Mass => "Mass",
+            Tab::Fluid => "Fluid",
+            Tab::Steer => "Steer",
+            Tab::Share => "Share",
+        }
+    }
+
+    /// The tab that holds a control (by its tracked name), so a lesson can open it.
+    pub fn holding(control: &str) -> Option<Tab> {
+        Some(match control {
+            "A" | "B" | "a" | "b" | "alpha" | "M" => Tab::Body,
+            "m" | "k" | "r" | "wn" => Tab::Mass,
+            "eps" => Tab::Fluid,
+            "p1" | "p2" | "r0" | "r_dot0" | "speed" | "play" => Tab::Play,
+            _ => return None,
+        })
+    }
+}
+
+/// The spacing for the input the screen has: on touch every control is at least
+/// [`TOUCH_TARGET`] tall, with room between them; else egui's own.
+pub fn apply_spacing(ctx: &egui::Context, touch: bool) {
+    ctx.all_styles_mut(|s| {
+        let d = egui::style::Spacing::default();
+        if touch {
+            s.spacing.interact_size = egui::vec2(d.interact_size.x.max(TOUCH_TARGET), TOUCH_TARGET);
+            s.spacing.button_padding = egui::vec2(10.0, 8.0);
+            s.spacing.item_spacing = egui::vec2(8.0, 6.0);
+            s.spacing.icon_width = 22.0;
+            s.spacing.slider_width = 160.0;
+        } else {
+            s.spacing.interact_size = d.interact_size;
+            s.spacing.button_padding = d.button_padding;
+            s.spacing.item_spacing = d.item_spacing;
+            s.spacing.icon_width = d.icon_width;
+            s.spacing.slider_width = d.slider_width;
+        }
+    });
+}
+
+/// One tab's controls (the drawer shows one at a time).
+pub fn tab(app: &SleighApp, ui: &mut egui::Ui, tab: Tab) -> Vec<Action> {
+    let mut out = Vec::new();
+    match tab {
+        Tab::Play => controls::play_tab(app, ui, &mut out),
+        Tab::Body => controls::body(app, ui, &mut out),
+        Tab::Mass => controls::mass(app, ui, &mut out),
+        Tab::Fluid => controls::fluid(app, ui, &mut out),
+        Tab::Steer => tools::steering(app, ui, &mut out),
+        Tab::Share => {
+            tools::share(app, ui, &mut out);
+            ui.separator();
+            tools::what_if(app, ui, &mut out);
+            ui.separator();
+            tools::ensemble(app, ui, &mut out);
+        }
+    }
+    out
+}
+
+/// The phone's drawer: a row of tabs, always there; under it the chosen tab's
+/// controls, scrolling, in [`DRAWER_SHARE`] of the screen. Tapping the open
+/// tab again (or Hide) collapses it.
+pub fn drawer(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
+    let mut out = Vec::new();
+    let open = app.ui.drawer;
+    ui.horizontal_wrapped(|ui| {
+        for t in TABS {
+            let r = ui.selectable_label(open == Some(t), t.name());
+            hook::track(tab_track_name(t), r.rect);
+            if r.clicked() {
+                out.push(Action::OpenDrawer(if open == Some(t) { None } else { Some(t) }));
+            }
+        }
+        if open.is_some() && ui.button("Hide").on_hover_text("Fold the controls away").clicked() {
+            out.push(Action::OpenDrawer(None));
+        }
+    });
+    if let Some(t) = open {
+        ui.separator();
+        egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+            out.extend(tab(app, ui, t));
+        });
+    }
+    out
+}
+
+/// The name a tab button is tracked under (the browser tests tap it).
+pub fn tab_track_name(t: Tab) -> &'static str {
+    match t {
+        Tab::Play => "tab Play",
+        Tab::Body => "tab Body",
+        Tab::Mass => "tab Mass",
+        Tab::Fluid => "tab Fluid",
+        Tab::Steer => "tab Steer",
+        Tab::Share => "tab Share",
+    }
+}
+
+/// The tablet's folded panel: one button over the scene's upper left opens it.
+pub fn unfold_button(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
+    let mut out = Vec::new();
+    egui::Area::new(super::windows::id("unfold controls"))
+        .order(egui::Order::Middle)
+        .fixed_pos(app.ui.scene_rect.left_top() + egui::vec2(8.0, 8.0))
+        .show(ctx, |ui| {
+            let r = ui.button("Controls").on_hover_text("Show the controls panel");
+            hook::track("Controls", r.rect);
+            if r.clicked() {
+                out.push(Action::FoldPanel(false));
+            }
+        });
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn widths_choose_the_layout() {
+        assert_eq!(Layout::of_width(390.0), Layout::Narrow);
+        assert_eq!(Layout::of_width(768.0), Layout::Tablet);
+        assert_eq!(Layout::of_width(1280.0), Layout::Wide);
+    }
+
+    #[test]
+    fn every_lesson_control_but_the_scene_is_in_a_tab() {
+        for c in
+            ["A", "B", "a", "b", "alpha", "M", "m", "k", "eps", "p1", "p2", "r0", "r_dot0", "wn", "speed", "r", "play"]
+        {
+            assert!(Tab::holding(c).is_some(), "{c}");
+        }
+        assert_eq!(Tab::holding("scene"), None);
+    }
+}
