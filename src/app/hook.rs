@@ -94,9 +94,6 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "held_r": lab.held_r(),
         "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::explanations::for_preset).is_some(),
         "info_open": app.ui.show_info,
-        "layout": format!("{:?}", app.ui.layout),
-        "drawer": app.ui.drawer.map(|t| t.name()),
-        "touch": app.ui.touch,
     });
     // The newer keys apart: one json! call this long exceeds the macro's recursion limit.
     let extra = serde_json::json!({
@@ -118,8 +115,25 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "x_range": [m.spec.x.from, m.spec.x.to], "y_range": [m.spec.y.from, m.spec.y.to],
         })),
     });
-    if let (Some(all), serde_json::Value::Object(more)) = (json.as_object_mut(), extra) {
-        all.extend(more);
+    let corners = |r: egui::Rect| [r.min.x, r.min.y, r.max.x, r.max.y];
+    let windows: Vec<serde_json::Value> = super::windows::open(app)
+        .into_iter()
+        .filter_map(|(name, _)| {
+            let r = ctx.memory(|m| m.area_rect(super::windows::id(name)))?;
+            Some(serde_json::json!({ "title": name, "rect": corners(r) }))
+        })
+        .collect();
+    let layout = serde_json::json!({
+        "layout": format!("{:?}", app.ui.layout),
+        "drawer": app.ui.drawer.map(|t| t.name()),
+        "touch": app.ui.touch,
+        "windows": windows,
+        "scene": corners(app.ui.scene_rect),
+    });
+    for more in [extra, layout] {
+        if let (Some(all), serde_json::Value::Object(more)) = (json.as_object_mut(), more) {
+            all.extend(more);
+        }
     }
     let controls = super::page_controls::state(app);
     PROBE.with(|probe| {

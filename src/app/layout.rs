@@ -86,7 +86,7 @@ pub fn apply_spacing(ctx: &egui::Context, touch: bool) {
             s.spacing.button_padding = egui::vec2(10.0, 8.0);
             s.spacing.item_spacing = egui::vec2(8.0, 6.0);
             s.spacing.icon_width = 22.0;
-            s.spacing.slider_width = 160.0;
+            s.spacing.slider_width = 130.0;
         } else {
             s.spacing.interact_size = d.interact_size;
             s.spacing.button_padding = d.button_padding;

@@ -66,7 +66,8 @@ fn figure_note(app: &SleighApp, ctx: &egui::Context, name: &str, text: &str) -> 
                     }
                 });
                 if open {
-                    ui.label(text);
+                    // On a small screen the note scrolls rather than cover the scene.
+                    egui::ScrollArea::vertical().max_height(rect.height() * 0.4).show(ui, |ui| ui.label(text));
                 }
             });
         });
@@ -102,10 +103,10 @@ pub enum Topmost {
     FigureNote,
 }
 
-/// The open window drawn on top of the others (egui's layer order), if any.
-pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
+/// The windows open now, by title, with what Esc does to each.
+pub fn open(app: &SleighApp) -> Vec<(&'static str, Topmost)> {
     let note = app.view.show_figure_note && app.lab.preset().and_then(crate::sim::explanations::for_preset).is_some();
-    let open = [
+    let all = [
         (app.ui.notice.is_some(), "Notice", Topmost::Notice),
         (app.ui.show_help, "Help", Topmost::Help),
         (app.ui.show_info, "About the model", Topmost::Info),
@@ -115,9 +116,14 @@ pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
         (app.ui.show_lessons, "Lessons", Topmost::Lessons),
         (note, FIGURE_NOTE, Topmost::FigureNote),
     ];
+    all.into_iter().filter(|(on, ..)| *on).map(|(_, name, w)| (name, w)).collect()
+}
+
+/// The open window drawn on top of the others (egui's layer order), if any.
+pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
     let order: Vec<egui::Id> = ctx.memory(|m| m.layer_ids().map(|l| l.id).collect());
     let rank = |name: &str| order.iter().position(|l| *l == id(name));
-    open.iter().filter(|(on, ..)| *on).max_by_key(|(_, name, _)| rank(name)).map(|(.., w)| *w)
+    open(app).into_iter().max_by_key(|(name, _)| rank(name)).map(|(_, w)| w)
 }
 
 /// The help window; returns whether it is still open.

@@ -39,14 +39,15 @@ export function serve() {
 /// Runs `body(page, base)` in a fresh headless Chromium (WebGL2 through
 /// SwiftShader, 1280×800) on a server for dist/ at `base`, then checks that the
 /// page raised no errors; the browser and the server are closed either way.
-export async function withPage(body) {
+/// `args`: more Chromium flags (a device scale factor, say).
+export async function withPage(body, { args = [] } = {}) {
   const server = await serve();
   const base = `http://127.0.0.1:${server.address().port}/`;
   let browser;
   const errors = [];
   try {
     await mkdir(SHOTS, { recursive: true });
-    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args], timeout: 60_000 });
+    browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: [...COMMON, ...BACKENDS.webgl2.args, ...args], timeout: 60_000 });
     const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
     page.on('pageerror', (e) => errors.push(String(e)));
     await body(page, base);

@@ -1,0 +1,209 @@
+// The page on a phone, a tablet and a projector (Chromium's device emulation,
+// touch through the DevTools protocol), by keyboard only, and a route of three
+// waypoints. Screenshots go to SHOTS; look at them.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { writeFile } from 'node:fs/promises';
+import { join } from 'node:path';
+import { SHOTS, state, withPage } from './common.mjs';
+
+// Chromium's emulated deviceScaleFactor does not reach ResizeObserver's
+// devicePixelContentBoxSize, which eframe sizes the canvas by (the app would lay
+// out at a third of the screen); a real scale factor, set at launch, does, and
+// the context's own then matches it.
+const PHONE = { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, hasTouch: true };
+const PHONE_DPR = ['--force-device-scale-factor=3'];
+const TABLET = { viewport: { width: 768, height: 1024 }, hasTouch: true };
+const PROJECTOR = { viewport: { width: 1920, height: 1080 } };
+
+const ready = (page, frames = 3) =>
+  page.waitForFunction((n) => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > n, frames, { timeout: 120_000 });
+const centre = ([x0, y0, x1, y1]) => ({ x: (x0 + x1) / 2, y: (y0 + y1) / 2 });
+const area = ([x0, y0, x1, y1]) => Math.max(0, x1 - x0) * Math.max(0, y1 - y0);
+
+/// Touch points through the DevTools protocol: one list of fingers per step.
+async function touch(page, steps, pause = 30) {
+  const cdp = await page.context().newCDPSession(page);
+  const points = (fingers) => fingers.map(([x, y], id) => ({ x, y, id }));
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: points(steps[0]) });
+  for (const fingers of steps.slice(1)) {
+    await page.waitForTimeout(pause);
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: points(fingers) });
+  }
+  await page.waitForTimeout(pause);
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await page.waitForTimeout(200);
+}
+
+const tap = (page, { x, y }) => touch(page, [[[x, y]]]);
+
+/// The state once `ok(state)` holds (a few seconds at most: a phone-sized
+/// canvas at 3 device pixels a point draws slowly on SwiftShader).
+async function until(page, ok, what, ms = 10_000) {
+  const t0 = Date.now();
+  for (;;) {
+    const s = await state(page);
+    if (ok(s)) return s;
+    assert.ok(Date.now() - t0 < ms, `${what} (state: ${JSON.stringify({ drawer: s.drawer, steering: s.steering, zoom: s.camera && s.camera.zoom })})`);
+    await page.waitForTimeout(100);
+  }
+}
+
+test('a phone: the scene, the drawer, a slider, a tap, a pinch', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
+    const phone = await page.context().browser().newContext(PHONE);
+    const p = await phone.newPage();
+    const errors = [];
+    p.on('pageerror', (e) => errors.push(String(e)));
+    await p.goto(`${base}?preset=fig-4.2.1`);
+    await ready(p);
+    let s = await state(p);
+    assert.equal(s.layout, 'Narrow');
+    assert.equal(s.pixels_per_point, 3);
+    assert.ok(s.touch, 'the page knows it is touched (pointer: coarse)');
+    const screen = 390 * 844;
+    const share = area(s.scene) / screen;
+    console.log(`phone: the scene covers ${(share * 100).toFixed(0)}% of the screen`);
+    assert.ok(share >= 0.6, `the scene covers at least 60% (${share})`);
+    for (const w of s.windows) assert.ok(w.rect[2] - w.rect[0] <= 390 && w.rect[0] >= 0, `${w.title} fits: ${w.rect}`);
+    await writeFile(join(SHOTS, 'phone-0.png'), await p.screenshot());
+
+    // The drawer opens on a tab; its slider follows a finger; every tab is 44 px tall.
+    for (const t of ['Play', 'Body', 'Mass', 'Fluid', 'Steer', 'Share']) {
+      const r = s.rects[`tab ${t}`];
+      assert.ok(r[3] - r[1] >= 44, `tab ${t} is ${r[3] - r[1]} px tall`);
+    }
+    await tap(p, centre(s.rects['tab Body']));
+    s = await until(p, (s) => s.drawer === 'Body' && s.rects.A, 'the Body tab opens the drawer');
+    const a0 = s.params.A;
+    const [x0, y0, x1, y1] = s.rects.A;
+    const y = (y0 + y1) / 2;
+    await touch(p, Array.from({ length: 8 }, (_, k) => [[x0 + (x1 - x0) * (0.2 + 0.05 * k), y]]));
+    s = await until(p, (s) => s.params.A !== a0, "the drawer's A slider follows the finger");
+    assert.ok(area(s.scene) / screen >= 0.5, 'the open drawer leaves half the screen to the scene');
+    await writeFile(join(SHOTS, 'phone-drawer.png'), await p.screenshot());
+    await p.waitForTimeout(500);
+    await tap(p, centre(s.rects['tab Body']));
+    s = await until(p, (s) => s.drawer === null, 'tapping the open tab folds the drawer');
+
+    // A tap on the scene steers there.
+    const sc = centre(s.scene);
+    await tap(p, { x: sc.x + 80, y: sc.y - 120 });
+    s = await until(p, (s) => s.steering && !s.steering.reached, 'a tap on the scene steers there');
+
+    // Two fingers apart: the scene zooms in; the page itself does not.
+    const zoom0 = s.camera.zoom;
+    await touch(p, Array.from({ length: 10 }, (_, k) => [[sc.x - 40 - 8 * k, sc.y], [sc.x + 40 + 8 * k, sc.y]]), 80);
+    s = await until(p, (s) => s.camera.zoom > zoom0 * 1.3, 'a pinch zooms the scene');
+    console.log(`phone: pinch zoom ${zoom0} -> ${s.camera.zoom}`);
+    const pageZoom = await p.evaluate(() => window.visualViewport.scale);
+    assert.equal(pageZoom, 1, 'the page itself is not zoomed');
+    await writeFile(join(SHOTS, 'phone-pinch.png'), await p.screenshot());
+    await phone.close();
+    assert.deepEqual(errors, []);
+  }, { args: PHONE_DPR }));
+
+test('a tablet and a projector look right', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
+    const browser = page.context().browser();
+    const tablet = await browser.newContext(TABLET);
+    const t = await tablet.newPage();
+    await t.goto(`${base}?preset=fig-3.4.15`);
+    await ready(t);
+    let s = await state(t);
+    assert.equal(s.layout, 'Tablet');
+    assert.ok(s.rects.play[3] - s.rects.play[1] >= 44, 'touch-sized buttons');
+    await writeFile(join(SHOTS, 'tablet.png'), await t.screenshot());
+    await tablet.close();
+
+    const projector = await browser.newContext(PROJECTOR);
+    const p = await projector.newPage();
+    await p.goto(`${base}?preset=fig-4.2.1&present=1`);
+    await ready(p);
+    s = await state(p);
+    assert.ok(s.present && s.layout === 'Wide', `presenter mode, wide (${s.layout})`);
+    assert.ok(!s.rects['Copy link'], 'the expert panels are hidden');
+    await writeFile(join(SHOTS, 'presenter.png'), await p.screenshot());
+    await projector.close();
+  }));
+
+test('a keyboard-only walk: a parameter, then steering; the live region follows', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
+    await page.goto(`${base}?preset=fig-4.2.1`);
+    await ready(page);
+    const s0 = await state(page);
+    // Tab walks the page's own controls (preset, play, reset, speed, r, goal),
+    // then the scene, whose Tab moves through the app's widgets; Shift+Tab leaves it.
+    const focused = () => page.evaluate(() => document.activeElement && document.activeElement.id);
+    console.log(`keyboard: focus at the start on ${JSON.stringify(await focused())}`);
+    await page.keyboard.press('Tab');
+    if ((await focused()) === 'sleigh_canvas') {
+      await page.keyboard.press('Shift+Tab');
+      assert.equal(await focused(), 'ctl-go', 'Shift+Tab leaves the scene');
+      for (let k = 0; k < 10 && (await focused()) !== 'ctl-preset'; k++) await page.keyboard.press('Shift+Tab');
+    }
+    assert.equal(await focused(), 'ctl-preset');
+    for (const id of ['ctl-play', 'ctl-reset', 'ctl-speed']) {
+      await page.keyboard.press('Tab');
+      assert.equal(await focused(), id);
+    }
+    for (let k = 0; k < 6; k++) await page.keyboard.press('ArrowRight');
+    await page.waitForTimeout(300);
+    const s1 = await state(page);
+    assert.ok(s1.speed > s0.speed * 1.5, `the speed slider, by arrow keys (${s0.speed} -> ${s1.speed})`);
+    await writeFile(join(SHOTS, 'keyboard-controls.png'), await page.screenshot());
+    await page.keyboard.press('Tab'); // r
+    await page.keyboard.press('Tab'); // goal x
+    assert.equal(await focused(), 'ctl-goal-x');
+    await page.keyboard.press('Control+A');
+    await page.keyboard.type('4');
+    await page.keyboard.press('Tab');
+    await page.keyboard.press('Control+A');
+    await page.keyboard.type('-3');
+    await page.keyboard.press('Tab');
+    assert.equal(await focused(), 'ctl-go');
+    await page.keyboard.press('Enter');
+    await page.waitForTimeout(400);
+    const s2 = await state(page);
+    assert.deepEqual(s2.steering && s2.steering.goal, [4, -3], 'steering to the typed goal');
+    // A bad value is named by the control, and nothing changes.
+    const problem = await page.evaluate(() => window.sleigh.page_command('speed', '1e9'));
+    assert.match(problem, /^speed: a number from 0.1 to 1000/);
+    // The live region says what the sleigh does as it turns.
+    const said = new Set();
+    for (let k = 0; k < 24 && said.size < 2; k++) {
+      said.add(await page.evaluate(() => document.getElementById('sleigh-live').textContent));
+      await page.waitForTimeout(500);
+    }
+    console.log('live region:', [...said]);
+    assert.ok(said.size >= 2, `the live region changed (${[...said]})`);
+  }));
+
+test('a route of three waypoints, shift-clicked, is visited in order', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
+    await page.goto(`${base}?preset=fig-4.2.1&speed=50&follow=0`);
+    await ready(page);
+    let s = await state(page);
+    const [cx, cy] = s.camera.center;
+    const zoom = s.camera.zoom;
+    const sc = centre(s.scene);
+    // World (x, y) to the page: the camera's centre at the scene's centre, y up.
+    const at = ([x, y]) => ({ x: sc.x + (x - cx) * zoom, y: sc.y - (y - cy) * zoom });
+    const start = [s.x, s.y];
+    const route = [[4, 2], [6, -2], [2, -5]].map(([dx, dy]) => [start[0] + dx, start[1] + dy]);
+    await page.keyboard.down('Shift');
+    for (const w of route) {
+      const p = at(w);
+      await page.mouse.click(p.x, p.y);
+      await page.waitForTimeout(100);
+    }
+    await page.keyboard.up('Shift');
+    s = await state(page);
+    assert.equal(s.route.left, 2, `one goal and two waiting (${JSON.stringify(s.route)})`);
+    await writeFile(join(SHOTS, 'route.png'), await page.screenshot());
+    await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).route.reached >= 3, null, { timeout: 150_000 });
+    s = await state(page);
+    console.log(`route: three waypoints reached by t = ${s.t.toFixed(0)}`);
+    assert.equal(s.route.left, 0);
+  }));
