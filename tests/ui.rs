@@ -744,6 +744,14 @@ fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
     h.query_all_by_label("Body").next().unwrap().click();
     h.run_steps(2);
     assert_eq!(h.state().ui.drawer, None, "tapping the open tab folds it");
+    // A lesson on the phone: its window fits, the drawer opens on the control to try.
+    act(&mut h, Action::OpenLink("lesson=2&step=1".into()));
+    h.run_steps(4);
+    let lesson = h.ctx.memory(|m| m.area_rect(chaplygin_sleigh::app::windows::id("Lessons"))).expect("shown");
+    assert!(lesson.width() <= 390.0 && lesson.max.y <= 844.0, "the lesson fits: {lesson:?}");
+    assert_eq!(h.state().ui.drawer, Some(Tab::Fluid), "the drawer shows eps, the control to try");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/phone-lesson.png")).unwrap();
+    act(&mut h, Action::ToggleLessons);
     // About the model fits the phone.
     act(&mut h, Action::ToggleInfo);
     h.run_steps(4);
@@ -781,6 +789,7 @@ fn lessons_open_from_a_link_and_step_on() {
     let expected = chaplygin_sleigh::sim::link::Link::from_query(&step.link).unwrap();
     assert_eq!(h.state().lab.scenario(), &expected.scenario, "the step's scenario");
     assert!(h.query_by_label_contains("Step 1 of").is_some(), "the lesson window");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/lesson.png")).unwrap();
     h.get_by_label("Next").click();
     h.run_steps(3);
     assert_eq!(h.state().ui.lesson, Some(lessons::At { lesson: 1, step: 1 }));

@@ -77,6 +77,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut open = true;
     windows::fitted(egui::Window::new("Lessons").id(windows::id("Lessons")), ctx)
         .open(&mut open)
+        .resizable(false)
         .default_width(360.0)
         .default_pos(windows::over_scene(app, 0))
         .show(ctx, |ui| {

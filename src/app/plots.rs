@@ -62,7 +62,9 @@ pub fn energy_floor(h: &VecDeque<HistoryPoint>) -> (Option<(f64, f64)>, Option<S
         return (None, None);
     }
     let rel = (hi - lo) / mid.abs().max(1e-300);
-    (Some((mid - 0.5 * floor, mid + 0.5 * floor)), Some(format!("E constant to {rel:.0e} (rel.)")))
+    // Before the energy has moved at all (one sample, or exact), say so plainly.
+    let note = if rel > 0.0 { format!("E constant to {rel:.0e} (rel.)") } else { "E constant".to_string() };
+    (Some((mid - 0.5 * floor, mid + 0.5 * floor)), Some(note))
 }
 
 pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
@@ -169,6 +171,7 @@ mod tests {
         let (lo, hi) = bounds.expect("a floor");
         assert!(((hi - lo) / e - ENERGY_FLOOR).abs() < 1e-12 && lo < e && hi > e);
         assert_eq!(note.as_deref(), Some("E constant to 8e-14 (rel.)"));
+        assert_eq!(energy_floor(&history(&[e, e])).1.as_deref(), Some("E constant"), "not \"to 0e0\"");
         assert_eq!(energy_floor(&history(&[1.0, 1.1, 0.9])), (None, None), "a driven energy keeps its own scale");
         assert_eq!(energy_floor(&history(&[])), (None, None));
     }

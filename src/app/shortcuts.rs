@@ -19,6 +19,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("L", "lessons"),
     ("[ / ]", "the lesson's step before / after"),
     ("Tab", "the next control (Space or Enter presses it, arrows move a slider)"),
+    ("Shift+Tab", "in the page: leave the scene for the page's own controls"),
     ("Esc", "close the window on top, else cancel click-to-go"),
     ("P", "presenter mode: larger, high contrast, expert panels hidden"),
     ("I", "about the model"),
