@@ -158,6 +158,39 @@ fn steer_prints_one_line_per_goal_and_the_summary_last() {
     assert_eq!((k.parse::<usize>().unwrap(), n.parse::<usize>().unwrap()), (2, 2));
     assert!(fields[1].1.parse::<f64>().unwrap() > 0.0);
     assert!(fields[2].1.parse::<f64>().unwrap() > 0.0);
+    // Each goal's line ends with the actuator's work, gross at least |net|.
+    for line in &lines[..2] {
+        let work = |key: &str| -> f64 {
+            let tail = line.split(&format!(" {key}=")).nth(1).unwrap_or_else(|| panic!("{key} in {line}"));
+            tail.split(' ').next().unwrap().parse().unwrap()
+        };
+        assert!(work("work_gross") >= work("work_net").abs() && work("work_gross") > 0.0, "{line}");
+    }
+}
+
+/// --route visits its waypoints in one run (each line a waypoint, times
+/// increasing); --max-work holds the mass once the gross work reaches it.
+#[test]
+fn steer_follows_a_route_and_keeps_a_work_budget() {
+    let route = write_temp("route.json", "[[4, 2], [6, -2], [2, -5]]");
+    let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--route", route.to_str().unwrap(), "--t-max", "900"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let times: Vec<f64> = out
+        .lines()
+        .filter(|l| l.starts_with("waypoint "))
+        .map(|l| l.split(" reached t=").nth(1).expect("reached").split(' ').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(times.len(), 3, "{out}");
+    assert!(times.windows(2).all(|w| w[0] < w[1]), "in order: {times:?}");
+    assert!(out.lines().last().unwrap().starts_with("steer: success=3/3 "), "{out}");
+    let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--random", "1", "--max-work", "0.05", "--t-max", "100"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(out.contains("budget_spent_at="), "{out}");
+    let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--random", "1", "--max-work", "-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--max-work"), "{}", stderr(&o));
 }
 
 #[test]

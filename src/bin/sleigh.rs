@@ -36,9 +36,12 @@ enum Command {
     /// free-mode scenario gets an actuator, wn = 5, holding r). A receding-horizon
     /// controller moves the actuator's target within [--r-min, --r-max] at no more
     /// than --rate per second until the contact point is within --capture of the
-    /// goal. One line per goal, then exactly:
+    /// goal. With --route the goals are waypoints of one run, visited in order.
+    /// One line per goal (its time, the actuator's net work ∫F r' dt and gross
+    /// work ∫|F r'| dt since the start), then exactly:
     /// `steer: success=K/N median_time=T plan_ms=P`
-    /// (T: median time to the goals reached; P: median CPU milliseconds per re-plan).
+    /// (T: median time to the goals, a missed goal counted as --t-max; P: median
+    /// CPU milliseconds per re-plan).
     Steer(SteerArgs),
     /// Sweep: vary numbers of a scenario over a grid and report each cell at T.
     ///
@@ -136,8 +139,16 @@ struct SteerArgs {
     #[arg(long)]
     preset: Option<String>,
     /// Goals as a JSON file: [[x, y], ...].
-    #[arg(long, value_name = "FILE", conflicts_with = "random")]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["random", "route"])]
     goals: Option<PathBuf>,
+    /// A route as a JSON file: [[x, y], ...], waypoints visited in order in one
+    /// run (--t-max for the whole route; each waypoint reached counts).
+    #[arg(long, value_name = "FILE", conflicts_with = "random")]
+    route: Option<PathBuf>,
+    /// A budget on the actuator's gross work ∫|F r'| dt: once it is spent the
+    /// mass is held where it is and the sleigh coasts.
+    #[arg(long, value_name = "W", allow_hyphen_values = true)]
+    max_work: Option<f64>,
     /// Instead, N random goals at distances 5 to 30 from the start [default: 8].
     #[arg(long, value_name = "N")]
     random: Option<usize>,
@@ -303,17 +314,18 @@ fn load_scenario(file: &Option<PathBuf>, preset: &Option<String>, default_preset
     }
 }
 
-fn read_goals(path: &PathBuf) -> Result<Vec<DVec2>, Failure> {
+/// Goals or a route's waypoints (`flag` names which in the messages).
+fn read_goals(path: &PathBuf, flag: &str) -> Result<Vec<DVec2>, Failure> {
     let text =
-        std::fs::read_to_string(path).map_err(|e| bad(format!("--goals {}: cannot read: {e}", path.display())))?;
+        std::fs::read_to_string(path).map_err(|e| bad(format!("{flag} {}: cannot read: {e}", path.display())))?;
     let goals: Vec<[f64; 2]> = serde_json::from_str(&text)
-        .map_err(|e| bad(format!("--goals {}: expected [[x, y], ...]: {e}", path.display())))?;
+        .map_err(|e| bad(format!("{flag} {}: expected [[x, y], ...]: {e}", path.display())))?;
     if goals.is_empty() {
-        return Err(bad(format!("--goals {}: no goals", path.display())));
+        return Err(bad(format!("{flag} {}: no goals", path.display())));
     }
     for (i, g) in goals.iter().enumerate() {
         if !g.iter().all(|v| v.is_finite() && v.abs() <= 1e6) {
-            return Err(bad(format!("--goals {}: goal [{i}] must be two numbers in [-1e6, 1e6]", path.display())));
+            return Err(bad(format!("{flag} {}: goal [{i}] must be two numbers in [-1e6, 1e6]", path.display())));
         }
     }
     Ok(goals.into_iter().map(DVec2::from).collect())
@@ -340,45 +352,68 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
     };
     config.validate().map_err(|e| bad(format!("--{}: {}", e.field.replace('_', "-"), e.message)))?;
     let start = DVec2::new(scenario.initial.x, scenario.initial.y);
-    let goals = match &args.goals {
-        Some(path) => read_goals(path)?,
-        None => steer::random_goals(args.random.unwrap_or(8), args.seed, start),
+    if let Some(w) = args.max_work
+        && !(w.is_finite() && w >= 0.0)
+    {
+        return Err(bad("--max-work: must be a number >= 0"));
+    }
+    let goals = match (&args.goals, &args.route) {
+        (Some(path), _) => read_goals(path, "--goals")?,
+        (None, Some(path)) => read_goals(path, "--route")?,
+        (None, None) => steer::random_goals(args.random.unwrap_or(8), args.seed, start),
     };
     let tol = Tolerance::default();
-    let (mut times, mut plan_ms, mut reached) = (Vec::new(), Vec::new(), 0);
+    let failed = |e: chaplygin_sleigh::sim::FieldError| io::Error::other(e.to_string());
+    let (mut outcomes, mut plan_ms) = (Vec::new(), Vec::new());
+    let label = if args.route.is_some() { "waypoint" } else { "goal" };
     to_stdout(|w| {
-        for (i, &goal) in goals.iter().enumerate() {
-            let o = steer::steer_to(&scenario, goal, config, args.t_max, tol)
-                .map_err(|e| io::Error::other(e.to_string()))?;
-            let d = goal.distance(start);
+        let report = |i: usize, o: &steer::Outcome, w: &mut dyn Write| -> io::Result<()> {
+            let d = o.goal.distance(start);
             let verdict = match o.reached {
                 Some(t) => format!("reached t={t:.2}"),
                 None => format!("missed closest={:.3}", o.closest),
             };
+            let budget = o.budget_spent.map(|t| format!(" budget_spent_at={t:.2}")).unwrap_or_default();
             writeln!(
                 w,
-                "goal {}: ({:.3}, {:.3}) distance={:.2} {verdict} replans={} target=[{:.3}, {:.3}] rate<={:.3}",
+                "{label} {}: ({:.3}, {:.3}) distance={:.2} {verdict} replans={} target=[{:.3}, {:.3}] rate<={:.3} \
+                 work_net={:.4} work_gross={:.4}{budget}",
                 i + 1,
-                goal.x,
-                goal.y,
+                o.goal.x,
+                o.goal.y,
                 d,
                 o.plan_ms.len(),
                 o.target_range.0,
                 o.target_range.1,
-                o.target_rate
+                o.target_rate,
+                o.work_net,
+                o.work_gross,
             )?;
-            w.flush()?;
-            if let Some(t) = o.reached {
-                reached += 1;
-                times.push(t);
+            w.flush()
+        };
+        if args.route.is_some() {
+            let route =
+                steer::steer_route(&scenario, &goals, config, args.t_max, tol, args.max_work).map_err(failed)?;
+            for (i, o) in route.into_iter().enumerate() {
+                report(i, &o, w)?;
+                outcomes.push(o);
             }
-            plan_ms.extend(o.plan_ms);
+        } else {
+            for (i, &goal) in goals.iter().enumerate() {
+                let mut one =
+                    steer::steer_route(&scenario, &[goal], config, args.t_max, tol, args.max_work).map_err(failed)?;
+                let o = one.remove(0);
+                report(i, &o, w)?;
+                outcomes.push(o);
+            }
         }
+        let reached = outcomes.iter().filter(|o| o.reached.is_some()).count();
+        plan_ms.extend(outcomes.iter().flat_map(|o| o.plan_ms.iter().copied()));
         writeln!(
             w,
             "steer: success={reached}/{} median_time={:.2} plan_ms={:.3}",
             goals.len(),
-            steer::median(&times),
+            steer::median_time(&outcomes, args.t_max),
             steer::median(&plan_ms)
         )
     })

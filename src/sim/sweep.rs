@@ -402,7 +402,7 @@ impl Sweep {
 /// ∫ |f| over [a, b] for a smooth f: 5-point Gauss–Legendre on each piece
 /// between the sign changes of f (found on 8 sub-intervals and bisected), since
 /// the kink of |f| at a root would cost Gauss its order.
-fn integral_of_abs(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+pub(crate) fn integral_of_abs(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
     const NODES: [(f64, f64); 5] = [
         (0.0, 0.568_888_888_888_888_9),
         (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
