@@ -802,3 +802,21 @@ fn lessons_open_from_a_link_and_step_on() {
     let notice = h.state().ui.notice.clone().unwrap_or_default();
     assert!(notice.contains("lesson: 1 to"), "a lesson that is not there is named: {notice}");
 }
+
+/// The Race button lays a course of numbered gates and starts the clock by hand.
+#[test]
+fn the_race_button_lays_a_course_and_starts_the_clock() {
+    let mut h = harness_of_height(1400.0);
+    act(&mut h, Action::LoadPreset("fig-4.2.1".into()));
+    h.run_steps(2);
+    h.get_by_label("Race").click();
+    h.run_steps(3);
+    let race = h.state().lab.steering().race.clone().expect("a race");
+    assert_eq!(race.gates.len(), chaplygin_sleigh::app::race::GATES);
+    assert!(h.state().lab.playing, "the clock runs");
+    assert!(h.query_by_label_contains("By hand: gate 1 of 3").is_some());
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/race.png")).unwrap();
+    h.get_by_label("End race").click();
+    h.run_steps(2);
+    assert!(h.state().lab.steering().race.is_none());
+}

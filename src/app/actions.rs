@@ -63,6 +63,9 @@ pub enum Action {
     CancelSteering,
     SetSteerConfig(steer::Config),
     StartChallenge,
+    /// Race mode: gates by hand, then the controller over the same course.
+    StartRace,
+    StopRace,
     /// The "what if" change shown in the panel.
     ChooseTwin(Change),
     StartTwin(Change),
@@ -230,6 +233,11 @@ impl SleighApp {
             Action::SetSteerConfig(c) => lab.set_steer_config(c).map_err(|e| e.to_string()),
             Action::StartChallenge => {
                 lab.start_challenge();
+                Ok(())
+            }
+            Action::StartRace => lab.start_race().map_err(|e| e.to_string()),
+            Action::StopRace => {
+                lab.stop_race();
                 Ok(())
             }
             Action::ChooseTwin(c) => {

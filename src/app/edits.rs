@@ -180,6 +180,50 @@ impl Lab {
         Ok(())
     }
 
+    /// Race mode: a course of gates from here, to pass by hand; then the
+    /// controller flies it from the same start (see [`Lab::after_race_sample`]).
+    pub fn start_race(&mut self) -> Result<(), FieldError> {
+        steer::check_steerable(&self.sim().model().params)?;
+        if self.driven().is_none() {
+            let r = self.observe().r;
+            self.scenario.mode = Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) });
+            self.preset = None;
+            self.edit(Edit::Actuate(presets::PRESET_WN));
+        }
+        self.steering.cancel(self.main.sim_mut());
+        self.steering.start_race(self.main.sim());
+        if self.main.error.is_none() {
+            self.playing = true;
+        }
+        Ok(())
+    }
+
+    /// After a sample in race mode: the last gate by hand hands the course to
+    /// the controller, which starts from the race's start with the gates as its
+    /// route. Returns whether it did (the frame then stops advancing).
+    pub(super) fn after_race_sample(&mut self) -> bool {
+        use super::race::Event;
+        let capture = self.steering.config.capture;
+        let Some(race) = &mut self.steering.race else { return false };
+        if race.after_sample(self.main.sim(), capture) != Event::HandDone {
+            return false;
+        }
+        let (start, gates) = (race.start.clone(), race.gates.clone());
+        self.next_sample = start.t();
+        self.main.restart(start);
+        for g in gates {
+            if let Err(e) = self.add_waypoint(g) {
+                self.main.error = Some(e.to_string());
+            }
+        }
+        true
+    }
+
+    /// Race mode ends; the sleigh goes on where it is.
+    pub fn stop_race(&mut self) {
+        self.steering.race = None;
+    }
+
     /// A route: the first waypoint is steered to at once, the others are visited
     /// in order after it, in the same run.
     pub fn add_waypoint(&mut self, goal: DVec2) -> Result<(), FieldError> {

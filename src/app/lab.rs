@@ -391,6 +391,9 @@ impl Lab {
                 ens.advance_to(t);
             }
             self.steering.after_sample(self.main.sim_mut(), &mut planning);
+            if self.after_race_sample() {
+                break;
+            }
             self.hints.after_sample(&self.scenario, self.main.sim(), self.steering.controller.is_some());
             if t >= self.next_sample {
                 self.record();

@@ -284,3 +284,37 @@ fn a_route_visits_its_waypoints_in_order() {
     }
     assert!(lab.add_waypoint(DVec2::new(f64::NAN, 0.0)).is_err());
 }
+
+/// A race: the gates passed "by hand" (here by leaving the mass where it is, on
+/// a course laid along the sleigh's own path) hand over to the controller,
+/// which starts again from the race's start and passes them in order too.
+#[test]
+fn a_race_runs_by_hand_then_by_the_controller_from_the_same_start() {
+    use crate::app::race::Phase;
+    let mut lab = Lab::from_preset("fig-4.2.1");
+    lab.start_race().unwrap();
+    let start = lab.observe().position();
+    let mut ahead = lab.sim().clone();
+    let gates: Vec<DVec2> = [6.0, 12.0, 18.0]
+        .iter()
+        .map(|&t| {
+            ahead.advance_to(t).unwrap();
+            ahead.observe().position()
+        })
+        .collect();
+    lab.steering.race.as_mut().unwrap().gates = gates.clone();
+    for _ in 0..10_000 {
+        lab.frame(0.1, Duration::from_secs(1));
+        if lab.steering().race.as_ref().unwrap().phase == Phase::Done {
+            break;
+        }
+    }
+    let race = lab.steering().race.as_ref().unwrap();
+    assert_eq!(race.phase, Phase::Done, "t = {}", lab.t());
+    let hand = race.hand.time.unwrap();
+    // Within the capture radius (0.5) of the last gate, laid at t = 18 s.
+    assert!(hand > 12.0 && hand <= 18.0, "by hand the last gate before 18 s: {hand}");
+    assert!(race.controller.time.unwrap() > 0.0);
+    assert!(race.controller.path[0].distance(start) < 1e-9, "the controller starts where the race did");
+    assert_eq!(race.controller.passed, gates.len());
+}

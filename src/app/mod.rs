@@ -28,6 +28,7 @@ pub mod page_controls;
 pub mod plots;
 pub mod prefs;
 pub mod presenter;
+pub mod race;
 pub mod run;
 pub mod scene;
 pub mod section_view;

@@ -81,6 +81,17 @@ pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rec
         }
         let g = at(ctl.goal);
         let stroke = egui::Stroke::new(2.0, GOAL_COLOUR);
+        // The estimated arrival, from the plan being played.
+        if let (Some(p), crate::sim::steer::Status::Steering) = (&ctl.prediction, ctl.status) {
+            let text = format!("~{:.0} s", p.cost);
+            painter.text(
+                g + egui::vec2(10.0, 8.0),
+                egui::Align2::LEFT_TOP,
+                text,
+                egui::FontId::proportional(13.0),
+                GOAL_COLOUR,
+            );
+        }
         painter.circle_stroke(g, px(capture).max(4.0), stroke);
         painter.line_segment([g - egui::vec2(6.0, 0.0), g + egui::vec2(6.0, 0.0)], stroke);
         painter.line_segment([g - egui::vec2(0.0, 6.0), g + egui::vec2(0.0, 6.0)], stroke);
@@ -101,6 +112,9 @@ pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rec
             );
             from = p;
         }
+    }
+    if let Some(race) = &steering.race {
+        race_course(painter, race, &at, px(capture).max(6.0));
     }
     scale_bar(painter, rect, camera);
     if let Some(ens) = lab.ensemble() {
@@ -194,4 +208,28 @@ fn scale_bar(painter: &egui::Painter, rect: egui::Rect, camera: &Camera) {
         egui::FontId::proportional(13.0),
         egui::Color32::from_gray(220),
     );
+}
+
+/// Colours of a race's two paths: the hand's and the controller's.
+pub const HAND_COLOUR: egui::Color32 = egui::Color32::from_rgb(255, 150, 60);
+pub const CONTROLLER_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 255);
+
+/// A race's gates (numbered; passed ones dimmed) and both paths so far.
+fn race_course(painter: &egui::Painter, race: &super::race::Race, at: &dyn Fn(DVec2) -> egui::Pos2, radius: f32) {
+    for (leg, colour) in [(&race.hand, HAND_COLOUR), (&race.controller, CONTROLLER_COLOUR)] {
+        if leg.path.len() > 1 {
+            painter.add(egui::Shape::line(leg.path.iter().map(|&w| at(w)).collect(), egui::Stroke::new(2.0, colour)));
+        }
+    }
+    let passed = match race.phase {
+        super::race::Phase::ByHand => race.hand.passed,
+        super::race::Phase::Controller => race.controller.passed,
+        super::race::Phase::Done => race.gates.len(),
+    };
+    for (k, &g) in race.gates.iter().enumerate() {
+        let colour = if k < passed { GOAL_COLOUR.gamma_multiply(0.4) } else { egui::Color32::from_rgb(255, 220, 80) };
+        let p = at(g);
+        painter.circle_stroke(p, radius, egui::Stroke::new(2.5, colour));
+        painter.text(p, egui::Align2::CENTER_CENTER, format!("{}", k + 1), egui::FontId::proportional(14.0), colour);
+    }
 }

@@ -65,6 +65,30 @@ pub struct Steering {
     pub route: Vec<DVec2>,
     /// Waypoints of this route reached so far.
     pub waypoints_reached: usize,
+    /// Race mode: a course by hand, then by the controller.
+    pub race: Option<super::race::Race>,
+    races: u64,
+    /// The actuator's work while steering (since the goal was set): net ∫F r' dt
+    /// and gross ∫|F r'| dt, summed per sample as `sleigh steer` does.
+    pub work: Work,
+}
+
+/// Net and gross actuator work since steering began.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Work {
+    pub net: f64,
+    pub gross: f64,
+    last: Option<f64>,
+}
+
+impl Work {
+    fn add(&mut self, w: f64) {
+        if let Some(last) = self.last {
+            self.net += w - last;
+            self.gross += (w - last).abs();
+        }
+        self.last = Some(w);
+    }
 }
 
 /// Most waypoints a route holds (a long route is better drawn again).
@@ -100,6 +124,7 @@ impl Steering {
         // A goal of its own ends any route.
         self.route.clear();
         self.waypoints_reached = 0;
+        self.work = Work::default();
         if let Some(c) = &mut self.challenge {
             c.assisted = true;
         }
@@ -140,6 +165,7 @@ impl Steering {
     pub fn restart(&mut self) {
         self.controller = None;
         self.challenge = None;
+        self.race = None;
         self.route.clear();
         self.waypoints_reached = 0;
     }
@@ -155,6 +181,14 @@ impl Steering {
         self.set_challenge(from + d * DVec2::from_angle(a), t);
     }
 
+    /// A race from the sleigh as it is (the caller has given the mass an actuator).
+    pub fn start_race(&mut self, sim: &Simulation) {
+        self.races += 1;
+        self.controller = None;
+        self.route.clear();
+        self.race = Some(super::race::Race::new(sim.clone(), self.races));
+    }
+
     /// A challenge towards a given goal (the tests place it).
     pub fn set_challenge(&mut self, goal: DVec2, t: f64) {
         self.challenge = Some(Challenge { goal, started: t, assisted: self.active(), done: None });
@@ -164,6 +198,9 @@ impl Steering {
     /// the frame's planning budget) and moves the target; the challenge's clock
     /// stops inside the ring.
     pub fn after_sample(&mut self, sim: &mut Simulation, budget: &mut PlanBudget) {
+        if self.active() {
+            self.work.add(sim.observe().work);
+        }
         if let Some(c) = &mut self.controller {
             let call = Instant::now();
             let spent = budget.spent;

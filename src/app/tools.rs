@@ -284,12 +284,20 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             Status::Steering => {
                 let d = app.lab.observe().position().distance(ctl.goal);
                 let plan = ctl.plan_ms.last().copied().unwrap_or(0.0);
-                format!("Steering to ({:.1}, {:.1}): {d:.1} away; re-plan {plan:.2} ms", ctl.goal.x, ctl.goal.y)
+                let eta = ctl.prediction.as_ref().map_or(String::new(), |p| format!(", arriving in ~{:.0} s", p.cost));
+                format!("Steering to ({:.1}, {:.1}): {d:.1} away{eta}; re-plan {plan:.2} ms", ctl.goal.x, ctl.goal.y)
             }
             Status::Reached { t } => format!("Reached ({:.1}, {:.1}) at t = {t:.1}", ctl.goal.x, ctl.goal.y),
         },
     };
     ui.label(status);
+    if steering.controller.is_some() {
+        let w = steering.work;
+        ui.label(format!("Actuator work: net {:.3}, gross {:.3}", w.net, w.gross)).on_hover_text(
+            "The work the mass's actuator has done on the sleigh since the goal was set: net, the integral of F r' dt (it \
+             raises the energy) and gross, of |F r'| dt (what it spends)",
+        );
+    }
     let mut route = app.ui.route_mode;
     let r = ui.checkbox(&mut route, "Route mode").on_hover_text(
         "W: taps and clicks add waypoints, visited in order in one run (shift-click does this without the mode)",
@@ -317,6 +325,7 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             out.push(Action::StartChallenge);
         }
     });
+    race(app, ui, out);
     if let Some(ch) = steering.challenge {
         let text = match ch.done {
             None => format!("Challenge: reach the ring — {:.1} s", app.lab.t() - ch.started),
@@ -329,4 +338,38 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         let list: Vec<String> = steering.best_times.iter().map(|t| format!("{t:.1}")).collect();
         ui.label(format!("Best times (s): {}", list.join(", ")));
     }
+}
+
+/// Race mode's button and scoreboard: the clock by hand, then the controller's,
+/// then both times side by side.
+fn race(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    use super::race::Phase;
+    let race = app.lab.steering().race.as_ref();
+    ui.horizontal_wrapped(|ui| {
+        let tip = "Race: pass the numbered gates in order by hand (← / →, the r slider, dragging the mass); \
+                   then the controller flies the same course from the same start";
+        if tracked(ui, "Race", tip) {
+            out.push(Action::StartRace);
+        }
+        if race.is_some() && ui.button("End race").clicked() {
+            out.push(Action::StopRace);
+        }
+    });
+    let Some(race) = race else { return };
+    let clock = race.clock(app.lab.t());
+    let n = race.gates.len();
+    let text = match race.phase {
+        Phase::ByHand => format!("By hand: gate {} of {n}, {clock:.1} s", (race.hand.passed + 1).min(n)),
+        Phase::Controller => format!(
+            "By hand {:.1} s. The controller: gate {} of {n}, {clock:.1} s",
+            race.hand.time.unwrap_or(0.0),
+            (race.controller.passed + 1).min(n)
+        ),
+        Phase::Done => format!(
+            "By hand {:.1} s, the controller {:.1} s (orange: yours, blue: the controller's)",
+            race.hand.time.unwrap_or(0.0),
+            race.controller.time.unwrap_or(0.0)
+        ),
+    };
+    ui.label(text);
 }
