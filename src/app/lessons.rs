@@ -75,7 +75,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         return out;
     }
     let mut open = true;
-    windows::fitted(egui::Window::new("Lessons").id(windows::id("Lessons")), ctx)
+    windows::fitted_text(egui::Window::new("Lessons").id(windows::id("Lessons")), ctx)
         .open(&mut open)
         .resizable(false)
         .default_width(360.0)

@@ -14,7 +14,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     }
     if app.ui.show_info {
         let mut open = true;
-        fitted(egui::Window::new("About the model").id(id("About the model")), ctx)
+        fitted_text(egui::Window::new("About the model").id(id("About the model")), ctx)
             .open(&mut open)
             .default_width(460.0)
             .vscroll(true)
@@ -31,7 +31,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         out.extend(figure_note(app, ctx, name, text));
     }
     if let Some(msg) = &app.ui.notice {
-        fitted(egui::Window::new("Notice").id(id("Notice")), ctx).collapsible(false).show(ctx, |ui| {
+        fitted_text(egui::Window::new("Notice").id(id("Notice")), ctx).collapsible(false).show(ctx, |ui| {
             ui.label(msg.as_str());
             if ui.button("OK").clicked() {
                 out.push(Action::DismissNotice);
@@ -75,10 +75,16 @@ fn figure_note(app: &SleighApp, ctx: &egui::Context, name: &str, text: &str) -> 
 }
 
 /// A window that fits the screen, however small: never wider or taller than
-/// the viewport (less a margin), kept inside it, scrolling what does not fit.
+/// the viewport (less a margin) and kept inside it. Text windows also scroll
+/// ([`fitted_text`]); the tool windows hold fixed-size pictures and forms.
 pub fn fitted<'a>(w: egui::Window<'a>, ctx: &egui::Context) -> egui::Window<'a> {
     let screen = ctx.content_rect().shrink(8.0);
-    w.constrain(true).max_width(screen.width()).max_height(screen.height()).vscroll(true)
+    w.constrain(true).max_width(screen.width()).max_height(screen.height())
+}
+
+/// [`fitted`], scrolling what does not fit (help, About the model, lessons, notices).
+pub fn fitted_text<'a>(w: egui::Window<'a>, ctx: &egui::Context) -> egui::Window<'a> {
+    fitted(w, ctx).vscroll(true)
 }
 
 /// A window's (or the figure note's) id from its title: set explicitly, so Esc
@@ -129,7 +135,7 @@ pub fn topmost(app: &SleighApp, ctx: &egui::Context) -> Option<Topmost> {
 /// The help window; returns whether it is still open.
 fn help(ctx: &egui::Context) -> bool {
     let mut open = true;
-    fitted(egui::Window::new("Help").id(id("Help")), ctx).open(&mut open).collapsible(false).show(ctx, |ui| {
+    fitted_text(egui::Window::new("Help").id(id("Help")), ctx).open(&mut open).collapsible(false).show(ctx, |ui| {
         egui::Grid::new("keys").show(ui, |ui| {
             for (k, what) in super::shortcuts::KEYS {
                 ui.monospace(*k);
