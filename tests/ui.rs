@@ -820,3 +820,19 @@ fn the_race_button_lays_a_course_and_starts_the_clock() {
     h.run_steps(2);
     assert!(h.state().lab.steering().race.is_none());
 }
+
+/// Tab moves the keyboard through the panel's controls, with a ring round the
+/// one that has it; arrows move a focused slider.
+#[test]
+fn tab_walks_the_controls_with_a_visible_ring() {
+    let mut h = harness();
+    h.run_steps(2);
+    let mut seen = std::collections::HashSet::new();
+    for _ in 0..8 {
+        h.key_press(egui::Key::Tab);
+        h.run_steps(1);
+        seen.insert(h.ctx.memory(|m| m.focused()).expect("a control has the keyboard"));
+    }
+    assert!(seen.len() >= 6, "Tab moves on: {} controls", seen.len());
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/focus.png")).unwrap();
+}

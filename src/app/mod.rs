@@ -349,6 +349,7 @@ impl eframe::App for SleighApp {
             actions.extend(layout::unfold_button(self, &ctx));
         }
         lessons::highlight(self, &ctx);
+        shortcuts::focus_ring(&ctx);
         self.apply_all(actions, &ctx);
         #[cfg(target_arch = "wasm32")]
         hook::publish(self, &ctx);

@@ -77,3 +77,13 @@ pub fn read(ctx: &egui::Context, app: &SleighApp) -> Vec<Action> {
     ctx.data_mut(|d| d.insert_temp(id, left || right));
     out
 }
+
+/// A visible ring round the control that has the keyboard (Tab moves it), over
+/// everything: egui's own focus look is only its pressed style.
+pub fn focus_ring(ctx: &egui::Context) {
+    let Some(id) = ctx.memory(|m| m.focused()) else { return };
+    let Some(r) = ctx.read_response(id) else { return };
+    let layer = egui::LayerId::new(egui::Order::Foreground, egui::Id::unique("focus ring"));
+    let stroke = egui::Stroke::new(2.0, super::lessons::HIGHLIGHT);
+    ctx.layer_painter(layer).rect_stroke(r.rect.expand(2.0), 3.0, stroke, egui::StrokeKind::Outside);
+}
