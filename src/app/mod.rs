@@ -12,6 +12,7 @@ pub mod controls;
 mod edits;
 pub mod ensemble;
 pub mod files;
+pub mod fonts;
 pub mod hints;
 pub mod hook;
 pub mod info;
@@ -224,6 +225,7 @@ impl SleighApp {
     pub fn restored(cc: &eframe::CreationContext<'_>) -> Self {
         // The scene is dark; so is the rest, whatever the system prefers.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
+        fonts::install(&cc.egui_ctx);
         let prefs: Prefs = cc.storage.and_then(|s| eframe::get_value(s, prefs::KEY)).unwrap_or_default();
         let mut app = Self::with_prefs(prefs);
         app.gpu = Gpu::new(cc.wgpu_render_state.clone());
