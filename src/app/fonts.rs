@@ -3,7 +3,8 @@
 //! `default_fonts`, which embeds the whole fonts in the page's wasm.
 //!
 //! The families are egui's defaults (proportional: Ubuntu Light; monospace: Hack,
-//! then Ubuntu Light), so the text renders as it did with the full fonts.
+//! then Ubuntu Light), so the text renders as it did with the full fonts, with
+//! Hack added after Ubuntu Light for the arrows Ubuntu lacks.
 
 use std::sync::Arc;
 
@@ -17,7 +18,8 @@ pub fn definitions() -> FontDefinitions {
     let mut fonts = FontDefinitions::empty();
     fonts.font_data.insert("Ubuntu-Light".to_owned(), Arc::new(FontData::from_static(UBUNTU_LIGHT)));
     fonts.font_data.insert("Hack".to_owned(), Arc::new(FontData::from_static(HACK)));
-    fonts.families.insert(FontFamily::Proportional, vec!["Ubuntu-Light".to_owned()]);
+    // Hack last: the arrows of the hover texts (← / →) are only in it.
+    fonts.families.insert(FontFamily::Proportional, vec!["Ubuntu-Light".to_owned(), "Hack".to_owned()]);
     fonts.families.insert(FontFamily::Monospace, vec!["Hack".to_owned(), "Ubuntu-Light".to_owned()]);
     fonts
 }
@@ -53,8 +55,8 @@ mod tests {
         let ascii_latin1 = chars(&[(0x20, 0x7E), (0xA0, 0xFF)], |c| c != '\u{AD}');
         lay_out(FontFamily::Monospace, &format!("{ascii_latin1}{common}⁻⌊⌋∝"));
         lay_out(FontFamily::Proportional, &ascii_latin1);
-        // Arrows are only in Hack, which proportional text does not fall back to.
-        lay_out(FontFamily::Proportional, &common.replace(['←', '→'], ""));
+        // Arrows are only in Hack, which proportional text falls back to.
+        lay_out(FontFamily::Proportional, common);
     }
 
     #[test]
