@@ -43,10 +43,12 @@ wasm-smoke:
 	node bench/wasm/run.mjs $(WASM_BENCH_DIR)/$(WASM_TARGET)/release/sleigh_wasm_bench.wasm --smoke
 
 ## Figures: the integrator (native, SciPy's DOP853 on the same run, wasm32 under
-## Node) and the app's frame time (simulation, UI, GPU upload; bundle size).
-bench: setup bench-venv
+## Node), the app's frame time (simulation, UI, GPU upload; bundle size) and the
+## page's first frame and frame rates in headless Chromium (bench/page.mjs).
+bench: setup bench-venv web
 	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
 	$(CARGO) bench --bench frame
+	node bench/page.mjs
 
 ## SciPy for the benchmark's comparison, in a virtual environment of its own
 ## (installed once; Debian's python3 has venv and pip reaches PyPI).
