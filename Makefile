@@ -56,6 +56,11 @@ BENCH_VENV := $(or $(CARGO_TARGET_DIR),target)/bench-venv
 bench-venv:
 	@$(BENCH_VENV)/bin/python -c 'import scipy' 2>/dev/null || { python3 -m venv $(BENCH_VENV) && $(BENCH_VENV)/bin/pip install -q scipy; }
 
+## wasm-opt's level for the bundle: -O2 takes about 85 s here (binaryen as npm's
+## JavaScript build, one thread) and makes the wasm 12% smaller gzipped (3.15 ->
+## 2.78 MB); -Os and -Oz come out larger gzipped. `make serve WASM_OPT=none` skips it.
+WASM_OPT ?= -O2
+
 ## The web bundle in dist/: the app compiled to wasm32, bound with wasm-bindgen,
 ## optimised with wasm-opt (npm's binaryen: Debian's version 108 breaks the
 ## externref table wasm-bindgen emits), and the page's static files.
@@ -64,7 +69,7 @@ web:
 	$(CARGO) build --lib --release --target $(WASM_TARGET)
 	rm -rf dist && mkdir -p dist
 	wasm-bindgen --target web --no-typescript --out-dir dist $(WASM_OUT)
-	node_modules/.bin/wasm-opt -O2 --enable-reference-types --enable-multivalue --enable-mutable-globals --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext dist/chaplygin_sleigh_bg.wasm -o dist/chaplygin_sleigh_bg.wasm
+	$(if $(filter none,$(WASM_OPT)),@echo "wasm-opt skipped (WASM_OPT=none)",node_modules/.bin/wasm-opt $(WASM_OPT) --enable-reference-types --enable-multivalue --enable-mutable-globals --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext dist/chaplygin_sleigh_bg.wasm -o dist/chaplygin_sleigh_bg.wasm)
 	cp index.html web/* dist/
 
 ## The page in headless Chromium (needs dist/ from `make web`); the share test
