@@ -257,7 +257,9 @@ impl SleighApp {
     /// every frame (a phone turns, a window is resized, a finger touches).
     fn choose_layout(&mut self, ctx: &egui::Context) {
         self.ui.layout = layout::Layout::of_width(ctx.content_rect().width());
-        self.ui.touch |= share::coarse_pointer() || ctx.input(|i| i.any_touches());
+        if !self.ui.touch {
+            self.ui.touch = ctx.input(|i| i.any_touches()) || share::coarse_pointer();
+        }
         if self.ui.spaced_for_touch != Some(self.ui.touch) {
             self.ui.spaced_for_touch = Some(self.ui.touch);
             layout::apply_spacing(ctx, self.ui.touch);
