@@ -36,7 +36,30 @@ async function touch(page, steps, pause = 30) {
   await page.waitForTimeout(200);
 }
 
-const tap = (page, { x, y }) => touch(page, [[[x, y]]]);
+/// A tap: press and release sent back to back. A phone's 3 device pixels a point
+/// draw at about a frame a second on SwiftShader here, and egui counts a press
+/// held past 0.8 s as a long press, not a tap: so the two must land in the same
+/// frame, which they nearly always do.
+async function tap(page, { x, y }) {
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y, id: 0 }] });
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await page.waitForTimeout(200);
+}
+
+/// Taps until `ok(state)` (at most three taps): a tap whose press and release
+/// straddle one of those slow frames is a long press, and is tried again.
+async function tapUntil(page, at, ok, what) {
+  for (let k = 1; ; k++) {
+    await tap(page, at);
+    try {
+      return await until(page, ok, what, 6_000);
+    } catch (e) {
+      if (k === 3) throw e;
+      console.log(`phone: ${what}: tapped again (${k})`);
+    }
+  }
+}
 
 /// The state once `ok(state)` holds (a few seconds at most: a phone-sized
 /// canvas at 3 device pixels a point draws slowly on SwiftShader).
@@ -74,8 +97,7 @@ test('a phone: the scene, the drawer, a slider, a tap, a pinch', { timeout: 300_
       const r = s.rects[`tab ${t}`];
       assert.ok(r[3] - r[1] >= 44, `tab ${t} is ${r[3] - r[1]} px tall`);
     }
-    await tap(p, centre(s.rects['tab Body']));
-    s = await until(p, (s) => s.drawer === 'Body' && s.rects.A, 'the Body tab opens the drawer');
+    s = await tapUntil(p, centre(s.rects['tab Body']), (s) => s.drawer === 'Body' && s.rects.A, 'the Body tab opens the drawer');
     const a0 = s.params.A;
     const [x0, y0, x1, y1] = s.rects.A;
     const y = (y0 + y1) / 2;
@@ -84,13 +106,11 @@ test('a phone: the scene, the drawer, a slider, a tap, a pinch', { timeout: 300_
     assert.ok(area(s.scene) / screen >= 0.5, 'the open drawer leaves half the screen to the scene');
     await writeFile(join(SHOTS, 'phone-drawer.png'), await p.screenshot());
     await p.waitForTimeout(500);
-    await tap(p, centre(s.rects['tab Body']));
-    s = await until(p, (s) => s.drawer === null, 'tapping the open tab folds the drawer');
+    s = await tapUntil(p, centre(s.rects['tab Body']), (s) => s.drawer === null, 'tapping the open tab folds the drawer');
 
     // A tap on the scene steers there.
     const sc = centre(s.scene);
-    await tap(p, { x: sc.x + 80, y: sc.y - 120 });
-    s = await until(p, (s) => s.steering && !s.steering.reached, 'a tap on the scene steers there');
+    s = await tapUntil(p, { x: sc.x + 80, y: sc.y - 120 }, (s) => s.steering && !s.steering.reached, 'a tap on the scene steers there');
 
     // Two fingers apart: the scene zooms in; the page itself does not.
     const zoom0 = s.camera.zoom;
