@@ -19,11 +19,7 @@ fn harness() -> Harness<'static, SleighApp> {
 
 /// A taller window shows the whole side panel without scrolling.
 fn harness_of_height(height: f32) -> Harness<'static, SleighApp> {
-    Harness::builder().with_size(egui::vec2(1280.0, height)).wgpu().build_eframe(|cc| {
-        let mut app = SleighApp::new(cc);
-        app.lab.playing = false;
-        app
-    })
+    harness_of_size(1280.0, height)
 }
 
 #[test]
@@ -704,6 +700,7 @@ fn embed_and_presenter_modes_show_what_they_promise() {
     assert!(h.query_by_label("Copy link").is_some());
 }
 
+/// A window of any size (a phone's, a tablet's), paused.
 fn harness_of_size(w: f32, h: f32) -> Harness<'static, SleighApp> {
     Harness::builder().with_size(egui::vec2(w, h)).wgpu().build_eframe(|cc| {
         let mut app = SleighApp::new(cc);

@@ -124,18 +124,10 @@ impl Race {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::presets;
 
+    /// fig-4.2.1's sleigh (its mass is actuated) as the lab starts it.
     fn sim() -> Simulation {
-        let s = crate::sim::steer::actuated(&presets::find("fig-4.2.1").unwrap().scenario);
-        Simulation::new(
-            s.params,
-            &s.initial,
-            &s.mode,
-            crate::sim::simulation::Direction::Forward,
-            f64::INFINITY,
-            Default::default(),
-        )
+        crate::app::Lab::from_preset("fig-4.2.1").sim().clone()
     }
 
     #[test]
