@@ -202,7 +202,8 @@ test('a keyboard-only walk: a parameter, then steering; the live region follows'
 
 test('a route of three waypoints, shift-clicked, is visited in order', { timeout: 300_000 }, () =>
   withPage(async (page, base) => {
-    await page.goto(`${base}?preset=fig-4.2.1&speed=50&follow=0`);
+    // At 1x while clicking, so the sleigh is where the route was laid out from.
+    await page.goto(`${base}?preset=fig-4.2.1&follow=0`);
     await ready(page);
     let s = await state(page);
     const [cx, cy] = s.camera.center;
@@ -212,15 +213,18 @@ test('a route of three waypoints, shift-clicked, is visited in order', { timeout
     const at = ([x, y]) => ({ x: sc.x + (x - cx) * zoom, y: sc.y - (y - cy) * zoom });
     const start = [s.x, s.y];
     const route = [[4, 2], [6, -2], [2, -5]].map(([dx, dy]) => [start[0] + dx, start[1] + dy]);
+    // One click at a time, each seen by the app before the next (two clicks in
+    // one of SwiftShader's slow frames would be one click).
     await page.keyboard.down('Shift');
-    for (const w of route) {
+    for (const [k, w] of route.entries()) {
       const p = at(w);
       await page.mouse.click(p.x, p.y);
-      await page.waitForTimeout(100);
+      s = await until(page, (s) => (s.steering ? 1 + s.route.left : 0) >= k + 1, `waypoint ${k + 1} is taken`);
     }
     await page.keyboard.up('Shift');
-    s = await state(page);
     assert.equal(s.route.left, 2, `one goal and two waiting (${JSON.stringify(s.route)})`);
+    // Then 64x (the + key doubles the speed).
+    for (let k = 0; k < 6; k++) await page.keyboard.press('+');
     await writeFile(join(SHOTS, 'route.png'), await page.screenshot());
     await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).route.reached >= 3, null, { timeout: 150_000 });
     s = await state(page);
