@@ -98,17 +98,34 @@ fn heading(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     });
 }
 
-fn preset_menu(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+/// The presets' menu (the panel and the embed bar): picking one loads it.
+pub(super) fn preset_combo(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let current = app.lab.preset().unwrap_or("(edited)");
-    ui.horizontal(|ui| {
-        egui::ComboBox::from_label("Preset").selected_text(current).show_ui(ui, |ui| {
-            for p in presets::all() {
-                let chosen = app.lab.preset() == Some(p.name.as_str());
-                if ui.selectable_label(chosen, &p.name).on_hover_text(&p.description).clicked() {
-                    out.push(Action::LoadPreset(p.name.clone()));
-                }
+    egui::ComboBox::from_label("Preset").selected_text(current).show_ui(ui, |ui| {
+        for p in presets::all() {
+            let chosen = app.lab.preset() == Some(p.name.as_str());
+            if ui.selectable_label(chosen, &p.name).on_hover_text(&p.description).clicked() {
+                out.push(Action::LoadPreset(p.name.clone()));
             }
-        });
+        }
+    });
+}
+
+/// The speed slider (the panel and the embed bar), tracked for the page tests
+/// and the lessons.
+pub(super) fn speed_slider(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    let mut speed = app.lab.speed();
+    let r = add(ui, "speed", slider(&mut speed, SPEED_RANGE, "speed").logarithmic(true).suffix("×"))
+        .on_hover_text("Simulated seconds per real second (+ / − keys)");
+    hook::track("speed", r.rect);
+    if r.changed() {
+        out.push(Action::SetSpeed(speed));
+    }
+}
+
+fn preset_menu(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        preset_combo(app, ui, out);
         let has_note = app.lab.preset().and_then(crate::sim::explanations::for_preset).is_some();
         if ui
             .add_enabled(has_note, egui::Button::new("About this figure"))
@@ -145,13 +162,7 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             out.push(Action::Reset);
         }
     });
-    let mut speed = lab.speed();
-    let r = add(ui, "speed", slider(&mut speed, SPEED_RANGE, "speed").logarithmic(true).suffix("×"))
-        .on_hover_text("Simulated seconds per real second (+ / − keys)");
-    hook::track("speed", r.rect);
-    if r.changed() {
-        out.push(Action::SetSpeed(speed));
-    }
+    speed_slider(app, ui, out);
     let mut fade = app.view.trail_fade;
     if add(ui, "trail length", slider(&mut fade, TRAIL_FADE_RANGE, "trail length").logarithmic(true).suffix(" s"))
         .on_hover_text(

@@ -168,6 +168,14 @@ impl Lab {
     pub fn steer_to(&mut self, goal: DVec2) -> Result<(), FieldError> {
         steer::check_steerable(&self.sim().model().params)?;
         self.steering.start(goal)?;
+        self.actuate_and_play();
+        Ok(())
+    }
+
+    /// Steering's start (click-to-go, a race): a free-mode sleigh gets an
+    /// actuator holding the mass where it is (the scenario becomes driven,
+    /// holding r0), and the sleigh plays unless its run has failed.
+    fn actuate_and_play(&mut self) {
         if self.driven().is_none() {
             let r = self.scenario.initial.r;
             self.scenario.mode = Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) });
@@ -177,24 +185,15 @@ impl Lab {
         if self.main.error.is_none() {
             self.playing = true;
         }
-        Ok(())
     }
 
     /// Race mode: a course of gates from here, to pass by hand; then the
     /// controller flies it from the same start (see [`Lab::after_race_sample`]).
     pub fn start_race(&mut self) -> Result<(), FieldError> {
         steer::check_steerable(&self.sim().model().params)?;
-        if self.driven().is_none() {
-            let r = self.observe().r;
-            self.scenario.mode = Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) });
-            self.preset = None;
-            self.edit(Edit::Actuate(presets::PRESET_WN));
-        }
+        self.actuate_and_play();
         self.steering.cancel(self.main.sim_mut());
         self.steering.start_race(self.main.sim());
-        if self.main.error.is_none() {
-            self.playing = true;
-        }
         Ok(())
     }
 

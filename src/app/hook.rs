@@ -39,6 +39,11 @@ pub fn begin_frame() {
     PROBE.with(|p| p.borrow_mut().rects.clear());
 }
 
+/// A rectangle as the page reads it: [x0, y0, x1, y1] in points.
+fn corners(r: egui::Rect) -> [f32; 4] {
+    [r.min.x, r.min.y, r.max.x, r.max.y]
+}
+
 pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     let lab = &app.lab;
     let p = lab.sim().model().params;
@@ -47,11 +52,8 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     let (rects, frames) = PROBE.with(|probe| {
         let mut probe = probe.borrow_mut();
         probe.frames += 1;
-        let rects: serde_json::Map<String, serde_json::Value> = probe
-            .rects
-            .iter()
-            .map(|(name, r)| (name.to_string(), serde_json::json!([r.min.x, r.min.y, r.max.x, r.max.y])))
-            .collect();
+        let rects: serde_json::Map<String, serde_json::Value> =
+            probe.rects.iter().map(|(name, r)| (name.to_string(), serde_json::json!(corners(*r)))).collect();
         (rects, probe.frames)
     });
     let s = lab.scenario();
@@ -115,7 +117,6 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "x_range": [m.spec.x.from, m.spec.x.to], "y_range": [m.spec.y.from, m.spec.y.to],
         })),
     });
-    let corners = |r: egui::Rect| [r.min.x, r.min.y, r.max.x, r.max.y];
     let windows: Vec<serde_json::Value> = super::windows::open(app)
         .into_iter()
         .filter_map(|(name, _)| {

@@ -185,9 +185,7 @@ mod tests {
 
     #[test]
     fn every_lesson_control_but_the_scene_is_in_a_tab() {
-        for c in
-            ["A", "B", "a", "b", "alpha", "M", "m", "k", "eps", "p1", "p2", "r0", "r_dot0", "wn", "speed", "r", "play"]
-        {
+        for c in super::super::lessons::CONTROLS.iter().filter(|&&c| c != "scene") {
             assert!(Tab::holding(c).is_some(), "{c}");
         }
         assert_eq!(Tab::holding("scene"), None);

@@ -45,6 +45,11 @@ pub struct At {
     pub step: usize,
 }
 
+/// What a step may ask to try: the panel's tracked controls, or the scene.
+pub const CONTROLS: &[&str] = &[
+    "A", "B", "a", "b", "alpha", "M", "m", "k", "eps", "p1", "p2", "r0", "r_dot0", "wn", "speed", "r", "play", "scene",
+];
+
 /// The lessons the app ships (parsed once; a test checks the file parses and
 /// every step's link opens).
 pub fn all() -> &'static [Lesson] {
@@ -166,17 +171,13 @@ mod tests {
     fn the_shipped_lessons_parse_and_every_step_opens() {
         let lessons = parse(include_str!("../../assets/lessons.json")).expect("assets/lessons.json parses");
         assert!((3..=5).contains(&lessons.len()), "{} lessons", lessons.len());
-        let controls = [
-            "A", "B", "a", "b", "alpha", "M", "m", "k", "eps", "p1", "p2", "r0", "r_dot0", "wn", "speed", "r", "play",
-            "scene",
-        ];
         for (i, l) in lessons.iter().enumerate() {
             assert!(!l.steps.is_empty(), "lesson {}", i + 1);
             for (k, s) in l.steps.iter().enumerate() {
                 let at = format!("lesson {} step {}", i + 1, k + 1);
                 Link::from_query(&s.link).unwrap_or_else(|e| panic!("{at}: {e}"));
                 assert!(s.link.starts_with("preset="), "{at}: a step starts from a preset");
-                assert!(controls.contains(&s.try_control.as_str()), "{at}: try {:?}", s.try_control);
+                assert!(CONTROLS.contains(&s.try_control.as_str()), "{at}: try {:?}", s.try_control);
                 assert!(!s.text.is_empty() && !s.question.is_empty(), "{at}");
             }
         }

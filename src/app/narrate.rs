@@ -20,12 +20,11 @@ pub fn describe(lab: &Lab) -> String {
     let motion = if u.abs() < STILL && w.abs() < STILL {
         "at rest".to_string()
     } else if u.abs() < STILL {
-        format!("spinning in place {}", if w > 0.0 { "counter-clockwise" } else { "clockwise" })
+        format!("spinning in place {}", turning(w))
     } else if (w / u).abs() < 1e-3 {
         format!("going straight {} at speed {:.2}", if u > 0.0 { "forward" } else { "backward" }, u.abs())
     } else {
-        let way = if w > 0.0 { "counter-clockwise" } else { "clockwise" };
-        format!("circling {way}, radius {:.1}, speed {:.2}", (u / w).abs(), u.abs())
+        format!("circling {}, radius {:.1}, speed {:.2}", turning(w), (u / w).abs(), u.abs())
     };
     let mut s = motion;
     if let Some(ctl) = &lab.steering().controller {
@@ -43,6 +42,11 @@ pub fn describe(lab: &Lab) -> String {
         s.push_str(" (paused)");
     }
     s
+}
+
+/// Which way a turning rate omega turns (positive: counter-clockwise, as the plane's axes).
+fn turning(omega: f64) -> &'static str {
+    if omega > 0.0 { "counter-clockwise" } else { "clockwise" }
 }
 
 /// The last sentence said and when (real seconds), deciding whether to say a new one.

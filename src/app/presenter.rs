@@ -8,9 +8,6 @@ use eframe::egui;
 
 use super::SleighApp;
 use super::actions::Action;
-use super::controls::{add, slider};
-use crate::sim::link::SPEED_RANGE;
-use crate::sim::presets;
 
 /// How much larger presenter mode draws everything (text, lines, the scene).
 pub const PRESENT_ZOOM: f32 = 1.5;
@@ -49,22 +46,8 @@ pub fn embed_bar(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
         if ui.button("Reset").clicked() {
             out.push(Action::Reset);
         }
-        let current = lab.preset().unwrap_or("(edited)");
-        egui::ComboBox::from_label("Preset").selected_text(current).show_ui(ui, |ui| {
-            for p in presets::all() {
-                if ui
-                    .selectable_label(lab.preset() == Some(p.name.as_str()), &p.name)
-                    .on_hover_text(&p.description)
-                    .clicked()
-                {
-                    out.push(Action::LoadPreset(p.name.clone()));
-                }
-            }
-        });
-        let mut speed = lab.speed();
-        if add(ui, "speed", slider(&mut speed, SPEED_RANGE, "speed").logarithmic(true).suffix("×")).changed() {
-            out.push(Action::SetSpeed(speed));
-        }
+        super::controls::preset_combo(app, ui, &mut out);
+        super::controls::speed_slider(app, ui, &mut out);
         fullscreen_button(ui, &mut out);
     });
     out

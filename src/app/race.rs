@@ -84,35 +84,32 @@ impl Race {
         Self { gates, phase: Phase::ByHand, hand: Leg::default(), controller: Leg::default(), start, t0 }
     }
 
-    /// The leg being flown now.
-    fn leg(&mut self) -> Option<&mut Leg> {
-        match self.phase {
-            Phase::ByHand => Some(&mut self.hand),
-            Phase::Controller => Some(&mut self.controller),
-            Phase::Done => None,
-        }
-    }
-
     /// After every sample: the path grows, a gate within `capture` is passed (in
     /// order), and the last gate ends the leg.
     pub fn after_sample(&mut self, sim: &Simulation, capture: f64) -> Event {
-        let (at, t, t0, n) = (sim.observe().position(), sim.t(), self.t0, self.gates.len());
-        let gates = self.gates.clone();
-        let Some(leg) = self.leg() else { return Event::Nothing };
+        let (at, t) = (sim.observe().position(), sim.t());
+        let leg = match self.phase {
+            Phase::ByHand => &mut self.hand,
+            Phase::Controller => &mut self.controller,
+            Phase::Done => return Event::Nothing,
+        };
         leg.record(at, t);
-        if leg.passed < n && at.distance(gates[leg.passed]) <= capture {
+        let n = self.gates.len();
+        if leg.passed < n && at.distance(self.gates[leg.passed]) <= capture {
             leg.passed += 1;
         }
         if leg.passed < n {
             return Event::Nothing;
         }
-        leg.time = Some(t - t0);
+        leg.time = Some(t - self.t0);
         leg.path.push(at);
-        self.phase = match self.phase {
-            Phase::ByHand => Phase::Controller,
-            _ => Phase::Done,
-        };
-        if self.phase == Phase::Controller { Event::HandDone } else { Event::Finished }
+        if self.phase == Phase::ByHand {
+            self.phase = Phase::Controller;
+            Event::HandDone
+        } else {
+            self.phase = Phase::Done;
+            Event::Finished
+        }
     }
 
     /// Seconds on the clock of the leg being flown.
