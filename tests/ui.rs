@@ -833,3 +833,23 @@ fn tab_walks_the_controls_with_a_visible_ring() {
     assert!(seen.len() >= 6, "Tab moves on: {} controls", seen.len());
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/focus.png")).unwrap();
 }
+
+/// Route mode (W): taps on the scene become waypoints of one route; off, a tap
+/// is a new single goal again.
+#[test]
+fn route_mode_turns_taps_into_waypoints() {
+    let mut h = harness();
+    act(&mut h, Action::LoadPreset("fig-4.2.1".into()));
+    h.run_steps(1);
+    h.key_press(egui::Key::W);
+    h.run_steps(1);
+    assert!(h.state().ui.route_mode);
+    for goal in [glam::DVec2::new(4.0, 2.0), glam::DVec2::new(6.0, -2.0), glam::DVec2::new(2.0, -5.0)] {
+        act(&mut h, Action::SteerTo(goal));
+    }
+    assert_eq!(h.state().lab.steering().route.len(), 2, "one goal steered to, two waiting");
+    h.key_press(egui::Key::W);
+    h.run_steps(1);
+    act(&mut h, Action::SteerTo(glam::DVec2::new(1.0, 1.0)));
+    assert!(h.state().lab.steering().route.is_empty(), "a single goal ends the route");
+}
