@@ -127,7 +127,7 @@ pub fn drawer(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
         for t in TABS {
             let r = ui.selectable_label(open == Some(t), t.name());
             hook::track(tab_track_name(t), r.rect);
-            if r.clicked() {
+            if pressed_on(ui, r.id, r.rect) || (r.clicked() && !r.clicked_by(egui::PointerButton::Primary)) {
                 out.push(Action::OpenDrawer(if open == Some(t) { None } else { Some(t) }));
             }
         }
@@ -142,6 +142,38 @@ pub fn drawer(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
         });
     }
     out
+}
+
+/// Whether a primary press that starts a gesture landed in `rect` this frame.
+/// The drawer's tabs act on the press, not on egui's click: egui times a press
+/// by the frames that see it, so on a phone drawing a frame a second a quick
+/// tap whose release lands a frame later is held "too long" and is no click
+/// (nor, released, a long press), and the tab would ignore it. Keyboard and
+/// screen-reader clicks still count (the caller's `clicked`).
+///
+/// One tap is often two presses: eframe's web runner turns the `pointerdown`
+/// into a press and runs a frame at once, and the `touchstart` after it into
+/// another for the next frame. So a press while the pointer is already down is
+/// the same gesture, and a second pass of one frame sees its events again:
+/// `id`'s memory keeps whether the pointer is down and which frame was read.
+fn pressed_on(ui: &egui::Ui, id: egui::Id, rect: egui::Rect) -> bool {
+    let frame = ui.ctx().cumulative_frame_nr();
+    let key = id.with("press gesture");
+    let (read, was_down) = ui.data(|d| d.get_temp::<(u64, bool)>(key)).unwrap_or((u64::MAX, false));
+    if read == frame {
+        return false;
+    }
+    let (mut down, mut hit) = (was_down, false);
+    ui.input(|i| {
+        for e in &i.events {
+            if let egui::Event::PointerButton { pos, button: egui::PointerButton::Primary, pressed, .. } = e {
+                hit |= *pressed && !down && rect.contains(*pos);
+                down = *pressed;
+            }
+        }
+    });
+    ui.data_mut(|d| d.insert_temp(key, (frame, down)));
+    hit
 }
 
 /// The name a tab button is tracked under (the browser tests tap it).

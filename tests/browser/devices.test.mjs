@@ -37,23 +37,26 @@ async function touch(page, steps, pause = 30) {
 }
 
 /// A tap: press and release sent back to back. A phone's 3 device pixels a point
-/// draw at about a frame a second on SwiftShader here, and egui counts a press
-/// held past 0.8 s as a long press, not a tap: so the two must land in the same
-/// frame, which they nearly always do.
+/// draw at about a frame a second on SwiftShader here (slower on a loaded CI
+/// machine); the drawer's tabs act on the press, and the scene takes a tap
+/// whose press and release land in one frame, as they nearly always do.
 async function tap(page, { x, y }) {
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y, id: 0 }] });
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
-  await page.waitForTimeout(200);
 }
 
-/// Taps until `ok(state)` (at most three taps): a tap whose press and release
-/// straddle one of those slow frames is a long press, and is tried again.
+/// Taps until `ok(state)` (at most three taps). After each tap it waits for the
+/// app to draw three more frames, however slowly, so a tap is tried again only
+/// once the app has surely seen it and not done what it should (a tap on the
+/// scene whose press and release straddled a frame is a long press).
 async function tapUntil(page, at, ok, what) {
   for (let k = 1; ; k++) {
+    const f0 = (await state(page)).frames;
     await tap(page, at);
+    await page.waitForFunction((n) => JSON.parse(window.sleigh.test_state() || '{}').frames > n, f0 + 3, { timeout: 120_000 });
     try {
-      return await until(page, ok, what, 6_000);
+      return await until(page, ok, what, 3_000);
     } catch (e) {
       if (k === 3) throw e;
       console.log(`phone: ${what}: tapped again (${k})`);
