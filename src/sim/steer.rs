@@ -696,4 +696,58 @@ mod tests {
         assert!(times.windows(2).all(|w| w[0] < w[1]), "{times:?}");
         assert!(out.windows(2).all(|w| w[0].work_gross <= w[1].work_gross));
     }
+
+    /// The kinetic energy of the sleigh with the mass held (kept while it is).
+    fn locked_kinetic_energy(s: &Simulation) -> f64 {
+        let o = s.observe();
+        let i = s.model().inertia.locked(o.r);
+        0.5 * (i.I11 * o.omega * o.omega + 2.0 * i.I12 * o.omega * o.u + i.I22 * o.u * o.u)
+    }
+
+    /// A swing of the target between `lo` and `hi` every `half` seconds for
+    /// `pump` seconds at the default rate, then the mass held `settle` more:
+    /// the sleigh's kinetic energy before and after, with the run checked on
+    /// the way (the actuator's limits and the work balance E - E0 = W).
+    fn pumped(preset: &str, lo: f64, hi: f64, half: f64, pump: f64, settle: f64) -> (f64, f64) {
+        use crate::sim::simulation::Direction;
+        let sc = actuated(&presets::find(preset).unwrap().scenario);
+        let mut sim =
+            Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let (t0, e0) = (locked_kinetic_energy(&sim), sim.observe().energy);
+        let limits = Limits::default();
+        let commands: Vec<[f64; 2]> =
+            (0..(pump / half) as usize).map(|k| [k as f64 * half, if k % 2 == 0 { hi } else { lo }]).collect();
+        let now = sim.r_target().unwrap();
+        sim.set_target_path(TargetPath::rate_limited(0.0, now, &commands, limits.rate));
+        assert!(sim.target_path().unwrap().max_rate() <= limits.rate * (1.0 + 1e-12));
+        let mut k = 0;
+        while sim.t() < pump {
+            k += 1;
+            sim.advance_to(k as f64 * CHECK_DT).unwrap();
+            let o = sim.observe();
+            assert!(o.r >= limits.r_min - 1e-9 && o.r <= limits.r_max + 1e-9, "r = {} at {}", o.r, sim.t());
+        }
+        let r = sim.observe().r;
+        sim.set_target(r);
+        sim.advance_to(pump + settle).unwrap();
+        let o = sim.observe();
+        assert!((o.energy - e0 - o.work).abs() <= 1e-6 * o.energy.abs().max(1.0), "E - E0 = W");
+        (t0, locked_kinetic_energy(&sim))
+    }
+
+    /// Moving the mass does work on the sleigh, and on a rotated blade in the
+    /// fluid a swing pumps kinetic energy in many times over: fig-4.4.1's
+    /// target swung between -3 and 0 every 6 s for 200 s leaves 47 times the
+    /// kinetic energy (6.8 times the speed) once the mass is held, and held it
+    /// stays. A straight blade (fig-4.2.1) gains under 3 times from the same.
+    /// (docs/STEERING.md: what this means for the steering targets.)
+    #[test]
+    fn a_swinging_mass_pumps_energy_into_a_rotated_blade() {
+        let (before, after) = pumped("fig-4.4.1", -3.0, 0.0, 6.0, 200.0, 30.0);
+        assert!(after > 20.0 * before, "fig-4.4.1: {before} -> {after}");
+        let (_, later) = pumped("fig-4.4.1", -3.0, 0.0, 6.0, 200.0, 60.0);
+        assert!((later - after).abs() <= 1e-3 * after, "held, the energy is kept: {after} then {later}");
+        let (before, after) = pumped("fig-4.2.1", -3.0, 0.0, 6.0, 200.0, 30.0);
+        assert!(after > before && after < 3.0 * before, "fig-4.2.1: {before} -> {after}");
+    }
 }
