@@ -741,39 +741,34 @@ fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
     h.query_all_by_label("Body").next().unwrap().click();
     h.run_steps(2);
     assert_eq!(h.state().ui.drawer, None, "tapping the open tab folds it");
+    // Raw presses and releases on a tab, as a touch screen sends them.
+    let tab = |name: &str| chaplygin_sleigh::app::hook::rect(&format!("tab {name}")).expect("tab").center();
+    let press = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
     // A slow phone's tap: the press in one frame, the release a second later
     // (past egui's 0.8 s for a click). The tab acts on the press, once.
-    let tab = chaplygin_sleigh::app::hook::rect("tab Mass").expect("tab Mass").center();
-    let button = |pressed| egui::Event::PointerButton {
-        pos: tab,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
-    h.event(egui::Event::PointerMoved(tab));
-    h.event(button(true));
+    let at = tab("Mass");
+    h.event(egui::Event::PointerMoved(at));
+    h.event(press(at, true));
     h.run_steps(70);
     assert_eq!(h.state().ui.drawer, Some(Tab::Mass), "a press held past a click's time opens the tab");
-    h.event(button(false));
+    h.event(press(at, false));
     h.run_steps(2);
     assert_eq!(h.state().ui.drawer, Some(Tab::Mass), "its late release does not fold it again");
-    // A press on the open tab folds it, once: the fold redraws the layout in a
-    // second pass of the same frame, which must not open it again.
-    let tab = chaplygin_sleigh::app::hook::rect("tab Mass").expect("tab Mass").center();
-    let button = |pressed| egui::Event::PointerButton {
-        pos: tab,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
-    h.event(egui::Event::PointerMoved(tab));
-    h.event(button(true));
+    // A press on the open tab folds it, once. eframe's web runner sends a
+    // touch's press twice, in two frames (its `pointerdown`, then its
+    // `touchstart`): the second is the same tap and must not open it again.
+    let at = tab("Mass");
+    h.event(egui::Event::PointerMoved(at));
+    h.event(press(at, true));
     h.run_steps(1);
-    // eframe's web runner sends a touch's press twice, in two frames (its
-    // `pointerdown`, then its `touchstart`): the second is the same tap.
-    h.event(button(true));
+    h.event(press(at, true));
     h.run_steps(2);
-    h.event(button(false));
+    h.event(press(at, false));
     h.run_steps(2);
     assert_eq!(h.state().ui.drawer, None, "a press on the open tab folds the drawer");
     // A lesson on the phone: its window fits, the drawer opens on the control to try.
