@@ -17,7 +17,8 @@ fn scenario(name: &str, edit: impl FnOnce(&mut Scenario)) -> Scenario {
     s
 }
 
-fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) {
+fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) -> Vec<steer::Outcome> {
+    let mut outcomes = Vec::new();
     for &g in goals {
         let o = steer::steer_to(s, g, config, 600.0, Tolerance::default()).unwrap();
         assert!(o.reached.is_some(), "goal {g:?} missed; closest {}", o.closest);
@@ -29,7 +30,9 @@ fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) {
         assert!(o.target_rate <= lim.rate * (1.0 + 1e-12), "target moved at {}", o.target_rate);
         assert!(o.r_dot_max <= lim.rate + RATE_SLACK, "r' reached {}", o.r_dot_max);
         assert!(!o.plan_ms.is_empty());
+        outcomes.push(o);
     }
+    outcomes
 }
 
 fn seeded(s: &Scenario, n: usize) -> Vec<DVec2> {
@@ -55,6 +58,39 @@ fn reaches_a_goal_with_a_rotated_blade_and_narrow_slow_bounds() {
     let s = scenario("fig-4.4.1", |_| {});
     let config = Config { limits: Limits { r_min: -2.0, r_max: 2.5, rate: 0.5 }, ..Config::default() };
     reach_all(&s, &[DVec2::new(1.017, -5.142)], config);
+}
+
+/// The farthest of the rotated blade's first seeded goals (21 away): the
+/// controller pumps energy in first (the mass swung within the same bounds and
+/// rate) and gets there sooner than steering at once does.
+#[test]
+fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
+    let s = scenario("fig-4.4.1", |_| {});
+    let goal = seeded(&s, 1)[0];
+    let pumped = &reach_all(&s, &[goal], Config::default())[0];
+    assert!(pumped.pumped_until.is_some(), "it pumps first");
+    let steer_only = Config { planner: steer::Planner::Steer, ..Config::default() };
+    let direct = &reach_all(&s, &[goal], steer_only)[0];
+    assert!(direct.pumped_until.is_none());
+    let (a, b) = (pumped.reached.unwrap(), direct.reached.unwrap());
+    assert!(a < 0.9 * b, "pumping first: {a} s, steering at once: {b} s");
+}
+
+/// A straight blade gains little from swings in the time its goals take, and
+/// the controller does not pump there.
+#[test]
+fn a_straight_blade_steers_at_once() {
+    use chaplygin_sleigh::sim::simulation::{Direction, Simulation};
+    for eps in [1.0, 0.0] {
+        let s = steer::actuated(&scenario("fig-4.2.1", |s| s.params.eps = eps));
+        for g in seeded(&s, 4) {
+            let mut sim =
+                Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+            let mut ctl = steer::Controller::new(g, Config::default()).unwrap();
+            ctl.update(&mut sim);
+            assert_eq!(ctl.pump_until, None, "eps {eps}, goal {g:?}");
+        }
+    }
 }
 
 #[test]

@@ -179,6 +179,32 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
     assert!(h.state().lab.steering().controller.is_none(), "Escape cancels");
 }
 
+/// A far goal on the rotated blade: the controller pumps energy in first and the
+/// panel says so; unticking "Pump energy in first" steers at once.
+#[test]
+fn a_far_goal_on_a_rotated_blade_pumps_first_and_the_panel_says_so() {
+    use chaplygin_sleigh::sim::steer::Planner;
+    let mut h = harness_of_height(1400.0);
+    act(&mut h, Action::LoadPreset("fig-4.4.1".into()));
+    h.state_mut().lab.set_plan_budget(web_time::Duration::from_secs(5));
+    let far = glam::DVec2::new(-20.9, -4.6);
+    act(&mut h, Action::SteerTo(far));
+    h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    h.run_steps(2);
+    let until = h.state().lab.steering().controller.as_ref().and_then(|c| c.pump_until);
+    assert!(until.is_some_and(|t| t > 20.0), "it pumps first: {until:?}");
+    assert!(h.query_by_label_contains("Pumping energy in").is_some(), "the panel says it pumps");
+    h.get_by_label("Pump energy in first").click();
+    h.run_steps(2);
+    assert_eq!(h.state().lab.steering().config.planner, Planner::Steer);
+    act(&mut h, Action::SteerTo(far));
+    h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    h.run_steps(2);
+    let ctl = h.state().lab.steering().controller.as_ref().expect("steering");
+    assert!(ctl.pump_until.is_none() && ctl.prediction.is_some(), "off, it steers at once");
+    assert!(h.query_by_label_contains("Pumping energy in").is_none());
+}
+
 /// The challenge: a ring on the sleigh's way is reached, the time is kept and
 /// shown; a click-to-go run would not count.
 #[test]

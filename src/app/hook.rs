@@ -76,6 +76,8 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "reached": matches!(c.status, crate::sim::steer::Status::Reached { .. }),
             "replans": c.plan_ms.len(),
             "plan_ms_median": crate::sim::steer::median(&c.plan_ms),
+            "plan_frames_max": c.plan_frames.iter().max(),
+            "plan_frame_ms_max": lab.plan_frame_max().as_secs_f64() * 1e3,
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
         })),
         "r_target": lab.sim().r_target(),

@@ -67,6 +67,8 @@ pub struct Lab {
     pub(super) steering: Steering,
     /// What a frame may spend on steering's re-plans ([`super::steering::PLAN_BUDGET`]).
     pub(super) plan_budget: Duration,
+    /// The most any one frame has spent planning (the page test prints it).
+    pub(super) plan_frame_max: Duration,
     pub(super) hints: Hints,
     /// A parameter map being computed (or done), over the scenario it was opened on.
     pub(super) map: Option<crate::sim::map::Map>,
@@ -97,6 +99,7 @@ impl Lab {
             next_sample: 0.0,
             steering: Steering::default(),
             plan_budget: super::steering::PLAN_BUDGET,
+            plan_frame_max: Duration::ZERO,
             hints: Hints::default(),
             map: None,
             orbit: None,
@@ -192,6 +195,11 @@ impl Lab {
     /// CPU time the last frame's advance (sleigh, twin, ensemble, steering) took.
     pub fn spent(&self) -> Duration {
         self.spent
+    }
+
+    /// The most CPU time one frame has spent on steering's re-plans so far.
+    pub fn plan_frame_max(&self) -> Duration {
+        self.plan_frame_max
     }
 
     pub fn steering(&self) -> &Steering {
@@ -408,6 +416,7 @@ impl Lab {
         report.advanced = self.t() - t0;
         report.spent = start.elapsed();
         report.planning = planning.spent();
+        self.plan_frame_max = self.plan_frame_max.max(report.planning);
         self.spent = report.spent;
         self.lagging = report.lagging;
         report

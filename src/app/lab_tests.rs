@@ -58,8 +58,9 @@ fn steering_needs_the_mass_and_moving_it_by_hand_takes_over() {
     assert_eq!(lab.steer_to(DVec2::new(5.0, 5.0)).unwrap_err().field, "params.m");
 }
 
-/// With no planning budget left a frame predicts one candidate of a re-plan, so
-/// a re-plan takes as many frames as it has candidates, and the plan it starts is
+/// With no planning budget left a frame predicts one candidate of a re-plan (or
+/// makes the choice whether to pump), so a re-plan takes as many frames as it
+/// has candidates, after the frame of that choice, and the plan it starts is
 /// the one a whole re-plan at once chooses from the same state; with the default
 /// budget the sleigh arrives (how many frames a re-plan takes then depends on
 /// the machine: the frame benchmark prints it).
@@ -82,7 +83,9 @@ fn steering_spreads_a_re_plan_over_frames_within_the_planning_budget() {
     let ctl = lab.steering().controller.as_ref().unwrap();
     let candidates = lab.steering().config.levels + 1; // the levels and I13 = 0
     assert_eq!(ctl.plan_frames, vec![candidates], "one candidate a frame");
-    assert_eq!(frames, candidates);
+    // The first frame's one go chose whether to pump (not, on a straight blade).
+    assert_eq!(ctl.pump_until, None);
+    assert_eq!(frames, candidates + 1);
     assert_eq!(ctl.prediction.as_ref().unwrap().commands, whole.commands, "the same choice");
 
     let mut lab = Lab::from_preset("fig-4.2.1");

@@ -32,7 +32,11 @@ pub fn describe(lab: &Lab) -> String {
             Status::Reached { t } => s.push_str(&format!("; the goal was reached at t = {t:.0} s")),
             Status::Steering => {
                 let d = o.position().distance(ctl.goal);
-                s.push_str(&format!("; steering to the goal, {d:.0} away"));
+                if ctl.pump_until.is_some_and(|until| lab.t() < until) {
+                    s.push_str(&format!("; pumping energy in, then steering to the goal, {d:.0} away"));
+                } else {
+                    s.push_str(&format!("; steering to the goal, {d:.0} away"));
+                }
             }
         }
     } else if let Some(r) = lab.held_r() {

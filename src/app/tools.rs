@@ -267,6 +267,16 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         .on_hover_text("Fastest the controller may move the target, per second");
     add(ui, "capture", slider(&mut c.capture, (0.05, 3.0), "capture").logarithmic(true))
         .on_hover_text("The goal counts as reached within this distance of the contact point");
+    let mut pump = c.planner == crate::sim::steer::Planner::Pump;
+    if ui
+        .checkbox(&mut pump, "Pump energy in first")
+        .on_hover_text(
+            "For a far goal on a rotated blade, first swing the mass between r min and the middle of the bounds:              each swing puts kinetic energy into the sleigh (ten times over in about 150 s on fig-4.4.1), and the              controller pumps as long as the held-mass closed form says that gets there sooner, then steers. Off:              steer at once.",
+        )
+        .changed()
+    {
+        c.planner = if pump { crate::sim::steer::Planner::Pump } else { crate::sim::steer::Planner::Steer };
+    }
     if c != before {
         // Keep r min below r max whichever one is dragged.
         if c.limits.r_min >= c.limits.r_max {
@@ -285,7 +295,16 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
                 let d = app.lab.observe().position().distance(ctl.goal);
                 let plan = ctl.plan_ms.last().copied().unwrap_or(0.0);
                 let eta = ctl.prediction.as_ref().map_or(String::new(), |p| format!(", arriving in ~{:.0} s", p.cost));
-                format!("Steering to ({:.1}, {:.1}): {d:.1} away{eta}; re-plan {plan:.2} ms", ctl.goal.x, ctl.goal.y)
+                let pumping = match ctl.pump_until {
+                    Some(until) if app.lab.t() < until => {
+                        format!("Pumping energy in (swinging the mass) until t = {until:.0} s, then steering. ")
+                    }
+                    _ => String::new(),
+                };
+                format!(
+                    "{pumping}Steering to ({:.1}, {:.1}): {d:.1} away{eta}; re-plan {plan:.2} ms",
+                    ctl.goal.x, ctl.goal.y
+                )
             }
             Status::Reached { t } => format!("Reached ({:.1}, {:.1}) at t = {t:.1}", ctl.goal.x, ctl.goal.y),
         },

@@ -36,9 +36,11 @@ enum Command {
     /// free-mode scenario gets an actuator, wn = 5, holding r). A receding-horizon
     /// controller moves the actuator's target within [--r-min, --r-max] at no more
     /// than --rate per second until the contact point is within --capture of the
-    /// goal. With --route the goals are waypoints of one run, visited in order.
-    /// One line per goal (its time, the actuator's net work ∫F r' dt and gross
-    /// work ∫|F r'| dt since the start), then exactly:
+    /// goal; for a far goal on a rotated blade it may first swing the mass to pump
+    /// energy in (--planner). With --route the goals are waypoints of one run,
+    /// visited in order. One line per goal (its time, the actuator's net work
+    /// ∫F r' dt and gross work ∫|F r'| dt since the start, and pumped_until=T if
+    /// it pumped), then exactly:
     /// `steer: success=K/N median_time=T plan_ms=P`
     /// (T: median time to the goals, a missed goal counted as --t-max; P: median
     /// CPU milliseconds per re-plan).
@@ -173,6 +175,12 @@ struct SteerArgs {
     /// Override the fluid density ratio (0: the sleigh in vacuum).
     #[arg(long)]
     eps: Option<f64>,
+    /// `pump` (the default): first swing the mass to pump energy in, for as long
+    /// as the held-mass closed form says it pays (perhaps not at all), then
+    /// steer with the horizon scaled to the speed; `steer`: steer at once with
+    /// fixed weights (the controller of earlier versions).
+    #[arg(long, default_value = "pump", value_parser = ["pump", "steer"])]
+    planner: String,
 }
 
 #[derive(Args)]
@@ -348,6 +356,7 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
     let config = Config {
         limits: Limits { r_min: args.r_min, r_max: args.r_max, rate: args.rate },
         capture: args.capture,
+        planner: steer::Planner::parse(&args.planner).map_err(|e| bad(format!("--planner: {}", e.message)))?,
         ..Config::default()
     };
     config.validate().map_err(|e| bad(format!("--{}: {}", e.field.replace('_', "-"), e.message)))?;
@@ -373,7 +382,8 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
                 Some(t) => format!("reached t={t:.2}"),
                 None => format!("missed closest={:.3}", o.closest),
             };
-            let budget = o.budget_spent.map(|t| format!(" budget_spent_at={t:.2}")).unwrap_or_default();
+            let budget = o.budget_spent.map(|t| format!(" budget_spent_at={t:.2}")).unwrap_or_default()
+                + &o.pumped_until.map(|t| format!(" pumped_until={t:.2}")).unwrap_or_default();
             writeln!(
                 w,
                 "{label} {}: ({:.3}, {:.3}) distance={:.2} {verdict} replans={} target=[{:.3}, {:.3}] rate<={:.3} \

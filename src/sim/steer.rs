@@ -20,6 +20,7 @@ use super::FieldError;
 use super::actuator::TargetPath;
 use super::dop853::Tolerance;
 use super::dynamics::Drive;
+use super::held::{self, Heading};
 use super::simulation::Simulation;
 
 /// Where the controller may put the target, and how fast it may move it.
@@ -83,6 +84,42 @@ pub struct Config {
     /// Tolerance of the predictions: looser than the running sleigh's, since
     /// every re-plan starts again from the true state.
     pub tol: Tolerance,
+    /// Whether to pump energy in first, and scale the horizon with the speed.
+    pub planner: Planner,
+}
+
+/// How the controller goes about a goal.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Planner {
+    /// Pump energy in first where that pays, then steer, with the horizon and
+    /// the turn allowance scaled to the speed. A swing of the mass between
+    /// r_min and the middle of the bounds puts kinetic energy into the sleigh
+    /// (on fig-4.4.1 ten times over in 150 s). At the first update the
+    /// controller plays candidate swings ahead with the integrator and, for
+    /// each pumping time, estimates the time still to go from where the swing
+    /// leaves the sleigh with the held-mass closed form ([`Circles`]; a
+    /// straight-line sleigh by distance over speed); it pumps for the best
+    /// total, or not at all. The steering's weights were tuned at the
+    /// chapter-4 presets' start energy ([`T_REF`]): a faster sleigh runs the
+    /// same path in less time, so its horizon and turn allowance shrink by the
+    /// ratio of the speeds.
+    #[default]
+    Pump,
+    /// Steer at once with the fixed weights: the controller of earlier
+    /// versions, kept to compare.
+    Steer,
+}
+
+impl Planner {
+    pub const NAMES: [&'static str; 2] = ["pump", "steer"];
+
+    pub fn parse(s: &str) -> Result<Self, FieldError> {
+        match s {
+            "pump" => Ok(Self::Pump),
+            "steer" => Ok(Self::Steer),
+            _ => Err(FieldError::new("planner", format!("must be one of {}, got {s:?}", Self::NAMES.join(", ")))),
+        }
+    }
 }
 
 impl Default for Config {
@@ -94,6 +131,7 @@ impl Default for Config {
             replan_every: 0.25,
             levels: 9,
             tol: Tolerance::new(1e-7, 1e-9),
+            planner: Planner::default(),
         }
     }
 }
@@ -117,6 +155,12 @@ const DISTANCE_WEIGHT: f64 = 2.0;
 /// What a sleigh heading straight away from the goal pays for turning round, in
 /// seconds (of the order of a reversal's duration on the chapter-4 presets).
 const TURN_TIME: f64 = 30.0;
+/// The kinetic energy the weights above were tuned at: the chapter-4 presets'
+/// at their start (fig-4.2.1 0.103, fig-4.4.1 0.094).
+pub const T_REF: f64 = 0.1;
+/// The least [`Controller::pace`]: a sleigh 5 times as fast as at [`T_REF`] or
+/// more keeps a horizon of a fifth.
+const PACE_MIN: f64 = 0.2;
 /// Steps one prediction may take (a stiff configuration must not stall a frame).
 const PREDICTION_STEPS: u64 = 20_000;
 
@@ -171,6 +215,10 @@ pub struct Controller {
     pub plan_frames: Vec<usize>,
     /// The re-plan in progress, when a frame budget spreads it over frames.
     planning: Option<Box<Planning>>,
+    /// Whether [`Planner::Pump`] has chosen whether to pump (at the first update).
+    pump_chosen: bool,
+    /// Until when the chosen swing pumps energy in (then steering starts).
+    pub pump_until: Option<f64>,
 }
 
 /// A re-plan under way: the candidates still to predict from a snapshot of the
@@ -200,6 +248,8 @@ impl Controller {
             plan_ms: Vec::new(),
             plan_frames: Vec::new(),
             planning: None,
+            pump_chosen: false,
+            pump_until: None,
         })
     }
 
@@ -233,6 +283,30 @@ impl Controller {
             self.prediction = None;
             self.planning = None;
             return Event::Reached;
+        }
+        if !self.pump_chosen {
+            // The choice plays a few swings ahead (about 2 ms natively): it
+            // waits for a frame with planning time left.
+            if self.config.planner == Planner::Pump && !more() {
+                return Event::Nothing;
+            }
+            self.pump_chosen = true;
+            if self.config.planner == Planner::Pump {
+                let elapsed_ms = stopwatch();
+                let chosen = self.pump_plan(sim);
+                let ms = elapsed_ms();
+                if let Some(pump) = chosen {
+                    let end = pump.commands.last().map_or(t, |c| c[0]);
+                    let now = sim.r_target().unwrap_or(0.0);
+                    sim.set_target_path(TargetPath::rate_limited(t, now, &pump.commands, self.config.limits.rate));
+                    self.prediction = Some(pump);
+                    self.next_plan = end;
+                    self.pump_until = Some(end);
+                    self.plan_ms.push(ms);
+                    self.plan_frames.push(1);
+                    return Event::Replanned;
+                }
+            }
         }
         let mut p = match self.planning.take() {
             Some(p) => p,
@@ -323,10 +397,11 @@ impl Controller {
         let now = s.r_target().unwrap_or(0.0);
         s.set_target_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
         let speed = speed_scale(&s);
+        let pace = self.pace(&s);
         let mut points = vec![position(&s)];
         let d0 = self.distance(&s);
         let (mut closest, mut closest_t, mut hit) = (d0, t0, None);
-        let n = (cfg.horizon / SAMPLE_DT).ceil() as usize;
+        let n = (cfg.horizon * pace / SAMPLE_DT).ceil() as usize;
         for i in 1..=n {
             let t = t0 + i as f64 * SAMPLE_DT;
             if s.advance_to(t).is_err() {
@@ -344,14 +419,28 @@ impl Controller {
         }
         let cost = match hit {
             Some(th) => th - t0,
-            None => s.t() - t0 + self.cost_to_go(&s, speed),
+            None => s.t() - t0 + self.cost_to_go(&s, speed, pace),
         };
         Prediction { commands, points, cost, closest, closest_t, hit }
     }
 
     /// Estimated seconds to come back to the goal after passing it at distance `d`.
-    fn miss(&self, d: f64, speed: f64) -> f64 {
-        TURN_TIME + DISTANCE_WEIGHT * (d - self.config.capture).max(0.0) / speed
+    fn miss(&self, d: f64, speed: f64, pace: f64) -> f64 {
+        TURN_TIME * pace + DISTANCE_WEIGHT * (d - self.config.capture).max(0.0) / speed
+    }
+
+    /// The factor on the horizon and the turn allowance: 1 for [`Planner::Steer`]
+    /// and for a sleigh no faster than at [`T_REF`], else the ratio of the
+    /// speeds, sqrt(T_REF / T), down to [`PACE_MIN`].
+    fn pace(&self, s: &Simulation) -> f64 {
+        if self.pump_until.is_none() {
+            return 1.0;
+        }
+        // All the kinetic energy, the mass's motion on the blade too: the
+        // locked part alone swings while the mass moves.
+        let o = s.observe();
+        let kinetic = o.energy - 0.5 * s.model().params.k * o.r * o.r;
+        (T_REF / kinetic.max(1e-12)).sqrt().clamp(PACE_MIN, 1.0)
     }
 
     /// Estimated seconds from the end of a prediction to the goal. The motion
@@ -360,14 +449,14 @@ impl Controller {
     /// it is the cost; else the sleigh will have to come back, which costs
     /// [`TURN_TIME`] plus the distance left at [`DISTANCE_WEIGHT`] times the
     /// straight-line speed. A sleigh heading away pays up to a second turn.
-    fn cost_to_go(&self, s: &Simulation, speed: f64) -> f64 {
+    fn cost_to_go(&self, s: &Simulation, speed: f64, pace: f64) -> f64 {
         let cfg = &self.config;
         let o = s.observe();
-        let miss = |d: f64| self.miss(d, speed);
+        let miss = |d: f64| self.miss(d, speed, pace);
         let g = self.goal - o.position();
         let d = g.length();
         if o.u.abs() <= 1e-9 || o.u.is_nan() {
-            return miss(d) + TURN_TIME;
+            return miss(d) + TURN_TIME * pace;
         }
         let e1 = o.heading();
         let dir = e1 * o.u.signum();
@@ -378,7 +467,7 @@ impl Controller {
             if along < 0.0 {
                 // Heading away: a second turn, in proportion to the angle beyond 90 degrees.
                 let beyond = across.atan2(along) / std::f64::consts::FRAC_PI_2 - 1.0;
-                return miss(d) + TURN_TIME * beyond;
+                return miss(d) + TURN_TIME * pace * beyond;
             }
             (across, along / o.u.abs())
         } else {
@@ -393,6 +482,222 @@ impl Controller {
         };
         if near <= cfg.capture { time } else { time + miss(near) }
     }
+}
+
+/// The kinetic energy of the sleigh moving with its mass locked where it is,
+/// 1/2 xi^T I(r) xi on the blade's constraint: kept while the mass is held.
+fn locked_kinetic_energy(s: &Simulation) -> f64 {
+    let o = s.observe();
+    let i = s.model().inertia.locked(o.r);
+    0.5 * (i.I11 * o.omega * o.omega + 2.0 * i.I12 * o.omega * o.u + i.I22 * o.u * o.u)
+}
+
+/// The pumping swings tried: from r_min to this fraction of the bounds' span
+/// and back, every so many seconds (the best measured on fig-4.4.1; STEERING.md).
+const PUMP_SWINGS: [(f64, f64); 2] = [(0.5, 6.0), (0.42, 4.0)];
+/// Pumping times tried, seconds (steering at once is always a candidate).
+const PUMP_TIMES: [f64; 8] = [25.0, 50.0, 75.0, 100.0, 125.0, 150.0, 175.0, 200.0];
+/// The straight-line estimate's allowance for turning: the distance over the
+/// speed times this (about what fig-4.2.1's goals took).
+const LINE_DETOUR: f64 = 1.5;
+
+impl Controller {
+    /// The estimated seconds from `s` to the goal if the mass were held now and
+    /// the sleigh then steered: the closed form's walk ([`Circles::walk_time`])
+    /// on a rotated blade, the distance over the straight-line speed (with
+    /// [`LINE_DETOUR`]) on a straight one.
+    fn estimate_to_go(&self, s: &Simulation) -> f64 {
+        let t_kin = locked_kinetic_energy(s).max(1e-12);
+        let o = s.observe();
+        match Circles::new(s.model(), &self.config.limits) {
+            Some(c) => c.walk_time(o.position(), o.heading().to_angle(), o.u.signum(), t_kin, self.goal),
+            None => {
+                let i22 = s.model().inertia.locked(o.r).I22;
+                LINE_DETOUR * self.distance(s) / (2.0 * t_kin / i22).sqrt()
+            }
+        }
+    }
+
+    /// [`Planner::Pump`]'s choice: the swing and pumping time with the least
+    /// estimated total time, as a plan from now (commands and predicted path),
+    /// or `None` when steering at once is estimated best.
+    fn pump_plan(&self, sim: &Simulation) -> Option<Prediction> {
+        let lim = self.config.limits;
+        let t0 = sim.t();
+        let mut best_cost = self.estimate_to_go(sim);
+        let mut best = None;
+        for (level, half) in PUMP_SWINGS {
+            let hi = lim.r_min + (lim.r_max - lim.r_min) * level;
+            let end = t0 + PUMP_TIMES[PUMP_TIMES.len() - 1];
+            let commands: Vec<[f64; 2]> = (0..)
+                .map(|k| [t0 + k as f64 * half, if k % 2 == 0 { hi } else { lim.r_min }])
+                .take_while(|c| c[0] < end)
+                .collect();
+            let mut s = sim.clone();
+            s.set_tolerance(self.config.tol);
+            let st = s.stats();
+            s.set_max_steps(st.accepted + st.rejected + 10 * PREDICTION_STEPS);
+            let now = s.r_target().unwrap_or(0.0);
+            s.set_target_path(TargetPath::rate_limited(t0, now, &commands, lim.rate));
+            let mut points = vec![position(&s)];
+            'times: for tp in PUMP_TIMES {
+                while s.t() < t0 + tp - 1e-9 {
+                    if s.advance_to((s.t() + SAMPLE_DT).min(t0 + tp)).is_err() {
+                        break 'times;
+                    }
+                    points.push(position(&s));
+                    if self.distance(&s) <= self.config.capture {
+                        break 'times;
+                    }
+                }
+                // The swing stops here: the mass is held where it is, and the
+                // estimate starts once it has settled.
+                let r = lim.clamp(s.observe().r);
+                let mut held = s.clone();
+                held.set_target(r);
+                if held.advance_to(held.t() + half).is_err() {
+                    break;
+                }
+                let cost = held.t() - t0 + self.estimate_to_go(&held);
+                if cost < best_cost {
+                    let mut c: Vec<[f64; 2]> = commands.iter().copied().filter(|c| c[0] < t0 + tp).collect();
+                    c.push([t0 + tp, r]);
+                    let closest = points.iter().map(|p| p.distance(self.goal)).fold(f64::INFINITY, f64::min);
+                    best_cost = cost;
+                    best = Some(Prediction {
+                        commands: c,
+                        points: points.clone(),
+                        cost,
+                        closest,
+                        closest_t: t0,
+                        hit: None,
+                    });
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Longest a walk of [`Circles::walk_time`] is followed, seconds.
+const WALK_LIMIT: f64 = 3000.0;
+/// Its time step, seconds.
+const WALK_DT: f64 = 0.5;
+/// Half-widths phi tried for the walking cycle, in (0, pi/2].
+const WALK_PHIS: usize = 45;
+
+/// The circles a held mass runs on, for every level the bounds allow, in
+/// closed form (MODEL.md's relative equilibria): the signed radius
+/// R(r) = -I13(r) / I23 is linear in r, and at kinetic energy T the speed on
+/// the circle of radius R is |u| = sqrt(2T / (I11/R^2 + 2 I12/R + I22)).
+#[derive(Clone, Copy, Debug)]
+struct Circles {
+    model: super::dynamics::Model,
+    /// The radii at the bounds, lower first.
+    ra: f64,
+    rb: f64,
+    /// The walking cycle: its tight and wide radius and half-width phi.
+    tight: f64,
+    wide: f64,
+    phi: f64,
+}
+
+impl Circles {
+    /// `None` for a straight-line sleigh (I23 = 0).
+    fn new(model: &super::dynamics::Model, lim: &Limits) -> Option<Self> {
+        let (Heading::Circle { radius: r0 }, Heading::Circle { radius: r1 }) =
+            (held::heading(model, lim.r_min), held::heading(model, lim.r_max))
+        else {
+            return None;
+        };
+        let mut c = Self { model: *model, ra: r0.min(r1), rb: r0.max(r1), tight: r0, wide: r1, phi: 1.0 };
+        // The best walking cycle over pairs of levels turning the same way: it
+        // gains 2 (R_w - R_t) sin(phi) a cycle, in 2 phi R_w / u_w + (2 pi - 2 phi) R_t / u_t.
+        let levels: Vec<f64> = (0..=8).map(|k| lim.r_min + (lim.r_max - lim.r_min) * k as f64 / 8.0).collect();
+        let mut best = 0.0;
+        for &lt in &levels {
+            for &lw in &levels {
+                let (rt, rw) = (c.radius(lt), c.radius(lw));
+                if rt * rw <= 0.0 || rt.abs() >= rw.abs() {
+                    continue;
+                }
+                let (ht, hw) = (rt.abs() / c.speed(rt, 1.0), rw.abs() / c.speed(rw, 1.0));
+                for k in 1..=WALK_PHIS {
+                    let phi = std::f64::consts::FRAC_PI_2 * k as f64 / WALK_PHIS as f64;
+                    let rate = 2.0 * (rw.abs() - rt.abs()) * phi.sin()
+                        / (2.0 * phi * hw + (std::f64::consts::TAU - 2.0 * phi) * ht);
+                    if rate > best {
+                        best = rate;
+                        (c.tight, c.wide, c.phi) = (rt, rw, phi);
+                    }
+                }
+            }
+        }
+        Some(c)
+    }
+
+    /// The signed radius of the circle with the mass held at `r`.
+    fn radius(&self, r: f64) -> f64 {
+        match held::heading(&self.model, r) {
+            Heading::Circle { radius } => radius,
+            Heading::Line => f64::INFINITY,
+        }
+    }
+
+    /// |u| on the circle of signed radius `radius` at kinetic energy `t_kin`.
+    fn speed(&self, radius: f64, t_kin: f64) -> f64 {
+        // R is linear in r: the level that gives this radius.
+        let (r0, r1) = (self.radius(0.0), self.radius(1.0));
+        let i = self.model.inertia.locked((radius - r0) / (r1 - r0));
+        (2.0 * t_kin / (i.I11 / (radius * radius) + 2.0 * i.I12 / radius + i.I22)).max(0.0).sqrt()
+    }
+
+    /// Seconds a sleigh at `p` with body heading angle `theta`, moving forward
+    /// (`sense` > 0) or back at kinetic energy `t_kin`, needs to reach `goal`
+    /// when it may run any of these circles, switched at once: a rollout of the
+    /// walking cycle — the wide circle while the direction of travel is within
+    /// phi of the goal's bearing, the tight one otherwise — until the goal lies
+    /// on a circle tangent to the path, then round that arc. A unicycle stepped
+    /// every [`WALK_DT`], no integration; it ignores the transients after a
+    /// switch, and agrees with what the controller takes at the start's energy
+    /// (STEERING.md).
+    fn walk_time(&self, mut p: DVec2, mut theta: f64, sense: f64, t_kin: f64, goal: DVec2) -> f64 {
+        let (u_tight, u_wide) = (self.speed(self.tight, t_kin), self.speed(self.wide, t_kin));
+        let mut t = 0.0;
+        while t < WALK_LIMIT {
+            let e1 = DVec2::from_angle(theta);
+            let g = goal - p;
+            let across = g.dot(e1.perp());
+            // The tangent circle through the goal: |g - R n| = |R|.
+            let through = if across.abs() > 1e-12 { g.length_squared() / (2.0 * across) } else { f64::INFINITY };
+            if (self.ra..=self.rb).contains(&through) {
+                return t + arc_time(p, e1, sense, through, goal, self.speed(through, t_kin).max(1e-9));
+            }
+            let travel = (e1 * sense).to_angle();
+            let off =
+                (travel - g.to_angle() + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            let (radius, u) = if off.abs() <= self.phi { (self.wide, u_wide) } else { (self.tight, u_tight) };
+            // The unicycle's exact arc over one step.
+            let dtheta = sense * u * WALK_DT / radius;
+            let centre = p + radius * e1.perp();
+            p = centre + DVec2::from_angle(dtheta).rotate(p - centre);
+            theta += dtheta;
+            t += WALK_DT;
+        }
+        WALK_LIMIT
+    }
+}
+
+/// Seconds along the circle of signed radius `radius` tangent at `p` (heading
+/// `e1`, moving forward when `u > 0`) from `p` to `goal`, at `speed`.
+fn arc_time(p: DVec2, e1: DVec2, u: f64, radius: f64, goal: DVec2, speed: f64) -> f64 {
+    let centre = p + radius * e1.perp();
+    let a_now = (p - centre).to_angle();
+    let a_goal = (goal - centre).to_angle();
+    // omega = u / R: the sense the contact point runs round the centre.
+    let sense = u.signum() * radius.signum();
+    let swept = ((a_goal - a_now) * sense).rem_euclid(std::f64::consts::TAU);
+    swept * radius.abs() / speed
 }
 
 /// Times a re-plan in milliseconds: natively and in the app (whose wasm-bindgen
@@ -459,6 +764,8 @@ pub struct Outcome {
     pub work_gross: f64,
     /// When the gross work reached the `max_work` budget and the mass was held.
     pub budget_spent: Option<f64>,
+    /// Until when the controller pumped energy in before steering, if it did.
+    pub pumped_until: Option<f64>,
 }
 
 /// How often a steering run checks the goal and the controller.
@@ -536,6 +843,7 @@ pub fn steer_route(
             work_net: 0.0,
             work_gross: 0.0,
             budget_spent: None,
+            pumped_until: None,
         };
         while running {
             if budget_spent.is_none() {
@@ -579,6 +887,7 @@ pub fn steer_route(
         out.work_net = sim.observe().work;
         out.work_gross = gross;
         out.budget_spent = budget_spent;
+        out.pumped_until = ctl.pump_until;
         outcomes.push(out);
     }
     Ok(outcomes)
@@ -697,13 +1006,6 @@ mod tests {
         assert!(out.windows(2).all(|w| w[0].work_gross <= w[1].work_gross));
     }
 
-    /// The kinetic energy of the sleigh with the mass held (kept while it is).
-    fn locked_kinetic_energy(s: &Simulation) -> f64 {
-        let o = s.observe();
-        let i = s.model().inertia.locked(o.r);
-        0.5 * (i.I11 * o.omega * o.omega + 2.0 * i.I12 * o.omega * o.u + i.I22 * o.u * o.u)
-    }
-
     /// A swing of the target between `lo` and `hi` every `half` seconds for
     /// `pump` seconds at the default rate, then the mass held `settle` more:
     /// the sleigh's kinetic energy before and after, with the run checked on
@@ -749,5 +1051,62 @@ mod tests {
         assert!((later - after).abs() <= 1e-3 * after, "held, the energy is kept: {after} then {later}");
         let (before, after) = pumped("fig-4.2.1", -3.0, 0.0, 6.0, 200.0, 30.0);
         assert!(after > before && after < 3.0 * before, "fig-4.2.1: {before} -> {after}");
+    }
+
+    /// The closed form the pump planner estimates with: with the mass held at r
+    /// the integrated sleigh settles on a circle of radius R(r) and runs it at
+    /// sqrt(2T / (I11/R^2 + 2 I12/R + I22)), T its kinetic energy (kept).
+    #[test]
+    fn held_circles_match_the_closed_form() {
+        use crate::sim::simulation::Direction;
+        let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
+        let sim =
+            Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let c = Circles::new(sim.model(), &Limits::default()).expect("a rotated blade has circles");
+        assert!(c.ra < c.rb && c.ra * c.rb > 0.0, "all one way round: {} {}", c.ra, c.rb);
+        assert!(c.tight.abs() < c.wide.abs() && c.phi > 0.0 && c.phi <= std::f64::consts::FRAC_PI_2);
+        // Relative, after 400 s: the tight circle is approached slowly.
+        const SETTLED: f64 = 1e-3;
+        for r in [-3.0, -1.0, 0.0, 1.5, 3.0] {
+            let mut s = sim.clone();
+            s.set_target(r);
+            s.advance_to(400.0).unwrap();
+            let o = s.observe();
+            let radius = c.radius(r);
+            assert!(
+                (o.u / o.omega - radius).abs() < SETTLED * radius.abs(),
+                "r = {r}: u/omega {} vs R {radius}",
+                o.u / o.omega
+            );
+            let speed = c.speed(radius, locked_kinetic_energy(&s));
+            assert!((o.u.abs() - speed).abs() < SETTLED * speed, "r = {r}: |u| {} vs {speed}", o.u.abs());
+        }
+        let straight = super::super::dynamics::Model::new(presets::find("fig-4.2.1").unwrap().scenario.params);
+        assert!(Circles::new(&straight, &Limits::default()).is_none(), "a straight blade has lines, not circles");
+    }
+
+    /// The closed form's walk: a goal on a circle tangent to the path costs the
+    /// arc round it; a far one at least the distance over the fastest circle's
+    /// speed, and more the farther it is.
+    #[test]
+    fn the_closed_form_walk_takes_the_arc_or_walks() {
+        let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
+        let c = Circles::new(&super::super::dynamics::Model::new(sc.params), &Limits::default()).unwrap();
+        let (p, theta, t_kin) = (DVec2::ZERO, 0.0, 0.1);
+        // A quarter of the way round the circle of radius -3 (clockwise, u > 0).
+        let radius = -3.0;
+        let centre = DVec2::new(0.0, radius);
+        let goal = centre + DVec2::from_angle(std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4) * radius.abs();
+        let arc = std::f64::consts::FRAC_PI_4 * radius.abs() / c.speed(radius, t_kin);
+        let walk = c.walk_time(p, theta, 1.0, t_kin, goal);
+        assert!((walk - arc).abs() < 1e-9 * arc, "{walk} vs {arc}");
+        let fastest = (0..=12).map(|k| c.speed(c.radius(-3.0 + 0.5 * k as f64), t_kin)).fold(0.0, f64::max);
+        let mut last = 0.0;
+        for d in [10.0, 20.0, 40.0] {
+            let goal = DVec2::new(-d, 0.0);
+            let walk = c.walk_time(p, theta, 1.0, t_kin, goal);
+            assert!(walk >= d / fastest && walk < WALK_LIMIT && walk > last, "{d}: {walk}");
+            last = walk;
+        }
     }
 }
