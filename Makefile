@@ -44,11 +44,15 @@ wasm-smoke:
 
 ## Figures: the integrator (native, SciPy's DOP853 on the same run, wasm32 under
 ## Node), the app's frame time (simulation, UI, GPU upload; bundle size) and the
-## page's first frame and frame rates in headless Chromium (bench/page.mjs).
+## page's first frame and frame rates in headless Chromium (bench/page.mjs), and
+## steering, old controller against new, on seeded goal sets (bench/steer_table.py,
+## about 6 minutes).
 bench: setup bench-venv web
 	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
 	$(CARGO) bench --bench frame
 	node bench/page.mjs
+	$(CARGO) build --release --bin sleigh
+	python3 bench/steer_table.py $(or $(CARGO_TARGET_DIR),target)/release/sleigh
 
 ## SciPy for the benchmark's comparison, in a virtual environment of its own
 ## (installed once; Debian's python3 has venv and pip reaches PyPI).

@@ -58,18 +58,19 @@ fn steering_needs_the_mass_and_moving_it_by_hand_takes_over() {
     assert_eq!(lab.steer_to(DVec2::new(5.0, 5.0)).unwrap_err().field, "params.m");
 }
 
-/// With no planning budget left a frame predicts one candidate of a re-plan (or
-/// makes the choice whether to pump), so a re-plan takes as many frames as it
-/// has candidates, after the frame of that choice, and the plan it starts is
+/// With no planning budget left a frame predicts one candidate of a re-plan, so
+/// a re-plan takes as many frames as it has candidates, and the plan it starts is
 /// the one a whole re-plan at once chooses from the same state; with the default
 /// budget the sleigh arrives (how many frames a re-plan takes then depends on
-/// the machine: the frame benchmark prints it).
+/// the machine: the frame benchmark prints it). The choice whether to pump is
+/// spread over frames the same way, a step a frame.
 #[test]
 fn steering_spreads_a_re_plan_over_frames_within_the_planning_budget() {
-    use crate::sim::steer::Controller;
+    use crate::sim::steer::{Controller, Planner};
     let goal = DVec2::new(4.0, 3.0);
     let mut lab = Lab::from_preset("fig-4.2.1");
     lab.plan_budget = Duration::ZERO;
+    lab.set_steer_config(steer::Config { planner: Planner::Steer, ..lab.steering().config }).unwrap();
     lab.steer_to(goal).unwrap();
     let snapshot = lab.sim().clone();
     let whole = Controller::new(goal, lab.steering().config).unwrap().plan(&snapshot);
@@ -83,10 +84,21 @@ fn steering_spreads_a_re_plan_over_frames_within_the_planning_budget() {
     let ctl = lab.steering().controller.as_ref().unwrap();
     let candidates = lab.steering().config.levels + 1; // the levels and I13 = 0
     assert_eq!(ctl.plan_frames, vec![candidates], "one candidate a frame");
-    // The first frame's one go chose whether to pump (not, on a straight blade).
-    assert_eq!(ctl.pump_until, None);
-    assert_eq!(frames, candidates + 1);
+    assert_eq!(frames, candidates);
     assert_eq!(ctl.prediction.as_ref().unwrap().commands, whole.commands, "the same choice");
+
+    // A far goal on the rotated blade: the pumping choice takes many frames, then pumps.
+    let mut lab = Lab::from_preset("fig-4.4.1");
+    lab.plan_budget = Duration::ZERO;
+    lab.steer_to(DVec2::new(-20.9, -4.6)).unwrap();
+    let mut frames = 0;
+    while lab.steering().controller.as_ref().unwrap().prediction.is_none() {
+        lab.frame(1.0 / 600.0, Duration::from_secs(1));
+        frames += 1;
+        assert!(frames < 100, "the choice finishes");
+    }
+    assert!(frames > 10, "spread over {frames} frames");
+    assert!(lab.steering().controller.as_ref().unwrap().pump_until.is_some(), "it pumps");
 
     let mut lab = Lab::from_preset("fig-4.2.1");
     lab.steer_to(goal).unwrap();

@@ -217,6 +217,8 @@ pub struct Controller {
     planning: Option<Box<Planning>>,
     /// Whether [`Planner::Pump`] has chosen whether to pump (at the first update).
     pump_chosen: bool,
+    /// That choice under way, when a frame budget spreads it over frames.
+    pump_search: Option<Box<PumpSearch>>,
     /// Until when the chosen swing pumps energy in (then steering starts).
     pub pump_until: Option<f64>,
 }
@@ -249,6 +251,7 @@ impl Controller {
             plan_frames: Vec::new(),
             planning: None,
             pump_chosen: false,
+            pump_search: None,
             pump_until: None,
         })
     }
@@ -284,28 +287,31 @@ impl Controller {
             self.planning = None;
             return Event::Reached;
         }
-        if !self.pump_chosen {
-            // The choice plays a few swings ahead (about 2 ms natively): it
-            // waits for a frame with planning time left.
-            if self.config.planner == Planner::Pump && !more() {
+        if !self.pump_chosen && self.config.planner == Planner::Pump {
+            // The choice plays swings ahead (about 2 ms natively in all), a
+            // step at a time while the frame has planning time left.
+            let elapsed_ms = stopwatch();
+            let mut search = self.pump_search.take().unwrap_or_else(|| Box::new(PumpSearch::new(self, sim)));
+            let mut done = false;
+            while !done && more() {
+                done = search.step(self);
+            }
+            search.ms += elapsed_ms();
+            if !done {
+                self.pump_search = Some(search);
                 return Event::Nothing;
             }
             self.pump_chosen = true;
-            if self.config.planner == Planner::Pump {
-                let elapsed_ms = stopwatch();
-                let chosen = self.pump_plan(sim);
-                let ms = elapsed_ms();
-                if let Some(pump) = chosen {
-                    let end = pump.commands.last().map_or(t, |c| c[0]);
-                    let now = sim.r_target().unwrap_or(0.0);
-                    sim.set_target_path(TargetPath::rate_limited(t, now, &pump.commands, self.config.limits.rate));
-                    self.prediction = Some(pump);
-                    self.next_plan = end;
-                    self.pump_until = Some(end);
-                    self.plan_ms.push(ms);
-                    self.plan_frames.push(1);
-                    return Event::Replanned;
-                }
+            if let Some(pump) = search.best {
+                let end = pump.commands.last().map_or(t, |c| c[0]);
+                let now = sim.r_target().unwrap_or(0.0);
+                sim.set_target_path(TargetPath::rate_limited(t, now, &pump.commands, self.config.limits.rate));
+                self.prediction = Some(pump);
+                self.next_plan = end;
+                self.pump_until = Some(end);
+                self.plan_ms.push(search.ms);
+                self.plan_frames.push(1);
+                return Event::Replanned;
             }
         }
         let mut p = match self.planning.take() {
@@ -517,56 +523,96 @@ impl Controller {
             }
         }
     }
+}
 
-    /// [`Planner::Pump`]'s choice: the swing and pumping time with the least
-    /// estimated total time, as a plan from now (commands and predicted path),
-    /// or `None` when steering at once is estimated best.
-    fn pump_plan(&self, sim: &Simulation) -> Option<Prediction> {
-        let lim = self.config.limits;
-        let t0 = sim.t();
-        let mut best_cost = self.estimate_to_go(sim);
-        let mut best = None;
-        for (level, half) in PUMP_SWINGS {
+/// [`Planner::Pump`]'s search, a step at a time so the app can spread it over
+/// frames: for each swing, for each pumping time, the swing played on to that
+/// time from a snapshot, then the mass held half a period and the closed form's
+/// estimate of the rest. The best total so far is kept, with its plan.
+#[derive(Clone, Debug)]
+struct PumpSearch {
+    t0: f64,
+    from: Simulation,
+    swings: Vec<(f64, f64)>,
+    swing: Option<Swing>,
+    best_cost: f64,
+    best: Option<Prediction>,
+    ms: f64,
+}
+
+/// One swing being played ahead: its commands, the path so far, and the next
+/// of [`PUMP_TIMES`] to stop at.
+#[derive(Clone, Debug)]
+struct Swing {
+    s: Simulation,
+    half: f64,
+    commands: Vec<[f64; 2]>,
+    points: Vec<DVec2>,
+    next: usize,
+}
+
+impl PumpSearch {
+    fn new(ctl: &Controller, sim: &Simulation) -> Self {
+        let mut swings = PUMP_SWINGS.to_vec();
+        swings.reverse();
+        let best_cost = ctl.estimate_to_go(sim);
+        Self { t0: sim.t(), from: sim.clone(), swings, swing: None, best_cost, best: None, ms: 0.0 }
+    }
+
+    /// One step (a swing set up, or played on to its next pumping time and
+    /// scored); true when the search is done.
+    fn step(&mut self, ctl: &Controller) -> bool {
+        let lim = ctl.config.limits;
+        let t0 = self.t0;
+        let Some(w) = &mut self.swing else {
+            let Some((level, half)) = self.swings.pop() else { return true };
             let hi = lim.r_min + (lim.r_max - lim.r_min) * level;
             let end = t0 + PUMP_TIMES[PUMP_TIMES.len() - 1];
             let commands: Vec<[f64; 2]> = (0..)
                 .map(|k| [t0 + k as f64 * half, if k % 2 == 0 { hi } else { lim.r_min }])
                 .take_while(|c| c[0] < end)
                 .collect();
-            let mut s = sim.clone();
-            s.set_tolerance(self.config.tol);
+            let mut s = self.from.clone();
+            s.set_tolerance(ctl.config.tol);
             let st = s.stats();
             s.set_max_steps(st.accepted + st.rejected + 10 * PREDICTION_STEPS);
             let now = s.r_target().unwrap_or(0.0);
             s.set_target_path(TargetPath::rate_limited(t0, now, &commands, lim.rate));
-            let mut points = vec![position(&s)];
-            'times: for tp in PUMP_TIMES {
-                while s.t() < t0 + tp - 1e-9 {
-                    if s.advance_to((s.t() + SAMPLE_DT).min(t0 + tp)).is_err() {
-                        break 'times;
-                    }
-                    points.push(position(&s));
-                    if self.distance(&s) <= self.config.capture {
-                        break 'times;
-                    }
-                }
-                // The swing stops here: the mass is held where it is, and the
-                // estimate starts once it has settled.
-                let r = lim.clamp(s.observe().r);
-                let mut held = s.clone();
-                held.set_target(r);
-                if held.advance_to(held.t() + half).is_err() {
-                    break;
-                }
-                let cost = held.t() - t0 + self.estimate_to_go(&held);
-                if cost < best_cost {
-                    let mut c: Vec<[f64; 2]> = commands.iter().copied().filter(|c| c[0] < t0 + tp).collect();
+            let points = vec![position(&s)];
+            self.swing = Some(Swing { s, half, commands, points, next: 0 });
+            return false;
+        };
+        let tp = PUMP_TIMES[w.next];
+        w.next += 1;
+        let mut ok = true;
+        while w.s.t() < t0 + tp - 1e-9 {
+            if w.s.advance_to((w.s.t() + SAMPLE_DT).min(t0 + tp)).is_err() {
+                ok = false;
+                break;
+            }
+            w.points.push(position(&w.s));
+            // Reached while pumping: steering at once gets there no later.
+            if ctl.distance(&w.s) <= ctl.config.capture {
+                ok = false;
+                break;
+            }
+        }
+        if ok {
+            // The swing stops here: the mass is held where it is, and the
+            // estimate starts once it has settled.
+            let r = lim.clamp(w.s.observe().r);
+            let mut held = w.s.clone();
+            held.set_target(r);
+            if held.advance_to(held.t() + w.half).is_ok() {
+                let cost = held.t() - t0 + ctl.estimate_to_go(&held);
+                if cost < self.best_cost {
+                    let mut c: Vec<[f64; 2]> = w.commands.iter().copied().filter(|c| c[0] < t0 + tp).collect();
                     c.push([t0 + tp, r]);
-                    let closest = points.iter().map(|p| p.distance(self.goal)).fold(f64::INFINITY, f64::min);
-                    best_cost = cost;
-                    best = Some(Prediction {
+                    let closest = w.points.iter().map(|p| p.distance(ctl.goal)).fold(f64::INFINITY, f64::min);
+                    self.best_cost = cost;
+                    self.best = Some(Prediction {
                         commands: c,
-                        points: points.clone(),
+                        points: w.points.clone(),
                         cost,
                         closest,
                         closest_t: t0,
@@ -575,7 +621,11 @@ impl Controller {
                 }
             }
         }
-        best
+        let over = !ok || w.next == PUMP_TIMES.len();
+        if over {
+            self.swing = None;
+        }
+        false
     }
 }
 
