@@ -10,6 +10,9 @@ use glam::DVec2;
 /// Slack on the rate limit: the target's ramps are exact, r' follows them
 /// through a critically damped actuator (never faster) up to integration error.
 const RATE_SLACK: f64 = 1e-6;
+/// Relative slack on the target's measured rate: a ramp's slope read back from
+/// its knots loses ulp(t) / (its duration), 3e-11 for a 1-ms ramp at t = 200 s.
+const TARGET_RATE_SLACK: f64 = 1e-9;
 
 fn scenario(name: &str, edit: impl FnOnce(&mut Scenario)) -> Scenario {
     let mut s = presets::find(name).unwrap().scenario;
@@ -27,7 +30,7 @@ fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) -> Vec<steer::Outcom
         let (lo, hi) = (lim.r_min.min(r0), lim.r_max.max(r0));
         assert!(o.target_range.0 >= lo && o.target_range.1 <= hi, "target {:?} outside [{lo}, {hi}]", o.target_range);
         assert!(o.r_range.0 >= lo - 1e-9 && o.r_range.1 <= hi + 1e-9, "r {:?} outside [{lo}, {hi}]", o.r_range);
-        assert!(o.target_rate <= lim.rate * (1.0 + 1e-12), "target moved at {}", o.target_rate);
+        assert!(o.target_rate <= lim.rate * (1.0 + TARGET_RATE_SLACK), "target moved at {}", o.target_rate);
         assert!(o.r_dot_max <= lim.rate + RATE_SLACK, "r' reached {}", o.r_dot_max);
         assert!(!o.plan_ms.is_empty());
         outcomes.push(o);
@@ -74,6 +77,18 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     assert!(direct.pumped_until.is_none());
     let (a, b) = (pumped.reached.unwrap(), direct.reached.unwrap());
     assert!(a < 0.9 * b, "pumping first: {a} s, steering at once: {b} s");
+}
+
+/// A rotated blade in the fluid with I13 = 0 inside the bounds (alpha = 0.5):
+/// circles of both senses, none wider than 3.2. The far seeded goal is reached
+/// when predictions are scored by the closed form's walk; the osculating score
+/// of `--planner steer` misses it (closest 11.8 in 600 s, STEERING.md).
+#[test]
+fn circles_of_both_senses_walk_to_a_far_goal() {
+    let s = scenario("fig-4.2.1", |s| s.params.alpha = 0.5);
+    let goal = seeded(&s, 1)[0];
+    assert!(goal.length() > 20.0);
+    reach_all(&s, &[goal], Config::default());
 }
 
 /// A straight blade gains little from swings in the time its goals take, and

@@ -98,7 +98,9 @@ fn steering_spreads_a_re_plan_over_frames_within_the_planning_budget() {
         assert!(frames < 100, "the choice finishes");
     }
     assert!(frames > 10, "spread over {frames} frames");
-    assert!(lab.steering().controller.as_ref().unwrap().pump_until.is_some(), "it pumps");
+    let ctl = lab.steering().controller.as_ref().unwrap();
+    assert!(ctl.pump_until.is_some(), "it pumps");
+    assert_eq!(ctl.plan_frames, vec![frames], "the frames it took are counted");
 
     let mut lab = Lab::from_preset("fig-4.2.1");
     lab.steer_to(goal).unwrap();

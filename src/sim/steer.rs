@@ -293,10 +293,13 @@ impl Controller {
             let elapsed_ms = stopwatch();
             let mut search = self.pump_search.take().unwrap_or_else(|| Box::new(PumpSearch::new(self, sim)));
             let mut done = false;
+            let mut stepped = false;
             while !done && more() {
                 done = search.step(self);
+                stepped = true;
             }
             search.ms += elapsed_ms();
+            search.frames += stepped as usize;
             if !done {
                 self.pump_search = Some(search);
                 return Event::Nothing;
@@ -310,7 +313,7 @@ impl Controller {
                 self.next_plan = end;
                 self.pump_until = Some(end);
                 self.plan_ms.push(search.ms);
-                self.plan_frames.push(1);
+                self.plan_frames.push(search.frames);
                 return Event::Replanned;
             }
         }
@@ -404,6 +407,7 @@ impl Controller {
         s.set_target_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
         let speed = speed_scale(&s);
         let pace = self.pace(&s);
+        let walks = self.walks(&s);
         let mut points = vec![position(&s)];
         let d0 = self.distance(&s);
         let (mut closest, mut closest_t, mut hit) = (d0, t0, None);
@@ -425,7 +429,13 @@ impl Controller {
         }
         let cost = match hit {
             Some(th) => th - t0,
-            None => s.t() - t0 + self.cost_to_go(&s, speed, pace),
+            None => {
+                s.t() - t0
+                    + match &walks {
+                        Some(c) => self.walk_to_go(c, &s),
+                        None => self.cost_to_go(&s, speed, pace),
+                    }
+            }
         };
         Prediction { commands, points, cost, closest, closest_t, hit }
     }
@@ -513,15 +523,38 @@ impl Controller {
     /// on a rotated blade, the distance over the straight-line speed (with
     /// [`LINE_DETOUR`]) on a straight one.
     fn estimate_to_go(&self, s: &Simulation) -> f64 {
-        let t_kin = locked_kinetic_energy(s).max(1e-12);
-        let o = s.observe();
         match Circles::new(s.model(), &self.config.limits) {
-            Some(c) => c.walk_time(o.position(), o.heading().to_angle(), o.u.signum(), t_kin, self.goal),
+            Some(c) => self.walk_to_go(&c, s),
             None => {
+                let t_kin = locked_kinetic_energy(s).max(1e-12);
+                let o = s.observe();
                 let i22 = s.model().inertia.locked(o.r).I22;
                 LINE_DETOUR * self.distance(s) / (2.0 * t_kin / i22).sqrt()
             }
         }
+    }
+
+    /// The closed form's walk from `s` to the goal ([`Circles::walk_time`]).
+    fn walk_to_go(&self, c: &Circles, s: &Simulation) -> f64 {
+        let t_kin = locked_kinetic_energy(s).max(1e-12);
+        let o = s.observe();
+        c.walk_time(o.position(), o.heading().to_angle(), o.u.signum(), t_kin, self.goal)
+    }
+
+    /// The circles whose closed-form walk scores [`Planner::Pump`]'s
+    /// predictions instead of the osculating circle ([`Controller::cost_to_go`]):
+    /// where the bounds hold circles of both senses (I13 = 0 inside them, as
+    /// at alpha = 0.5 in the fluid). There every circle is small (|R| <= 3.2 at
+    /// alpha = 0.5), every candidate misses a far goal, and the osculating
+    /// score flips between the two senses and thrashes the mass (gross work
+    /// 17 times the net on a missed goal); the walk prices the way round. Where
+    /// all circles turn one way (fig-4.4.1) the osculating score did better
+    /// (STEERING.md has both).
+    fn walks(&self, s: &Simulation) -> Option<Circles> {
+        if self.config.planner != Planner::Pump {
+            return None;
+        }
+        Circles::new(s.model(), &self.config.limits).filter(|c| c.ra < 0.0 && c.rb > 0.0)
     }
 }
 
@@ -538,6 +571,8 @@ struct PumpSearch {
     best_cost: f64,
     best: Option<Prediction>,
     ms: f64,
+    /// Frames (calls) that took a step.
+    frames: usize,
 }
 
 /// One swing being played ahead: its commands, the path so far, and the next
@@ -556,7 +591,7 @@ impl PumpSearch {
         let mut swings = PUMP_SWINGS.to_vec();
         swings.reverse();
         let best_cost = ctl.estimate_to_go(sim);
-        Self { t0: sim.t(), from: sim.clone(), swings, swing: None, best_cost, best: None, ms: 0.0 }
+        Self { t0: sim.t(), from: sim.clone(), swings, swing: None, best_cost, best: None, ms: 0.0, frames: 0 }
     }
 
     /// One step (a swing set up, or played on to its next pumping time and
@@ -1138,6 +1173,27 @@ mod tests {
     /// The closed form's walk: a goal on a circle tangent to the path costs the
     /// arc round it; a far one at least the distance over the fastest circle's
     /// speed, and more the farther it is.
+    /// The walk scores predictions only where the bounds hold circles of
+    /// both senses, and only for [`Planner::Pump`].
+    #[test]
+    fn the_walk_scores_where_circles_turn_both_ways() {
+        let sim = |name: &str, alpha: Option<f64>| {
+            let mut s = actuated(&crate::sim::presets::find(name).unwrap().scenario);
+            if let Some(a) = alpha {
+                s.params.alpha = a;
+            }
+            let dir = crate::sim::simulation::Direction::Forward;
+            Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
+        };
+        let ctl = |planner| Controller::new(DVec2::new(20.0, 0.0), Config { planner, ..Config::default() }).unwrap();
+        let both = sim("fig-4.2.1", Some(0.5));
+        let c = ctl(Planner::Pump).walks(&both).expect("alpha = 0.5 in the fluid turns both ways");
+        assert!(c.ra < 0.0 && c.rb > 0.0 && c.rb.max(-c.ra) < 3.5, "radii {} .. {}", c.ra, c.rb);
+        assert!(ctl(Planner::Steer).walks(&both).is_none());
+        assert!(ctl(Planner::Pump).walks(&sim("fig-4.4.1", None)).is_none(), "one sense");
+        assert!(ctl(Planner::Pump).walks(&sim("fig-4.2.1", None)).is_none(), "lines");
+    }
+
     #[test]
     fn the_closed_form_walk_takes_the_arc_or_walks() {
         let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);

@@ -96,6 +96,22 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).steering === null, null, { timeout: 10_000 })
         .catch(() => {});
       assert.equal((await state(page)).steering, null, 'Escape cancels');
+
+      // A far goal on the rotated blade, set from the page's own goal fields:
+      // the controller's choice to pump first is spread over frames too.
+      await page.goto(`${url}?preset=fig-4.4.1`);
+      await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 3, null, { timeout: 60_000 });
+      await page.evaluate(() => {
+        document.getElementById('ctl-goal-x').value = '-20.9';
+        document.getElementById('ctl-goal-y').value = '-4.6';
+        document.getElementById('ctl-go').click();
+      });
+      await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).steering?.pump_until != null, null, { timeout: 20_000 })
+        .catch(() => {});
+      const s5 = await state(page);
+      assert.ok(s5.steering && s5.steering.pump_until > 0, `a far goal on fig-4.4.1 pumps first (${JSON.stringify(s5.steering)})`);
+      console.log(`${name}: fig-4.4.1 far goal: pumps until t = ${s5.steering.pump_until}; the choice took ` +
+        `${s5.steering.plan_frames_max} frames, the most one frame spent planning: ${s5.steering.plan_frame_ms_max.toFixed(2)} ms`);
       assert.deepEqual(errors, [], 'no console errors');
     } finally {
       if (browser) await browser.close();
