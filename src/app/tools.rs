@@ -270,9 +270,13 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let mut pump = c.planner == crate::sim::steer::Planner::Pump;
     if ui
         .checkbox(&mut pump, "Pump energy in first")
-        .on_hover_text(
-            "For a far goal on a rotated blade, first swing the mass between r min and the middle of the bounds:              each swing puts kinetic energy into the sleigh (ten times over in about 150 s on fig-4.4.1), and the              controller pumps as long as the held-mass closed form says that gets there sooner, then steers. Off:              steer at once.",
-        )
+        .on_hover_text(concat!(
+            "For a far goal on a rotated blade, first swing the mass between r min and the middle of the bounds: ",
+            "each swing puts kinetic energy into the sleigh (ten times over in about 150 s on fig-4.4.1), and the ",
+            "controller pumps as long as the held-mass closed form says that gets there sooner, then steers, ",
+            "also trying that closed form's walk (tight and wide circles in turn). Off: steer at once over held ",
+            "levels, as earlier versions did.",
+        ))
         .changed()
     {
         c.planner = if pump { crate::sim::steer::Planner::Pump } else { crate::sim::steer::Planner::Steer };

@@ -177,8 +177,10 @@ struct SteerArgs {
     eps: Option<f64>,
     /// `pump` (the default): first swing the mass to pump energy in, for as long
     /// as the held-mass closed form says it pays (perhaps not at all), then
-    /// steer with the horizon scaled to the speed; `steer`: steer at once with
-    /// fixed weights (the controller of earlier versions).
+    /// steer with the horizon scaled to the speed, on a rotated blade also
+    /// trying the closed form's walk (tight and wide circles in turn) as a plan;
+    /// `steer`: steer at once with fixed weights over held levels (the
+    /// controller of earlier versions).
     #[arg(long, default_value = "pump", value_parser = ["pump", "steer"])]
     planner: String,
 }

@@ -102,7 +102,10 @@ pub enum Planner {
     /// total, or not at all. The steering's weights were tuned at the
     /// chapter-4 presets' start energy ([`T_REF`]): a faster sleigh runs the
     /// same path in less time, so its horizon and turn allowance shrink by the
-    /// ratio of the speeds.
+    /// ratio of the speeds. On a rotated blade every re-plan also tries the
+    /// closed form's walk to the goal as a multi-switch candidate, and where
+    /// the circles turn both ways that walk scores the predictions
+    /// ([`Controller::walks`]).
     #[default]
     Pump,
     /// Steer at once with the fixed weights: the controller of earlier
@@ -221,6 +224,10 @@ pub struct Controller {
     pump_search: Option<Box<PumpSearch>>,
     /// Until when the chosen swing pumps energy in (then steering starts).
     pub pump_until: Option<f64>,
+    /// [`Controller::walks`]' circles for the model and limits they were
+    /// found for: finding the walking cycle searches pairs of levels, and
+    /// every prediction asks.
+    walk_cache: std::cell::RefCell<Option<(super::dynamics::Model, Limits, Option<Circles>)>>,
 }
 
 /// A re-plan under way: the candidates still to predict from a snapshot of the
@@ -253,6 +260,7 @@ impl Controller {
             pump_chosen: false,
             pump_search: None,
             pump_until: None,
+            walk_cache: Default::default(),
         })
     }
 
@@ -392,6 +400,15 @@ impl Controller {
             }
         }
         candidates.extend(levels.iter().map(|&r| vec![[t, r]]));
+        // A multi-switch candidate: the closed form's walk over the horizon.
+        if let Some(c) = self.walks(sim) {
+            let horizon = self.config.horizon * self.pace(sim);
+            let plan: Vec<[f64; 2]> =
+                c.walk_plan(sim, self.goal, horizon).into_iter().map(|[t, r]| [t, lim.clamp(r)]).collect();
+            if !plan.is_empty() {
+                candidates.push(plan);
+            }
+        }
         candidates
     }
 
@@ -407,7 +424,7 @@ impl Controller {
         s.set_target_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
         let speed = speed_scale(&s);
         let pace = self.pace(&s);
-        let walks = self.walks(&s);
+        let walk_score = self.walks(&s).filter(Circles::both_senses);
         let mut points = vec![position(&s)];
         let d0 = self.distance(&s);
         let (mut closest, mut closest_t, mut hit) = (d0, t0, None);
@@ -431,7 +448,7 @@ impl Controller {
             Some(th) => th - t0,
             None => {
                 s.t() - t0
-                    + match &walks {
+                    + match &walk_score {
                         Some(c) => self.walk_to_go(c, &s),
                         None => self.cost_to_go(&s, speed, pace),
                     }
@@ -541,20 +558,27 @@ impl Controller {
         c.walk_time(o.position(), o.heading().to_angle(), o.u.signum(), t_kin, self.goal)
     }
 
-    /// The circles whose closed-form walk scores [`Planner::Pump`]'s
-    /// predictions instead of the osculating circle ([`Controller::cost_to_go`]):
-    /// where the bounds hold circles of both senses (I13 = 0 inside them, as
-    /// at alpha = 0.5 in the fluid). There every circle is small (|R| <= 3.2 at
-    /// alpha = 0.5), every candidate misses a far goal, and the osculating
-    /// score flips between the two senses and thrashes the mass (gross work
-    /// 17 times the net on a missed goal); the walk prices the way round. Where
-    /// all circles turn one way (fig-4.4.1) the osculating score did better
-    /// (STEERING.md has both).
+    /// The held-mass circles [`Planner::Pump`] plans walks on (a rotated
+    /// blade's): their closed-form walk is one more candidate of each re-plan
+    /// (several switches over the horizon, [`Circles::walk_plan`]), and where
+    /// they turn both ways ([`Circles::both_senses`]) it also scores the
+    /// predictions' ends instead of the osculating circle
+    /// ([`Controller::cost_to_go`]). `None` for a straight blade and for
+    /// [`Planner::Steer`].
     fn walks(&self, s: &Simulation) -> Option<Circles> {
         if self.config.planner != Planner::Pump {
             return None;
         }
-        Circles::new(s.model(), &self.config.limits).filter(|c| c.ra < 0.0 && c.rb > 0.0)
+        let (model, lim) = (*s.model(), self.config.limits);
+        let mut cache = self.walk_cache.borrow_mut();
+        match &*cache {
+            Some((m, l, c)) if *m == model && *l == lim => *c,
+            _ => {
+                let c = Circles::new(&model, &lim);
+                *cache = Some((model, lim, c));
+                c
+            }
+        }
     }
 }
 
@@ -721,6 +745,17 @@ impl Circles {
         Some(c)
     }
 
+    /// Whether the bounds hold circles of both senses (I13 = 0 inside them, as
+    /// at alpha = 0.5 in the fluid). There every circle is small (|R| <= 3.2
+    /// at alpha = 0.5), every held level misses a far goal, and the osculating
+    /// score flips between the senses and thrashes the mass (gross work 17
+    /// times the net on a missed goal); the walk prices the way round. Where
+    /// all circles turn one way (fig-4.4.1) the osculating score did better
+    /// (STEERING.md has both).
+    fn both_senses(&self) -> bool {
+        self.ra < 0.0 && self.rb > 0.0
+    }
+
     /// The signed radius of the circle with the mass held at `r`.
     fn radius(&self, r: f64) -> f64 {
         match held::heading(&self.model, r) {
@@ -746,22 +781,64 @@ impl Circles {
     /// every [`WALK_DT`], no integration; it ignores the transients after a
     /// switch, and agrees with what the controller takes at the start's energy
     /// (STEERING.md).
-    fn walk_time(&self, mut p: DVec2, mut theta: f64, sense: f64, t_kin: f64, goal: DVec2) -> f64 {
+    fn walk_time(&self, p: DVec2, theta: f64, sense: f64, t_kin: f64, goal: DVec2) -> f64 {
+        self.walk(p, theta, sense, t_kin, goal, WALK_LIMIT, &mut |_, _| {})
+    }
+
+    /// The walk of [`Circles::walk_time`] as commands from `t0` for `horizon`
+    /// seconds: the level of each circle it runs, from when it starts running
+    /// it, and the level of the final arc once the goal is on one.
+    fn walk_plan(&self, s: &Simulation, goal: DVec2, horizon: f64) -> Vec<[f64; 2]> {
+        let t_kin = locked_kinetic_energy(s).max(1e-12);
+        let o = s.observe();
+        let t0 = s.t();
+        let mut commands: Vec<[f64; 2]> = Vec::new();
+        self.walk(o.position(), o.heading().to_angle(), o.u.signum(), t_kin, goal, horizon, &mut |t, radius| {
+            let r = self.level(radius);
+            if commands.last().is_none_or(|c| c[1] != r) {
+                commands.push([t0 + t, r]);
+            }
+        });
+        commands
+    }
+
+    /// The mass position whose circle has this signed radius (R is linear in r).
+    fn level(&self, radius: f64) -> f64 {
+        let (r0, r1) = (self.radius(0.0), self.radius(1.0));
+        (radius - r0) / (r1 - r0)
+    }
+
+    /// The rollout behind [`Circles::walk_time`], for at most `limit` seconds:
+    /// `on(t, radius)` hears the circle run from `t` (every step, and the
+    /// final arc's); returns the time to the goal, `limit` if not there by then.
+    #[allow(clippy::too_many_arguments)]
+    fn walk(
+        &self,
+        mut p: DVec2,
+        mut theta: f64,
+        sense: f64,
+        t_kin: f64,
+        goal: DVec2,
+        limit: f64,
+        on: &mut dyn FnMut(f64, f64),
+    ) -> f64 {
         let (u_tight, u_wide) = (self.speed(self.tight, t_kin), self.speed(self.wide, t_kin));
         let mut t = 0.0;
-        while t < WALK_LIMIT {
+        while t < limit {
             let e1 = DVec2::from_angle(theta);
             let g = goal - p;
             let across = g.dot(e1.perp());
             // The tangent circle through the goal: |g - R n| = |R|.
             let through = if across.abs() > 1e-12 { g.length_squared() / (2.0 * across) } else { f64::INFINITY };
             if (self.ra..=self.rb).contains(&through) {
+                on(t, through);
                 return t + arc_time(p, e1, sense, through, goal, self.speed(through, t_kin).max(1e-9));
             }
             let travel = (e1 * sense).to_angle();
             let off =
                 (travel - g.to_angle() + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
             let (radius, u) = if off.abs() <= self.phi { (self.wide, u_wide) } else { (self.tight, u_tight) };
+            on(t, radius);
             // The unicycle's exact arc over one step.
             let dtheta = sense * u * WALK_DT / radius;
             let centre = p + radius * e1.perp();
@@ -769,7 +846,7 @@ impl Circles {
             theta += dtheta;
             t += WALK_DT;
         }
-        WALK_LIMIT
+        limit
     }
 }
 
@@ -1173,8 +1250,8 @@ mod tests {
     /// The closed form's walk: a goal on a circle tangent to the path costs the
     /// arc round it; a far one at least the distance over the fastest circle's
     /// speed, and more the farther it is.
-    /// The walk scores predictions only where the bounds hold circles of
-    /// both senses, and only for [`Planner::Pump`].
+    /// Walks are planned on a rotated blade's circles, only for
+    /// [`Planner::Pump`]; they score predictions where the circles turn both ways.
     #[test]
     fn the_walk_scores_where_circles_turn_both_ways() {
         let sim = |name: &str, alpha: Option<f64>| {
@@ -1187,10 +1264,11 @@ mod tests {
         };
         let ctl = |planner| Controller::new(DVec2::new(20.0, 0.0), Config { planner, ..Config::default() }).unwrap();
         let both = sim("fig-4.2.1", Some(0.5));
-        let c = ctl(Planner::Pump).walks(&both).expect("alpha = 0.5 in the fluid turns both ways");
-        assert!(c.ra < 0.0 && c.rb > 0.0 && c.rb.max(-c.ra) < 3.5, "radii {} .. {}", c.ra, c.rb);
+        let c = ctl(Planner::Pump).walks(&both).expect("alpha = 0.5 in the fluid has circles");
+        assert!(c.both_senses() && c.rb.max(-c.ra) < 3.5, "radii {} .. {}", c.ra, c.rb);
         assert!(ctl(Planner::Steer).walks(&both).is_none());
-        assert!(ctl(Planner::Pump).walks(&sim("fig-4.4.1", None)).is_none(), "one sense");
+        let one = ctl(Planner::Pump).walks(&sim("fig-4.4.1", None)).expect("a rotated blade has circles");
+        assert!(!one.both_senses(), "fig-4.4.1 turns one way: radii {} .. {}", one.ra, one.rb);
         assert!(ctl(Planner::Pump).walks(&sim("fig-4.2.1", None)).is_none(), "lines");
     }
 
@@ -1214,5 +1292,36 @@ mod tests {
             assert!(walk >= d / fastest && walk < WALK_LIMIT && walk > last, "{d}: {walk}");
             last = walk;
         }
+    }
+
+    /// The walk as commands: from now, switching between the cycle's two levels
+    /// (each a level whose circle has the cycle's radius), then the final arc's
+    /// level, all within the bounds; cut at the horizon.
+    #[test]
+    fn the_walk_plan_switches_between_the_cycles_levels_then_takes_the_arc() {
+        let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
+        let dir = crate::sim::simulation::Direction::Forward;
+        let sim = Simulation::new(sc.params, &sc.initial, &sc.mode, dir, f64::INFINITY, Tolerance::default());
+        let lim = Limits::default();
+        let c = Circles::new(sim.model(), &lim).unwrap();
+        let goal = DVec2::new(-20.0, 5.0);
+        let plan = c.walk_plan(&sim, goal, WALK_LIMIT);
+        assert!(plan.len() > 4, "it walks: {plan:?}");
+        assert_eq!(plan[0][0], sim.t());
+        assert!(plan.windows(2).all(|w| w[1][0] > w[0][0] && w[1][1] != w[0][1]), "one command a switch");
+        let (tight, wide) = (c.level(c.tight), c.level(c.wide));
+        for &[_, r] in &plan[..plan.len() - 1] {
+            assert!(r == tight || r == wide, "{r} is one of the cycle's levels {tight}, {wide}");
+        }
+        for radius in [c.tight, c.wide] {
+            assert!((c.radius(c.level(radius)) - radius).abs() < 1e-9 * radius.abs());
+        }
+        let last = plan.last().unwrap()[1];
+        assert!(
+            last >= lim.r_min - 1e-9 && last <= lim.r_max + 1e-9 && last != tight && last != wide,
+            "the arc at {last}"
+        );
+        let short = c.walk_plan(&sim, goal, 10.0);
+        assert!(short.last().unwrap()[0] < sim.t() + 10.0 && short.len() < plan.len());
     }
 }
