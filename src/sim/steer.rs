@@ -530,6 +530,10 @@ fn locked_kinetic_energy(s: &Simulation) -> f64 {
 const PUMP_SWINGS: [(f64, f64); 2] = [(0.5, 6.0), (0.42, 4.0)];
 /// Pumping times tried, seconds (steering at once is always a candidate).
 const PUMP_TIMES: [f64; 8] = [25.0, 50.0, 75.0, 100.0, 125.0, 150.0, 175.0, 200.0];
+/// The most simulated seconds of a swing one step of the pumping search plays,
+/// so a frame's planning budget is overshot by little (a step is about 0.1 ms
+/// natively).
+const PUMP_STEP: f64 = 5.0;
 /// The straight-line estimate's allowance for turning: the distance over the
 /// speed times this (about what fig-4.2.1's goals took).
 const LINE_DETOUR: f64 = 1.5;
@@ -618,8 +622,8 @@ impl PumpSearch {
         Self { t0: sim.t(), from: sim.clone(), swings, swing: None, best_cost, best: None, ms: 0.0, frames: 0 }
     }
 
-    /// One step (a swing set up, or played on to its next pumping time and
-    /// scored); true when the search is done.
+    /// One step (a swing set up, or played on for at most [`PUMP_STEP`] and,
+    /// at a pumping time, scored); true when the search is done.
     fn step(&mut self, ctl: &Controller) -> bool {
         let lim = ctl.config.limits;
         let t0 = self.t0;
@@ -642,10 +646,10 @@ impl PumpSearch {
             return false;
         };
         let tp = PUMP_TIMES[w.next];
-        w.next += 1;
+        let stop = (w.s.t() + PUMP_STEP).min(t0 + tp);
         let mut ok = true;
-        while w.s.t() < t0 + tp - 1e-9 {
-            if w.s.advance_to((w.s.t() + SAMPLE_DT).min(t0 + tp)).is_err() {
+        while w.s.t() < stop - 1e-9 {
+            if w.s.advance_to((w.s.t() + SAMPLE_DT).min(stop)).is_err() {
                 ok = false;
                 break;
             }
@@ -656,6 +660,11 @@ impl PumpSearch {
                 break;
             }
         }
+        if ok && w.s.t() < t0 + tp - 1e-9 {
+            // More of the swing to play before this pumping time: next step.
+            return false;
+        }
+        w.next += 1;
         if ok {
             // The swing stops here: the mass is held where it is, and the
             // estimate starts once it has settled.
