@@ -79,6 +79,20 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     assert!(a < 0.9 * b, "pumping first: {a} s, steering at once: {b} s");
 }
 
+/// A near goal on the rotated blade, which does not pay to pump for: the
+/// two-switch candidates (one level, then another) get there much sooner than
+/// held levels alone (50 s against 77 s measured), within the same limits.
+#[test]
+fn two_switch_plans_reach_a_near_goal_on_the_rotated_blade_sooner() {
+    let s = scenario("fig-4.4.1", |_| {});
+    let goal = DVec2::new(3.375, -3.866);
+    let new = &reach_all(&s, &[goal], Config::default())[0];
+    assert!(new.pumped_until.is_none(), "a near goal is not pumped for");
+    let old = &reach_all(&s, &[goal], Config { planner: steer::Planner::Steer, ..Config::default() })[0];
+    let (a, b) = (new.reached.unwrap(), old.reached.unwrap());
+    assert!(a < 0.8 * b, "two-switch plans: {a} s, held levels: {b} s");
+}
+
 /// A rotated blade in the fluid with I13 = 0 inside the bounds (alpha = 0.5):
 /// circles of both senses, none wider than 3.2. The far seeded goal is reached
 /// when predictions are scored by the closed form's walk; the osculating score

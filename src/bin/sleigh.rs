@@ -178,7 +178,8 @@ struct SteerArgs {
     /// `pump` (the default): first swing the mass to pump energy in, for as long
     /// as the held-mass closed form says it pays (perhaps not at all), then
     /// steer with the horizon scaled to the speed, on a rotated blade also
-    /// trying the closed form's walk (tight and wide circles in turn) as a plan;
+    /// trying the closed form's walk (tight and wide circles in turn) and, before
+    /// any pumping, two-switch plans (one level, then another);
     /// `steer`: steer at once with fixed weights over held levels (the
     /// controller of earlier versions).
     #[arg(long, default_value = "pump", value_parser = ["pump", "steer"])]

@@ -103,8 +103,9 @@ pub enum Planner {
     /// chapter-4 presets' start energy ([`T_REF`]): a faster sleigh runs the
     /// same path in less time, so its horizon and turn allowance shrink by the
     /// ratio of the speeds. On a rotated blade every re-plan also tries the
-    /// closed form's walk to the goal as a multi-switch candidate, and where
-    /// the circles turn both ways that walk scores the predictions
+    /// closed form's walk to the goal as a multi-switch candidate, and before
+    /// any pumping a grid of two-switch plans ([`SWITCH_DELAYS`]); where the
+    /// circles turn both ways the walk scores the predictions
     /// ([`Controller::walks`]).
     #[default]
     Pump,
@@ -164,6 +165,11 @@ pub const T_REF: f64 = 0.1;
 /// The least [`Controller::pace`]: a sleigh 5 times as fast as at [`T_REF`] or
 /// more keeps a horizon of a fifth.
 const PACE_MIN: f64 = 0.2;
+/// When a two-switch candidate of [`Planner::Pump`] (on a rotated blade)
+/// switches to its second level, seconds after the re-plan: a grid over every
+/// other of the levels and these delays (60 more candidates at 9 levels, about
+/// ten times the re-plan's time; STEERING.md measures it).
+const SWITCH_DELAYS: [f64; 3] = [3.0, 8.0, 15.0];
 /// Steps one prediction may take (a stiff configuration must not stall a frame).
 const PREDICTION_STEPS: u64 = 20_000;
 
@@ -400,6 +406,17 @@ impl Controller {
             }
         }
         candidates.extend(levels.iter().map(|&r| vec![[t, r]]));
+        // Two-switch candidates: one level for a while, then another, on a
+        // rotated blade that has not pumped. (STEERING.md: after pumping they
+        // lost far goals; on straight blades they gained less and lost one.)
+        if self.pump_until.is_none() && self.walks(sim).is_some() {
+            let some: Vec<f64> = levels.iter().copied().take(self.config.levels.max(2)).step_by(2).collect();
+            for &a in &some {
+                for &b in some.iter().filter(|&&b| b != a) {
+                    candidates.extend(SWITCH_DELAYS.iter().map(|&delay| vec![[t, a], [t + delay, b]]));
+                }
+            }
+        }
         // A multi-switch candidate: the closed form's walk over the horizon.
         if let Some(c) = self.walks(sim) {
             let horizon = self.config.horizon * self.pace(sim);
@@ -1259,6 +1276,35 @@ mod tests {
     /// The closed form's walk: a goal on a circle tangent to the path costs the
     /// arc round it; a far one at least the distance over the fastest circle's
     /// speed, and more the farther it is.
+    /// The candidates of a re-plan: on a rotated blade that has not pumped,
+    /// the held levels, 60 two-switch plans (every other level, then another,
+    /// after each of [`SWITCH_DELAYS`]) and the walk; on a straight blade, and
+    /// for [`Planner::Steer`], the held levels only.
+    #[test]
+    fn two_switch_plans_are_tried_on_a_rotated_blade_that_has_not_pumped() {
+        let sim = |name: &str| {
+            let s = actuated(&presets::find(name).unwrap().scenario);
+            let dir = crate::sim::simulation::Direction::Forward;
+            Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
+        };
+        let two = |c: &Vec<Vec<[f64; 2]>>, t: f64| {
+            c.iter().filter(|p| p.len() == 2 && p[0][0] == t && SWITCH_DELAYS.contains(&(p[1][0] - t))).count()
+        };
+        let goal = DVec2::new(3.0, -4.0);
+        let rotated = sim("fig-4.4.1");
+        let mut ctl = Controller::new(goal, Config::default()).unwrap();
+        let c = ctl.candidates(&rotated);
+        assert_eq!(two(&c, rotated.t()), 60);
+        let lim = Limits::default();
+        assert!(c.iter().flatten().all(|&[_, r]| (lim.r_min..=lim.r_max).contains(&r)), "within the bounds");
+        ctl.pump_until = Some(10.0);
+        assert_eq!(two(&ctl.candidates(&rotated), rotated.t()), 0, "not after pumping");
+        let steer_only = Controller::new(goal, Config { planner: Planner::Steer, ..Config::default() }).unwrap();
+        assert_eq!(two(&steer_only.candidates(&rotated), rotated.t()), 0);
+        let straight = sim("fig-4.2.1");
+        assert_eq!(two(&Controller::new(goal, Config::default()).unwrap().candidates(&straight), straight.t()), 0);
+    }
+
     /// Walks are planned on a rotated blade's circles, only for
     /// [`Planner::Pump`]; they score predictions where the circles turn both ways.
     #[test]
