@@ -1273,9 +1273,6 @@ mod tests {
         assert!(Circles::new(&straight, &Limits::default()).is_none(), "a straight blade has lines, not circles");
     }
 
-    /// The closed form's walk: a goal on a circle tangent to the path costs the
-    /// arc round it; a far one at least the distance over the fastest circle's
-    /// speed, and more the farther it is.
     /// The candidates of a re-plan: on a rotated blade that has not pumped,
     /// the held levels, 60 two-switch plans (every other level, then another,
     /// after each of [`SWITCH_DELAYS`]) and the walk; on a straight blade, and
@@ -1327,6 +1324,9 @@ mod tests {
         assert!(ctl(Planner::Pump).walks(&sim("fig-4.2.1", None)).is_none(), "lines");
     }
 
+    /// The closed form's walk: a goal on a circle tangent to the path costs the
+    /// arc round it; a far one at least the distance over the fastest circle's
+    /// speed, and more the farther it is.
     #[test]
     fn the_closed_form_walk_takes_the_arc_or_walks() {
         let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
