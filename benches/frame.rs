@@ -60,35 +60,40 @@ fn main() {
     bundle_size();
 }
 
-/// Click-to-go's re-plans per frame (fig-4.2.1, a goal 20 away, 60 frames a
-/// second for 20 s): planning time in each frame when a whole re-plan runs in
-/// the frame it falls due (before), and when the scheduler spreads it over
-/// frames at 4 ms a frame (now).
+/// Click-to-go's re-plans per frame (60 frames a second for 20 s) on a
+/// straight blade (fig-4.2.1, a goal 20 away) and a rotated one (fig-4.4.1, a
+/// near goal, not pumped for, so its re-plans try the two-switch plans): planning time in each frame when a whole
+/// re-plan runs in the frame it falls due (before), and when the scheduler
+/// spreads it over frames at 4 ms a frame (now).
 fn steering_plans() {
     use chaplygin_sleigh::app::lab::{FRAME_BUDGET, Lab};
     use chaplygin_sleigh::app::steering::PLAN_BUDGET;
-    println!(
-        "steering re-plans (fig-4.2.1, goal 20 away, 1200 frames at 60/s), planning ms per frame: median | 99th pct | max; frames per re-plan: max"
-    );
-    for (label, budget) in
-        [("whole re-plan in one frame (before)", Duration::from_secs(1)), ("spread, 4 ms a frame (now)", PLAN_BUDGET)]
-    {
-        for speed in [1.0, 10.0, 100.0] {
-            let mut lab = Lab::from_preset("fig-4.2.1");
-            lab.set_plan_budget(budget);
-            lab.set_speed(speed);
-            lab.steer_to(DVec2::new(12.0, 16.0)).expect("steerable");
-            let mut ms: Vec<f64> =
-                (0..1200).map(|_| lab.frame(1.0 / 60.0, FRAME_BUDGET).planning.as_secs_f64() * 1e3).collect();
-            ms.sort_by(f64::total_cmp);
-            let frames =
-                lab.steering().controller.as_ref().map_or(0, |c| c.plan_frames.iter().copied().max().unwrap_or(0));
-            println!(
-                "  {label:<36} speed {speed:>4}x: {:6.3} | {:6.3} | {:6.3}; {frames}",
-                ms[ms.len() / 2],
-                ms[ms.len() * 99 / 100],
-                ms[ms.len() - 1]
-            );
+    for (preset, goal) in [("fig-4.2.1", DVec2::new(12.0, 16.0)), ("fig-4.4.1", DVec2::new(3.375, -3.866))] {
+        println!(
+            "steering re-plans ({preset}, goal ({}, {}), 1200 frames at 60/s), planning ms per frame: median | 99th pct | max; frames per re-plan: max",
+            goal.x, goal.y
+        );
+        for (label, budget) in [
+            ("whole re-plan in one frame (before)", Duration::from_secs(1)),
+            ("spread, 4 ms a frame (now)", PLAN_BUDGET),
+        ] {
+            for speed in [1.0, 10.0, 100.0] {
+                let mut lab = Lab::from_preset(preset);
+                lab.set_plan_budget(budget);
+                lab.set_speed(speed);
+                lab.steer_to(goal).expect("steerable");
+                let mut ms: Vec<f64> =
+                    (0..1200).map(|_| lab.frame(1.0 / 60.0, FRAME_BUDGET).planning.as_secs_f64() * 1e3).collect();
+                ms.sort_by(f64::total_cmp);
+                let frames =
+                    lab.steering().controller.as_ref().map_or(0, |c| c.plan_frames.iter().copied().max().unwrap_or(0));
+                println!(
+                    "  {label:<36} speed {speed:>4}x: {:6.3} | {:6.3} | {:6.3}; {frames}",
+                    ms[ms.len() / 2],
+                    ms[ms.len() * 99 / 100],
+                    ms[ms.len() - 1]
+                );
+            }
         }
     }
 }
