@@ -406,10 +406,11 @@ impl Controller {
             }
         }
         candidates.extend(levels.iter().map(|&r| vec![[t, r]]));
+        let walks = self.walks(sim);
         // Two-switch candidates: one level for a while, then another, on a
         // rotated blade that has not pumped. (STEERING.md: after pumping they
         // lost far goals; on straight blades they gained less and lost one.)
-        if self.pump_until.is_none() && self.walks(sim).is_some() {
+        if self.pump_until.is_none() && walks.is_some() {
             let some: Vec<f64> = levels.iter().copied().take(self.config.levels.max(2)).step_by(2).collect();
             for &a in &some {
                 for &b in some.iter().filter(|&&b| b != a) {
@@ -418,7 +419,7 @@ impl Controller {
             }
         }
         // A multi-switch candidate: the closed form's walk over the horizon.
-        if let Some(c) = self.walks(sim) {
+        if let Some(c) = walks {
             let horizon = self.config.horizon * self.pace(sim);
             let plan: Vec<[f64; 2]> =
                 c.walk_plan(sim, self.goal, horizon).into_iter().map(|[t, r]| [t, lim.clamp(r)]).collect();
@@ -561,7 +562,8 @@ impl Controller {
     /// on a rotated blade, the distance over the straight-line speed (with
     /// [`LINE_DETOUR`]) on a straight one.
     fn estimate_to_go(&self, s: &Simulation) -> f64 {
-        match Circles::new(s.model(), &self.config.limits) {
+        // Only [`Planner::Pump`] estimates, so its cached circles serve.
+        match self.walks(s) {
             Some(c) => self.walk_to_go(&c, s),
             None => {
                 let t_kin = locked_kinetic_energy(s).max(1e-12);
@@ -792,9 +794,7 @@ impl Circles {
 
     /// |u| on the circle of signed radius `radius` at kinetic energy `t_kin`.
     fn speed(&self, radius: f64, t_kin: f64) -> f64 {
-        // R is linear in r: the level that gives this radius.
-        let (r0, r1) = (self.radius(0.0), self.radius(1.0));
-        let i = self.model.inertia.locked((radius - r0) / (r1 - r0));
+        let i = self.model.inertia.locked(self.level(radius));
         (2.0 * t_kin / (i.I11 / (radius * radius) + 2.0 * i.I12 / radius + i.I22)).max(0.0).sqrt()
     }
 
