@@ -45,12 +45,15 @@ wasm-smoke:
 ## Figures: the integrator (native, SciPy's DOP853 on the same run, wasm32 under
 ## Node), the app's frame time (simulation, UI, GPU upload; bundle size) and the
 ## page's first frame and frame rates in headless Chromium (bench/page.mjs), and
-## steering, old controller against new, on seeded goal sets (bench/steer_table.py,
-## about 6 minutes).
+## steering: the best open-loop plans an offline search finds for the straight
+## blades' seeded goals (benches/steer_bound.rs, about a minute), and the old
+## controller against the new on seeded goal sets (bench/steer_table.py, about
+## 15 minutes).
 bench: setup bench-venv web
 	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
 	$(CARGO) bench --bench frame
 	node bench/page.mjs
+	$(CARGO) bench --bench steer_bound
 	$(CARGO) build --release --bin sleigh
 	python3 bench/steer_table.py $(or $(CARGO_TARGET_DIR),target)/release/sleigh
 

@@ -93,6 +93,30 @@ fn two_switch_plans_reach_a_near_goal_on_the_rotated_blade_sooner() {
     assert!(a < 0.8 * b, "two-switch plans: {a} s, held levels: {b} s");
 }
 
+/// The search over switch times and levels on a straight blade (fluid off): a
+/// near seeded goal (6.6 away) in 40.5 s against 52.7 s with held levels
+/// alone, within the same limits.
+#[test]
+fn the_plan_search_reaches_a_straight_blade_goal_sooner() {
+    let s = scenario("fig-4.2.1", |s| s.params.eps = 0.0);
+    let goal = DVec2::new(3.533, 5.564);
+    let new = &reach_all(&s, &[goal], Config::default())[0];
+    let old = &reach_all(&s, &[goal], Config { planner: steer::Planner::Steer, ..Config::default() })[0];
+    let (a, b) = (new.reached.unwrap(), old.reached.unwrap());
+    assert!(a < 0.85 * b, "with the search: {a} s, held levels: {b} s");
+}
+
+/// The far straight-blade goal (30 away) that a search started afresh each
+/// re-plan missed (closest 9.1, gross work 331 in 600 s: the mass thrashed,
+/// then the sleigh cruised past, unable to turn); warm-started from the plan
+/// being played it is reached (238 s, gross work 91; held levels alone 148 s).
+#[test]
+fn a_warm_started_search_reaches_a_far_straight_blade_goal() {
+    let s = scenario("fig-4.2.1", |s| s.params.eps = 0.0);
+    let o = &reach_all(&s, &[DVec2::new(23.076, 19.062)], Config::default())[0];
+    assert!(o.work_gross < 200.0, "gross work {}: the mass thrashed", o.work_gross);
+}
+
 /// A rotated blade in the fluid with I13 = 0 inside the bounds (alpha = 0.5):
 /// circles of both senses, none wider than 3.2. The far seeded goal is reached
 /// when predictions are scored by the closed form's walk; the osculating score

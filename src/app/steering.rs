@@ -71,6 +71,9 @@ pub struct Steering {
     /// The actuator's work while steering (since the goal was set): net ∫F r' dt
     /// and gross ∫|F r'| dt, summed per sample as `sleigh steer` does.
     pub work: Work,
+    /// What one step of planning (a prediction) takes, a running mean: a step
+    /// starts only if it should end within the frame's budget.
+    step_estimate: Duration,
 }
 
 /// Net and gross actuator work since steering began.
@@ -205,9 +208,17 @@ impl Steering {
             let call = Instant::now();
             let spent = budget.spent;
             let (limit, candidates) = (budget.limit, &mut budget.candidates);
+            let estimate = &mut self.step_estimate;
+            let (mut last, mut stepped) = (call, false);
             let event = c.update_within(sim, &mut || {
-                let ok = *candidates == 0 || spent + call.elapsed() < limit;
+                let now = Instant::now();
+                if stepped {
+                    // The step allowed last time has just ended.
+                    *estimate = (*estimate * 7 + (now - last) * 3) / 10;
+                }
+                let ok = *candidates == 0 || spent + (now - call) + *estimate < limit;
                 *candidates += ok as usize;
+                (last, stepped) = (now, ok);
                 ok
             });
             budget.spent += call.elapsed();

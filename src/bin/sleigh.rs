@@ -179,7 +179,9 @@ struct SteerArgs {
     /// as the held-mass closed form says it pays (perhaps not at all), then
     /// steer with the horizon scaled to the speed, on a rotated blade also
     /// trying the closed form's walk (tight and wide circles in turn) and, before
-    /// any pumping, two-switch plans (one level, then another);
+    /// any pumping, two-switch plans (one level, then another); every re-plan
+    /// ends with a Nelder-Mead search over the switch times and levels of a
+    /// two-switch plan, started from the plan being played;
     /// `steer`: steer at once with fixed weights over held levels (the
     /// controller of earlier versions).
     #[arg(long, default_value = "pump", value_parser = ["pump", "steer"])]
