@@ -78,6 +78,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "plan_ms_median": crate::sim::steer::median(&c.plan_ms),
             "plan_frames_max": c.plan_frames.iter().max(),
             "plan_frame_ms_max": lab.plan_frame_max().as_secs_f64() * 1e3,
+            "plan_frame_max_steps": lab.plan_frame_max_steps(),
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
             "pump_until": c.pump_until,
         })),

@@ -67,8 +67,11 @@ pub struct Lab {
     pub(super) steering: Steering,
     /// What a frame may spend on steering's re-plans ([`super::steering::PLAN_BUDGET`]).
     pub(super) plan_budget: Duration,
-    /// The most any one frame has spent planning (the page test prints it).
+    /// The most any one frame has spent planning (the page test prints it),
+    /// and how many planning steps that frame took: one long step is the
+    /// browser's time, not the planner's.
     pub(super) plan_frame_max: Duration,
+    pub(super) plan_frame_max_steps: usize,
     pub(super) hints: Hints,
     /// A parameter map being computed (or done), over the scenario it was opened on.
     pub(super) map: Option<crate::sim::map::Map>,
@@ -100,6 +103,7 @@ impl Lab {
             steering: Steering::default(),
             plan_budget: super::steering::PLAN_BUDGET,
             plan_frame_max: Duration::ZERO,
+            plan_frame_max_steps: 0,
             hints: Hints::default(),
             map: None,
             orbit: None,
@@ -200,6 +204,11 @@ impl Lab {
     /// The most CPU time one frame has spent on steering's re-plans so far.
     pub fn plan_frame_max(&self) -> Duration {
         self.plan_frame_max
+    }
+
+    /// The planning steps of that frame.
+    pub fn plan_frame_max_steps(&self) -> usize {
+        self.plan_frame_max_steps
     }
 
     pub fn steering(&self) -> &Steering {
@@ -416,7 +425,9 @@ impl Lab {
         report.advanced = self.t() - t0;
         report.spent = start.elapsed();
         report.planning = planning.spent();
-        self.plan_frame_max = self.plan_frame_max.max(report.planning);
+        if report.planning > self.plan_frame_max {
+            (self.plan_frame_max, self.plan_frame_max_steps) = (report.planning, planning.steps());
+        }
         self.spent = report.spent;
         self.lagging = report.lagging;
         report

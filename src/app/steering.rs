@@ -45,6 +45,11 @@ impl PlanBudget {
     pub fn spent(&self) -> Duration {
         self.spent
     }
+
+    /// Planning steps (predictions, or steps of the pumping choice) this frame.
+    pub fn steps(&self) -> usize {
+        self.candidates
+    }
 }
 
 /// What a frame may spend planning by default: half the frame budget.
