@@ -38,6 +38,15 @@ fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) -> Vec<steer::Outcom
     outcomes
 }
 
+/// One goal steered to by the default planner and by `--planner steer`: the
+/// default's outcome and both times (each checked as [`reach_all`] does).
+fn new_and_old(s: &Scenario, goal: DVec2) -> (steer::Outcome, f64, f64) {
+    let new = reach_all(s, &[goal], Config::default()).remove(0);
+    let old = reach_all(s, &[goal], Config { planner: steer::Planner::Steer, ..Config::default() }).remove(0);
+    let (a, b) = (new.reached.unwrap(), old.reached.unwrap());
+    (new, a, b)
+}
+
 fn seeded(s: &Scenario, n: usize) -> Vec<DVec2> {
     steer::random_goals(n, 1, DVec2::new(s.initial.x, s.initial.y))
 }
@@ -80,16 +89,13 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
 }
 
 /// A near goal on the rotated blade, which does not pay to pump for: the
-/// two-switch candidates (one level, then another) get there much sooner than
-/// held levels alone (50 s against 77 s measured), within the same limits.
+/// two-switch candidates (one level, then another) and the search over them
+/// get there much sooner than held levels alone (46.9 s against 77 s
+/// measured), within the same limits.
 #[test]
 fn two_switch_plans_reach_a_near_goal_on_the_rotated_blade_sooner() {
-    let s = scenario("fig-4.4.1", |_| {});
-    let goal = DVec2::new(3.375, -3.866);
-    let new = &reach_all(&s, &[goal], Config::default())[0];
+    let (new, a, b) = new_and_old(&scenario("fig-4.4.1", |_| {}), DVec2::new(3.375, -3.866));
     assert!(new.pumped_until.is_none(), "a near goal is not pumped for");
-    let old = &reach_all(&s, &[goal], Config { planner: steer::Planner::Steer, ..Config::default() })[0];
-    let (a, b) = (new.reached.unwrap(), old.reached.unwrap());
     assert!(a < 0.8 * b, "two-switch plans: {a} s, held levels: {b} s");
 }
 
@@ -98,11 +104,7 @@ fn two_switch_plans_reach_a_near_goal_on_the_rotated_blade_sooner() {
 /// alone, within the same limits.
 #[test]
 fn the_plan_search_reaches_a_straight_blade_goal_sooner() {
-    let s = scenario("fig-4.2.1", |s| s.params.eps = 0.0);
-    let goal = DVec2::new(3.533, 5.564);
-    let new = &reach_all(&s, &[goal], Config::default())[0];
-    let old = &reach_all(&s, &[goal], Config { planner: steer::Planner::Steer, ..Config::default() })[0];
-    let (a, b) = (new.reached.unwrap(), old.reached.unwrap());
+    let (_, a, b) = new_and_old(&scenario("fig-4.2.1", |s| s.params.eps = 0.0), DVec2::new(3.533, 5.564));
     assert!(a < 0.85 * b, "with the search: {a} s, held levels: {b} s");
 }
 

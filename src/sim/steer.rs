@@ -14,11 +14,6 @@
 //! of a second turns this one-step choice into a feedback law: the moment a
 //! switch aims the sleigh at the goal is found to within the re-plan interval.
 
-use argmin::core::{CostFunction, IterState, Problem, Solver, State, TerminationStatus};
-use argmin::solver::neldermead::NelderMead;
-use argmin_math::{ArgminAdd, ArgminMul, ArgminSub};
-use std::cell::{Cell, RefCell};
-
 use glam::DVec2;
 
 use super::FieldError;
@@ -27,6 +22,16 @@ use super::dop853::Tolerance;
 use super::dynamics::Drive;
 use super::held::{self, Heading};
 use super::simulation::Simulation;
+
+// The search links argmin, and through its clock (web-time) the page's
+// JavaScript bindings: the bare wasm32 core, which the Node benchmark loads
+// with no JavaScript at hand, plans without it (it has no clock either).
+#[cfg(any(not(target_arch = "wasm32"), feature = "app"))]
+mod search;
+#[cfg(all(target_arch = "wasm32", not(feature = "app")))]
+#[path = "steer/no_search.rs"]
+mod search;
+use search::PlanSearch;
 
 /// Where the controller may put the target, and how fast it may move it.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -585,244 +590,6 @@ impl Controller {
             ((dc - radius.abs()).abs(), swept / o.omega.abs())
         };
         if near <= cfg.capture { time } else { time + miss(near) }
-    }
-}
-
-/// Levels a [`PlanSearch`] holds in turn: the first from now, each of the
-/// others after a duration (so 2 switches, 5 numbers).
-const SEARCH_SEGMENTS: usize = 3;
-/// Predictions one re-plan's search may spend (its first simplex included).
-/// 48 came to fig-4.4.1's 8 goals sooner (124.5 s against 134.4 s) but missed
-/// a goal with the blade offset b = 0.3 (STEERING.md).
-const SEARCH_EVALS: usize = 24;
-/// The most predictions a search makes: a Nelder-Mead step under way when
-/// [`SEARCH_EVALS`] is reached may shrink the simplex (one per vertex).
-const SEARCH_CAP: usize = SEARCH_EVALS + 2 * SEARCH_SEGMENTS;
-/// The first simplex's step in a duration, seconds (a level's is a quarter of
-/// the bounds).
-const SEARCH_STEP_T: f64 = 4.0;
-
-/// A plan's numbers as the search varies them: levels and durations in turn.
-#[derive(Clone, Debug, PartialEq)]
-struct Point(Vec<f64>);
-
-impl ArgminAdd<Point, Point> for Point {
-    fn add(&self, other: &Point) -> Point {
-        Point(self.0.iter().zip(&other.0).map(|(a, b)| a + b).collect())
-    }
-}
-
-impl ArgminSub<Point, Point> for Point {
-    fn sub(&self, other: &Point) -> Point {
-        Point(self.0.iter().zip(&other.0).map(|(a, b)| a - b).collect())
-    }
-}
-
-impl ArgminMul<f64, Point> for Point {
-    fn mul(&self, k: &f64) -> Point {
-        Point(self.0.iter().map(|a| a * k).collect())
-    }
-}
-
-/// A derivative-free search over multi-switch plans: argmin's Nelder-Mead on
-/// the [`SEARCH_SEGMENTS`] levels and the durations between them, warm-started
-/// from the plan being played (the re-plan's best candidate when there is
-/// none), scored by the same prediction as the candidates. Started from the
-/// best candidate instead, it chose a different plan nearly every re-plan and
-/// thrashed the mass on a far straight-blade goal until the sleigh cruised
-/// straight and could no longer turn (STEERING.md). The score is piecewise (capture times come in samples), which a
-/// simplex method takes without gradients. The app spreads it over frames a
-/// prediction at a time: a step cut short is taken again in the next frame,
-/// its predictions so far remembered.
-#[derive(Clone)]
-struct PlanSearch {
-    solver: NelderMead<Point, f64>,
-    /// The first simplex's vertices.
-    start: Vec<Point>,
-    /// None until the first simplex has been scored.
-    state: Option<IterState<Point, (), (), (), (), f64>>,
-    t0: f64,
-    /// Every score predicted so far, by the numbers scored.
-    scored: Vec<(Point, f64)>,
-    done: bool,
-}
-
-impl std::fmt::Debug for PlanSearch {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PlanSearch")
-            .field("t0", &self.t0)
-            .field("predictions", &self.scored.len())
-            .field("done", &self.done)
-            .finish()
-    }
-}
-
-/// The search's score: a prediction of the plan the numbers stand for (or the
-/// remembered one), while `more()` allows new ones; the best prediction is
-/// kept as it goes.
-struct PlanCost<'a, 'm> {
-    ctl: &'a Controller,
-    from: &'a Simulation,
-    t0: f64,
-    best: &'a RefCell<Option<Prediction>>,
-    scored: &'a RefCell<Vec<(Point, f64)>>,
-    more: &'a RefCell<&'m mut dyn FnMut() -> bool>,
-    cut: &'a Cell<bool>,
-}
-
-impl CostFunction for PlanCost<'_, '_> {
-    type Param = Point;
-    type Output = f64;
-
-    fn cost(&self, x: &Point) -> Result<f64, argmin::core::Error> {
-        if let Some((_, c)) = self.scored.borrow().iter().find(|(y, _)| y == x) {
-            return Ok(*c);
-        }
-        if self.scored.borrow().len() >= SEARCH_CAP || !(self.more.borrow_mut())() {
-            self.cut.set(true);
-            return Err(argmin::core::Error::msg("no planning time left"));
-        }
-        let pred = self.ctl.predict(self.from, self.ctl.search_plan(&x.0, self.t0));
-        // Nelder-Mead orders by cost: a failed prediction must not be NaN.
-        let cost = if pred.cost.is_finite() { pred.cost } else { f64::MAX };
-        self.scored.borrow_mut().push((x.clone(), cost));
-        let mut best = self.best.borrow_mut();
-        if best.as_ref().is_none_or(|b| cost < b.cost) {
-            *best = Some(pred);
-        }
-        Ok(cost)
-    }
-}
-
-impl PlanSearch {
-    /// Steps the search while `more()` allows and the budget of
-    /// [`SEARCH_EVALS`] predictions lasts; whether it is done. `best` is
-    /// replaced by any better prediction it finds.
-    fn run(
-        &mut self,
-        ctl: &Controller,
-        from: &Simulation,
-        best: &mut Option<Prediction>,
-        more: &mut dyn FnMut() -> bool,
-    ) -> bool {
-        let kept = RefCell::new(best.take());
-        let scored = RefCell::new(std::mem::take(&mut self.scored));
-        let more = RefCell::new(more);
-        let cut = Cell::new(false);
-        let cost = PlanCost { ctl, from, t0: self.t0, best: &kept, scored: &scored, more: &more, cut: &cut };
-        let mut problem = Problem::new(cost);
-        // argmin's Nelder-Mead scores its first simplex in `init` and unwraps
-        // each score, so the vertices are scored here first, a prediction at a
-        // time like the rest: `init` then only reads them back.
-        if self.state.is_none() {
-            for v in &self.start {
-                if problem.cost(v).is_err() {
-                    self.done = !(cut.get() && scored.borrow().len() < SEARCH_CAP);
-                    cut.set(true);
-                    break;
-                }
-            }
-            if cut.get() {
-                self.scored = scored.into_inner();
-                *best = kept.into_inner();
-                return self.done;
-            }
-        }
-        while !self.done {
-            let before = (self.solver.clone(), self.state.clone());
-            let stepped = match self.state.take() {
-                None => self.solver.init(&mut problem, IterState::new()),
-                Some(state) => self.solver.next_iter(&mut problem, state),
-            };
-            match stepped {
-                Ok((state, _)) => {
-                    let converged = matches!(
-                        Solver::<PlanCost, _>::terminate(&mut self.solver, &state),
-                        TerminationStatus::Terminated(_)
-                    );
-                    self.done = converged || scored.borrow().len() >= SEARCH_EVALS;
-                    self.state = Some(state);
-                }
-                // Out of time in this frame: the step is taken again next time.
-                Err(_) if cut.get() && scored.borrow().len() < SEARCH_CAP => {
-                    (self.solver, self.state) = before;
-                    break;
-                }
-                Err(_) => self.done = true,
-            }
-        }
-        self.scored = scored.into_inner();
-        *best = kept.into_inner();
-        self.done
-    }
-}
-
-impl Controller {
-    /// The search starting from `best`'s commands, or none for [`Planner::Steer`].
-    fn plan_search(&self, from: &Simulation, best: &Prediction) -> Option<PlanSearch> {
-        if self.config.planner != Planner::Pump {
-            return None;
-        }
-        let lim = self.config.limits;
-        let t0 = from.t();
-        let cmds: Vec<[f64; 2]> = best.commands.iter().copied().filter(|c| c[0] >= t0 - 1e-9).collect();
-        let last = cmds.last().map_or(lim.clamp(from.r_target().unwrap_or(0.0)), |c| c[1]);
-        let mut x0 = Vec::with_capacity(2 * SEARCH_SEGMENTS - 1);
-        for i in 0..SEARCH_SEGMENTS {
-            x0.push(cmds.get(i).map_or(last, |c| c[1]));
-            if i + 1 < SEARCH_SEGMENTS {
-                let d = match (cmds.get(i), cmds.get(i + 1)) {
-                    (Some(a), Some(b)) => (b[0] - a[0]).max(0.0),
-                    _ => 2.0 * SEARCH_STEP_T,
-                };
-                x0.push(d);
-            }
-        }
-        let level_step = (lim.r_max - lim.r_min) / 4.0;
-        let mut simplex = vec![x0.clone()];
-        for j in 0..x0.len() {
-            let mut v = x0.clone();
-            v[j] += if j % 2 == 1 {
-                SEARCH_STEP_T
-            } else if v[j] + level_step > lim.r_max {
-                -level_step
-            } else {
-                level_step
-            };
-            simplex.push(v);
-        }
-        let simplex: Vec<Point> = simplex.into_iter().map(Point).collect();
-        // The start is the best candidate itself where the numbers say all of
-        // it (held levels padded with the last play the same path): not
-        // predicted again.
-        let scored = if cmds.len() == best.commands.len() && cmds.len() <= SEARCH_SEGMENTS {
-            vec![(Point(x0), best.cost)]
-        } else {
-            Vec::new()
-        };
-        Some(PlanSearch {
-            solver: NelderMead::new(simplex.clone()),
-            start: simplex,
-            state: None,
-            t0,
-            scored,
-            done: false,
-        })
-    }
-
-    /// The commands a search's numbers stand for: levels clamped to the
-    /// bounds, durations taken as their size, up to the horizon.
-    fn search_plan(&self, x: &[f64], t0: f64) -> Vec<[f64; 2]> {
-        let lim = self.config.limits;
-        let mut t = t0;
-        let mut plan = Vec::with_capacity(SEARCH_SEGMENTS);
-        for (i, pair) in x.chunks(2).enumerate() {
-            plan.push([t, lim.clamp(pair[0])]);
-            if let Some(d) = pair.get(1).filter(|_| i + 1 < SEARCH_SEGMENTS) {
-                t += d.abs().min(self.config.horizon);
-            }
-        }
-        plan
     }
 }
 
@@ -1409,6 +1176,7 @@ pub fn median(v: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::search::{SEARCH_CAP, SEARCH_SEGMENTS};
     use super::*;
     use crate::sim::presets;
 
@@ -1611,7 +1379,7 @@ mod tests {
             .unwrap();
         let mut search = ctl.plan_search(&sim, &start).unwrap();
         let mut best = Some(start.clone());
-        assert!(search.run(&ctl, &sim, &mut best, &mut || true), "it finishes when let");
+        assert!(search.run(&ctl, &sim, &mut best, &mut || true), "it finishes when always allowed to go on");
         let n = search.scored.len();
         assert!(n <= SEARCH_CAP, "{n} predictions");
         let best = best.unwrap();
