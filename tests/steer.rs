@@ -90,7 +90,7 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
 
 /// A near goal on the rotated blade, which does not pay to pump for: the
 /// two-switch candidates (one level, then another) and the search over them
-/// get there much sooner than held levels alone (46.9 s against 77 s
+/// get there much sooner than held levels alone (40.0 s against 77 s
 /// measured), within the same limits.
 #[test]
 fn two_switch_plans_reach_a_near_goal_on_the_rotated_blade_sooner() {

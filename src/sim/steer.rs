@@ -1176,7 +1176,7 @@ pub fn median(v: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::search::{SEARCH_CAP, SEARCH_SEGMENTS};
+    use super::search::SEARCH_SEGMENTS;
     use super::*;
     use crate::sim::presets;
 
@@ -1381,7 +1381,7 @@ mod tests {
         let mut best = Some(start.clone());
         assert!(search.run(&ctl, &sim, &mut best, &mut || true), "it finishes when always allowed to go on");
         let n = search.scored.len();
-        assert!(n <= SEARCH_CAP, "{n} predictions");
+        assert!(n <= search.cap(), "{n} predictions");
         let best = best.unwrap();
         assert!(best.cost < start.cost, "searched {} against the best candidate's {}", best.cost, start.cost);
         assert_eq!(best.commands.len(), SEARCH_SEGMENTS);

@@ -14,13 +14,13 @@ use crate::sim::simulation::Simulation;
 /// Levels a [`PlanSearch`] holds in turn: the first from now, each of the
 /// others after a duration (so 2 switches, 5 numbers).
 pub(super) const SEARCH_SEGMENTS: usize = 3;
-/// Predictions one re-plan's search may spend (its first simplex included).
-/// 48 came to fig-4.4.1's 8 goals sooner (124.5 s against 134.4 s) but missed
+/// Predictions one re-plan's search may spend (its first simplex included) on
+/// a straight blade. 48 came to the 8-goal medians sooner there too but missed
 /// a goal with the blade offset b = 0.3 (STEERING.md).
 pub(super) const SEARCH_EVALS: usize = 24;
-/// The most predictions a search makes: a Nelder-Mead step under way when
-/// [`SEARCH_EVALS`] is reached may shrink the simplex (one per vertex).
-pub(super) const SEARCH_CAP: usize = SEARCH_EVALS + 2 * SEARCH_SEGMENTS;
+/// The same on a rotated blade, where 48 came to fig-4.4.1's 8 goals in
+/// 124.5 s against 134.4 s with 24 (STEERING.md).
+pub(super) const SEARCH_EVALS_ROTATED: usize = 48;
 /// The first simplex's step in a duration, seconds (a level's is a quarter of
 /// the bounds).
 const SEARCH_STEP_T: f64 = 4.0;
@@ -66,6 +66,8 @@ pub(super) struct PlanSearch {
     /// None until the first simplex has been scored.
     state: Option<IterState<Point, (), (), (), (), f64>>,
     t0: f64,
+    /// The predictions it may spend.
+    evals: usize,
     /// Every score predicted so far, by the numbers scored.
     pub(super) scored: Vec<(Point, f64)>,
     pub(super) done: bool,
@@ -92,6 +94,7 @@ struct PlanCost<'a, 'm> {
     scored: &'a RefCell<Vec<(Point, f64)>>,
     more: &'a RefCell<&'m mut dyn FnMut() -> bool>,
     cut: &'a Cell<bool>,
+    cap: usize,
 }
 
 impl CostFunction for PlanCost<'_, '_> {
@@ -102,7 +105,7 @@ impl CostFunction for PlanCost<'_, '_> {
         if let Some((_, c)) = self.scored.borrow().iter().find(|(y, _)| y == x) {
             return Ok(*c);
         }
-        if self.scored.borrow().len() >= SEARCH_CAP || !(self.more.borrow_mut())() {
+        if self.scored.borrow().len() >= self.cap || !(self.more.borrow_mut())() {
             self.cut.set(true);
             return Err(argmin::core::Error::msg("no planning time left"));
         }
@@ -119,8 +122,14 @@ impl CostFunction for PlanCost<'_, '_> {
 }
 
 impl PlanSearch {
-    /// Steps the search while `more()` allows and the budget of
-    /// [`SEARCH_EVALS`] predictions lasts; whether it is done. `best` is
+    /// The most predictions it makes: a Nelder-Mead step under way when its
+    /// budget is reached may shrink the simplex (one per vertex).
+    pub(super) fn cap(&self) -> usize {
+        self.evals + 2 * SEARCH_SEGMENTS
+    }
+
+    /// Steps the search while `more()` allows and its budget of predictions
+    /// lasts; whether it is done. `best` is
     /// replaced by any better prediction it finds.
     pub(super) fn run(
         &mut self,
@@ -133,7 +142,8 @@ impl PlanSearch {
         let scored = RefCell::new(std::mem::take(&mut self.scored));
         let more = RefCell::new(more);
         let cut = Cell::new(false);
-        let cost = PlanCost { ctl, from, t0: self.t0, best: &kept, scored: &scored, more: &more, cut: &cut };
+        let cap = self.cap();
+        let cost = PlanCost { ctl, from, t0: self.t0, best: &kept, scored: &scored, more: &more, cut: &cut, cap };
         let mut problem = Problem::new(cost);
         // argmin's Nelder-Mead scores its first simplex in `init` and unwraps
         // each score, so the vertices are scored here first, a prediction at a
@@ -141,7 +151,7 @@ impl PlanSearch {
         if self.state.is_none() {
             for v in &self.start {
                 if problem.cost(v).is_err() {
-                    self.done = !(cut.get() && scored.borrow().len() < SEARCH_CAP);
+                    self.done = !(cut.get() && scored.borrow().len() < cap);
                     cut.set(true);
                     break;
                 }
@@ -164,11 +174,11 @@ impl PlanSearch {
                         Solver::<PlanCost, _>::terminate(&mut self.solver, &state),
                         TerminationStatus::Terminated(_)
                     );
-                    self.done = converged || scored.borrow().len() >= SEARCH_EVALS;
+                    self.done = converged || scored.borrow().len() >= self.evals;
                     self.state = Some(state);
                 }
                 // Out of time in this frame: the step is taken again next time.
-                Err(_) if cut.get() && scored.borrow().len() < SEARCH_CAP => {
+                Err(_) if cut.get() && scored.borrow().len() < cap => {
                     (self.solver, self.state) = before;
                     break;
                 }
@@ -229,6 +239,7 @@ impl Controller {
             start: simplex,
             state: None,
             t0,
+            evals: if self.walks(from).is_some() { SEARCH_EVALS_ROTATED } else { SEARCH_EVALS },
             scored,
             done: false,
         })
