@@ -382,7 +382,11 @@ impl Controller {
             worked = true;
         }
         let mut searched = true;
-        if p.left.is_empty() {
+        // A re-plan spread over so many frames that the sleigh has run on past
+        // the next re-plan's time (the app at high speed) is already late: it
+        // plays its best candidate rather than refine a plan that grows staler.
+        let late = sim.t() - p.from.t() > self.config.replan_every;
+        if p.left.is_empty() && !late {
             let Planning { from, best, kept, search, .. } = &mut *p;
             if search.is_none() {
                 *search = kept.as_ref().or(best.as_ref()).and_then(|b| self.plan_search(from, b));
@@ -1416,6 +1420,31 @@ mod tests {
         }
         assert!(b.plan_frames.len() == 1 && b.plan_frames[0] > 10, "{calls} calls, {:?} frames", b.plan_frames);
         assert_eq!(a.prediction.unwrap().commands, b.prediction.unwrap().commands);
+    }
+
+    /// A re-plan spread over so many calls that the sleigh has run on past the
+    /// next re-plan's time (the app at high speed) plays its best candidate
+    /// without the search, in fewer calls than one on time.
+    #[test]
+    fn a_late_re_plan_skips_the_search() {
+        let s = actuated(&presets::find("fig-4.2.1").unwrap().scenario);
+        let dir = crate::sim::simulation::Direction::Forward;
+        let frames = |advance: f64| {
+            let mut sim = Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default());
+            let mut c = Controller::new(DVec2::new(3.375, -3.866), Config::default()).unwrap();
+            for _ in 0..1000 {
+                let mut once = true;
+                if c.update_within(&mut sim, &mut || std::mem::take(&mut once)) == Event::Replanned {
+                    break;
+                }
+                sim.advance_to(sim.t() + advance).unwrap();
+            }
+            c.plan_frames.clone()
+        };
+        let (on_time, late) = (frames(0.0), frames(0.3));
+        assert!(on_time.len() == 1 && late.len() == 1, "{on_time:?} {late:?}");
+        let levels = Config::default().levels;
+        assert!(late[0] <= levels + 2 && on_time[0] > levels + 10, "late {late:?}, on time {on_time:?}");
     }
 
     /// Walks are planned on a rotated blade's circles, only for
