@@ -48,7 +48,7 @@ wasm-smoke:
 ## steering: the best open-loop plans an offline search finds for the straight
 ## blades' seeded goals (benches/steer_bound.rs, about a minute), and the old
 ## controller against the new on seeded goal sets (bench/steer_table.py, about
-## 15 minutes).
+## 10 minutes).
 bench: setup bench-venv web
 	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
 	$(CARGO) bench --bench frame
