@@ -352,54 +352,17 @@ impl Controller {
         let mut p = match self.planning.take() {
             Some(p) => p,
             None if t < self.next_plan => return Event::Nothing,
-            None => {
-                let mut left = self.candidates(sim);
-                left.reverse();
-                let keep_next = self.keeps(sim);
-                Box::new(Planning {
-                    from: sim.clone(),
-                    left,
-                    best: None,
-                    keep_next,
-                    kept: None,
-                    search: None,
-                    ms: 0.0,
-                    frames: 0,
-                })
-            }
+            None => self.start_planning(sim),
         };
         let elapsed_ms = stopwatch();
-        let mut worked = false;
-        while !p.left.is_empty() && more() {
-            let commands = p.left.pop().unwrap_or_default();
-            let pred = self.predict(&p.from, commands);
-            if std::mem::take(&mut p.keep_next) {
-                p.kept = Some(pred.clone());
-            }
-            if p.best.as_ref().is_none_or(|b| pred.cost < b.cost) {
-                p.best = Some(pred);
-            }
-            worked = true;
-        }
-        let mut searched = true;
         // A re-plan spread over so many frames that the sleigh has run on past
         // the next re-plan's time (the app at high speed) is already late: it
         // plays its best candidate rather than refine a plan that grows staler.
         let late = sim.t() - p.from.t() > self.config.replan_every;
-        if p.left.is_empty() && !late {
-            let Planning { from, best, kept, search, .. } = &mut *p;
-            if search.is_none() {
-                *search = kept.as_ref().or(best.as_ref()).and_then(|b| self.plan_search(from, b));
-            }
-            if let Some(search) = search {
-                let before = search.scored.len();
-                searched = search.run(self, from, best, more);
-                worked |= search.scored.len() > before;
-            }
-        }
+        let (done, worked) = self.advance_planning(&mut p, late, more);
         p.ms += elapsed_ms();
         p.frames += worked as usize;
-        if !p.left.is_empty() || !searched {
+        if !done {
             self.planning = Some(p);
             return Event::Nothing;
         }
@@ -420,22 +383,59 @@ impl Controller {
 
     /// The best candidate from the simulation's current state (it is not changed).
     pub fn plan(&self, sim: &Simulation) -> Prediction {
-        let mut best: Option<Prediction> = None;
-        let mut keep_next = self.keeps(sim);
-        let mut kept = None;
-        for commands in self.candidates(sim) {
-            let p = self.predict(sim, commands);
-            if std::mem::take(&mut keep_next) {
-                kept = Some(p.clone());
+        let mut p = self.start_planning(sim);
+        self.advance_planning(&mut p, false, &mut || true);
+        p.best.expect("at least two levels are always tried")
+    }
+
+    /// A re-plan from `sim`'s state: its candidates, none predicted yet.
+    fn start_planning(&self, sim: &Simulation) -> Box<Planning> {
+        let mut left = self.candidates(sim);
+        left.reverse();
+        Box::new(Planning {
+            from: sim.clone(),
+            left,
+            best: None,
+            keep_next: self.keeps(sim),
+            kept: None,
+            search: None,
+            ms: 0.0,
+            frames: 0,
+        })
+    }
+
+    /// Predicts the re-plan's candidates, then (unless `late`) steps the
+    /// search, while `more()` allows; whether the re-plan is done, and whether
+    /// this call predicted anything.
+    fn advance_planning(&self, p: &mut Planning, late: bool, more: &mut dyn FnMut() -> bool) -> (bool, bool) {
+        let mut worked = false;
+        while !p.left.is_empty() && more() {
+            let commands = p.left.pop().unwrap_or_default();
+            let pred = self.predict(&p.from, commands);
+            if std::mem::take(&mut p.keep_next) {
+                p.kept = Some(pred.clone());
             }
-            if best.as_ref().is_none_or(|b| p.cost < b.cost) {
-                best = Some(p);
+            if p.best.as_ref().is_none_or(|b| pred.cost < b.cost) {
+                p.best = Some(pred);
+            }
+            worked = true;
+        }
+        if !p.left.is_empty() {
+            return (false, worked);
+        }
+        let mut searched = true;
+        if !late {
+            let Planning { from, best, kept, search, .. } = p;
+            if search.is_none() {
+                *search = kept.as_ref().or(best.as_ref()).and_then(|b| self.plan_search(from, b));
+            }
+            if let Some(search) = search {
+                let before = search.scored.len();
+                searched = search.run(self, from, best, more);
+                worked |= search.scored.len() > before;
             }
         }
-        if let Some(mut search) = kept.as_ref().or(best.as_ref()).and_then(|b| self.plan_search(sim, b)) {
-            search.run(self, sim, &mut best, &mut || true);
-        }
-        best.expect("at least two levels are always tried")
+        (searched, worked)
     }
 
     /// Whether [`Controller::candidates`] starts with the rest of the plan
@@ -1184,6 +1184,13 @@ mod tests {
     use super::*;
     use crate::sim::presets;
 
+    /// A preset's sleigh, actuated, from its initial state at the default tolerance.
+    fn start(name: &str) -> Simulation {
+        let s = actuated(&presets::find(name).unwrap().scenario);
+        let dir = crate::sim::simulation::Direction::Forward;
+        Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
+    }
+
     /// The gross work's Σ|ΔW| over the check samples against ∫|F r'| dt from
     /// each step's dense output (Gauss–Legendre between the sign changes), on a
     /// run whose target swings: within 1%, and never above it.
@@ -1342,16 +1349,11 @@ mod tests {
     /// for [`Planner::Steer`], the held levels only.
     #[test]
     fn two_switch_plans_are_tried_on_a_rotated_blade_that_has_not_pumped() {
-        let sim = |name: &str| {
-            let s = actuated(&presets::find(name).unwrap().scenario);
-            let dir = crate::sim::simulation::Direction::Forward;
-            Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
-        };
         let two = |c: &Vec<Vec<[f64; 2]>>, t: f64| {
             c.iter().filter(|p| p.len() == 2 && p[0][0] == t && SWITCH_DELAYS.contains(&(p[1][0] - t))).count()
         };
         let goal = DVec2::new(3.0, -4.0);
-        let rotated = sim("fig-4.4.1");
+        let rotated = start("fig-4.4.1");
         let mut ctl = Controller::new(goal, Config::default()).unwrap();
         let c = ctl.candidates(&rotated);
         assert_eq!(two(&c, rotated.t()), 60);
@@ -1361,7 +1363,7 @@ mod tests {
         assert_eq!(two(&ctl.candidates(&rotated), rotated.t()), 0, "not after pumping");
         let steer_only = Controller::new(goal, Config { planner: Planner::Steer, ..Config::default() }).unwrap();
         assert_eq!(two(&steer_only.candidates(&rotated), rotated.t()), 0);
-        let straight = sim("fig-4.2.1");
+        let straight = start("fig-4.2.1");
         assert_eq!(two(&Controller::new(goal, Config::default()).unwrap().candidates(&straight), straight.t()), 0);
     }
 
@@ -1371,9 +1373,7 @@ mod tests {
     /// last shrink may score a whole simplex more). `--planner steer` has none.
     #[test]
     fn the_search_refines_the_best_candidate_within_its_budget() {
-        let s = actuated(&presets::find("fig-4.2.1").unwrap().scenario);
-        let dir = crate::sim::simulation::Direction::Forward;
-        let sim = Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default());
+        let sim = start("fig-4.2.1");
         let ctl = Controller::new(DVec2::new(3.375, -3.866), Config::default()).unwrap();
         let start = ctl
             .candidates(&sim)
@@ -1401,11 +1401,8 @@ mod tests {
     /// plan it picks at once: the search keeps its simplex between calls.
     #[test]
     fn a_re_plan_spread_over_calls_picks_the_same_plan() {
-        let s = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
-        let dir = crate::sim::simulation::Direction::Forward;
         let goal = DVec2::new(3.375, -3.866);
-        let new_sim = || Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default());
-        let (mut at_once, mut spread) = (new_sim(), new_sim());
+        let (mut at_once, mut spread) = (start("fig-4.4.1"), start("fig-4.4.1"));
         let mut a = Controller::new(goal, Config::default()).unwrap();
         let mut b = a.clone();
         assert_eq!(a.update(&mut at_once), Event::Replanned);
@@ -1427,10 +1424,8 @@ mod tests {
     /// without the search, in fewer calls than one on time.
     #[test]
     fn a_late_re_plan_skips_the_search() {
-        let s = actuated(&presets::find("fig-4.2.1").unwrap().scenario);
-        let dir = crate::sim::simulation::Direction::Forward;
         let frames = |advance: f64| {
-            let mut sim = Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default());
+            let mut sim = start("fig-4.2.1");
             let mut c = Controller::new(DVec2::new(3.375, -3.866), Config::default()).unwrap();
             for _ in 0..1000 {
                 let mut once = true;
