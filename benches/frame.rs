@@ -70,7 +70,7 @@ fn steering_plans() {
     use chaplygin_sleigh::app::steering::PLAN_BUDGET;
     for (preset, goal) in [("fig-4.2.1", DVec2::new(12.0, 16.0)), ("fig-4.4.1", DVec2::new(3.375, -3.866))] {
         println!(
-            "steering re-plans ({preset}, goal ({}, {}), 1200 frames at 60/s), planning ms per frame: median | 99th pct | max; frames per re-plan: max",
+            "steering re-plans ({preset}, goal ({}, {}), 1200 frames at 60/s), planning ms per frame: median | 99th pct | max (its longest step); frames per re-plan: max",
             goal.x, goal.y
         );
         for (label, budget) in [
@@ -88,10 +88,11 @@ fn steering_plans() {
                 let frames =
                     lab.steering().controller.as_ref().map_or(0, |c| c.plan_frames.iter().copied().max().unwrap_or(0));
                 println!(
-                    "  {label:<36} speed {speed:>4}x: {:6.3} | {:6.3} | {:6.3}; {frames}",
+                    "  {label:<36} speed {speed:>4}x: {:6.3} | {:6.3} | {:6.3} ({:5.3}); {frames}",
                     ms[ms.len() / 2],
                     ms[ms.len() * 99 / 100],
-                    ms[ms.len() - 1]
+                    ms[ms.len() - 1],
+                    lab.plan_frame_max_step().as_secs_f64() * 1e3
                 );
             }
         }

@@ -79,6 +79,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "plan_frames_max": c.plan_frames.iter().max(),
             "plan_frame_ms_max": lab.plan_frame_max().as_secs_f64() * 1e3,
             "plan_frame_max_steps": lab.plan_frame_max_steps(),
+            "plan_frame_step_ms_max": lab.plan_frame_max_step().as_secs_f64() * 1e3,
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
             "pump_until": c.pump_until,
         })),

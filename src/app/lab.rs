@@ -72,6 +72,8 @@ pub struct Lab {
     /// browser's time, not the planner's.
     pub(super) plan_frame_max: Duration,
     pub(super) plan_frame_max_steps: usize,
+    /// That frame's longest planning step ([`super::steering::PlanBudget::longest_step`]).
+    pub(super) plan_frame_max_step: Duration,
     pub(super) hints: Hints,
     /// A parameter map being computed (or done), over the scenario it was opened on.
     pub(super) map: Option<crate::sim::map::Map>,
@@ -104,6 +106,7 @@ impl Lab {
             plan_budget: super::steering::PLAN_BUDGET,
             plan_frame_max: Duration::ZERO,
             plan_frame_max_steps: 0,
+            plan_frame_max_step: Duration::ZERO,
             hints: Hints::default(),
             map: None,
             orbit: None,
@@ -209,6 +212,11 @@ impl Lab {
     /// The planning steps of that frame.
     pub fn plan_frame_max_steps(&self) -> usize {
         self.plan_frame_max_steps
+    }
+
+    /// That frame's longest planning step.
+    pub fn plan_frame_max_step(&self) -> Duration {
+        self.plan_frame_max_step
     }
 
     pub fn steering(&self) -> &Steering {
@@ -426,7 +434,8 @@ impl Lab {
         report.spent = start.elapsed();
         report.planning = planning.spent();
         if report.planning > self.plan_frame_max {
-            (self.plan_frame_max, self.plan_frame_max_steps) = (report.planning, planning.steps());
+            (self.plan_frame_max, self.plan_frame_max_steps, self.plan_frame_max_step) =
+                (report.planning, planning.steps(), planning.longest_step());
         }
         self.spent = report.spent;
         self.lagging = report.lagging;

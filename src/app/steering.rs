@@ -34,11 +34,14 @@ pub struct PlanBudget {
     limit: Duration,
     spent: Duration,
     candidates: usize,
+    /// The longest single step this frame (with what its call did around it):
+    /// tells a step that overran the budget from many that filled it.
+    longest: Duration,
 }
 
 impl PlanBudget {
     pub fn new(limit: Duration) -> Self {
-        Self { limit, spent: Duration::ZERO, candidates: 0 }
+        Self { limit, spent: Duration::ZERO, candidates: 0, longest: Duration::ZERO }
     }
 
     /// CPU time planning took this frame so far.
@@ -49,6 +52,12 @@ impl PlanBudget {
     /// Planning steps (predictions, or steps of the pumping choice) this frame.
     pub fn steps(&self) -> usize {
         self.candidates
+    }
+
+    /// The longest planning step this frame, with the work its call did
+    /// before or after the steps (starting a re-plan, playing its plan).
+    pub fn longest_step(&self) -> Duration {
+        self.longest
     }
 }
 
@@ -212,7 +221,7 @@ impl Steering {
         if let Some(c) = &mut self.controller {
             let call = Instant::now();
             let spent = budget.spent;
-            let (limit, candidates) = (budget.limit, &mut budget.candidates);
+            let (limit, candidates, longest) = (budget.limit, &mut budget.candidates, &mut budget.longest);
             let estimate = &mut self.step_estimate;
             let (mut last, mut stepped) = (call, false);
             let event = c.update_within(sim, &mut || {
@@ -221,11 +230,14 @@ impl Steering {
                     // The step allowed last time has just ended.
                     *estimate = (*estimate * 7 + (now - last) * 3) / 10;
                 }
+                // Since the last question: a step, or the call's own work.
+                *longest = (*longest).max(now - last);
                 let ok = *candidates == 0 || spent + (now - call) + *estimate < limit;
                 *candidates += ok as usize;
                 (last, stepped) = (now, ok);
                 ok
             });
+            budget.longest = budget.longest.max(last.elapsed());
             budget.spent += call.elapsed();
             // A leg of a route reached: on to the next waypoint, in the same run.
             if event == steer::Event::Reached {

@@ -89,7 +89,7 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       assert.ok(s4.steering.predicted_points > 10, 'a predicted path to draw');
       console.log(`${name}: click-to-go: ${s4.steering.replans} re-plans, median ${s4.steering.plan_ms_median.toFixed(2)} ms, ` +
         `spread over at most ${s4.steering.plan_frames_max} frames; the most one frame spent planning: ${s4.steering.plan_frame_ms_max.toFixed(2)} ms ` +
-        `(${s4.steering.plan_frame_max_steps} planning steps in that frame)`);
+        `(${s4.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s4.steering.plan_frame_step_ms_max.toFixed(2)} ms)`);
       assert.ok(s4.r_target !== null, 'the mass is actuated');
       await writeFile(join(SHOTS, `${name}-steer.png`), await page.screenshot());
       await page.keyboard.press('Escape');
@@ -113,7 +113,7 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       assert.ok(s5.steering && s5.steering.pump_until > 0, `a far goal on fig-4.4.1 pumps first (${JSON.stringify(s5.steering)})`);
       console.log(`${name}: fig-4.4.1 far goal: pumps until t = ${s5.steering.pump_until}; the choice took ` +
         `${s5.steering.plan_frames_max} frames, the most one frame spent planning: ${s5.steering.plan_frame_ms_max.toFixed(2)} ms ` +
-        `(${s5.steering.plan_frame_max_steps} planning steps in that frame)`);
+        `(${s5.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s5.steering.plan_frame_step_ms_max.toFixed(2)} ms)`);
       assert.deepEqual(errors, [], 'no console errors');
     } finally {
       if (browser) await browser.close();
