@@ -46,7 +46,8 @@ wasm-smoke:
 ## Node), the app's frame time (simulation, UI, GPU upload; bundle size) and the
 ## page's first frame and frame rates in headless Chromium (bench/page.mjs), and
 ## steering: the best open-loop plans an offline search finds for the straight
-## blades' seeded goals (benches/steer_bound.rs, about a minute), and the old
+## blades' seeded goals and how much energy pumping puts in (benches/steer_bound.rs,
+## about two minutes), and the old
 ## controller against the new on seeded goal sets (bench/steer_table.py, about
 ## 10 minutes).
 bench: setup bench-venv web

@@ -11,7 +11,13 @@
 //! from `STARTS` seeded random starts of `ITERS` iterations each. A local
 //! search does not prove an optimum; it shows what plans of this kind reach.
 //!
-//! Run: `cargo bench --bench steer_bound` (or `make bench`), about a minute.
+//! Then how much kinetic energy moving the mass can pump in from the start, at
+//! 40, 80 and 200 s (the mass then held 6 s, so the energy is the sleigh's own):
+//! the controller's swings, a feedback law, and the best stroke times the same
+//! multistart search finds. The controller's pumping and its limits are in
+//! docs/STEERING.md.
+//!
+//! Run: `cargo bench --bench steer_bound` (or `make bench`), about two minutes.
 
 use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::neldermead::NelderMead;
@@ -99,6 +105,150 @@ fn best_plan(sim: &Simulation, goal: DVec2) -> f64 {
     best
 }
 
+/// The sleigh's kinetic energy with its mass locked, 1/2 xi^T I(r) xi (the
+/// whole kinetic energy once the mass is held).
+fn locked_energy(s: &Simulation) -> f64 {
+    let o = s.observe();
+    let i = s.model().inertia.locked(o.r);
+    0.5 * (i.I11 * o.omega * o.omega + 2.0 * i.I12 * o.omega * o.u + i.I22 * o.u * o.u)
+}
+
+/// Seconds the mass is held before the pumped energy is read.
+const SETTLE: f64 = 6.0;
+
+/// The kinetic energy after `pump` seconds of `law` (the target it asks for,
+/// rate-limited) and [`SETTLE`] held, over the start's.
+fn pumped(sim: &Simulation, pump: f64, law: &mut dyn FnMut(&Simulation) -> f64) -> f64 {
+    let rate = Limits::default().rate;
+    let mut s = sim.clone();
+    s.set_max_steps(u64::MAX / 4);
+    let mut target = s.r_target().unwrap_or(0.0);
+    let mut k = 0;
+    while s.t() < pump - 1e-9 {
+        let want = Limits::default().clamp(law(&s));
+        if want != target {
+            let now = s.target_path().map_or(target, |p| p.target_at(s.t()));
+            s.set_target_path(TargetPath::rate_limited(s.t(), now, &[[s.t(), want]], rate));
+            target = want;
+        }
+        k += 1;
+        if s.advance_to((k as f64 * 0.05).min(pump)).is_err() {
+            return 0.0;
+        }
+    }
+    let r = s.observe().r;
+    s.set_target(r);
+    if s.advance_to(pump + SETTLE).is_err() {
+        return 0.0;
+    }
+    locked_energy(&s) / locked_energy(sim)
+}
+
+/// A swing between `lo` and `hi` every `half` seconds.
+fn swing(lo: f64, hi: f64, half: f64) -> impl FnMut(&Simulation) -> f64 {
+    move |s| if ((s.t() / half) as i64) % 2 == 0 { hi } else { lo }
+}
+
+/// Feedback: the mass towards the middle while omega^2 is above its running
+/// mean over `tau` seconds, out to r_min otherwise (a skater pulls in while
+/// spinning fast: the actuator's power on the locked energy is about
+/// -m r omega^2 r').
+fn feedback(tau: f64) -> impl FnMut(&Simulation) -> f64 {
+    let mut mean: Option<f64> = None;
+    move |s| {
+        let w2 = s.observe().omega.powi(2);
+        let m = mean.get_or_insert(w2);
+        *m += (w2 - *m) * 0.05 / tau;
+        if w2 > *m { 0.0 } else { -3.0 }
+    }
+}
+
+/// Stroke times searched: targets `hi` and `lo` in turn, each for a free time.
+struct Strokes {
+    sim: Simulation,
+    pump: f64,
+}
+
+impl Strokes {
+    fn commands(&self, x: &[f64]) -> Vec<[f64; 2]> {
+        let lim = Limits::default();
+        let (lo, hi) = (lim.clamp(x[0]), lim.clamp(x[1]));
+        let mut t = 0.0;
+        let mut c = Vec::new();
+        for (k, d) in x[2..].iter().enumerate() {
+            if t >= self.pump {
+                break;
+            }
+            c.push([t, if k % 2 == 0 { hi } else { lo }]);
+            t += d.abs().max(0.2);
+        }
+        c
+    }
+}
+
+impl CostFunction for Strokes {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
+        let c = self.commands(x);
+        Ok(-pumped(&self.sim, self.pump, &mut |s| c.iter().rev().find(|c| c[0] <= s.t()).map_or(c[0][1], |c| c[1])))
+    }
+}
+
+/// The most energy stroke times found by Nelder-Mead from seeded starts put in.
+fn best_strokes(sim: &Simulation, pump: f64) -> f64 {
+    let strokes = (pump / 2.5) as usize;
+    let res: Vec<f64> = (0..8u64)
+        .into_par_iter()
+        .map(|seed| {
+            let mut rng = fastrand::Rng::with_seed(seed);
+            let mut x0 = vec![-3.0 + rng.f64(), -1.0 + 2.0 * rng.f64()];
+            let d = 1.5 + 5.0 * rng.f64();
+            x0.extend((0..strokes).map(|_| d * (0.7 + 0.6 * rng.f64())));
+            let mut simplex = vec![x0.clone()];
+            for j in 0..x0.len() {
+                let mut v = x0.clone();
+                v[j] += if j < 2 { 0.7 } else { 1.5 };
+                simplex.push(v);
+            }
+            let problem = Strokes { sim: sim.clone(), pump };
+            Executor::new(problem, NelderMead::new(simplex))
+                .configure(|st| st.max_iters(1500))
+                .run()
+                .map_or(0.0, |r| -r.state().get_best_cost())
+        })
+        .collect();
+    res.into_iter().fold(0.0, f64::max)
+}
+
+fn pumping() {
+    println!("Kinetic energy pumped in from the start (over the start's; the mass then held {SETTLE} s):");
+    for preset in ["fig-4.2.1", "fig-4.4.1"] {
+        let s = steer::actuated(&presets::find(preset).expect("preset").scenario);
+        let sim =
+            Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let t0 = std::time::Instant::now();
+        let cells: Vec<String> = [40.0, 80.0, 200.0]
+            .iter()
+            .map(|&pump| {
+                // The stroke search is left to the shorter times (its cost grows with them).
+                let best = if pump <= 80.0 { format!("{:.2}", best_strokes(&sim, pump)) } else { "not searched".into() };
+                format!(
+                    "{pump} s: swings -3 <-> 0 every 6 s {:.2}, -3 <-> -0.48 every 4 s {:.2}; feedback (tau 4 s) {:.2}; best stroke times {best}",
+                    pumped(&sim, pump, &mut swing(-3.0, 0.0, 6.0)),
+                    pumped(&sim, pump, &mut swing(-3.0, -0.48, 4.0)),
+                    pumped(&sim, pump, &mut feedback(4.0)),
+                )
+            })
+            .collect();
+        for c in cells {
+            println!("  {preset}, {c}");
+        }
+        println!("  ({preset} searched in {:.0} s)", t0.elapsed().as_secs_f64());
+    }
+}
+
 fn main() {
     let cases: [(&str, f64, f64); 2] = [("fig-4.2.1", 1.0, 38.0), ("fig-4.2.1 --eps 0", 0.0, 27.0)];
     println!(
@@ -132,4 +282,5 @@ fn main() {
             t0.elapsed().as_secs_f64()
         );
     }
+    pumping();
 }
