@@ -430,9 +430,9 @@ impl Controller {
                 *search = kept.as_ref().or(best.as_ref()).and_then(|b| self.plan_search(from, b));
             }
             if let Some(search) = search {
-                let before = search.scored.len();
+                let before = search.predictions();
                 searched = search.run(self, from, best, more);
-                worked |= search.scored.len() > before;
+                worked |= search.predictions() > before;
             }
         }
         (searched, worked)
@@ -1384,7 +1384,7 @@ mod tests {
         let mut search = ctl.plan_search(&sim, &start).unwrap();
         let mut best = Some(start.clone());
         assert!(search.run(&ctl, &sim, &mut best, &mut || true), "it finishes when always allowed to go on");
-        let n = search.scored.len();
+        let n = search.predictions();
         assert!(n <= search.cap(), "{n} predictions");
         let best = best.unwrap();
         assert!(best.cost < start.cost, "searched {} against the best candidate's {}", best.cost, start.cost);

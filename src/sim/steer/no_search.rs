@@ -6,11 +6,13 @@ use super::{Controller, Prediction};
 use crate::sim::simulation::Simulation;
 
 #[derive(Clone, Debug)]
-pub(super) struct PlanSearch {
-    pub(super) scored: Vec<()>,
-}
+pub(super) struct PlanSearch;
 
 impl PlanSearch {
+    pub(super) fn predictions(&self) -> usize {
+        0
+    }
+
     pub(super) fn run(
         &mut self,
         _: &Controller,

@@ -47,57 +47,36 @@ impl ArgminMul<f64, Point> for Point {
     }
 }
 
-/// A derivative-free search over multi-switch plans: argmin's Nelder-Mead on
-/// the [`SEARCH_SEGMENTS`] levels and the durations between them, warm-started
-/// from the plan being played (the re-plan's best candidate when there is
-/// none), scored by the same prediction as the candidates. Started from the
-/// best candidate instead, it chose a different plan nearly every re-plan and
-/// thrashed the mass on a far straight-blade goal until the sleigh cruised
-/// straight and could no longer turn (STEERING.md). The score is piecewise
-/// (capture times come in samples), which a simplex method takes without
-/// gradients. The app spreads it over frames a prediction at a time: a step
-/// cut short is taken again in the next frame, its predictions so far
-/// remembered.
+/// argmin's Nelder-Mead taken a score at a time, so the app can spread it
+/// over frames: `score` may say no (`None`: no planning time left in this
+/// frame), and the step it cut short is taken again next time, the scores
+/// so far remembered. Every search of the controller runs on it.
 #[derive(Clone)]
-pub(super) struct PlanSearch {
+pub(super) struct Stepped {
     solver: NelderMead<Point, f64>,
     /// The first simplex's vertices.
     start: Vec<Point>,
     /// None until the first simplex has been scored.
     state: Option<IterState<Point, (), (), (), (), f64>>,
-    t0: f64,
-    /// The predictions it may spend.
+    /// The scores it may spend.
     evals: usize,
-    /// Every score predicted so far, by the numbers scored.
-    pub(super) scored: Vec<(Point, f64)>,
-    pub(super) done: bool,
+    /// Every score so far, by the numbers scored.
+    scored: Vec<(Point, f64)>,
+    done: bool,
 }
 
-impl std::fmt::Debug for PlanSearch {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PlanSearch")
-            .field("t0", &self.t0)
-            .field("predictions", &self.scored.len())
-            .field("done", &self.done)
-            .finish()
-    }
-}
+/// A search's score of a point, or `None` when there is no time for it now.
+pub(super) type Score<'f> = dyn FnMut(&Point) -> Option<f64> + 'f;
 
-/// The search's score: a prediction of the plan the numbers stand for (or the
-/// remembered one), while `more()` allows new ones; the best prediction is
-/// kept as it goes.
-struct PlanCost<'a, 'm> {
-    ctl: &'a Controller,
-    from: &'a Simulation,
-    t0: f64,
-    best: &'a RefCell<Option<Prediction>>,
+/// The score as argmin asks for it: remembered, or `score`'s while it allows.
+struct Scores<'a, 'f> {
+    score: &'a RefCell<&'a mut Score<'f>>,
     scored: &'a RefCell<Vec<(Point, f64)>>,
-    more: &'a RefCell<&'m mut dyn FnMut() -> bool>,
     cut: &'a Cell<bool>,
     cap: usize,
 }
 
-impl CostFunction for PlanCost<'_, '_> {
+impl CostFunction for Scores<'_, '_> {
     type Param = Point;
     type Output = f64;
 
@@ -105,49 +84,50 @@ impl CostFunction for PlanCost<'_, '_> {
         if let Some((_, c)) = self.scored.borrow().iter().find(|(y, _)| y == x) {
             return Ok(*c);
         }
-        if self.scored.borrow().len() >= self.cap || !(self.more.borrow_mut())() {
+        let score = if self.scored.borrow().len() >= self.cap { None } else { (self.score.borrow_mut())(x) };
+        let Some(c) = score else {
             self.cut.set(true);
             return Err(argmin::core::Error::msg("no planning time left"));
-        }
-        let pred = self.ctl.predict(self.from, self.ctl.search_plan(&x.0, self.t0));
-        // Nelder-Mead orders by cost: a failed prediction must not be NaN.
-        let cost = if pred.cost.is_finite() { pred.cost } else { f64::MAX };
-        self.scored.borrow_mut().push((x.clone(), cost));
-        let mut best = self.best.borrow_mut();
-        if best.as_ref().is_none_or(|b| cost < b.cost) {
-            *best = Some(pred);
-        }
-        Ok(cost)
+        };
+        // Nelder-Mead orders by score: a failed one must not be NaN.
+        let c = if c.is_finite() { c } else { f64::MAX };
+        self.scored.borrow_mut().push((x.clone(), c));
+        Ok(c)
     }
 }
 
-impl PlanSearch {
-    /// The most predictions it makes: a Nelder-Mead step under way when its
-    /// budget is reached may shrink the simplex (one per vertex).
-    pub(super) fn cap(&self) -> usize {
-        self.evals + 2 * SEARCH_SEGMENTS
+impl Stepped {
+    /// From `simplex`, spending `evals` scores; `scored` are known already.
+    pub(super) fn new(simplex: Vec<Point>, evals: usize, scored: Vec<(Point, f64)>) -> Self {
+        Self { solver: NelderMead::new(simplex.clone()), start: simplex, state: None, evals, scored, done: false }
     }
 
-    /// Steps the search while `more()` allows and its budget of predictions
-    /// lasts; whether it is done. `best` is
-    /// replaced by any better prediction it finds.
-    pub(super) fn run(
-        &mut self,
-        ctl: &Controller,
-        from: &Simulation,
-        best: &mut Option<Prediction>,
-        more: &mut dyn FnMut() -> bool,
-    ) -> bool {
-        let kept = RefCell::new(best.take());
+    /// The most scores it takes: a step under way when its budget is reached
+    /// may shrink the simplex (one per vertex).
+    pub(super) fn cap(&self) -> usize {
+        self.evals + self.start.len()
+    }
+
+    /// Scores taken so far.
+    pub(super) fn scores(&self) -> usize {
+        self.scored.len()
+    }
+
+    pub(super) fn done(&self) -> bool {
+        self.done
+    }
+
+    /// Steps the search while `score` allows and its budget lasts; whether it
+    /// is done.
+    pub(super) fn run(&mut self, score: &mut Score<'_>) -> bool {
+        let score = RefCell::new(score);
         let scored = RefCell::new(std::mem::take(&mut self.scored));
-        let more = RefCell::new(more);
         let cut = Cell::new(false);
         let cap = self.cap();
-        let cost = PlanCost { ctl, from, t0: self.t0, best: &kept, scored: &scored, more: &more, cut: &cut, cap };
-        let mut problem = Problem::new(cost);
+        let mut problem = Problem::new(Scores { score: &score, scored: &scored, cut: &cut, cap });
         // argmin's Nelder-Mead scores its first simplex in `init` and unwraps
-        // each score, so the vertices are scored here first, a prediction at a
-        // time like the rest: `init` then only reads them back.
+        // each score, so the vertices are scored here first, one at a time
+        // like the rest: `init` then only reads them back.
         if self.state.is_none() {
             for v in &self.start {
                 if problem.cost(v).is_err() {
@@ -158,7 +138,6 @@ impl PlanSearch {
             }
             if cut.get() {
                 self.scored = scored.into_inner();
-                *best = kept.into_inner();
                 return self.done;
             }
         }
@@ -171,7 +150,7 @@ impl PlanSearch {
             match stepped {
                 Ok((state, _)) => {
                     let converged = matches!(
-                        Solver::<PlanCost, _>::terminate(&mut self.solver, &state),
+                        Solver::<Scores, _>::terminate(&mut self.solver, &state),
                         TerminationStatus::Terminated(_)
                     );
                     self.done = converged || scored.borrow().len() >= self.evals;
@@ -186,8 +165,69 @@ impl PlanSearch {
             }
         }
         self.scored = scored.into_inner();
-        *best = kept.into_inner();
         self.done
+    }
+}
+
+/// A derivative-free search over multi-switch plans: Nelder-Mead ([`Stepped`])
+/// on the [`SEARCH_SEGMENTS`] levels and the durations between them,
+/// warm-started from the plan being played (the re-plan's best candidate when
+/// there is none), scored by the same prediction as the candidates. Started
+/// from the best candidate instead, it chose a different plan nearly every
+/// re-plan and thrashed the mass on a far straight-blade goal until the sleigh
+/// cruised straight and could no longer turn (STEERING.md). The score is
+/// piecewise (capture times come in samples), which a simplex method takes
+/// without gradients.
+#[derive(Clone)]
+pub(super) struct PlanSearch {
+    nm: Stepped,
+    t0: f64,
+}
+
+impl std::fmt::Debug for PlanSearch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlanSearch")
+            .field("t0", &self.t0)
+            .field("predictions", &self.nm.scores())
+            .field("done", &self.nm.done())
+            .finish()
+    }
+}
+
+impl PlanSearch {
+    /// The most predictions it makes.
+    #[cfg(test)]
+    pub(super) fn cap(&self) -> usize {
+        self.nm.cap()
+    }
+
+    /// Predictions made so far.
+    pub(super) fn predictions(&self) -> usize {
+        self.nm.scores()
+    }
+
+    /// Steps the search while `more()` allows and its budget of predictions
+    /// lasts; whether it is done. `best` is replaced by any better prediction
+    /// it finds.
+    pub(super) fn run(
+        &mut self,
+        ctl: &Controller,
+        from: &Simulation,
+        best: &mut Option<Prediction>,
+        more: &mut dyn FnMut() -> bool,
+    ) -> bool {
+        let t0 = self.t0;
+        self.nm.run(&mut |x| {
+            if !more() {
+                return None;
+            }
+            let pred = ctl.predict(from, ctl.search_plan(&x.0, t0));
+            let cost = pred.cost;
+            if best.as_ref().is_none_or(|b| cost < b.cost) {
+                *best = Some(pred);
+            }
+            Some(cost)
+        })
     }
 }
 
@@ -234,15 +274,8 @@ impl Controller {
         } else {
             Vec::new()
         };
-        Some(PlanSearch {
-            solver: NelderMead::new(simplex.clone()),
-            start: simplex,
-            state: None,
-            t0,
-            evals: if self.walks(from).is_some() { SEARCH_EVALS_ROTATED } else { SEARCH_EVALS },
-            scored,
-            done: false,
-        })
+        let evals = if self.walks(from).is_some() { SEARCH_EVALS_ROTATED } else { SEARCH_EVALS };
+        Some(PlanSearch { nm: Stepped::new(simplex, evals, scored), t0 })
     }
 
     /// The commands a search's numbers stand for: levels clamped to the
