@@ -61,14 +61,20 @@ fn main() {
 }
 
 /// Click-to-go's re-plans per frame (60 frames a second for 20 s) on a
-/// straight blade (fig-4.2.1, a goal 20 away) and a rotated one (fig-4.4.1, a
-/// near goal, not pumped for, so its re-plans try the two-switch plans): planning time in each frame when a whole
-/// re-plan runs in the frame it falls due (before), and when the scheduler
-/// spreads it over frames at 4 ms a frame (now).
+/// straight blade (fig-4.2.1, a goal 20 away) and a rotated one (fig-4.4.1: a
+/// near goal, not pumped for, so its re-plans try the two-switch plans; and
+/// its farthest seeded goal, pumped for, whose pump's next window is searched
+/// for strokes while the first plays): planning time in each frame when a
+/// whole re-plan (or window search) runs in the frame it falls due (before),
+/// and when the scheduler spreads it over frames at 4 ms a frame (now).
 fn steering_plans() {
     use chaplygin_sleigh::app::lab::{FRAME_BUDGET, Lab};
     use chaplygin_sleigh::app::steering::PLAN_BUDGET;
-    for (preset, goal) in [("fig-4.2.1", DVec2::new(12.0, 16.0)), ("fig-4.4.1", DVec2::new(3.375, -3.866))] {
+    for (preset, goal) in [
+        ("fig-4.2.1", DVec2::new(12.0, 16.0)),
+        ("fig-4.4.1", DVec2::new(3.375, -3.866)),
+        ("fig-4.4.1", DVec2::new(-20.921, -4.623)),
+    ] {
         println!(
             "steering re-plans ({preset}, goal ({}, {}), 1200 frames at 60/s), planning ms per frame: median | 99th pct | max (its longest step); frames per re-plan: max",
             goal.x, goal.y
@@ -85,10 +91,14 @@ fn steering_plans() {
                 let mut ms: Vec<f64> =
                     (0..1200).map(|_| lab.frame(1.0 / 60.0, FRAME_BUDGET).planning.as_secs_f64() * 1e3).collect();
                 ms.sort_by(f64::total_cmp);
-                let frames =
-                    lab.steering().controller.as_ref().map_or(0, |c| c.plan_frames.iter().copied().max().unwrap_or(0));
+                let ctl = lab.steering().controller.as_ref();
+                let frames = ctl.map_or(0, |c| c.plan_frames.iter().copied().max().unwrap_or(0));
+                let strokes = ctl
+                    .filter(|c| c.stroke_windows > 0)
+                    .map(|c| format!("; {} pump windows of strokes, {:.1} ms searching", c.stroke_windows, c.stroke_ms))
+                    .unwrap_or_default();
                 println!(
-                    "  {label:<36} speed {speed:>4}x: {:6.3} | {:6.3} | {:6.3} ({:5.3}); {frames}",
+                    "  {label:<36} speed {speed:>4}x: {:6.3} | {:6.3} | {:6.3} ({:5.3}); {frames}{strokes}",
                     ms[ms.len() / 2],
                     ms[ms.len() * 99 / 100],
                     ms[ms.len() - 1],

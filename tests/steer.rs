@@ -10,6 +10,13 @@ use glam::DVec2;
 /// Slack on the rate limit: the target's ramps are exact, r' follows them
 /// through a critically damped actuator (never faster) up to integration error.
 const RATE_SLACK: f64 = 1e-6;
+/// Slack on the mass's range: r follows the target through a critically damped
+/// actuator, whose response is a weighted average of past targets (its kernel
+/// wn^2 t e^(-wn t) is never negative), so it stays within their range up to
+/// the integration's global error: 1.4e-9 past r_max was measured on alpha =
+/// 0.5's far goal, whose pump's strokes reverse the mass at the bound every
+/// second or two (rtol 1e-10).
+const R_SLACK: f64 = 1e-8;
 /// Relative slack on the target's measured rate: a ramp's slope read back from
 /// its knots loses ulp(t) / (its duration), 3e-11 for a 1-ms ramp at t = 200 s.
 const TARGET_RATE_SLACK: f64 = 1e-9;
@@ -29,7 +36,7 @@ fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) -> Vec<steer::Outcom
         let r0 = s.initial.r;
         let (lo, hi) = (lim.r_min.min(r0), lim.r_max.max(r0));
         assert!(o.target_range.0 >= lo && o.target_range.1 <= hi, "target {:?} outside [{lo}, {hi}]", o.target_range);
-        assert!(o.r_range.0 >= lo - 1e-9 && o.r_range.1 <= hi + 1e-9, "r {:?} outside [{lo}, {hi}]", o.r_range);
+        assert!(o.r_range.0 >= lo - R_SLACK && o.r_range.1 <= hi + R_SLACK, "r {:?} outside [{lo}, {hi}]", o.r_range);
         assert!(o.target_rate <= lim.rate * (1.0 + TARGET_RATE_SLACK), "target moved at {}", o.target_rate);
         assert!(o.r_dot_max <= lim.rate + RATE_SLACK, "r' reached {}", o.r_dot_max);
         assert!(!o.plan_ms.is_empty());
@@ -73,14 +80,16 @@ fn reaches_a_goal_with_a_rotated_blade_and_narrow_slow_bounds() {
 }
 
 /// The farthest of the rotated blade's first seeded goals (21 away): the
-/// controller pumps energy in first (the mass swung within the same bounds and
-/// rate) and gets there sooner than steering at once does.
+/// controller pumps energy in first (the mass swung, then moved in searched
+/// strokes, within the same bounds and rate) and gets there sooner than
+/// steering at once does.
 #[test]
 fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     let s = scenario("fig-4.4.1", |_| {});
     let goal = seeded(&s, 1)[0];
     let pumped = &reach_all(&s, &[goal], Config::default())[0];
     assert!(pumped.pumped_until.is_some(), "it pumps first");
+    assert!(pumped.stroke_windows > 0, "with searched strokes after the swing's first window");
     let steer_only = Config { planner: steer::Planner::Steer, ..Config::default() };
     let direct = &reach_all(&s, &[goal], steer_only)[0];
     assert!(direct.pumped_until.is_none());

@@ -82,6 +82,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "plan_frame_step_ms_max": lab.plan_frame_max_step().as_secs_f64() * 1e3,
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
             "pump_until": c.pump_until,
+            "stroke_windows": c.stroke_windows,
         })),
         "r_target": lab.sim().r_target(),
         "initial": s.initial,

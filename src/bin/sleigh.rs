@@ -39,8 +39,9 @@ enum Command {
     /// goal; for a far goal on a rotated blade it may first swing the mass to pump
     /// energy in (--planner). With --route the goals are waypoints of one run,
     /// visited in order. One line per goal (its time, the actuator's net work
-    /// ∫F r' dt and gross work ∫|F r'| dt since the start, and pumped_until=T if
-    /// it pumped), then exactly:
+    /// ∫F r' dt and gross work ∫|F r'| dt since the start, and pumped_until=T
+    /// strokes=K if it pumped, K the pump's windows played with searched strokes),
+    /// then exactly:
     /// `steer: success=K/N median_time=T plan_ms=P`
     /// (T: median time to the goals, a missed goal counted as --t-max; P: median
     /// CPU milliseconds per re-plan).
@@ -176,7 +177,9 @@ struct SteerArgs {
     #[arg(long)]
     eps: Option<f64>,
     /// `pump` (the default): first swing the mass to pump energy in, for as long
-    /// as the held-mass closed form says it pays (perhaps not at all), then
+    /// as the held-mass closed form says it pays (perhaps not at all; after the
+    /// first 20 s each next 20 s is searched for the strokes that pump most, and
+    /// the pump ends once stopping is estimated to arrive as soon), then
     /// steer with the horizon scaled to the speed, on a rotated blade also
     /// trying the closed form's walk (tight and wide circles in turn) and, before
     /// any pumping, two-switch plans (one level, then another); every re-plan
@@ -388,7 +391,9 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
                 None => format!("missed closest={:.3}", o.closest),
             };
             let budget = o.budget_spent.map(|t| format!(" budget_spent_at={t:.2}")).unwrap_or_default()
-                + &o.pumped_until.map(|t| format!(" pumped_until={t:.2}")).unwrap_or_default();
+                + &o.pumped_until
+                    .map(|t| format!(" pumped_until={t:.2} strokes={}", o.stroke_windows))
+                    .unwrap_or_default();
             writeln!(
                 w,
                 "{label} {}: ({:.3}, {:.3}) distance={:.2} {verdict} replans={} target=[{:.3}, {:.3}] rate<={:.3} \

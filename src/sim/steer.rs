@@ -32,6 +32,11 @@ mod search;
 #[path = "steer/no_search.rs"]
 mod search;
 use search::PlanSearch;
+#[cfg(any(not(target_arch = "wasm32"), feature = "app"))]
+mod strokes;
+#[cfg(all(target_arch = "wasm32", not(feature = "app")))]
+use search as strokes;
+use strokes::{STROKE_WINDOW, STROKE_WINDOW_MIN, StrokeSearch};
 
 /// Where the controller may put the target, and how fast it may move it.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -242,6 +247,16 @@ pub struct Controller {
     pump_search: Option<Box<PumpSearch>>,
     /// Until when the chosen swing pumps energy in (then steering starts).
     pub pump_until: Option<f64>,
+    /// Pump windows played with searched strokes, and the CPU milliseconds
+    /// the searches took in all (NaN where there is no clock).
+    pub stroke_windows: usize,
+    pub stroke_ms: f64,
+    /// While it pumps: the search for the strokes of its next window, and
+    /// that window's start (the swing plays the first).
+    strokes: Option<Box<StrokeSearch>>,
+    next_window: f64,
+    /// When the choice to pump expected the goal to be reached.
+    pump_arrival: f64,
     /// [`Controller::walks`]' circles for the model and limits they were
     /// found for: finding the walking cycle searches pairs of levels, and
     /// every prediction asks.
@@ -284,6 +299,11 @@ impl Controller {
             pump_chosen: false,
             pump_search: None,
             pump_until: None,
+            strokes: None,
+            next_window: f64::INFINITY,
+            pump_arrival: f64::NEG_INFINITY,
+            stroke_windows: 0,
+            stroke_ms: 0.0,
             walk_cache: Default::default(),
         })
     }
@@ -341,6 +361,8 @@ impl Controller {
                 let end = pump.commands.last().map_or(t, |c| c[0]);
                 let now = sim.r_target().unwrap_or(0.0);
                 sim.set_target_path(TargetPath::rate_limited(t, now, &pump.commands, self.config.limits.rate));
+                self.next_window = pump.commands.first().map_or(t, |c| c[0]) + STROKE_WINDOW;
+                self.pump_arrival = search.t0 + pump.cost;
                 self.prediction = Some(pump);
                 self.next_plan = end;
                 self.pump_until = Some(end);
@@ -348,6 +370,12 @@ impl Controller {
                 self.plan_frames.push(search.frames);
                 return Event::Replanned;
             }
+        }
+        if let Some(end) = self.pump_until
+            && t < end
+            && self.planning.is_none()
+        {
+            return self.pump_strokes(sim, end, more);
         }
         let mut p = match self.planning.take() {
             Some(p) => p,
@@ -373,6 +401,71 @@ impl Controller {
         sim.set_target_path(TargetPath::rate_limited(t, now, &best.commands, self.config.limits.rate));
         self.prediction = Some(best);
         self.next_plan = p.from.t() + self.config.replan_every;
+        Event::Replanned
+    }
+
+    /// While pumping until `end`: searches the next window's strokes (a
+    /// score at a time while `more()` allows) and, when found in time and
+    /// better than the plan being played, plays them from the window's start.
+    /// A window the sleigh has already reached (the app at high speed) is
+    /// skipped: the plan being played goes on there.
+    fn pump_strokes(&mut self, sim: &mut Simulation, end: f64, more: &mut dyn FnMut() -> bool) -> Event {
+        let t = sim.t();
+        let elapsed_ms = stopwatch();
+        let mut search = match self.strokes.take() {
+            Some(s) => s,
+            None => {
+                while self.next_window <= t {
+                    self.next_window += STROKE_WINDOW;
+                }
+                let w0 = self.next_window;
+                if end - w0 < STROKE_WINDOW_MIN || !more() {
+                    return Event::Nothing;
+                }
+                match self.stroke_search(sim, w0, (w0 + STROKE_WINDOW).min(end)) {
+                    Some(s) => Box::new(s),
+                    None => {
+                        self.next_window = f64::INFINITY;
+                        return Event::Nothing;
+                    }
+                }
+            }
+        };
+        // Playing what it found ahead (two predictions) is a step of its own.
+        if !(search.run(self, more) && more()) {
+            self.stroke_ms += elapsed_ms();
+            self.strokes = Some(search);
+            return Event::Nothing;
+        }
+        let (w0, w1) = search.span();
+        self.next_window = w1;
+        let found = if t < w0 { search.better(self) } else { None };
+        self.stroke_ms += elapsed_ms();
+        let (Some(found), Some(pred)) = (found, self.prediction.as_mut()) else { return Event::Nothing };
+        let before = pred.commands.iter().copied().filter(|c| c[0] < w0);
+        let after = pred.commands.iter().copied().filter(|c| c[0] >= w1);
+        let mut commands: Vec<[f64; 2]> = before.chain(found.commands).collect();
+        if w1 >= end - 1e-9 || found.arrival <= self.pump_arrival {
+            // The pump's end: the mass held where the strokes leave it. The
+            // strokes pump faster than the swing the choice was made with, so
+            // the pump ends sooner once stopping is estimated to arrive no
+            // later than the choice expected: pumping on would leave the
+            // sleigh faster than steering handles (three of fig-4.4.1's 16
+            // seeded goals were missed so).
+            commands.push([w1, found.r_end]);
+            self.pump_until = Some(w1);
+            self.next_plan = w1;
+        } else {
+            commands.extend(after);
+        }
+        // The path drawn: as predicted up to the window, then the strokes'.
+        let t_start = pred.commands.first().map_or(w0, |c| c[0]);
+        pred.points.truncate(((w0 - t_start) / SAMPLE_DT).round() as usize + 1);
+        pred.points.extend(found.points);
+        let now = sim.r_target().unwrap_or(0.0);
+        sim.set_target_path(TargetPath::rate_limited(t, now, &commands, self.config.limits.rate));
+        pred.commands = commands;
+        self.stroke_windows += 1;
         Event::Replanned
     }
 
@@ -1016,6 +1109,8 @@ pub struct Outcome {
     pub budget_spent: Option<f64>,
     /// Until when the controller pumped energy in before steering, if it did.
     pub pumped_until: Option<f64>,
+    /// Windows of that pump played with searched strokes.
+    pub stroke_windows: usize,
 }
 
 /// How often a steering run checks the goal and the controller.
@@ -1094,6 +1189,7 @@ pub fn steer_route(
             work_gross: 0.0,
             budget_spent: None,
             pumped_until: None,
+            stroke_windows: 0,
         };
         while running {
             if budget_spent.is_none() {
@@ -1138,6 +1234,7 @@ pub fn steer_route(
         out.work_gross = gross;
         out.budget_spent = budget_spent;
         out.pumped_until = ctl.pump_until;
+        out.stroke_windows = ctl.stroke_windows;
         outcomes.push(out);
     }
     Ok(outcomes)

@@ -89,7 +89,8 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       assert.ok(s4.steering.predicted_points > 10, 'a predicted path to draw');
       console.log(`${name}: click-to-go: ${s4.steering.replans} re-plans, median ${s4.steering.plan_ms_median.toFixed(2)} ms, ` +
         `spread over at most ${s4.steering.plan_frames_max} frames; the most one frame spent planning: ${s4.steering.plan_frame_ms_max.toFixed(2)} ms ` +
-        `(${s4.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s4.steering.plan_frame_step_ms_max.toFixed(2)} ms)`);
+        `(${s4.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s4.steering.plan_frame_step_ms_max.toFixed(2)} ms); ` +
+        `pumps until ${s4.steering.pump_until}, ${s4.steering.stroke_windows} windows of strokes`);
       assert.ok(s4.r_target !== null, 'the mass is actuated');
       await writeFile(join(SHOTS, `${name}-steer.png`), await page.screenshot());
       await page.keyboard.press('Escape');

@@ -29,3 +29,37 @@ impl Controller {
         None
     }
 }
+
+/// Without the search the pump plays its swing.
+pub(super) const STROKE_WINDOW: f64 = f64::INFINITY;
+pub(super) const STROKE_WINDOW_MIN: f64 = 0.0;
+
+#[derive(Clone, Debug)]
+pub(super) struct StrokeSearch;
+
+pub(super) struct Strokes {
+    pub(super) commands: Vec<[f64; 2]>,
+    pub(super) points: Vec<glam::DVec2>,
+    pub(super) r_end: f64,
+    pub(super) arrival: f64,
+}
+
+impl StrokeSearch {
+    pub(super) fn span(&self) -> (f64, f64) {
+        (f64::INFINITY, f64::INFINITY)
+    }
+
+    pub(super) fn run(&mut self, _: &Controller, _: &mut dyn FnMut() -> bool) -> bool {
+        true
+    }
+
+    pub(super) fn better(&self, _: &Controller) -> Option<Strokes> {
+        None
+    }
+}
+
+impl Controller {
+    pub(super) fn stroke_search(&self, _: &Simulation, _: f64, _: f64) -> Option<StrokeSearch> {
+        None
+    }
+}

@@ -27,7 +27,7 @@ const SEARCH_STEP_T: f64 = 4.0;
 
 /// A plan's numbers as the search varies them: levels and durations in turn.
 #[derive(Clone, Debug, PartialEq)]
-pub(super) struct Point(Vec<f64>);
+pub(super) struct Point(pub(super) Vec<f64>);
 
 impl ArgminAdd<Point, Point> for Point {
     fn add(&self, other: &Point) -> Point {
