@@ -245,7 +245,8 @@ pub struct Controller {
     pump_chosen: bool,
     /// That choice under way, when a frame budget spreads it over frames.
     pump_search: Option<Box<PumpSearch>>,
-    /// Until when the chosen swing pumps energy in (then steering starts).
+    /// Until when the pump plays (the chosen swing, then searched strokes,
+    /// which may end it sooner); then steering starts.
     pub pump_until: Option<f64>,
     /// Pump windows played with searched strokes, and the CPU milliseconds
     /// the searches took in all (NaN where there is no clock).
@@ -455,6 +456,8 @@ impl Controller {
             commands.push([w1, found.r_end]);
             self.pump_until = Some(w1);
             self.next_plan = w1;
+            // The plan's estimate (seconds from its start), which the app shows.
+            pred.cost = found.arrival - pred.commands.first().map_or(t, |c| c[0]);
         } else {
             commands.extend(after);
         }
@@ -589,10 +592,7 @@ impl Controller {
     pub fn predict(&self, sim: &Simulation, commands: Vec<[f64; 2]>) -> Prediction {
         let cfg = &self.config;
         let t0 = sim.t();
-        let mut s = sim.clone();
-        s.set_tolerance(cfg.tol);
-        let st = s.stats();
-        s.set_max_steps(st.accepted + st.rejected + PREDICTION_STEPS);
+        let mut s = self.ahead(sim, PREDICTION_STEPS);
         let now = s.r_target().unwrap_or(0.0);
         s.set_target_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
         let speed = speed_scale(&s);
@@ -628,6 +628,17 @@ impl Controller {
             }
         };
         Prediction { commands, points, cost, closest, closest_t, hit }
+    }
+
+    /// A clone of `sim` to predict on: at the controller's tolerance, and
+    /// allowed `steps` more integrator steps (a prediction that stalls fails
+    /// instead of hanging the frame).
+    fn ahead(&self, sim: &Simulation, steps: u64) -> Simulation {
+        let mut s = sim.clone();
+        s.set_tolerance(self.config.tol);
+        let st = s.stats();
+        s.set_max_steps(st.accepted + st.rejected + steps);
+        s
     }
 
     /// Estimated seconds to come back to the goal after passing it at distance `d`.
@@ -809,10 +820,7 @@ impl PumpSearch {
                 .map(|k| [t0 + k as f64 * half, if k % 2 == 0 { hi } else { lim.r_min }])
                 .take_while(|c| c[0] < end)
                 .collect();
-            let mut s = self.from.clone();
-            s.set_tolerance(ctl.config.tol);
-            let st = s.stats();
-            s.set_max_steps(st.accepted + st.rejected + 10 * PREDICTION_STEPS);
+            let mut s = ctl.ahead(&self.from, 10 * PREDICTION_STEPS);
             let now = s.r_target().unwrap_or(0.0);
             s.set_target_path(TargetPath::rate_limited(t0, now, &commands, lim.rate));
             let points = vec![position(&s)];

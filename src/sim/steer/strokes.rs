@@ -16,9 +16,9 @@ pub(super) const STROKE_WINDOW: f64 = 20.0;
 pub(super) const STROKE_WINDOW_MIN: f64 = 5.0;
 /// Strokes in a window: the target at two levels in turn, each for a free time.
 const STROKES: usize = 10;
-/// Scores one window's search may spend (about 10 ms natively): 60
-/// Nelder-Mead iterations left fig-4.4.1 with 4.6 times its energy after
-/// 80 s in a scratch run, 4 starts of 300 iterations 5.5 times.
+/// Predictions one window's search may spend (about 10 ms natively, some
+/// 60 Nelder-Mead iterations: in a scratch run that left fig-4.4.1 with 4.6
+/// times its energy after 80 s, 4 starts of 300 iterations with 5.5 times).
 const STROKE_EVALS: usize = 100;
 /// Seconds the mass is held after a window before its energy is read (the
 /// actuator settles in about one).
@@ -37,7 +37,7 @@ const STROKE_STEP_R: f64 = 0.75;
 pub(super) struct StrokeSearch {
     window: Window,
     nm: Stepped,
-    /// The energy the plan being played leaves (scored first).
+    /// The score of the plan being played over the window (scored first).
     played: Option<f64>,
     /// The best strokes so far and their score.
     best: Option<(f64, Point)>,
@@ -101,10 +101,7 @@ impl Window {
         commands: Option<&[[f64; 2]]>,
         points: Option<&mut Vec<DVec2>>,
     ) -> Option<Simulation> {
-        let mut s = self.from.clone();
-        s.set_tolerance(ctl.config.tol);
-        let st = s.stats();
-        s.set_max_steps(st.accepted + st.rejected + super::PREDICTION_STEPS);
+        let mut s = ctl.ahead(&self.from, super::PREDICTION_STEPS);
         if let Some(c) = commands {
             let now = s.r_target().unwrap_or(0.0);
             s.set_target_path(TargetPath::rate_limited(self.w0, now, c, ctl.config.limits.rate));
@@ -187,10 +184,7 @@ impl Controller {
     /// The search for the window `[w0, end)` of the pump `sim` is playing:
     /// its start predicted from `sim`.
     pub(super) fn stroke_search(&self, sim: &Simulation, w0: f64, end: f64) -> Option<StrokeSearch> {
-        let mut from = sim.clone();
-        from.set_tolerance(self.config.tol);
-        let st = from.stats();
-        from.set_max_steps(st.accepted + st.rejected + super::PREDICTION_STEPS);
+        let mut from = self.ahead(sim, super::PREDICTION_STEPS);
         from.advance_to(w0).ok()?;
         let lim = self.config.limits;
         let mut x0 = vec![lim.r_min, 0.5 * (lim.r_min + lim.r_max)];
