@@ -105,14 +105,6 @@ fn best_plan(sim: &Simulation, goal: DVec2) -> f64 {
     best
 }
 
-/// The sleigh's kinetic energy with its mass locked, 1/2 xi^T I(r) xi (the
-/// whole kinetic energy once the mass is held).
-fn locked_energy(s: &Simulation) -> f64 {
-    let o = s.observe();
-    let i = s.model().inertia.locked(o.r);
-    0.5 * (i.I11 * o.omega * o.omega + 2.0 * i.I12 * o.omega * o.u + i.I22 * o.u * o.u)
-}
-
 /// Seconds the mass is held before the pumped energy is read.
 const SETTLE: f64 = 6.0;
 
@@ -141,7 +133,7 @@ fn pumped(sim: &Simulation, pump: f64, law: &mut dyn FnMut(&Simulation) -> f64) 
     if s.advance_to(pump + SETTLE).is_err() {
         return 0.0;
     }
-    locked_energy(&s) / locked_energy(sim)
+    steer::locked_kinetic_energy(&s) / steer::locked_kinetic_energy(sim)
 }
 
 /// A swing between `lo` and `hi` every `half` seconds.

@@ -703,7 +703,7 @@ impl Controller {
 
 /// The kinetic energy of the sleigh moving with its mass locked where it is,
 /// 1/2 xi^T I(r) xi on the blade's constraint: kept while the mass is held.
-fn locked_kinetic_energy(s: &Simulation) -> f64 {
+pub fn locked_kinetic_energy(s: &Simulation) -> f64 {
     let o = s.observe();
     let i = s.model().inertia.locked(o.r);
     0.5 * (i.I11 * o.omega * o.omega + 2.0 * i.I12 * o.omega * o.u + i.I22 * o.u * o.u)

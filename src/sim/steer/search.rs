@@ -1,6 +1,6 @@
-//! The search that ends every re-plan of [`Planner::Pump`]: Nelder-Mead over
-//! the switch times and levels of a two-switch plan (docs/STEERING.md, *The
-//! search*).
+//! The controller's Nelder-Mead, taken a score at a time ([`Stepped`]), and
+//! the search that ends every re-plan of [`Planner::Pump`] on it: the switch
+//! times and levels of a two-switch plan (docs/STEERING.md, *The search*).
 
 use std::cell::{Cell, RefCell};
 
@@ -94,6 +94,18 @@ impl CostFunction for Scores<'_, '_> {
         self.scored.borrow_mut().push((x.clone(), c));
         Ok(c)
     }
+}
+
+/// A first simplex about `x0`: `x0` and one vertex per number, that number
+/// moved by `step(j, x0[j])`.
+pub(super) fn simplex_about(x0: &[f64], step: impl Fn(usize, f64) -> f64) -> Vec<Point> {
+    let mut simplex = vec![Point(x0.to_vec())];
+    for (j, &v) in x0.iter().enumerate() {
+        let mut p = x0.to_vec();
+        p[j] += step(j, v);
+        simplex.push(Point(p));
+    }
+    simplex
 }
 
 impl Stepped {
@@ -253,19 +265,15 @@ impl Controller {
             }
         }
         let level_step = (lim.r_max - lim.r_min) / 4.0;
-        let mut simplex = vec![x0.clone()];
-        for j in 0..x0.len() {
-            let mut v = x0.clone();
-            v[j] += if j % 2 == 1 {
+        let simplex = simplex_about(&x0, |j, v| {
+            if j % 2 == 1 {
                 SEARCH_STEP_T
-            } else if v[j] + level_step > lim.r_max {
+            } else if v + level_step > lim.r_max {
                 -level_step
             } else {
                 level_step
-            };
-            simplex.push(v);
-        }
-        let simplex: Vec<Point> = simplex.into_iter().map(Point).collect();
+            }
+        });
         // The start is the best candidate itself where the numbers say all of
         // it (held levels padded with the last play the same path): not
         // predicted again.

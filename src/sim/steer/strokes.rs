@@ -5,7 +5,7 @@
 
 use glam::DVec2;
 
-use super::search::{Point, Stepped};
+use super::search::{Point, Stepped, simplex_about};
 use super::{Controller, SAMPLE_DT, locked_kinetic_energy, position};
 use crate::sim::actuator::TargetPath;
 use crate::sim::simulation::Simulation;
@@ -121,19 +121,19 @@ impl Window {
         Some(s)
     }
 
-    /// The sleigh after `commands` (none: the plan being played) once the
-    /// mass is held at the window's end, [`STROKE_SETTLE`] later.
-    fn held(&self, ctl: &Controller, commands: Option<&[[f64; 2]]>) -> Option<Simulation> {
-        let mut s = self.play(ctl, commands, None)?;
+    /// `s`, played to the window's end, once the mass is held there
+    /// [`STROKE_SETTLE`] more.
+    fn held(&self, mut s: Simulation) -> Option<Simulation> {
         let r = s.observe().r;
         s.set_target(r);
         s.advance_to(self.end + STROKE_SETTLE).ok()?;
         Some(s)
     }
 
-    /// The score of `commands`: the kinetic energy they leave, negated.
+    /// The score of `commands` (none: the plan being played): the kinetic
+    /// energy they leave once the mass is held, negated.
     fn score(&self, ctl: &Controller, commands: Option<&[[f64; 2]]>) -> f64 {
-        self.held(ctl, commands).map_or(f64::INFINITY, |s| -locked_kinetic_energy(&s))
+        self.play(ctl, commands, None).and_then(|s| self.held(s)).map_or(f64::INFINITY, |s| -locked_kinetic_energy(&s))
     }
 }
 
@@ -174,7 +174,7 @@ impl StrokeSearch {
         let commands = w.commands(ctl, &x.0);
         let mut points = Vec::new();
         let s = w.play(ctl, Some(&commands), Some(&mut points))?;
-        let held = w.held(ctl, Some(&commands))?;
+        let held = w.held(s.clone())?;
         let arrival = held.t() + ctl.estimate_to_go(&held);
         Some(Strokes { commands, points, r_end: ctl.config.limits.clamp(s.observe().r), arrival })
     }
@@ -189,13 +189,7 @@ impl Controller {
         let lim = self.config.limits;
         let mut x0 = vec![lim.r_min, 0.5 * (lim.r_min + lim.r_max)];
         x0.extend([STROKE_START; STROKES]);
-        let mut simplex = vec![x0.clone()];
-        for j in 0..x0.len() {
-            let mut v = x0.clone();
-            v[j] += if j >= 2 { STROKE_STEP_T } else { STROKE_STEP_R };
-            simplex.push(v);
-        }
-        let simplex = simplex.into_iter().map(Point).collect();
+        let simplex = simplex_about(&x0, |j, _| if j >= 2 { STROKE_STEP_T } else { STROKE_STEP_R });
         Some(StrokeSearch {
             window: Window { from, w0, end },
             nm: Stepped::new(simplex, STROKE_EVALS, Vec::new()),
