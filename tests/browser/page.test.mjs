@@ -83,7 +83,10 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       // Click-to-go: a click in the scene sets a goal, the controller plans and
       // moves the mass's target; Escape cancels.
       await page.mouse.click(left + 300, 160);
-      await page.waitForTimeout(1500);
+      // Polled: the first re-plan is spread over frames, and SwiftShader's frames
+      // here are slow (about 2 s to it in one run, past a fixed 1.5 s wait).
+      await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).steering?.replans ?? 0) > 0, null, { timeout: 20_000 })
+        .catch(() => {});
       const s4 = await state(page);
       assert.ok(s4.steering && s4.steering.replans > 0, `the click started steering (${JSON.stringify(s4.steering)})`);
       assert.ok(s4.steering.predicted_points > 10, 'a predicted path to draw');
