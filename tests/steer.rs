@@ -97,6 +97,21 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     assert!(a < 0.9 * b, "pumping first: {a} s, steering at once: {b} s");
 }
 
+/// A mid-range goal on the rotated blade (the last of the first 16 seeded, 17.0
+/// away): the walk puts it under 280 s (`PUMP_WALK_MIN` in the controller), so
+/// the swings are not tried and the controller steers at once, arriving in
+/// 135.3 s (with the swings tried for it, it pumped for 60 s and arrived in
+/// 165.2 s; STEERING.md).
+#[test]
+fn a_mid_range_goal_on_the_rotated_blade_is_steered_to_at_once() {
+    let s = scenario("fig-4.4.1", |_| {});
+    let goal = seeded(&s, 16)[15];
+    let o = &reach_all(&s, &[goal], Config::default())[0];
+    assert!(o.pumped_until.is_none(), "not pumped for (pumped until {:?})", o.pumped_until);
+    let t = o.reached.unwrap();
+    assert!(t < 150.0, "reached in {t} s");
+}
+
 /// A near goal on the rotated blade, which does not pay to pump for: the
 /// two-switch candidates (one level, then another) and the search over them
 /// get there much sooner than held levels alone (40.0 s against 77 s

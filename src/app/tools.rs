@@ -271,7 +271,8 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     if ui
         .checkbox(&mut pump, "Pump energy in first")
         .on_hover_text(concat!(
-            "For a far goal on a rotated blade, first swing the mass between r min and the middle of the bounds: ",
+            "For a far goal on a rotated blade (280 s or more away by the held-mass closed form), first swing ",
+            "the mass between r min and the middle of the bounds: ",
             "each swing puts kinetic energy into the sleigh (ten times over in about 150 s on fig-4.4.1), and the ",
             "controller pumps as long as the held-mass closed form says that gets there sooner, then steers, ",
             "also trying that closed form's walk (tight and wide circles in turn) and, on a rotated blade before ",

@@ -177,7 +177,8 @@ struct SteerArgs {
     #[arg(long)]
     eps: Option<f64>,
     /// `pump` (the default): first swing the mass to pump energy in, for as long
-    /// as the held-mass closed form says it pays (perhaps not at all; after the
+    /// as the held-mass closed form says it pays (perhaps not at all, and never
+    /// for a goal its walk puts under 280 s away; after the
     /// first 20 s each next 20 s is searched for the strokes that pump most, and
     /// the pump ends once stopping is estimated to arrive as soon), then
     /// steer with the horizon scaled to the speed, on a rotated blade also

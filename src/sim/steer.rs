@@ -718,6 +718,11 @@ const PUMP_TIMES: [f64; 8] = [25.0, 50.0, 75.0, 100.0, 125.0, 150.0, 175.0, 200.
 /// so a frame's planning budget is overshot by little (a step is about 0.1 ms
 /// natively).
 const PUMP_STEP: f64 = 5.0;
+/// Goals the walk puts nearer than this many seconds are steered to at once,
+/// without trying the swings: on fig-4.4.1's 32 goals pumping paid for every
+/// goal above it and lost for most below, where the walk's estimate runs 1.1 to
+/// 2.4 times long (STEERING.md).
+const PUMP_WALK_MIN: f64 = 280.0;
 /// The straight-line estimate's allowance for turning: the distance over the
 /// speed times this (about what fig-4.2.1's goals took).
 const LINE_DETOUR: f64 = 1.5;
@@ -801,9 +806,9 @@ struct Swing {
 
 impl PumpSearch {
     fn new(ctl: &Controller, sim: &Simulation) -> Self {
-        let mut swings = PUMP_SWINGS.to_vec();
-        swings.reverse();
         let best_cost = ctl.estimate_to_go(sim);
+        let mut swings = if best_cost < PUMP_WALK_MIN { Vec::new() } else { PUMP_SWINGS.to_vec() };
+        swings.reverse();
         Self { t0: sim.t(), from: sim.clone(), swings, swing: None, best_cost, best: None, ms: 0.0, frames: 0 }
     }
 

@@ -116,9 +116,19 @@ test('a phone: the scene, the drawer, a slider, a tap, a pinch', { timeout: 300_
     s = await tapUntil(p, { x: sc.x + 80, y: sc.y - 120 }, (s) => s.steering && !s.steering.reached, 'a tap on the scene steers there');
 
     // Two fingers apart: the scene zooms in; the page itself does not.
+    // Tried again (at most three pinches) when the zoom has not moved: at about
+    // a frame a second, a pinch whose touches all land in one frame is no pinch.
     const zoom0 = s.camera.zoom;
-    await touch(p, Array.from({ length: 10 }, (_, k) => [[sc.x - 40 - 8 * k, sc.y], [sc.x + 40 + 8 * k, sc.y]]), 80);
-    s = await until(p, (s) => s.camera.zoom > zoom0 * 1.3, 'a pinch zooms the scene');
+    for (let k = 1; ; k++) {
+      await touch(p, Array.from({ length: 10 }, (_, k) => [[sc.x - 40 - 8 * k, sc.y], [sc.x + 40 + 8 * k, sc.y]]), 80);
+      try {
+        s = await until(p, (s) => s.camera.zoom > zoom0 * 1.3, 'a pinch zooms the scene');
+        break;
+      } catch (e) {
+        if (k === 3) throw e;
+        console.log(`phone: a pinch zooms the scene: pinched again (${k})`);
+      }
+    }
     console.log(`phone: pinch zoom ${zoom0} -> ${s.camera.zoom}`);
     const pageZoom = await p.evaluate(() => window.visualViewport.scale);
     assert.equal(pageZoom, 1, 'the page itself is not zoomed');
