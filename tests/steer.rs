@@ -82,7 +82,8 @@ fn reaches_a_goal_with_a_rotated_blade_and_narrow_slow_bounds() {
 /// The farthest of the rotated blade's first seeded goals (21 away): the
 /// controller pumps energy in first (the mass swung, then moved in searched
 /// strokes, within the same bounds and rate) and gets there sooner than
-/// steering at once does.
+/// steering at once does, and with its longer horizon once pumped in under
+/// 225 s (215.8 s; 236.3 s with the horizon it steers at once with).
 #[test]
 fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     let s = scenario("fig-4.4.1", |_| {});
@@ -95,6 +96,7 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     assert!(direct.pumped_until.is_none());
     let (a, b) = (pumped.reached.unwrap(), direct.reached.unwrap());
     assert!(a < 0.9 * b, "pumping first: {a} s, steering at once: {b} s");
+    assert!(a < 225.0, "pumping first: {a} s");
 }
 
 /// A mid-range goal on the rotated blade (the last of the first 16 seeded, 17.0

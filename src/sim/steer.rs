@@ -578,7 +578,7 @@ impl Controller {
         }
         // A multi-switch candidate: the closed form's walk over the horizon.
         if let Some(c) = walks {
-            let horizon = self.config.horizon * self.pace(sim);
+            let horizon = self.horizon() * self.pace(sim);
             let plan: Vec<[f64; 2]> =
                 c.walk_plan(sim, self.goal, horizon).into_iter().map(|[t, r]| [t, lim.clamp(r)]).collect();
             if !plan.is_empty() {
@@ -601,7 +601,7 @@ impl Controller {
         let mut points = vec![position(&s)];
         let d0 = self.distance(&s);
         let (mut closest, mut closest_t, mut hit) = (d0, t0, None);
-        let n = (cfg.horizon * pace / SAMPLE_DT).ceil() as usize;
+        let n = (self.horizon() * pace / SAMPLE_DT).ceil() as usize;
         for i in 1..=n {
             let t = t0 + i as f64 * SAMPLE_DT;
             if s.advance_to(t).is_err() {
@@ -644,6 +644,12 @@ impl Controller {
     /// Estimated seconds to come back to the goal after passing it at distance `d`.
     fn miss(&self, d: f64, speed: f64, pace: f64) -> f64 {
         TURN_TIME * pace + DISTANCE_WEIGHT * (d - self.config.capture).max(0.0) / speed
+    }
+
+    /// The horizon before [`Controller::pace`] scales it: the configured one,
+    /// [`PUMPED_HORIZON`] times that once the controller has pumped.
+    fn horizon(&self) -> f64 {
+        if self.pump_until.is_some() { self.config.horizon * PUMPED_HORIZON } else { self.config.horizon }
     }
 
     /// The factor on the horizon and the turn allowance: 1 for [`Planner::Steer`]
@@ -723,6 +729,11 @@ const PUMP_STEP: f64 = 5.0;
 /// goal above it and lost for most below, where the walk's estimate runs 1.1 to
 /// 2.4 times long (STEERING.md).
 const PUMP_WALK_MIN: f64 = 280.0;
+/// The factor on the horizon once pumped: a sleigh pumped up to speed looks
+/// further ahead (60 s at the default 40, before the pace's scaling). On
+/// fig-4.4.1's 32 goals its 11 pumped goals arrived 9 s sooner on average;
+/// a longer horizon for every goal lost the mid-range ones (STEERING.md).
+const PUMPED_HORIZON: f64 = 1.5;
 /// The straight-line estimate's allowance for turning: the distance over the
 /// speed times this (about what fig-4.2.1's goals took).
 const LINE_DETOUR: f64 = 1.5;

@@ -295,7 +295,7 @@ impl Controller {
         for (i, pair) in x.chunks(2).enumerate() {
             plan.push([t, lim.clamp(pair[0])]);
             if let Some(d) = pair.get(1).filter(|_| i + 1 < SEARCH_SEGMENTS) {
-                t += d.abs().min(self.config.horizon);
+                t += d.abs().min(self.horizon());
             }
         }
         plan
