@@ -731,7 +731,7 @@ const PUMP_STEP: f64 = 5.0;
 const PUMP_WALK_MIN: f64 = 280.0;
 /// The factor on the horizon once pumped: a sleigh pumped up to speed looks
 /// further ahead (60 s at the default 40, before the pace's scaling). On
-/// fig-4.4.1's 32 goals its 11 pumped goals arrived 9 s sooner on average;
+/// fig-4.4.1's 32 goals its 11 pumped goals arrived 12.3 s sooner on average;
 /// a longer horizon for every goal lost the mid-range ones (STEERING.md).
 const PUMPED_HORIZON: f64 = 1.5;
 /// The straight-line estimate's allowance for turning: the distance over the
