@@ -51,15 +51,23 @@ async function tap(page, { x, y }) {
 /// once the app has surely seen it and not done what it should (a tap on the
 /// scene whose press and release straddled a frame is a long press).
 async function tapUntil(page, at, ok, what) {
-  for (let k = 1; ; k++) {
+  return thrice(what, 'tapped again', async () => {
     const f0 = (await state(page)).frames;
     await tap(page, at);
     await page.waitForFunction((n) => JSON.parse(window.sleigh.test_state() || '{}').frames > n, f0 + 3, { timeout: 120_000 });
+    return until(page, ok, what, 3_000);
+  });
+}
+
+/// `attempt()`'s result, tried at most three times (a gesture at about a frame a
+/// second can go unseen); each retry is logged as `again`.
+async function thrice(what, again, attempt) {
+  for (let k = 1; ; k++) {
     try {
-      return await until(page, ok, what, 3_000);
+      return await attempt();
     } catch (e) {
       if (k === 3) throw e;
-      console.log(`phone: ${what}: tapped again (${k})`);
+      console.log(`phone: ${what}: ${again} (${k})`);
     }
   }
 }
@@ -119,16 +127,10 @@ test('a phone: the scene, the drawer, a slider, a tap, a pinch', { timeout: 300_
     // Tried again (at most three pinches) when the zoom has not moved: at about
     // a frame a second, a pinch whose touches all land in one frame is no pinch.
     const zoom0 = s.camera.zoom;
-    for (let k = 1; ; k++) {
+    s = await thrice('a pinch zooms the scene', 'pinched again', async () => {
       await touch(p, Array.from({ length: 10 }, (_, k) => [[sc.x - 40 - 8 * k, sc.y], [sc.x + 40 + 8 * k, sc.y]]), 80);
-      try {
-        s = await until(p, (s) => s.camera.zoom > zoom0 * 1.3, 'a pinch zooms the scene');
-        break;
-      } catch (e) {
-        if (k === 3) throw e;
-        console.log(`phone: a pinch zooms the scene: pinched again (${k})`);
-      }
-    }
+      return until(p, (s) => s.camera.zoom > zoom0 * 1.3, 'a pinch zooms the scene');
+    });
     console.log(`phone: pinch zoom ${zoom0} -> ${s.camera.zoom}`);
     const pageZoom = await p.evaluate(() => window.visualViewport.scale);
     assert.equal(pageZoom, 1, 'the page itself is not zoomed');
