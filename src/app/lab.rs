@@ -74,6 +74,11 @@ pub struct Lab {
     pub(super) plan_frame_max_steps: usize,
     /// That frame's longest planning step ([`super::steering::PlanBudget::longest_step`]).
     pub(super) plan_frame_max_step: Duration,
+    /// Frames that planned, and those of them that went over the budget by
+    /// more than [`super::steering::PLAN_OVERRUN`]: the maximum alone may be
+    /// one frame the machine stalled.
+    pub(super) plan_frames: usize,
+    pub(super) plan_frames_over: usize,
     pub(super) hints: Hints,
     /// A parameter map being computed (or done), over the scenario it was opened on.
     pub(super) map: Option<crate::sim::map::Map>,
@@ -107,6 +112,8 @@ impl Lab {
             plan_frame_max: Duration::ZERO,
             plan_frame_max_steps: 0,
             plan_frame_max_step: Duration::ZERO,
+            plan_frames: 0,
+            plan_frames_over: 0,
             hints: Hints::default(),
             map: None,
             orbit: None,
@@ -217,6 +224,12 @@ impl Lab {
     /// That frame's longest planning step.
     pub fn plan_frame_max_step(&self) -> Duration {
         self.plan_frame_max_step
+    }
+
+    /// Frames that planned so far, and how many of them overran the budget
+    /// by more than [`super::steering::PLAN_OVERRUN`].
+    pub fn plan_frames(&self) -> (usize, usize) {
+        (self.plan_frames, self.plan_frames_over)
     }
 
     pub fn steering(&self) -> &Steering {
@@ -433,6 +446,10 @@ impl Lab {
         report.advanced = self.t() - t0;
         report.spent = start.elapsed();
         report.planning = planning.spent();
+        if planning.steps() > 0 {
+            self.plan_frames += 1;
+            self.plan_frames_over += (report.planning > self.plan_budget + super::steering::PLAN_OVERRUN) as usize;
+        }
         if report.planning > self.plan_frame_max {
             (self.plan_frame_max, self.plan_frame_max_steps, self.plan_frame_max_step) =
                 (report.planning, planning.steps(), planning.longest_step());

@@ -63,6 +63,10 @@ impl PlanBudget {
 
 /// What a frame may spend planning by default: half the frame budget.
 pub const PLAN_BUDGET: Duration = Duration::from_millis(4);
+/// How far past its budget a frame's planning counts as overrun: about three
+/// of a prediction's steps natively, so a frame that overran by more lost time
+/// to something other than the planner's own step (the page test counts them).
+pub const PLAN_OVERRUN: Duration = Duration::from_millis(1);
 
 #[derive(Clone, Debug, Default)]
 pub struct Steering {
@@ -125,6 +129,12 @@ impl Steering {
             ctl.config = c;
         }
         Ok(())
+    }
+
+    /// What a planning step takes on this machine, as the scheduler's running
+    /// mean has it (zero before the first).
+    pub fn step_estimate(&self) -> Duration {
+        self.step_estimate
     }
 
     /// Best times from stored settings: finite, non-negative, sorted, at most

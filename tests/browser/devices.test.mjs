@@ -215,7 +215,7 @@ test('a keyboard-only walk: a parameter, then steering; the live region follows'
     assert.ok(said.size >= 2, `the live region changed (${[...said]})`);
   }));
 
-test('a route of three waypoints, shift-clicked, is visited in order', { timeout: 300_000 }, () =>
+test('a route of three waypoints, shift-clicked, is visited in order', { timeout: 480_000 }, () =>
   withPage(async (page, base) => {
     // At 1x while clicking, so the sleigh is where the route was laid out from.
     await page.goto(`${base}?preset=fig-4.2.1&follow=0`);
@@ -241,8 +241,16 @@ test('a route of three waypoints, shift-clicked, is visited in order', { timeout
     // Then 64x (the + key doubles the speed).
     for (let k = 0; k < 6; k++) await page.keyboard.press('+');
     await writeFile(join(SHOTS, 'route.png'), await page.screenshot());
-    await page.waitForFunction(() => JSON.parse(window.sleigh.test_state()).route.reached >= 3, null, { timeout: 150_000 });
+    // Polled on simulated time, not only the clock: a loaded machine runs 64x
+    // slower (one local run needed t = 423 and more than 150 s of wall clock),
+    // so the wait ends when the route is done or t passes its 600 s, and the
+    // wall-clock cap is only there to end a stuck page.
+    await page.waitForFunction(() => {
+      const s = JSON.parse(window.sleigh.test_state());
+      return s.route.reached >= 3 || s.t > 600;
+    }, null, { timeout: 360_000, polling: 500 }).catch(() => {});
     s = await state(page);
-    console.log(`route: three waypoints reached by t = ${s.t.toFixed(0)}`);
+    console.log(`route: ${s.route.reached} of three waypoints reached by t = ${s.t.toFixed(0)}`);
+    assert.equal(s.route.reached, 3, `three waypoints reached within t = 600 (at t = ${s.t.toFixed(0)}: ${JSON.stringify(s.route)})`);
     assert.equal(s.route.left, 0);
   }));

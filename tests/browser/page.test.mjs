@@ -87,6 +87,9 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       // here are slow (about 2 s to it in one run, past a fixed 1.5 s wait).
       await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).steering?.replans ?? 0) > 0, null, { timeout: 20_000 })
         .catch(() => {});
+      // A few re-plans more, so the frames that planned are more than one re-plan's.
+      await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).steering?.replans ?? 0) >= 5, null, { timeout: 20_000 })
+        .catch(() => {});
       const s4 = await state(page);
       assert.ok(s4.steering && s4.steering.replans > 0, `the click started steering (${JSON.stringify(s4.steering)})`);
       assert.ok(s4.steering.predicted_points > 10, 'a predicted path to draw');
@@ -94,6 +97,11 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
         `spread over at most ${s4.steering.plan_frames_max} frames; the most one frame spent planning: ${s4.steering.plan_frame_ms_max.toFixed(2)} ms ` +
         `(${s4.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s4.steering.plan_frame_step_ms_max.toFixed(2)} ms); ` +
         `pumps until ${s4.steering.pump_until}, ${s4.steering.stroke_windows} windows of strokes`);
+      console.log(`${name}: click-to-go: ${s4.steering.plan_frames} frames planned, ${s4.steering.plan_frames_over} of them over the budget ` +
+        `by more than 1 ms; a planning step takes ${s4.steering.plan_step_ms.toFixed(2)} ms (the scheduler's running mean)`);
+      // The scheduler can keep a frame near its 4-ms budget only if a step is
+      // well inside it.
+      assert.ok(s4.steering.plan_step_ms < 4, `a planning step fits in a frame's budget (${s4.steering.plan_step_ms} ms)`);
       assert.ok(s4.r_target !== null, 'the mass is actuated');
       await writeFile(join(SHOTS, `${name}-steer.png`), await page.screenshot());
       await page.keyboard.press('Escape');
@@ -117,7 +125,8 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       assert.ok(s5.steering && s5.steering.pump_until > 0, `a far goal on fig-4.4.1 pumps first (${JSON.stringify(s5.steering)})`);
       console.log(`${name}: fig-4.4.1 far goal: pumps until t = ${s5.steering.pump_until}; the choice took ` +
         `${s5.steering.plan_frames_max} frames, the most one frame spent planning: ${s5.steering.plan_frame_ms_max.toFixed(2)} ms ` +
-        `(${s5.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s5.steering.plan_frame_step_ms_max.toFixed(2)} ms)`);
+        `(${s5.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s5.steering.plan_frame_step_ms_max.toFixed(2)} ms); ` +
+        `${s5.steering.plan_frames} frames planned, ${s5.steering.plan_frames_over} over the budget by more than 1 ms`);
       assert.deepEqual(errors, [], 'no console errors');
     } finally {
       if (browser) await browser.close();
