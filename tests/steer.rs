@@ -114,6 +114,20 @@ fn a_mid_range_goal_on_the_rotated_blade_is_steered_to_at_once() {
     assert!(t < 150.0, "reached in {t} s");
 }
 
+/// A near goal on the rotated blade (the 14th seeded, 7.3 away, beside the
+/// sleigh): within the widest held circle's diameter, so it is planned for
+/// with the long horizon (`NEAR_GOAL` in the controller), which sees the loop
+/// round to it: 90.8 s measured, 115.0 s with the configured horizon.
+#[test]
+fn a_near_goal_beside_the_rotated_blade_is_reached_sooner_with_the_long_horizon() {
+    let s = scenario("fig-4.4.1", |_| {});
+    let goal = seeded(&s, 16)[13];
+    let o = &reach_all(&s, &[goal], Config::default())[0];
+    assert!(o.pumped_until.is_none(), "not pumped for");
+    let t = o.reached.unwrap();
+    assert!(t < 100.0, "reached in {t} s");
+}
+
 /// A near goal on the rotated blade, which does not pay to pump for: the
 /// two-switch candidates (one level, then another) and the search over them
 /// get there much sooner than held levels alone (40.0 s against 77 s

@@ -181,7 +181,8 @@ struct SteerArgs {
     /// for a goal its walk puts under 280 s away; after the first 20 s each
     /// next 20 s is searched for the strokes that pump most, and the pump ends
     /// once stopping is estimated to arrive as soon), then steer with a horizon
-    /// 1.5 times as long, scaled to the speed, on a rotated blade also trying
+    /// 1.5 times as long, scaled to the speed (the same longer horizon, unscaled,
+    /// for a goal within the widest held circle's diameter), on a rotated blade also trying
     /// the closed form's walk (tight and wide circles in turn) and, before
     /// any pumping, two-switch plans (one level, then another); every re-plan
     /// ends with a Nelder-Mead search over the switch times and levels of a

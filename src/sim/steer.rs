@@ -258,6 +258,9 @@ pub struct Controller {
     next_window: f64,
     /// When the choice to pump expected the goal to be reached.
     pump_arrival: f64,
+    /// Whether the goal was near when steering began ([`Controller::is_near`]):
+    /// decided at the first update.
+    near: Option<bool>,
     /// [`Controller::walks`]' circles for the model and limits they were
     /// found for: finding the walking cycle searches pairs of levels, and
     /// every prediction asks.
@@ -303,6 +306,7 @@ impl Controller {
             strokes: None,
             next_window: f64::INFINITY,
             pump_arrival: f64::NEG_INFINITY,
+            near: None,
             stroke_windows: 0,
             stroke_ms: 0.0,
             walk_cache: Default::default(),
@@ -339,6 +343,9 @@ impl Controller {
             self.prediction = None;
             self.planning = None;
             return Event::Reached;
+        }
+        if self.near.is_none() {
+            self.near = Some(self.is_near(sim));
         }
         if !self.pump_chosen && self.config.planner == Planner::Pump {
             // The choice plays swings ahead (about 2 ms natively in all), a
@@ -647,9 +654,21 @@ impl Controller {
     }
 
     /// The horizon before [`Controller::pace`] scales it: the configured one,
-    /// [`PUMPED_HORIZON`] times that once the controller has pumped.
+    /// [`LONG_HORIZON`] times that once the controller has pumped or for a
+    /// near goal.
     fn horizon(&self) -> f64 {
-        if self.pump_until.is_some() { self.config.horizon * PUMPED_HORIZON } else { self.config.horizon }
+        if self.pump_until.is_some() || self.near == Some(true) {
+            self.config.horizon * LONG_HORIZON
+        } else {
+            self.config.horizon
+        }
+    }
+
+    /// Whether the goal is near for [`Planner::Pump`] on a rotated blade:
+    /// closer than [`NEAR_GOAL`] times the widest held circle's radius, so
+    /// one loop of the circles reaches it.
+    fn is_near(&self, s: &Simulation) -> bool {
+        self.walks(s).is_some_and(|c| self.distance(s) < NEAR_GOAL * c.ra.abs().max(c.rb.abs()))
     }
 
     /// The factor on the horizon and the turn allowance: 1 for [`Planner::Steer`]
@@ -729,11 +748,17 @@ const PUMP_STEP: f64 = 5.0;
 /// goal above it and lost for most below, where the walk's estimate runs 1.1 to
 /// 2.4 times long (STEERING.md).
 const PUMP_WALK_MIN: f64 = 280.0;
-/// The factor on the horizon once pumped: a sleigh pumped up to speed looks
-/// further ahead (60 s at the default 40, before the pace's scaling). On
-/// fig-4.4.1's 32 goals its 11 pumped goals arrived 12.3 s sooner on average;
-/// a longer horizon for every goal lost the mid-range ones (STEERING.md).
-const PUMPED_HORIZON: f64 = 1.5;
+/// The factor on the horizon once pumped, and for a near goal ([`NEAR_GOAL`]):
+/// a sleigh pumped up to speed, or one that may have to loop round to a goal
+/// close by, looks further ahead (60 s at the default 40, before the pace's
+/// scaling). On fig-4.4.1's 32 goals its 11 pumped goals arrived 12.3 s sooner
+/// on average, and its 9 near goals 24.3 s sooner in all; for every goal it
+/// lost the mid-range ones (STEERING.md).
+const LONG_HORIZON: f64 = 1.5;
+/// A goal nearer than this many times the widest held circle's radius (the
+/// circle's diameter: 9.7 on fig-4.4.1, 6.4 at alpha = 0.5 in the fluid) is
+/// near, and planned for with [`LONG_HORIZON`].
+const NEAR_GOAL: f64 = 2.0;
 /// The straight-line estimate's allowance for turning: the distance over the
 /// speed times this (about what fig-4.2.1's goals took).
 const LINE_DETOUR: f64 = 1.5;
@@ -1462,6 +1487,27 @@ mod tests {
         }
         let straight = super::super::dynamics::Model::new(presets::find("fig-4.2.1").unwrap().scenario.params);
         assert!(Circles::new(&straight, &Limits::default()).is_none(), "a straight blade has lines, not circles");
+    }
+
+    /// A goal within the widest held circle's diameter on a rotated blade
+    /// (9.7 on fig-4.4.1) is planned for with the long horizon from the first
+    /// update on; a farther goal, a straight blade and `--planner steer` keep
+    /// the configured one.
+    #[test]
+    fn a_near_goal_on_a_rotated_blade_is_planned_with_the_long_horizon() {
+        let horizon = |name: &str, goal: DVec2, planner: Planner| {
+            let mut s = start(name);
+            let mut ctl = Controller::new(goal, Config { planner, ..Config::default() }).unwrap();
+            ctl.update(&mut s);
+            assert!(ctl.pump_until.is_none());
+            ctl.horizon()
+        };
+        let h = Config::default().horizon;
+        let (near, mid) = (DVec2::new(5.039, 5.3), DVec2::new(-0.211, 11.536));
+        assert_eq!(horizon("fig-4.4.1", near, Planner::Pump), h * LONG_HORIZON);
+        assert_eq!(horizon("fig-4.4.1", mid, Planner::Pump), h);
+        assert_eq!(horizon("fig-4.2.1", near, Planner::Pump), h);
+        assert_eq!(horizon("fig-4.4.1", near, Planner::Steer), h);
     }
 
     /// The candidates of a re-plan: on a rotated blade that has not pumped,
