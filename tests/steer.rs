@@ -106,12 +106,18 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
 /// 165.2 s; STEERING.md).
 #[test]
 fn a_mid_range_goal_on_the_rotated_blade_is_steered_to_at_once() {
+    let t = rotated_goal_steered_at_once(15);
+    assert!(t < 150.0, "reached in {t} s");
+}
+
+/// The `k`-th of fig-4.4.1's first 16 seeded goals, steered to: the time it
+/// took, once checked it was not pumped for.
+fn rotated_goal_steered_at_once(k: usize) -> f64 {
     let s = scenario("fig-4.4.1", |_| {});
-    let goal = seeded(&s, 16)[15];
+    let goal = seeded(&s, 16)[k];
     let o = &reach_all(&s, &[goal], Config::default())[0];
     assert!(o.pumped_until.is_none(), "not pumped for (pumped until {:?})", o.pumped_until);
-    let t = o.reached.unwrap();
-    assert!(t < 150.0, "reached in {t} s");
+    o.reached.unwrap()
 }
 
 /// A near goal on the rotated blade (the 14th seeded, 7.3 away, beside the
@@ -120,11 +126,7 @@ fn a_mid_range_goal_on_the_rotated_blade_is_steered_to_at_once() {
 /// round to it: 90.8 s measured, 115.0 s with the configured horizon.
 #[test]
 fn a_near_goal_beside_the_rotated_blade_is_reached_sooner_with_the_long_horizon() {
-    let s = scenario("fig-4.4.1", |_| {});
-    let goal = seeded(&s, 16)[13];
-    let o = &reach_all(&s, &[goal], Config::default())[0];
-    assert!(o.pumped_until.is_none(), "not pumped for");
-    let t = o.reached.unwrap();
+    let t = rotated_goal_steered_at_once(13);
     assert!(t < 100.0, "reached in {t} s");
 }
 

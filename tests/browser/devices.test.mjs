@@ -242,15 +242,16 @@ test('a route of three waypoints, shift-clicked, is visited in order', { timeout
     for (let k = 0; k < 6; k++) await page.keyboard.press('+');
     await writeFile(join(SHOTS, 'route.png'), await page.screenshot());
     // Polled on simulated time, not only the clock: a loaded machine runs 64x
-    // slower (one local run needed t = 423 and more than 150 s of wall clock),
-    // so the wait ends when the route is done or t passes its 600 s, and the
-    // wall-clock cap is only there to end a stuck page.
+    // slower (one local run needed more than 150 s of wall clock), and its
+    // re-plans, spread over slow frames, fall late and skip the search, so the
+    // route took t = 212 to 477 over the runs. The wait ends when the route is
+    // done or t passes 1200; the wall-clock cap only ends a stuck page.
     await page.waitForFunction(() => {
       const s = JSON.parse(window.sleigh.test_state());
-      return s.route.reached >= 3 || s.t > 600;
+      return s.route.reached >= 3 || s.t > 1200;
     }, null, { timeout: 360_000, polling: 500 }).catch(() => {});
     s = await state(page);
     console.log(`route: ${s.route.reached} of three waypoints reached by t = ${s.t.toFixed(0)}`);
-    assert.equal(s.route.reached, 3, `three waypoints reached within t = 600 (at t = ${s.t.toFixed(0)}: ${JSON.stringify(s.route)})`);
+    assert.equal(s.route.reached, 3, `three waypoints reached within t = 1200 (at t = ${s.t.toFixed(0)}: ${JSON.stringify(s.route)})`);
     assert.equal(s.route.left, 0);
   }));
