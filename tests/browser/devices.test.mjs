@@ -46,12 +46,17 @@ async function tap(page, { x, y }) {
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
 }
 
-/// Taps until `ok(state)` (at most three taps). After each tap it waits for the
-/// app to draw three more frames, however slowly, so a tap is tried again only
-/// once the app has surely seen it and not done what it should (a tap on the
-/// scene whose press and release straddled a frame is a long press).
+/// Taps until `ok(state)` (at most five taps: in one CI run three taps on the
+/// scene in a row went unseen). Each tap is made just after the
+/// app has drawn a frame, so its press and release land before the next one (a
+/// tap on the scene whose press and release straddle a frame lasts a whole slow
+/// frame for egui, which is a long press). After each tap it waits for the app
+/// to draw three more frames, however slowly, so a tap is tried again only once
+/// the app has surely seen it and not done what it should.
 async function tapUntil(page, at, ok, what) {
-  return thrice(what, 'tapped again', async () => {
+  return tries(5, what, 'tapped again', async () => {
+    const before = (await state(page)).frames;
+    await page.waitForFunction((n) => JSON.parse(window.sleigh.test_state() || '{}').frames > n, before, { timeout: 120_000, polling: 10 });
     const f0 = (await state(page)).frames;
     await tap(page, at);
     await page.waitForFunction((n) => JSON.parse(window.sleigh.test_state() || '{}').frames > n, f0 + 3, { timeout: 120_000 });
@@ -59,14 +64,14 @@ async function tapUntil(page, at, ok, what) {
   });
 }
 
-/// `attempt()`'s result, tried at most three times (a gesture at about a frame a
+/// `attempt()`'s result, tried at most `n` times (a gesture at about a frame a
 /// second can go unseen); each retry is logged as `again`.
-async function thrice(what, again, attempt) {
+async function tries(n, what, again, attempt) {
   for (let k = 1; ; k++) {
     try {
       return await attempt();
     } catch (e) {
-      if (k === 3) throw e;
+      if (k === n) throw e;
       console.log(`phone: ${what}: ${again} (${k})`);
     }
   }
@@ -127,7 +132,7 @@ test('a phone: the scene, the drawer, a slider, a tap, a pinch', { timeout: 300_
     // Tried again (at most three pinches) when the zoom has not moved: at about
     // a frame a second, a pinch whose touches all land in one frame is no pinch.
     const zoom0 = s.camera.zoom;
-    s = await thrice('a pinch zooms the scene', 'pinched again', async () => {
+    s = await tries(3, 'a pinch zooms the scene', 'pinched again', async () => {
       await touch(p, Array.from({ length: 10 }, (_, k) => [[sc.x - 40 - 8 * k, sc.y], [sc.x + 40 + 8 * k, sc.y]]), 80);
       return until(p, (s) => s.camera.zoom > zoom0 * 1.3, 'a pinch zooms the scene');
     });
