@@ -125,7 +125,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     out
 }
 
-/// The step before or after the current one (the [ and ] keys), if any.
+/// The step before or after the current one (the \[ and \] keys), if any.
 pub fn neighbour(at: Option<At>, forward: bool) -> Option<At> {
     let at = at?;
     let n = all().get(at.lesson)?.steps.len();
