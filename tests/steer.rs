@@ -79,15 +79,16 @@ fn reaches_a_goal_with_a_rotated_blade_and_narrow_slow_bounds() {
     reach_all(&s, &[DVec2::new(1.017, -5.142)], config);
 }
 
-/// The farthest of the rotated blade's first seeded goals (21 away): the
+/// A far goal of the rotated blade (the 11th seeded, 20.6 away): the
 /// controller pumps energy in first (the mass swung, then moved in searched
 /// strokes, within the same bounds and rate) and gets there sooner than
-/// steering at once does, and with its longer horizon once pumped in under
-/// 225 s (215.8 s; 236.3 s with the horizon it steers at once with).
+/// steering at once does (392.8 s), and, with its longer horizon and sooner
+/// two-switch plans once pumped, in under 186 s (179.7 s; 192.7 s without
+/// those plans after the pump).
 #[test]
 fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     let s = scenario("fig-4.4.1", |_| {});
-    let goal = seeded(&s, 1)[0];
+    let goal = seeded(&s, 11)[10];
     let pumped = &reach_all(&s, &[goal], Config::default())[0];
     assert!(pumped.pumped_until.is_some(), "it pumps first");
     assert!(pumped.stroke_windows > 0, "with searched strokes after the swing's first window");
@@ -96,7 +97,7 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     assert!(direct.pumped_until.is_none());
     let (a, b) = (pumped.reached.unwrap(), direct.reached.unwrap());
     assert!(a < 0.9 * b, "pumping first: {a} s, steering at once: {b} s");
-    assert!(a < 225.0, "pumping first: {a} s");
+    assert!(a < 186.0, "pumping first: {a} s");
 }
 
 /// A mid-range goal on the rotated blade (the last of the first 16 seeded, 17.0

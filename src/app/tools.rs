@@ -275,8 +275,8 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             "the mass between r min and the middle of the bounds: ",
             "each swing puts kinetic energy into the sleigh (ten times over in about 150 s on fig-4.4.1), and the ",
             "controller pumps as long as the held-mass closed form says that gets there sooner, then steers, ",
-            "also trying that closed form's walk (tight and wide circles in turn) and, on a rotated blade before ",
-            "any pumping, plans that hold one level and then another; after pumping, and for a goal within the ",
+            "also trying that closed form's walk (tight and wide circles in turn) and, on a rotated blade, plans ",
+            "that hold one level and then another (switching sooner once pumped); after pumping, and for a goal within the ",
             "widest held circle's diameter, it looks 1.5 times as far ahead. Off: steer at once over held levels, ",
             "as earlier versions did.",
         ))

@@ -183,8 +183,8 @@ struct SteerArgs {
     /// once stopping is estimated to arrive as soon), then steer with a horizon
     /// 1.5 times as long, scaled to the speed (the same longer horizon, unscaled,
     /// for a goal within the widest held circle's diameter), on a rotated blade also trying
-    /// the closed form's walk (tight and wide circles in turn) and, before
-    /// any pumping, two-switch plans (one level, then another); every re-plan
+    /// the closed form's walk (tight and wide circles in turn) and two-switch
+    /// plans (one level, then another; sooner once pumped); every re-plan
     /// ends with a Nelder-Mead search over the switch times and levels of a
     /// two-switch plan, started from the plan being played;
     /// `steer`: steer at once with fixed weights over held levels (the

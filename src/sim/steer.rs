@@ -123,11 +123,11 @@ pub enum Planner {
     /// chapter-4 presets' start energy ([`T_REF`]): a faster sleigh runs the
     /// same path in less time, so its horizon and turn allowance shrink by the
     /// ratio of the speeds. On a rotated blade every re-plan also tries the
-    /// closed form's walk to the goal as a multi-switch candidate, and before
-    /// any pumping a grid of two-switch plans ([`SWITCH_DELAYS`]); where the
-    /// circles turn both ways the walk scores the predictions
-    /// ([`Controller::walks`]). Every re-plan ends with a search over the
-    /// switch times and levels of a two-switch plan ([`PlanSearch`]),
+    /// closed form's walk to the goal as a multi-switch candidate, and a grid
+    /// of two-switch plans ([`SWITCH_DELAYS`], scaled like the horizon once
+    /// pumped); where the circles turn both ways the walk scores the
+    /// predictions ([`Controller::walks`]). Every re-plan ends with a search
+    /// over the switch times and levels of a two-switch plan ([`PlanSearch`]),
     /// warm-started from the plan being played.
     #[default]
     Pump,
@@ -188,9 +188,10 @@ pub const T_REF: f64 = 0.1;
 /// more keeps a horizon of a fifth.
 const PACE_MIN: f64 = 0.2;
 /// When a two-switch candidate of [`Planner::Pump`] (on a rotated blade)
-/// switches to its second level, seconds after the re-plan: a grid over every
-/// other of the levels and these delays (60 more candidates at 9 levels, about
-/// ten times the re-plan's time; STEERING.md measures it).
+/// switches to its second level, seconds after the re-plan, times
+/// [`Controller::pace`]: a grid over every other of the levels and these
+/// delays (60 more candidates at 9 levels, about ten times the re-plan's time;
+/// STEERING.md measures it).
 const SWITCH_DELAYS: [f64; 3] = [3.0, 8.0, 15.0];
 /// Steps one prediction may take (a stiff configuration must not stall a frame).
 const PREDICTION_STEPS: u64 = 20_000;
@@ -578,13 +579,15 @@ impl Controller {
         candidates.extend(levels.iter().map(|&r| vec![[t, r]]));
         let walks = self.walks(sim);
         // Two-switch candidates: one level for a while, then another, on a
-        // rotated blade that has not pumped. (STEERING.md: after pumping they
-        // lost far goals; on straight blades they gained less and lost one.)
-        if self.pump_until.is_none() && walks.is_some() {
+        // rotated blade; a pumped sleigh, faster, switches sooner, as its
+        // horizon shrinks (STEERING.md: every pumped goal of fig-4.4.1's 32
+        // sooner with them; on straight blades they gained less and lost one).
+        if walks.is_some() {
+            let pace = self.pace(sim);
             let some: Vec<f64> = levels.iter().copied().take(self.config.levels.max(2)).step_by(2).collect();
             for &a in &some {
                 for &b in some.iter().filter(|&&b| b != a) {
-                    candidates.extend(SWITCH_DELAYS.iter().map(|&delay| vec![[t, a], [t + delay, b]]));
+                    candidates.extend(SWITCH_DELAYS.iter().map(|&delay| vec![[t, a], [t + pace * delay, b]]));
                 }
             }
         }
@@ -884,28 +887,40 @@ mod tests {
         assert_eq!(horizon("fig-4.4.1", near, Planner::Steer), h);
     }
 
-    /// The candidates of a re-plan: on a rotated blade that has not pumped,
-    /// the held levels, 60 two-switch plans (every other level, then another,
-    /// after each of [`SWITCH_DELAYS`]) and the walk; on a straight blade, and
-    /// for [`Planner::Steer`], the held levels only.
+    /// The candidates of a re-plan: on a rotated blade, the held levels, 60
+    /// two-switch plans (every other level, then another, after each of
+    /// [`SWITCH_DELAYS`]; once pumped, after those times the pace, here a
+    /// sleigh three times as fast) and the walk; on a straight blade, and for
+    /// [`Planner::Steer`], the held levels only.
     #[test]
-    fn two_switch_plans_are_tried_on_a_rotated_blade_that_has_not_pumped() {
-        let two = |c: &Vec<Vec<[f64; 2]>>, t: f64| {
-            c.iter().filter(|p| p.len() == 2 && p[0][0] == t && SWITCH_DELAYS.contains(&(p[1][0] - t))).count()
+    fn two_switch_plans_are_tried_on_a_rotated_blade_sooner_once_pumped() {
+        let two = |c: &Vec<Vec<[f64; 2]>>, t: f64, k: f64| {
+            c.iter()
+                .filter(|p| {
+                    p.len() == 2 && p[0][0] == t && SWITCH_DELAYS.iter().any(|d| (k * d - (p[1][0] - t)).abs() < 1e-12)
+                })
+                .count()
         };
         let goal = DVec2::new(3.0, -4.0);
         let rotated = start("fig-4.4.1");
         let mut ctl = Controller::new(goal, Config::default()).unwrap();
         let c = ctl.candidates(&rotated);
-        assert_eq!(two(&c, rotated.t()), 60);
+        assert_eq!(two(&c, rotated.t(), 1.0), 60);
         let lim = Limits::default();
         assert!(c.iter().flatten().all(|&[_, r]| (lim.r_min..=lim.r_max).contains(&r)), "within the bounds");
         ctl.pump_until = Some(10.0);
-        assert_eq!(two(&ctl.candidates(&rotated), rotated.t()), 0, "not after pumping");
+        assert_eq!(two(&ctl.candidates(&rotated), rotated.t(), 1.0), 60, "at the tuned speed, as before pumping");
+        let mut sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
+        (sc.initial.p1, sc.initial.p2) = (3.0 * sc.initial.p1, 3.0 * sc.initial.p2);
+        let dir = crate::sim::simulation::Direction::Forward;
+        let fast = Simulation::new(sc.params, &sc.initial, &sc.mode, dir, f64::INFINITY, Tolerance::default());
+        let pace = ctl.pace(&fast);
+        assert!(pace > 0.3 && pace < 0.4, "three times as fast: pace {pace}");
+        assert_eq!(two(&ctl.candidates(&fast), fast.t(), pace), 60, "sooner once pumped");
         let steer_only = Controller::new(goal, Config { planner: Planner::Steer, ..Config::default() }).unwrap();
-        assert_eq!(two(&steer_only.candidates(&rotated), rotated.t()), 0);
+        assert_eq!(two(&steer_only.candidates(&rotated), rotated.t(), 1.0), 0);
         let straight = start("fig-4.2.1");
-        assert_eq!(two(&Controller::new(goal, Config::default()).unwrap().candidates(&straight), straight.t()), 0);
+        assert_eq!(two(&Controller::new(goal, Config::default()).unwrap().candidates(&straight), straight.t(), 1.0), 0);
     }
 
     /// The search starts from the re-plan's best candidate and finds a better
