@@ -97,11 +97,24 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
         `spread over at most ${s4.steering.plan_frames_max} frames; the most one frame spent planning: ${s4.steering.plan_frame_ms_max.toFixed(2)} ms ` +
         `(${s4.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s4.steering.plan_frame_step_ms_max.toFixed(2)} ms); ` +
         `pumps until ${s4.steering.pump_until}, ${s4.steering.stroke_windows} windows of strokes`);
+      // The scheduler's step estimate is a running mean that weighs the last
+      // step by 0.3, so one stalled step (SwiftShader's threads take the 2 cores
+      // here) can lift it for a few frames: read it over a second and take the
+      // median.
+      const steps = [s4.steering.plan_step_ms];
+      for (let k = 0; k < 6; k++) {
+        await page.waitForTimeout(150);
+        const ms = (await state(page)).steering?.plan_step_ms;
+        if (typeof ms === 'number') steps.push(ms);
+      }
+      steps.sort((a, b) => a - b);
+      const stepMedian = steps[Math.floor(steps.length / 2)];
       console.log(`${name}: click-to-go: ${s4.steering.plan_frames} frames planned, ${s4.steering.plan_frames_over} of them over the budget ` +
-        `by more than 1 ms; a planning step takes ${s4.steering.plan_step_ms.toFixed(2)} ms (the scheduler's running mean)`);
+        `by more than 1 ms; a planning step takes ${stepMedian.toFixed(2)} ms (the scheduler's running mean, median of ${steps.length} ` +
+        `readings over a second, ${steps[0].toFixed(2)} to ${steps[steps.length - 1].toFixed(2)} ms)`);
       // The scheduler can keep a frame near its 4-ms budget only if a step is
       // well inside it.
-      assert.ok(s4.steering.plan_step_ms < 4, `a planning step fits in a frame's budget (${s4.steering.plan_step_ms} ms)`);
+      assert.ok(stepMedian < 4, `a planning step fits in a frame's budget (${steps.map((v) => v.toFixed(2)).join(', ')} ms)`);
       assert.ok(s4.r_target !== null, 'the mass is actuated');
       await writeFile(join(SHOTS, `${name}-steer.png`), await page.screenshot());
       await page.keyboard.press('Escape');
