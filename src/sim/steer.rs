@@ -853,17 +853,24 @@ fn position(sim: &Simulation) -> DVec2 {
     DVec2::new(y[0], y[1])
 }
 
+/// A preset's sleigh, actuated and then changed by `edit`, from its initial
+/// state at the default tolerance: where the controller's tests start.
+#[cfg(test)]
+fn test_start(name: &str, edit: impl FnOnce(&mut super::Scenario)) -> Simulation {
+    let mut s = actuated(&super::presets::find(name).unwrap().scenario);
+    edit(&mut s);
+    let dir = super::simulation::Direction::Forward;
+    Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
+}
+
 #[cfg(test)]
 mod tests {
     use super::search::SEARCH_SEGMENTS;
     use super::*;
-    use crate::sim::presets;
 
     /// A preset's sleigh, actuated, from its initial state at the default tolerance.
     fn start(name: &str) -> Simulation {
-        let s = actuated(&presets::find(name).unwrap().scenario);
-        let dir = crate::sim::simulation::Direction::Forward;
-        Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
+        test_start(name, |_| {})
     }
 
     /// A goal within the widest held circle's diameter on a rotated blade
@@ -910,10 +917,7 @@ mod tests {
         assert!(c.iter().flatten().all(|&[_, r]| (lim.r_min..=lim.r_max).contains(&r)), "within the bounds");
         ctl.pump_until = Some(10.0);
         assert_eq!(two(&ctl.candidates(&rotated), rotated.t(), 1.0), 60, "at the tuned speed, as before pumping");
-        let mut sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
-        (sc.initial.p1, sc.initial.p2) = (3.0 * sc.initial.p1, 3.0 * sc.initial.p2);
-        let dir = crate::sim::simulation::Direction::Forward;
-        let fast = Simulation::new(sc.params, &sc.initial, &sc.mode, dir, f64::INFINITY, Tolerance::default());
+        let fast = test_start("fig-4.4.1", |s| (s.initial.p1, s.initial.p2) = (3.0 * s.initial.p1, 3.0 * s.initial.p2));
         let pace = ctl.pace(&fast);
         assert!(pace > 0.3 && pace < 0.4, "three times as fast: pace {pace}");
         assert_eq!(two(&ctl.candidates(&fast), fast.t(), pace), 60, "sooner once pumped");
@@ -1003,12 +1007,11 @@ mod tests {
     #[test]
     fn the_walk_scores_where_circles_turn_both_ways() {
         let sim = |name: &str, alpha: Option<f64>| {
-            let mut s = actuated(&crate::sim::presets::find(name).unwrap().scenario);
-            if let Some(a) = alpha {
-                s.params.alpha = a;
-            }
-            let dir = crate::sim::simulation::Direction::Forward;
-            Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
+            test_start(name, |s| {
+                if let Some(a) = alpha {
+                    s.params.alpha = a;
+                }
+            })
         };
         let ctl = |planner| Controller::new(DVec2::new(20.0, 0.0), Config { planner, ..Config::default() }).unwrap();
         let both = sim("fig-4.2.1", Some(0.5));

@@ -134,20 +134,16 @@ impl PumpSearch {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_start;
     use super::*;
-    use crate::sim::Tolerance;
-    use crate::sim::presets;
-    use crate::sim::steer::{CHECK_DT, Limits, actuated, locked_kinetic_energy};
+    use crate::sim::steer::{CHECK_DT, Limits, locked_kinetic_energy};
 
     /// A swing of the target between `lo` and `hi` every `half` seconds for
     /// `pump` seconds at the default rate, then the mass held `settle` more:
     /// the sleigh's kinetic energy before and after, with the run checked on
     /// the way (the actuator's limits and the work balance E - E0 = W).
     fn pumped(preset: &str, lo: f64, hi: f64, half: f64, pump: f64, settle: f64) -> (f64, f64) {
-        use crate::sim::simulation::Direction;
-        let sc = actuated(&presets::find(preset).unwrap().scenario);
-        let mut sim =
-            Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let mut sim = test_start(preset, |_| {});
         let (t0, e0) = (locked_kinetic_energy(&sim), sim.observe().energy);
         let limits = Limits::default();
         let commands: Vec<[f64; 2]> =

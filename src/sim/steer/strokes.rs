@@ -201,16 +201,13 @@ impl Controller {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_start;
     use super::*;
-    use crate::sim::simulation::Direction;
-    use crate::sim::steer::{Config, Limits, actuated};
-    use crate::sim::{Tolerance, presets};
+    use crate::sim::steer::{Config, Limits};
 
     /// fig-4.4.1 from its start with the swing the pump starts with playing.
     fn swinging() -> Simulation {
-        let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
-        let mut sim =
-            Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let mut sim = test_start("fig-4.4.1", |_| {});
         let lim = Limits::default();
         let swing: Vec<[f64; 2]> =
             (0..40).map(|k| [k as f64 * 6.0, if k % 2 == 0 { 0.0 } else { lim.r_min }]).collect();

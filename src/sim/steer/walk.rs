@@ -183,8 +183,8 @@ fn arc_time(p: DVec2, e1: DVec2, u: f64, radius: f64, goal: DVec2, speed: f64) -
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_start;
     use super::*;
-    use crate::sim::Tolerance;
     use crate::sim::presets;
     use crate::sim::steer::actuated;
 
@@ -193,10 +193,7 @@ mod tests {
     /// sqrt(2T / (I11/R^2 + 2 I12/R + I22)), T its kinetic energy (kept).
     #[test]
     fn held_circles_match_the_closed_form() {
-        use crate::sim::simulation::Direction;
-        let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
-        let sim =
-            Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let sim = test_start("fig-4.4.1", |_| {});
         let c = Circles::new(sim.model(), &Limits::default()).expect("a rotated blade has circles");
         assert!(c.ra < c.rb && c.ra * c.rb > 0.0, "all one way round: {} {}", c.ra, c.rb);
         assert!(c.tight.abs() < c.wide.abs() && c.phi > 0.0 && c.phi <= std::f64::consts::FRAC_PI_2);
@@ -250,9 +247,7 @@ mod tests {
     /// level, all within the bounds; cut at the horizon.
     #[test]
     fn the_walk_plan_switches_between_the_cycles_levels_then_takes_the_arc() {
-        let sc = actuated(&presets::find("fig-4.4.1").unwrap().scenario);
-        let dir = crate::sim::simulation::Direction::Forward;
-        let sim = Simulation::new(sc.params, &sc.initial, &sc.mode, dir, f64::INFINITY, Tolerance::default());
+        let sim = test_start("fig-4.4.1", |_| {});
         let lim = Limits::default();
         let c = Circles::new(sim.model(), &lim).unwrap();
         let goal = DVec2::new(-20.0, 5.0);
