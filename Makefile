@@ -46,10 +46,11 @@ wasm-smoke:
 ## Node), the app's frame time (simulation, UI, GPU upload; bundle size) and the
 ## page's first frame and frame rates in headless Chromium (bench/page.mjs), and
 ## steering: the best open-loop plans an offline search finds for the straight
-## blades' seeded goals and how much energy pumping puts in (benches/steer_bound.rs,
-## about two minutes), and the old
+## blades' seeded goals (plans that can pump too), how near the best plans around
+## its own the controller is on the rotated blade, and how much energy pumping
+## puts in (benches/steer_bound.rs, about twelve minutes), and the old
 ## controller against the new on seeded goal sets (bench/steer_table.py, about
-## 10 minutes).
+## 30 minutes on two cores).
 bench: setup bench-venv web
 	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
 	$(CARGO) bench --bench frame
