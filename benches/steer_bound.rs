@@ -69,20 +69,15 @@ impl CostFunction for OpenLoop {
     type Output = f64;
 
     fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
-        Ok(first_entry(&self.sim, self.goal, &self.commands(x)))
+        Ok(first_entry(&self.sim, self.goal, &self.commands(x), T))
     }
 }
 
 /// The time `commands` (played from the start under the rate limit) first bring
 /// the contact point within [`CAPTURE`] of `goal`, interpolated between 0.25-s
 /// samples so that a search sees a plan a little sooner as better; one that
-/// misses within [`T`] scores `T` plus 5 times its closest distance.
-fn first_entry(sim: &Simulation, goal: DVec2, commands: &[[f64; 2]]) -> f64 {
-    first_entry_within(sim, goal, commands, T)
-}
-
-/// [`first_entry`] within `t_max` seconds.
-fn first_entry_within(sim: &Simulation, goal: DVec2, commands: &[[f64; 2]], t_max: f64) -> f64 {
+/// misses within `t_max` scores `t_max` plus 5 times its closest distance.
+fn first_entry(sim: &Simulation, goal: DVec2, commands: &[[f64; 2]], t_max: f64) -> f64 {
     let mut s = sim.clone();
     s.set_tolerance(TOL);
     let now = s.r_target().unwrap_or(0.0);
@@ -161,18 +156,22 @@ fn level_at(commands: &[[f64; 2]], t: f64) -> f64 {
 fn best_knotted(sim: &Simulation, goal: DVec2, warm: &[[f64; 2]], t_warm: f64, knot: f64, t_max: f64) -> f64 {
     let lim = Limits::default();
     let n = ((t_warm.min(t_max) + KNOT_SLACK) / knot).ceil() as usize;
+    // Each knot's time and the level `warm` asks for there, which its move is added to.
+    let knots: Vec<[f64; 2]> = (1..=n)
+        .map(|k| {
+            let t = k as f64 * knot;
+            [t, level_at(warm, t)]
+        })
+        .collect();
     let commands = |x: &cmaes::DVector<f64>| {
         let mut c: Vec<[f64; 2]> = warm.to_vec();
-        c.extend(x.iter().enumerate().map(|(k, dr)| {
-            let t = (k + 1) as f64 * knot;
-            [t, lim.clamp(level_at(warm, t) + dr)]
-        }));
+        c.extend(knots.iter().zip(x.iter()).map(|(k, dr)| [k[0], lim.clamp(k[1] + dr)]));
         c.sort_by(|a, b| a[0].total_cmp(&b[0]));
         c
     };
-    let mut best = first_entry_within(sim, goal, warm, t_max);
+    let mut best = first_entry(sim, goal, warm, t_max);
     for seed in 0..KNOT_RUNS {
-        let f = |x: &cmaes::DVector<f64>| first_entry_within(sim, goal, &commands(x), t_max);
+        let f = |x: &cmaes::DVector<f64>| first_entry(sim, goal, &commands(x), t_max);
         let Ok(mut es) =
             cmaes::CMAESOptions::new(vec![0.0; n], KNOT_SIGMA).seed(seed).max_function_evals(KNOT_EVALS).build(f)
         else {
@@ -264,7 +263,7 @@ impl CostFunction for Strokes {
 
     fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
         let c = self.commands(x);
-        Ok(-pumped(&self.sim, self.pump, &mut |s| c.iter().rev().find(|c| c[0] <= s.t()).map_or(c[0][1], |c| c[1])))
+        Ok(-pumped(&self.sim, self.pump, &mut |s| level_at(&c, s.t())))
     }
 }
 
@@ -447,7 +446,7 @@ fn near_the_controller() {
         .par_iter()
         .map(|&k| {
             let (t, warm) = runs[k].as_ref().expect("reached");
-            let replayed = first_entry_within(&sim, goals[k], warm, NEAR_T);
+            let replayed = first_entry(&sim, goals[k], warm, NEAR_T);
             let best = best_knotted(&sim, goals[k], warm, *t, NEAR_KNOT, NEAR_T);
             format!(
                 "goal {} ({:.1} away): the controller {t:.1} s, its target replayed {replayed:.1} s, the best found near it {best:.1} s",
