@@ -12,8 +12,8 @@ use std::time::Instant;
 
 use chaplygin_sleigh::app::{SleighApp, viewport};
 use chaplygin_sleigh::render::SceneRenderer;
-use chaplygin_sleigh::sim::ensemble::EnsembleSpec;
-use chaplygin_sleigh::sim::whatif::Change;
+use chaplygin_sleigh::sim::explore::ensemble::EnsembleSpec;
+use chaplygin_sleigh::sim::scenario::whatif::Change;
 use eframe::egui;
 use egui_kittest::Harness;
 use glam::{DVec2, Vec2};
@@ -68,8 +68,8 @@ fn main() {
 /// whole re-plan (or window search) runs in the frame it falls due (before),
 /// and when the scheduler spreads it over frames at 4 ms a frame (now).
 fn steering_plans() {
-    use chaplygin_sleigh::app::lab::{FRAME_BUDGET, Lab};
-    use chaplygin_sleigh::app::steering::PLAN_BUDGET;
+    use chaplygin_sleigh::lab::steering::PLAN_BUDGET;
+    use chaplygin_sleigh::lab::{FRAME_BUDGET, Lab};
     for (preset, goal) in [
         ("fig-4.2.1", DVec2::new(12.0, 16.0)),
         ("fig-4.4.1", DVec2::new(3.375, -3.866)),

@@ -13,9 +13,9 @@ use std::io::Write;
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
-use chaplygin_sleigh::sim::dynamics::slot;
-use chaplygin_sleigh::sim::run::integrate_forward;
-use chaplygin_sleigh::sim::{Drive, Model, Simulation, Tolerance, presets, simulation::Direction};
+use chaplygin_sleigh::sim::model::dynamics::slot;
+use chaplygin_sleigh::sim::motion::trajectory::integrate_forward;
+use chaplygin_sleigh::sim::{Drive, Model, Simulation, Tolerance, motion::simulation::Direction, scenario::presets};
 
 const T_END: f64 = 2000.0;
 const TOL: Tolerance = Tolerance::new(1e-10, 1e-12);
@@ -73,7 +73,7 @@ fn main() {
 /// What the app computes beside the running sleigh: the held-mass heading
 /// (predicted ahead until it settles) and the past trail (a backward run).
 fn teaching_aids() {
-    use chaplygin_sleigh::sim::held::predict_limit;
+    use chaplygin_sleigh::sim::motion::limit::predict_limit;
     for name in ["fig-4.4.1", "fig-4.2.1", "fig-3.4.15"] {
         let sc = &presets::find(name).expect("preset").scenario;
         let mut sim = Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, TOL);
@@ -81,12 +81,13 @@ fn teaching_aids() {
         let r = sim.observe().r;
         let (secs, limit) = best_of(20, || black_box(predict_limit(&sim, r)));
         let kind = match limit {
-            Some(chaplygin_sleigh::sim::held::Limit::Circle { .. }) => "circle",
-            Some(chaplygin_sleigh::sim::held::Limit::Line { .. }) => "line",
+            Some(chaplygin_sleigh::sim::motion::limit::Limit::Circle { .. }) => "circle",
+            Some(chaplygin_sleigh::sim::motion::limit::Limit::Line { .. }) => "line",
             None => "none",
         };
         let past_tol = chaplygin_sleigh::sim::Tolerance::new(1e-9, 1e-11);
-        let (past, _) = best_of(5, || black_box(chaplygin_sleigh::sim::run::past_path(sc, past_tol, 4000)));
+        let (past, _) =
+            best_of(5, || black_box(chaplygin_sleigh::sim::motion::trajectory::past_path(sc, past_tol, 4000)));
         println!(
             "{name}: held-mass heading ({kind}) {:.2} ms; past trail over [{}, 0] {:.2} ms (best of 20 / 5)",
             secs * 1e3,
@@ -178,7 +179,7 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
 /// on one thread against the SciPy peer's one run, and the parallel efficiency
 /// on every core (t1 / (threads · tN)).
 fn sweep(s: &chaplygin_sleigh::sim::Scenario, scipy_secs: Option<f64>) {
-    use chaplygin_sleigh::sim::sweep::{DEFAULT_OBSERVE, Observable, Sweep, Vary};
+    use chaplygin_sleigh::sim::explore::sweep::{DEFAULT_OBSERVE, Observable, Sweep, Vary};
     use rayon::prelude::*;
     let sweep = Sweep {
         base: s.clone(),
@@ -215,8 +216,8 @@ fn sweep(s: &chaplygin_sleigh::sim::Scenario, scipy_secs: Option<f64>) {
 /// alpha × a, T = 200, all three levels): cells per second on one thread. The
 /// page's own times are printed by its test (tests/browser/map.test.mjs).
 fn map() {
-    use chaplygin_sleigh::sim::map::{Axis, LEVELS, Map, MapSpec};
-    use chaplygin_sleigh::sim::sweep::{Observable, Target};
+    use chaplygin_sleigh::sim::explore::map::{Axis, LEVELS, Map, MapSpec};
+    use chaplygin_sleigh::sim::explore::sweep::{Observable, Target};
     let base = presets::find("fig-3.4.15").expect("preset exists").scenario;
     let axis = |name, from, to| Axis { target: Target::parse(name).expect("a scenario number"), from, to };
     let spec = MapSpec {
@@ -269,8 +270,8 @@ fn map() {
 /// (the README's table), and the time to find a body's numbers at the default
 /// resolution (a NACA foil; each repetition a new chord, so nothing is reused).
 fn shapes() {
-    use chaplygin_sleigh::sim::panel::{self, PANELS, tensor_of_panels};
-    use chaplygin_sleigh::sim::shape::{Body, Naca4, intern};
+    use chaplygin_sleigh::sim::model::panel_method::{self, PANELS, tensor_of_panels};
+    use chaplygin_sleigh::sim::model::shape::{Body, Naca4, intern};
     let (a, b) = (2.0, 0.5);
     let pi = std::f64::consts::PI;
     let exact =
@@ -285,7 +286,7 @@ fn shapes() {
     );
     for n in [32, 64, 128, 256, 512] {
         let plain = err(tensor_of_panels(&ellipse(n), [0.0, 0.0]));
-        let rich = err(panel::added_mass(ellipse, [0.0, 0.0], n));
+        let rich = err(panel_method::added_mass(ellipse, [0.0, 0.0], n));
         println!("  {n:>4} | {plain:.2e} | {rich:.2e}");
     }
     let mut chord = 3.0;

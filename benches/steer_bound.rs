@@ -28,10 +28,10 @@
 
 use argmin::core::{CostFunction, Error, Executor, State};
 use argmin::solver::neldermead::NelderMead;
-use chaplygin_sleigh::sim::actuator::TargetPath;
-use chaplygin_sleigh::sim::simulation::{Direction, Simulation};
+use chaplygin_sleigh::sim::model::actuator::TargetPath;
+use chaplygin_sleigh::sim::motion::simulation::{Direction, Simulation};
 use chaplygin_sleigh::sim::steer::{self, Limits};
-use chaplygin_sleigh::sim::{Scenario, Tolerance, presets};
+use chaplygin_sleigh::sim::{Scenario, Tolerance, scenario::presets};
 use glam::DVec2;
 use rayon::prelude::*;
 

@@ -1,9 +1,12 @@
 //! chaplygin-sleigh: a laboratory for the Chaplygin sleigh with an internal mass in an
 //! ideal fluid. [`sim`] is the physics shared by the command line and the app;
-//! [`app`] is the interactive page and window; [`render`] its wgpu scene.
+//! [`lab`] the running laboratory, headless; [`app`] the interactive page and
+//! window (egui); [`render`] its wgpu scene. Imports go one way:
+//! sim ← lab ← app, and render reads sim and lab only.
 
 #[cfg(feature = "app")]
 pub mod app;
+pub mod lab;
 #[cfg(feature = "app")]
 pub mod render;
 pub mod sim;

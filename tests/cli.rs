@@ -211,7 +211,7 @@ fn steer_refuses_bad_bounds_and_goal_files_by_name() {
 /// for byte natively (the page is compared in the browser test).
 #[test]
 fn the_apps_csv_export_equals_sleigh_run() {
-    let mut lab = chaplygin_sleigh::app::Lab::from_preset("fig-4.2.6");
+    let mut lab = chaplygin_sleigh::lab::Lab::from_preset("fig-4.2.6");
     lab.set_span(20.0, 60.0).unwrap();
     let path = write_temp("exported.json", &lab.scenario().to_json_pretty());
     let out = sleigh(&["run", path.to_str().unwrap()]);
@@ -227,7 +227,7 @@ fn presets_can_explain_themselves() {
     let out = sleigh(&["presets", "--explain"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    let n = chaplygin_sleigh::sim::presets::all().len();
+    let n = chaplygin_sleigh::sim::scenario::presets::all().len();
     assert_eq!(text.matches("\n    About: ").count(), n);
     assert!(!plain.contains("About: "));
 }
@@ -239,7 +239,7 @@ fn params_lists_the_table_and_the_readme_shows_it() {
     let out = sleigh(&["params"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    for f in chaplygin_sleigh::sim::params::PARAMS {
+    for f in chaplygin_sleigh::sim::model::params::PARAMS {
         assert!(text.contains(&format!("| `params.{}` |", f.name)), "{} missing:\n{text}", f.name);
     }
     assert!(text.contains("| `params.A` | in [1e-6, 1e6] |"), "{text}");

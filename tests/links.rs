@@ -3,10 +3,10 @@
 //! message naming a key, and never panics.
 
 use chaplygin_sleigh::sim::link::{Link, View};
-use chaplygin_sleigh::sim::params::PARAMS;
+use chaplygin_sleigh::sim::model::params::PARAMS;
 use chaplygin_sleigh::sim::scenario::INITIAL;
+use chaplygin_sleigh::sim::scenario::whatif::{Change, ParamId};
 use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
-use chaplygin_sleigh::sim::whatif::{Change, ParamId};
 use chaplygin_sleigh::sim::{Initial, Mode, Params, Scenario, Schedule};
 use proptest::prelude::*;
 

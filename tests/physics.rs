@@ -1,13 +1,13 @@
 //! The simulation core against closed forms, invariants, the dissertation's own
 //! equations and an independent derivation. Every tolerance is named.
 
-use chaplygin_sleigh::sim::dynamics::{N, Vector, slot};
-use chaplygin_sleigh::sim::held::{Heading, HeldMotion, heading};
-use chaplygin_sleigh::sim::run::{RunOptions, Sampling, run_with};
+use chaplygin_sleigh::sim::model::dynamics::{N, Vector, slot};
+use chaplygin_sleigh::sim::model::held_mass::{Heading, HeldMotion, heading};
+use chaplygin_sleigh::sim::motion::simulation::Direction;
+use chaplygin_sleigh::sim::motion::trajectory::{RunOptions, Sampling, run_with};
 use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
-use chaplygin_sleigh::sim::simulation::Direction;
 use chaplygin_sleigh::sim::{
-    Drive, Initial, Mode, Model, Params, Scenario, Schedule, Simulation, Tolerance, presets, run,
+    Drive, Initial, Mode, Model, Params, Scenario, Schedule, Simulation, Tolerance, run, scenario::presets,
 };
 
 /// Free mode conserves energy: relative drift over t in [0, 2000] at rtol 1e-12.
@@ -296,7 +296,7 @@ fn world_kinetic(p: &Params, q: &[f64; 4], qd: &[f64; 4]) -> f64 {
 /// The plate's I_C and the fluid's Kirchhoff tensor, ordered (rotation, f1, f2):
 /// the ellipse's from Lamb's closed form, a tensor body's as given.
 fn plate_and_fluid(p: &Params) -> (f64, [[f64; 3]; 3]) {
-    use chaplygin_sleigh::sim::shape::Shape;
+    use chaplygin_sleigh::sim::model::shape::Shape;
     match p.body.shape {
         Shape::Tensor { i_c, f } => (i_c, f),
         _ => {
@@ -410,7 +410,7 @@ fn momentum_form_agrees_with_world_frame_lagrange_dalembert() {
 /// definite F.
 #[test]
 fn a_full_fluid_tensor_agrees_with_world_frame_lagrange_dalembert() {
-    use chaplygin_sleigh::sim::shape::{Body, TensorBody, intern};
+    use chaplygin_sleigh::sim::model::shape::{Body, TensorBody, intern};
     agrees_with_lagrange_dalembert(|rng| {
         let mut p = rng.params();
         let l: Vec<f64> = (0..6).map(|_| rng.uniform(-1.0, 1.0)).collect();
@@ -648,7 +648,7 @@ fn dense_output_just_before_a_switch_is_the_state_there() {
 /// damped mass follows it no faster than the ramp.
 #[test]
 fn a_ramped_target_is_followed_no_faster_than_its_rate() {
-    use chaplygin_sleigh::sim::actuator::TargetPath;
+    use chaplygin_sleigh::sim::model::actuator::TargetPath;
     let s = presets::find("fig-4.2.1").unwrap().scenario;
     let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, TIGHT);
     sim.set_target_path(TargetPath::rate_limited(0.0, 1.0, &[[0.0, 3.0], [1.0, -1.0]], 0.5));

@@ -1,6 +1,6 @@
 //! Property tests over random valid parameters and initial conditions.
 
-use chaplygin_sleigh::sim::run::{RunOptions, run_with};
+use chaplygin_sleigh::sim::motion::trajectory::{RunOptions, run_with};
 use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
 use chaplygin_sleigh::sim::{Initial, Mode, Params, Scenario, Schedule, Tolerance, run};
 use proptest::prelude::*;

@@ -2,8 +2,8 @@
 //! values, the tensor's symmetries and covariance, and sleighs of other shapes
 //! conserving energy and keeping the blade's constraint.
 
-use chaplygin_sleigh::sim::panel::{self, PANELS, tensor_of_panels};
-use chaplygin_sleigh::sim::shape::{self, Body, Naca4, Shape, TensorBody, intern};
+use chaplygin_sleigh::sim::model::panel_method::{self, PANELS, tensor_of_panels};
+use chaplygin_sleigh::sim::model::shape::{self, Body, Naca4, Shape, TensorBody, intern};
 use chaplygin_sleigh::sim::{Params, Scenario, Tolerance, run};
 
 const PI: f64 = std::f64::consts::PI;
@@ -38,7 +38,7 @@ fn the_panel_method_gives_the_ellipses_closed_form() {
     for (a, b) in [(1.0, 1.0), (2.0, 1.0), (2.0, 0.5), (5.0, 0.2), (1.0, 0.05)] {
         let exact =
             [[PI * (a * a - b * b) * (a * a - b * b) / 8.0, 0.0, 0.0], [0.0, PI * b * b, 0.0], [0.0, 0.0, PI * a * a]];
-        let f = panel::added_mass(|n| ellipse_polygon(a, b, n), [0.0, 0.0], PANELS);
+        let f = panel_method::added_mass(|n| ellipse_polygon(a, b, n), [0.0, 0.0], PANELS);
         let err = (0..3)
             .flat_map(|i| (0..3).map(move |j| (i, j)))
             .map(|(i, j)| (f[i][j] - exact[i][j]).abs())

@@ -4,7 +4,7 @@
 //! their bounds and rate limit. Nothing here asserts on time.
 
 use chaplygin_sleigh::sim::steer::{self, Config, Limits};
-use chaplygin_sleigh::sim::{Scenario, Tolerance, presets};
+use chaplygin_sleigh::sim::{Scenario, Tolerance, scenario::presets};
 use glam::DVec2;
 
 /// Slack on the rate limit: the target's ramps are exact, r' follows them
@@ -178,7 +178,7 @@ fn circles_of_both_senses_walk_to_a_far_goal() {
 /// the controller does not pump there.
 #[test]
 fn a_straight_blade_steers_at_once() {
-    use chaplygin_sleigh::sim::simulation::{Direction, Simulation};
+    use chaplygin_sleigh::sim::motion::simulation::{Direction, Simulation};
     for eps in [1.0, 0.0] {
         let s = steer::actuated(&scenario("fig-4.2.1", |s| s.params.eps = eps));
         for g in seeded(&s, 4) {

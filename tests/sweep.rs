@@ -6,8 +6,8 @@ use std::io::Write;
 use std::process::{Command, Output};
 
 use chaplygin_sleigh::sim::Tolerance;
-use chaplygin_sleigh::sim::presets;
-use chaplygin_sleigh::sim::sweep::{DEFAULT_OBSERVE, Observable, Sweep, Vary};
+use chaplygin_sleigh::sim::explore::sweep::{DEFAULT_OBSERVE, Observable, Sweep, Vary};
+use chaplygin_sleigh::sim::scenario::presets;
 
 fn sleigh(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_sleigh")).args(args).output().expect("sleigh runs")

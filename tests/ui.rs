@@ -145,7 +145,7 @@ fn damaged_settings_fall_back_to_defaults() {
     assert_eq!(app.lab.speed(), 1.0);
     assert_eq!(app.view.trail_fade, 1.0);
     assert!(app.view.camera.zoom.is_finite());
-    assert_eq!(app.lab.preset(), Some(chaplygin_sleigh::sim::presets::DEFAULT_PRESET));
+    assert_eq!(app.lab.preset(), Some(chaplygin_sleigh::sim::scenario::presets::DEFAULT_PRESET));
 }
 
 /// A click on the scene is a goal: the sleigh (free mode here) gets an actuator,
@@ -212,7 +212,7 @@ fn a_reached_challenge_keeps_its_best_time() {
     let mut h = harness_of_height(1400.0);
     h.run_steps(1);
     let ahead = {
-        let mut lab = chaplygin_sleigh::app::Lab::from_preset(chaplygin_sleigh::sim::presets::DEFAULT_PRESET);
+        let mut lab = chaplygin_sleigh::lab::Lab::from_preset(chaplygin_sleigh::sim::scenario::presets::DEFAULT_PRESET);
         for _ in 0..30 {
             lab.frame(0.1, web_time::Duration::from_secs(5));
         }
@@ -239,7 +239,7 @@ fn a_reached_challenge_keeps_its_best_time() {
 /// the default and a notice names the key and its range.
 #[test]
 fn a_link_opens_its_scenario_and_a_bad_one_says_why() {
-    use chaplygin_sleigh::sim::presets;
+    use chaplygin_sleigh::sim::scenario::presets;
     let mut h = harness();
     act(&mut h, Action::OpenLink("preset=fig-4.2.1&A=3&eps=0&speed=4&zoom=25".into()));
     h.run_steps(2);
@@ -304,7 +304,7 @@ fn copy_link_makes_a_link_to_what_is_on_screen() {
 #[test]
 fn opening_a_scenario_file_validates_it() {
     use chaplygin_sleigh::app::share::Opened;
-    use chaplygin_sleigh::sim::presets;
+    use chaplygin_sleigh::sim::scenario::presets;
     let mut h = harness();
     h.run_steps(1);
     let before = h.state().lab.scenario().clone();
@@ -353,7 +353,7 @@ fn the_what_if_twin_runs_beside_the_sleigh() {
 /// Holding the mass shows the circle the sleigh heads for; moving the mass moves it.
 #[test]
 fn holding_the_mass_shows_where_the_sleigh_heads() {
-    use chaplygin_sleigh::sim::held::Limit;
+    use chaplygin_sleigh::sim::motion::limit::Limit;
     let mut h = harness();
     h.state_mut().lab.load_preset("fig-4.4.1");
     h.state_mut().lab.playing = true;
@@ -382,7 +382,10 @@ fn holding_the_mass_shows_where_the_sleigh_heads() {
 fn the_model_and_the_figure_are_explained() {
     let mut h = harness();
     h.run_steps(2);
-    let note = chaplygin_sleigh::sim::explanations::for_preset(chaplygin_sleigh::sim::presets::DEFAULT_PRESET).unwrap();
+    let note = chaplygin_sleigh::sim::scenario::explanations::for_preset(
+        chaplygin_sleigh::sim::scenario::presets::DEFAULT_PRESET,
+    )
+    .unwrap();
     assert!(h.query_by_label_contains(&note[..40]).is_some(), "the default preset's note is shown");
     h.get_by_label("About this figure").click();
     h.run_steps(2);
@@ -487,7 +490,7 @@ fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
 /// of the column under the pointer.
 #[test]
 fn an_orbit_diagram_fills_in_and_a_click_loads_its_column() {
-    use chaplygin_sleigh::sim::orbit::COLUMNS;
+    use chaplygin_sleigh::sim::explore::orbit::COLUMNS;
     let mut h = harness_of_height(1400.0);
     act(&mut h, Action::LoadPreset("fig-3.4.7".into()));
     let mut spec = chaplygin_sleigh::app::orbit_view::default_spec();
@@ -521,7 +524,7 @@ fn an_orbit_diagram_fills_in_and_a_click_loads_its_column() {
 /// in the p1–p2 plane, where `sleigh section` puts them.
 #[test]
 fn the_live_section_records_the_crossings_sleigh_section_finds() {
-    use chaplygin_sleigh::sim::section::{Crossing, Surface, section};
+    use chaplygin_sleigh::sim::explore::section::{Crossing, Surface, section};
     let mut h = harness_of_height(1400.0);
     act(&mut h, Action::LoadPreset("fig-3.4.7".into()));
     h.run_steps(1);
@@ -585,7 +588,7 @@ fn an_ensemble_starts_from_the_panel_and_runs_with_the_sleigh() {
 #[test]
 fn a_foil_is_picked_and_an_outline_is_edited_in_the_scene() {
     use chaplygin_sleigh::app::scene::Geometry;
-    use chaplygin_sleigh::sim::shape::Body;
+    use chaplygin_sleigh::sim::model::shape::Body;
     let mut h = harness_of_height(1600.0);
     h.run_steps(1);
     h.get_by_label("shape").click();
@@ -865,7 +868,7 @@ fn the_race_button_lays_a_course_and_starts_the_clock() {
     h.get_by_label("Race").click();
     h.run_steps(3);
     let race = h.state().lab.steering().race.clone().expect("a race");
-    assert_eq!(race.gates.len(), chaplygin_sleigh::app::race::GATES);
+    assert_eq!(race.gates.len(), chaplygin_sleigh::lab::race::GATES);
     assert!(h.state().lab.playing, "the clock runs");
     assert!(h.query_by_label_contains("By hand: gate 1 of 3").is_some());
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/race.png")).unwrap();

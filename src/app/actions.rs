@@ -11,8 +11,8 @@ use super::files;
 use super::share::{self, Opened};
 use crate::sim::link::Link;
 use crate::sim::scenario::Driven;
-use crate::sim::whatif::Change;
-use crate::sim::{Initial, Mode, Params, presets, steer};
+use crate::sim::scenario::whatif::Change;
+use crate::sim::{Initial, Mode, Params, scenario::presets, steer};
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
@@ -32,7 +32,7 @@ pub enum Action {
     /// The running sleigh's parameters, changed live.
     SetParams(Params),
     /// Another body (a, b and the rest kept); velocities kept.
-    SetBody(crate::sim::shape::Body),
+    SetBody(crate::sim::model::shape::Body),
     /// The polygon's vertices edited: the rest of the outline stays where it is
     /// in the scene (a, b follow the centroid).
     SetOutline(Vec<[f64; 2]>),
@@ -103,9 +103,9 @@ pub enum Action {
     Notify(String),
     ShowMap(bool),
     /// The map window's choices, before Compute.
-    SetMapForm(crate::sim::map::MapSpec),
+    SetMapForm(crate::sim::explore::map::MapSpec),
     /// Compute a parameter map over the current scenario.
-    OpenMap(crate::sim::map::MapSpec),
+    OpenMap(crate::sim::explore::map::MapSpec),
     CloseMap,
     /// Load the sleigh of the map's cell (i across, j up).
     LoadMapCell {
@@ -115,19 +115,19 @@ pub enum Action {
     ExportMapCsv,
     ExportMapPng,
     /// Recompute the map over a dragged box (the map before it is kept for Zoom out).
-    ZoomMap(crate::sim::map::MapSpec),
+    ZoomMap(crate::sim::explore::map::MapSpec),
     /// Back to the map before the last box.
     MapBack,
     ShowOrbit(bool),
-    SetOrbitForm(crate::sim::orbit::OrbitSpec),
-    OpenOrbit(crate::sim::orbit::OrbitSpec),
+    SetOrbitForm(crate::sim::explore::orbit::OrbitSpec),
+    OpenOrbit(crate::sim::explore::orbit::OrbitSpec),
     CloseOrbit,
     /// Load the sleigh of the orbit diagram's column.
     LoadOrbitColumn(usize),
     ShowSection(bool),
-    SetSectionForm(super::live_section::SectionSpec),
+    SetSectionForm(crate::lab::live_section::SectionSpec),
     /// Record the running sleigh's crossings of this section from now on.
-    RecordSection(super::live_section::SectionSpec),
+    RecordSection(crate::lab::live_section::SectionSpec),
     StopSection,
     ClearSection,
     ExportSectionCsv,
@@ -136,9 +136,9 @@ pub enum Action {
         x: f64,
         y: f64,
     },
-    SetEnsembleForm(crate::sim::ensemble::EnsembleSpec),
+    SetEnsembleForm(crate::sim::explore::ensemble::EnsembleSpec),
     /// N sleighs from a cloud around the scenario (the lab resets to t = 0).
-    StartEnsemble(crate::sim::ensemble::EnsembleSpec),
+    StartEnsemble(crate::sim::explore::ensemble::EnsembleSpec),
     StopEnsemble,
     /// The phone drawer shows this tab (None: collapsed).
     OpenDrawer(Option<super::layout::Tab>),
@@ -191,7 +191,7 @@ impl SleighApp {
             Action::SetParams(p) => lab.set_params(p).map_err(|e| e.to_string()),
             Action::SetBody(b) => lab.set_body(&b, false).map_err(|e| format!("params.{e}")),
             Action::SetOutline(v) => {
-                lab.set_body(&crate::sim::shape::Body::Polygon(v), true).map_err(|e| format!("params.{e}"))
+                lab.set_body(&crate::sim::model::shape::Body::Polygon(v), true).map_err(|e| format!("params.{e}"))
             }
             Action::EditOutline(on) => {
                 self.ui.edit_outline = on;
@@ -459,7 +459,7 @@ impl SleighApp {
             scenario: self.lab.scenario().clone(),
             preset: self.lab.preset().map(str::to_string),
             twin: self.lab.twin().map(|t| t.change),
-            views: crate::sim::views::Views {
+            views: crate::sim::link::window_keys::Views {
                 map: self.lab.map().map(|m| m.spec),
                 orbit: self.lab.orbit().map(|o| o.spec),
                 section: self.lab.section().map(|s| s.spec),

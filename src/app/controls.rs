@@ -10,9 +10,9 @@ use super::actions::Action;
 use super::prefs::TRAIL_FADE_RANGE;
 use super::{SleighApp, hook, tools};
 use crate::sim::link::SPEED_RANGE;
-use crate::sim::params::{Field, PARAMS};
+use crate::sim::model::params::{Field, PARAMS};
 use crate::sim::scenario::{Driven, INITIAL, R_SLIDER, WN};
-use crate::sim::{Mode, Schedule, presets};
+use crate::sim::{Mode, Schedule, scenario::presets};
 
 pub(super) fn slider<'a>(value: &'a mut f64, range: (f64, f64), label: &str) -> Slider<'a> {
     Slider::new(value, range.0..=range.1).text(label).clamping(egui::SliderClamping::Always)
@@ -25,8 +25,8 @@ pub(super) fn add(ui: &mut egui::Ui, label: &str, s: Slider<'_>) -> egui::Respon
 }
 
 /// A menu of `sleigh run`'s columns (the section windows' surface and plane).
-pub(super) fn run_column_menu(ui: &mut egui::Ui, id: &str, c: &mut crate::sim::sweep::RunColumn) {
-    use crate::sim::sweep::{DEFAULT_OBSERVE, RunColumn};
+pub(super) fn run_column_menu(ui: &mut egui::Ui, id: &str, c: &mut crate::sim::explore::sweep::RunColumn) {
+    use crate::sim::explore::sweep::{DEFAULT_OBSERVE, RunColumn};
     egui::ComboBox::new(id, "").width(60.0).selected_text(c.name()).show_ui(ui, |ui| {
         for col in DEFAULT_OBSERVE.split(',').filter_map(RunColumn::parse) {
             ui.selectable_value(c, col, col.name());
@@ -126,7 +126,7 @@ pub(super) fn speed_slider(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Act
 fn preset_menu(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         preset_combo(app, ui, out);
-        let has_note = app.lab.preset().and_then(crate::sim::explanations::for_preset).is_some();
+        let has_note = app.lab.preset().and_then(crate::sim::scenario::explanations::for_preset).is_some();
         if ui
             .add_enabled(has_note, egui::Button::new("About this figure"))
             .on_hover_text("What the figure shows and what to look for")

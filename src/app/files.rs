@@ -6,9 +6,9 @@
 
 use eframe::egui;
 
-use super::lab::Lab;
 use super::share::{self, Opened};
-use crate::sim::{Scenario, presets};
+use crate::lab::Lab;
+use crate::sim::{Scenario, scenario::presets};
 
 /// File names start with the preset's name, when there is one.
 fn stem(lab: &Lab) -> String {

@@ -103,7 +103,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             serde_json::json!({ "change": t.change.describe(), "t": t.run.sim().t(), "x": o.x, "y": o.y, "eps": t.run.sim().model().params.eps, "history": t.run.history.len() })
         }),
         "held_r": lab.held_r(),
-        "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::explanations::for_preset).is_some(),
+        "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::scenario::explanations::for_preset).is_some(),
         "info_open": app.ui.show_info,
     });
     // The newer keys apart: one json! call this long exceeds the macro's recursion limit.

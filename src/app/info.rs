@@ -4,19 +4,19 @@
 
 use eframe::egui;
 
-use crate::sim::texts::Section;
+use crate::sim::scenario::texts::Section;
 
 /// Sections: a heading and paragraphs, from `assets/model-info.md`. Equations are
 /// plain Unicode text, shown in monospace when a paragraph starts with "    ".
 pub fn sections() -> &'static [Section] {
     static ALL: std::sync::OnceLock<Vec<Section>> = std::sync::OnceLock::new();
-    ALL.get_or_init(|| crate::sim::texts::sections(include_str!("../../assets/model-info.md")))
+    ALL.get_or_init(|| crate::sim::scenario::texts::sections(include_str!("../../assets/model-info.md")))
 }
 
 /// The running sleigh's body: what it is, how its fluid tensor was found, F and
 /// the principal directions of its translational part (`sim::shape::report`).
 fn this_body(ui: &mut egui::Ui, params: &crate::sim::Params) {
-    let r = crate::sim::shape::report(params);
+    let r = crate::sim::model::shape::report(params);
     egui::CollapsingHeader::new(format!("This body: {}", r.body)).default_open(!params.body.is_ellipse()).show(
         ui,
         |ui| {
@@ -97,7 +97,7 @@ mod tests {
     #[test]
     fn names_the_symbols_the_ui_uses() {
         let words = words();
-        use crate::sim::{params::PARAMS, scenario::INITIAL, scenario::WN};
+        use crate::sim::{model::params::PARAMS, scenario::INITIAL, scenario::WN};
         // Every slider's label (from the tables), and the mass's r.
         let params = PARAMS.iter().map(|f| f.label);
         let initial = INITIAL.iter().filter(|f| f.slider.is_some()).map(|f| f.label);

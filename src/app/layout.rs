@@ -217,7 +217,7 @@ mod tests {
 
     #[test]
     fn every_lesson_control_but_the_scene_is_in_a_tab() {
-        for c in super::super::lessons::CONTROLS.iter().filter(|&&c| c != "scene") {
+        for c in crate::app::lessons::CONTROLS.iter().filter(|&&c| c != "scene") {
             assert!(Tab::holding(c).is_some(), "{c}");
         }
         assert_eq!(Tab::holding("scene"), None);

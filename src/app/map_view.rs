@@ -8,10 +8,10 @@ use eframe::egui;
 
 use super::SleighApp;
 use super::actions::Action;
-use crate::sim::map::{Axis, Grid, MapSpec};
-use crate::sim::params::PARAMS;
+use crate::sim::explore::map::{Axis, Grid, MapSpec};
+use crate::sim::explore::sweep::{Observable, Target};
+use crate::sim::model::params::PARAMS;
 use crate::sim::scenario::{INITIAL, Scenario, WN};
-use crate::sim::sweep::{Observable, Target};
 
 /// The observables a map offers (the sweep's, by name).
 const OBSERVABLES: &[&str] = &["R_limit", "u", "omega", "energy", "net", "turning", "mean_speed", "distance", "ftle"];
@@ -328,7 +328,7 @@ mod tests {
         assert_eq!(px(0, 70), px(0, 63), "the bar starts at the low end");
         assert_eq!(px(63, 70), px(63, 0), "and ends at the high end");
         let text = description(&default_spec(), &g);
-        let bytes = super::super::share::encode_png(w, h, &rgba, &[("Description", &text)]).unwrap();
+        let bytes = crate::app::share::encode_png(w, h, &rgba, &[("Description", &text)]).unwrap();
         let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
         let reader = decoder.read_info().unwrap();
         assert_eq!((reader.info().width, reader.info().height), (64, 76));

@@ -9,17 +9,12 @@
 
 pub mod actions;
 pub mod controls;
-mod edits;
-pub mod ensemble;
 pub mod files;
 pub mod fonts;
-pub mod hints;
 pub mod hook;
 pub mod info;
-pub mod lab;
 pub mod layout;
 pub mod lessons;
-pub mod live_section;
 pub mod map_view;
 pub mod narrate;
 pub mod orbit_view;
@@ -29,17 +24,12 @@ pub mod page_controls;
 pub mod plots;
 pub mod prefs;
 pub mod presenter;
-pub mod race;
-pub mod run;
 pub mod scene;
 pub mod section_view;
 pub mod shape_view;
 pub mod share;
 mod shortcuts;
-pub mod steering;
 pub mod tools;
-pub mod trail;
-pub mod twin;
 pub mod viewport;
 pub mod windows;
 
@@ -49,9 +39,9 @@ use eframe::egui;
 use web_time::Duration;
 
 pub use actions::Action;
-pub use lab::Lab;
 pub use prefs::{Prefs, ViewPrefs};
 
+use crate::lab::{self, Lab, live_section, trail};
 use crate::render::SceneRenderer;
 
 /// What the app shows besides the lab and the stored view: windows, the last
@@ -74,17 +64,17 @@ pub struct UiState {
     pub scene_rect: egui::Rect,
     /// The parameter map window, and its choices before Compute.
     pub show_map: bool,
-    pub map_form: crate::sim::map::MapSpec,
+    pub map_form: crate::sim::explore::map::MapSpec,
     /// The maps before each dragged box, for Zoom out.
-    pub map_history: Vec<crate::sim::map::MapSpec>,
+    pub map_history: Vec<crate::sim::explore::map::MapSpec>,
     /// The orbit diagram window, and its choices before Compute.
     pub show_orbit: bool,
-    pub orbit_form: crate::sim::orbit::OrbitSpec,
+    pub orbit_form: crate::sim::explore::orbit::OrbitSpec,
     /// The Poincaré section window, and its choices before Record.
     pub show_section: bool,
     pub section_form: live_section::SectionSpec,
     /// The ensemble's choices before Start.
-    pub ensemble_form: crate::sim::ensemble::EnsembleSpec,
+    pub ensemble_form: crate::sim::explore::ensemble::EnsembleSpec,
     /// The scene edits the polygon body's outline (drag, add, remove vertices).
     pub edit_outline: bool,
     /// The figure note shows its text (else only its title line).
@@ -131,7 +121,7 @@ impl Default for UiState {
             orbit_form: orbit_view::default_spec(),
             show_section: false,
             section_form: live_section::SectionSpec::default(),
-            ensemble_form: crate::sim::ensemble::EnsembleSpec::default(),
+            ensemble_form: crate::sim::explore::ensemble::EnsembleSpec::default(),
             edit_outline: false,
             figure_note_open: true,
             show: Default::default(),

@@ -2,7 +2,7 @@
 //! it in an `aria-live="polite"` region (eframe builds no accessibility tree on
 //! the web). Said only when it changes, and at most once every [`EVERY`] seconds.
 
-use super::lab::Lab;
+use crate::lab::Lab;
 use crate::sim::steer::Status;
 
 /// Fewest real seconds between two sentences.

@@ -9,9 +9,9 @@ use egui_plot::{Plot, Points, VLine};
 use super::SleighApp;
 use super::actions::Action;
 use super::controls::run_column_menu;
-use crate::sim::orbit::{COLUMNS, OrbitSpec};
-use crate::sim::params::PARAMS;
-use crate::sim::sweep::Target;
+use crate::sim::explore::orbit::{COLUMNS, OrbitSpec};
+use crate::sim::explore::sweep::Target;
+use crate::sim::model::params::PARAMS;
 
 /// The form's defaults: fig-3.4.7's spring stiffness across, p1 at r = 0 going up.
 pub fn default_spec() -> OrbitSpec {

@@ -7,9 +7,9 @@ use eframe::egui;
 use glam::DVec2;
 
 use super::actions::Action;
-use super::lab::Lab;
 use super::scene::{Camera, Geometry};
-use crate::sim::shape::Body;
+use crate::lab::Lab;
+use crate::sim::model::shape::Body;
 
 /// A press or click within this many points of a vertex or an edge takes it.
 const PICK_PX: f64 = 10.0;

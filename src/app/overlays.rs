@@ -6,9 +6,9 @@
 use eframe::egui;
 use glam::DVec2;
 
-use super::lab::Lab;
 use super::scene::{self, Camera};
-use crate::sim::held::Limit;
+use crate::lab::Lab;
+use crate::sim::motion::limit::Limit;
 
 /// The past trail (t < 0), dashed as in the dissertation's figures.
 pub const PAST_COLOUR: egui::Color32 = egui::Color32::from_rgb(170, 175, 200);
@@ -158,7 +158,7 @@ fn heading(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, at: &dyn 
 
 /// The ensemble's colour key, at the scene's lower right: what the colour is,
 /// and the viridis bar from its lowest to its highest value.
-fn legend(painter: &egui::Painter, rect: egui::Rect, ens: &super::ensemble::Ensemble) {
+fn legend(painter: &egui::Painter, rect: egui::Rect, ens: &crate::lab::ensemble::Ensemble) {
     let (lo, hi) = ens.value_range();
     let (w, h) = (140.0, 10.0);
     let bar = egui::Rect::from_min_size(rect.right_bottom() + egui::vec2(-w - 16.0, -30.0), egui::vec2(w, h));
@@ -215,16 +215,16 @@ pub const HAND_COLOUR: egui::Color32 = egui::Color32::from_rgb(255, 150, 60);
 pub const CONTROLLER_COLOUR: egui::Color32 = egui::Color32::from_rgb(90, 180, 255);
 
 /// A race's gates (numbered; passed ones dimmed) and both paths so far.
-fn race_course(painter: &egui::Painter, race: &super::race::Race, at: &dyn Fn(DVec2) -> egui::Pos2, radius: f32) {
+fn race_course(painter: &egui::Painter, race: &crate::lab::race::Race, at: &dyn Fn(DVec2) -> egui::Pos2, radius: f32) {
     for (leg, colour) in [(&race.hand, HAND_COLOUR), (&race.controller, CONTROLLER_COLOUR)] {
         if leg.path.len() > 1 {
             painter.add(egui::Shape::line(leg.path.iter().map(|&w| at(w)).collect(), egui::Stroke::new(2.0, colour)));
         }
     }
     let passed = match race.phase {
-        super::race::Phase::ByHand => race.hand.passed,
-        super::race::Phase::Controller => race.controller.passed,
-        super::race::Phase::Done => race.gates.len(),
+        crate::lab::race::Phase::ByHand => race.hand.passed,
+        crate::lab::race::Phase::Controller => race.controller.passed,
+        crate::lab::race::Phase::Done => race.gates.len(),
     };
     for (k, &g) in race.gates.iter().enumerate() {
         let colour = if k < passed { GOAL_COLOUR.gamma_multiply(0.4) } else { egui::Color32::from_rgb(255, 220, 80) };

@@ -12,8 +12,8 @@ use glam::DVec2;
 use super::SleighApp;
 use super::actions::Action;
 use crate::sim::link::SPEED_RANGE;
-use crate::sim::presets;
 use crate::sim::scenario::R_SLIDER;
+use crate::sim::scenario::presets;
 
 thread_local! {
     static QUEUE: RefCell<Vec<Action>> = const { RefCell::new(Vec::new()) };

@@ -9,7 +9,7 @@ use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 
 use super::Lab;
 use super::overlays::TWIN_COLOUR;
-use super::run::HistoryPoint;
+use crate::lab::live_run::HistoryPoint;
 
 type Pick = fn(&HistoryPoint) -> f64;
 
@@ -32,8 +32,8 @@ fn twin_line(name: &str, points: PlotPoints<'static>) -> Line<'static> {
 fn bands(
     plot: &mut egui_plot::PlotUi<'_>,
     name: &str,
-    b: &VecDeque<super::ensemble::Band>,
-    f: fn(&super::ensemble::Band) -> [f64; 3],
+    b: &VecDeque<crate::lab::ensemble::Band>,
+    f: fn(&crate::lab::ensemble::Band) -> [f64; 3],
 ) {
     let faint = egui::Color32::from_rgba_unmultiplied(180, 220, 120, 120);
     // The two percentiles share a name: one legend entry for the band.
@@ -142,7 +142,7 @@ fn schedule_steps(lab: &Lab) -> Option<Vec<[f64; 2]>> {
     }
     let h = &lab.main().history;
     let start = h.front().map_or(0.0, |p| p.t);
-    let end = lab.t() + 0.25 * super::lab::HISTORY_SPAN;
+    let end = lab.t() + 0.25 * crate::lab::HISTORY_SPAN;
     let mut pts = vec![[start, d.schedule.target_at(start)]];
     for w in e.windows(2).filter(|w| w[1][0] > start && w[1][0] < end) {
         pts.push([w[1][0], w[0][1]]);

@@ -5,9 +5,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::scene::{Camera, ZOOM_RANGE};
+use crate::lab::prefs::LabPrefs;
 use crate::sim::link::SPEED_RANGE;
-use crate::sim::whatif::Change;
-use crate::sim::{Tolerance, presets, steer};
+use crate::sim::scenario::whatif::Change;
+use crate::sim::{Tolerance, scenario::presets, steer};
 
 /// The key under which eframe stores [`Prefs`].
 pub const KEY: &str = "chaplygin-sleigh";
@@ -23,35 +24,6 @@ pub struct Prefs {
     pub lab: LabPrefs,
     #[serde(flatten)]
     pub view: ViewPrefs,
-}
-
-/// The lab's part: the scenario and how it runs.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct LabPrefs {
-    pub scenario: Option<crate::sim::Scenario>,
-    pub preset: Option<String>,
-    pub speed: f64,
-    pub rtol: f64,
-    /// Click-to-go bounds and rate, capture radius.
-    pub steer_limits: steer::Limits,
-    pub capture: f64,
-    /// Best "steer by hand" challenge times.
-    pub best_times: Vec<f64>,
-}
-
-impl Default for LabPrefs {
-    fn default() -> Self {
-        Self {
-            scenario: None,
-            preset: Some(presets::DEFAULT_PRESET.to_string()),
-            speed: 1.0,
-            rtol: 1e-10,
-            steer_limits: steer::Limits::default(),
-            capture: steer::Config::default().capture,
-            best_times: Vec::new(),
-        }
-    }
 }
 
 /// The view's part, used live by the app.
@@ -107,7 +79,9 @@ impl Prefs {
             view.camera.center = view0.camera.center;
         }
         view.trail_fade = within(view.trail_fade, TRAIL_FADE_RANGE, view0.trail_fade);
-        if crate::sim::whatif::Change::params(view.twin_change, crate::sim::Params::default()).validate("").is_err()
+        if crate::sim::scenario::whatif::Change::params(view.twin_change, crate::sim::Params::default())
+            .validate("")
+            .is_err()
             || !view.twin_change.mass_offset().is_finite()
         {
             view.twin_change = view0.twin_change;

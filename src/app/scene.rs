@@ -279,8 +279,8 @@ pub fn frame(
     t_now: f64,
     fade: f64,
     shapes: Vec<ShapeInstance>,
-    trail: crate::app::trail::SharedTrail,
-    dots: Option<crate::app::trail::SharedTrail>,
+    trail: crate::lab::trail::SharedTrail,
+    dots: Option<crate::lab::trail::SharedTrail>,
     pal: &Palette,
 ) -> SceneFrame {
     let scale = camera.zoom * pixels_per_point as f64;

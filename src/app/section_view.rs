@@ -9,9 +9,9 @@ use egui_plot::{Legend, Plot, Points};
 use super::SleighApp;
 use super::actions::Action;
 use super::controls::run_column_menu;
-use super::live_section::SectionSpec;
 use super::overlays::TWIN_COLOUR;
-use crate::sim::section::Crossing;
+use crate::lab::live_section::SectionSpec;
+use crate::sim::explore::section::Crossing;
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut out = Vec::new();

@@ -8,7 +8,7 @@ use eframe::egui;
 use super::SleighApp;
 use super::actions::Action;
 use super::controls::{add, slider};
-use crate::sim::shape::{Body, Naca4};
+use crate::sim::model::shape::{Body, Naca4};
 
 /// The kinds the picker offers, with the body each starts from.
 fn starts(a: f64, b: f64) -> [(&'static str, Body); 6] {

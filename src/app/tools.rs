@@ -8,7 +8,7 @@ use super::actions::Action;
 use super::controls::{add, slider};
 use super::overlays::{HEADING_COLOUR, TWIN_COLOUR};
 use super::{SleighApp, hook, share as platform};
-use crate::sim::whatif::{Change, ParamId};
+use crate::sim::scenario::whatif::{Change, ParamId};
 
 /// A button the browser tests find through the hook.
 fn tracked(ui: &mut egui::Ui, name: &'static str, tip: impl Into<egui::WidgetText>) -> bool {
@@ -168,8 +168,8 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 /// Ensembles: N sleighs from a spread in one number (or a disc in p1, p2),
 /// started with the sleigh at t = 0, drawn as dots coloured by their value.
 pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
-    use crate::sim::ensemble::{MAX_MEMBERS, Spread};
-    use crate::sim::sweep::Target;
+    use crate::sim::explore::ensemble::{MAX_MEMBERS, Spread};
+    use crate::sim::explore::sweep::Target;
     ui.label(egui::RichText::new("Ensemble").strong()).on_hover_text(
         "Many sleighs started from a cloud around the scenario, run in lockstep with it: watch nearby starts \
          stay together or fly apart. Start resets to t = 0.",
@@ -230,7 +230,7 @@ pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 /// One line, always there (so nothing below moves): where a held mass takes the
 /// sleigh, from MODEL.md's closed form, as drawn in the scene.
 pub fn heading_line(app: &SleighApp, ui: &mut egui::Ui) {
-    use crate::sim::held::{Heading, heading};
+    use crate::sim::model::held_mass::{Heading, heading};
     let lab = &app.lab;
     let drawn = if lab.hints().heading().is_some() { "dashed green" } else { "none found within 600 s ahead" };
     let text = match lab.held_r() {
@@ -369,7 +369,7 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 /// Race mode's button and scoreboard: the clock by hand, then the controller's,
 /// then both times side by side.
 fn race(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
-    use super::race::Phase;
+    use crate::lab::race::Phase;
     let race = app.lab.steering().race.as_ref();
     ui.horizontal_wrapped(|ui| {
         let tip = "Race: pass the numbered gates in order by hand (← / →, the r slider, dragging the mass); \

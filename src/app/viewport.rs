@@ -6,10 +6,10 @@ use eframe::egui;
 use glam::{DVec2, Vec2};
 
 use super::actions::Action;
-use super::ensemble::{FAINT_BODIES, colour_value};
-use super::lab::Lab;
 use super::scene::{self, Camera, Geometry};
 use super::{SleighApp, overlays};
+use crate::lab::Lab;
+use crate::lab::ensemble::{FAINT_BODIES, colour_value};
 use crate::render::{SceneCallback, SceneFrame, ShapeInstance};
 use crate::sim::{Drive, Mode};
 
@@ -146,7 +146,7 @@ pub fn scene_frame_in(
     pal: &scene::Palette,
 ) -> SceneFrame {
     let origin = lab.main().trail().origin;
-    let shapes_of = |run: &super::run::Run, palette| {
+    let shapes_of = |run: &crate::lab::live_run::Run, palette| {
         let sim = run.sim();
         let free = sim.r_target().is_none() && matches!(sim.drive(), Drive::Spring);
         scene::sleigh_shapes(&sim.model().params, &sim.observe(), free, origin, camera.zoom, palette)
@@ -187,4 +187,50 @@ pub fn scene_frame_in(
 pub fn viridis(f: f64) -> [f32; 3] {
     let c = colorous::VIRIDIS.eval_continuous(f.clamp(0.0, 1.0));
     [c.r as f32 / 255.0, c.g as f32 / 255.0, c.b as f32 / 255.0]
+}
+
+#[cfg(test)]
+mod tests {
+    use web_time::Duration;
+
+    use super::*;
+    use crate::lab::{Lab, SAMPLE_DT};
+
+    /// The members leave trails (dots tagged with their colour value, thinned member
+    /// by member); a few are drawn as faint bodies, many as dots only.
+    #[test]
+    fn ensemble_members_leave_trails_and_few_are_drawn_as_bodies() {
+        use crate::sim::explore::ensemble::EnsembleSpec;
+        let shapes_with = |n: usize| {
+            let mut lab = Lab::from_preset("fig-3.4.15");
+            lab.start_ensemble(EnsembleSpec { n, spread: EnsembleSpec::spread_from_link("p1:0.2").unwrap() }).unwrap();
+            lab.playing = true;
+            for _ in 0..20 {
+                lab.frame(0.1, Duration::from_secs(5));
+            }
+            let camera = Camera::default();
+            let frame = scene_frame(&lab, &camera, 30.0, glam::Vec2::splat(500.0), 1.0);
+            (lab, frame.shapes.len())
+        };
+        let (alone, _) = shapes_with(1);
+        let (lab, few) = shapes_with(7);
+        let (_, many) = shapes_with(100);
+        let ens = lab.ensemble().unwrap();
+        let trail = ens.trail_handle();
+        let trail = trail.lock().unwrap();
+        let (points, _) = trail.uploads_since(0);
+        let tags: Vec<f32> = points.iter().flat_map(|u| u.points.iter().map(|p| p.tag)).collect();
+        let samples = (lab.t() / SAMPLE_DT).round() as usize;
+        assert!(trail.len() > 7 * samples / 2 && trail.len() <= 7 * (samples + 1), "{} points", trail.len());
+        assert!(tags.iter().all(|t| (0.0..=1.0).contains(t)) && tags.contains(&0.0) && tags.contains(&1.0));
+        drop(trail);
+        let bare = {
+            let camera = Camera::default();
+            let mut lab = alone;
+            lab.stop_ensemble();
+            scene_frame(&lab, &camera, 30.0, glam::Vec2::splat(500.0), 1.0).shapes.len()
+        };
+        assert!(few > bare + 7 * 5, "7 faint bodies and their dots: {few} shapes, {bare} without");
+        assert_eq!(many, bare + 100, "100 members: a dot each");
+    }
 }

@@ -26,7 +26,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     }
     if app.view.show_figure_note
         && let Some(name) = app.lab.preset()
-        && let Some(text) = crate::sim::explanations::for_preset(name)
+        && let Some(text) = crate::sim::scenario::explanations::for_preset(name)
     {
         out.extend(figure_note(app, ctx, name, text));
     }
@@ -111,7 +111,8 @@ pub enum Topmost {
 
 /// The windows open now, by title, with what Esc does to each.
 pub fn open(app: &SleighApp) -> Vec<(&'static str, Topmost)> {
-    let note = app.view.show_figure_note && app.lab.preset().and_then(crate::sim::explanations::for_preset).is_some();
+    let note = app.view.show_figure_note
+        && app.lab.preset().and_then(crate::sim::scenario::explanations::for_preset).is_some();
     let all = [
         (app.ui.notice.is_some(), "Notice", Topmost::Notice),
         (app.ui.show_help, "Help", Topmost::Help),

@@ -4,7 +4,7 @@ use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use chaplygin_sleigh::sim::{Scenario, Tolerance, csv, presets, run};
+use chaplygin_sleigh::sim::{Scenario, Tolerance, motion::csv, run, scenario::presets};
 use clap::{Args, Parser, Subcommand};
 use glam::DVec2;
 
@@ -211,7 +211,7 @@ struct SweepArgs {
     /// distance (∫|u| dt), net (|P(T) − P(0)|), turning (θ(T) − θ(0)), mean_speed
     /// (distance / T), ftle (largest finite-time Lyapunov exponent of p1, p2, r and
     /// p_r or r', by renormalised neighbours, 1e-8 apart, every 1 s).
-    #[arg(long, value_name = "LIST", default_value = chaplygin_sleigh::sim::sweep::DEFAULT_OBSERVE)]
+    #[arg(long, value_name = "LIST", default_value = chaplygin_sleigh::sim::explore::sweep::DEFAULT_OBSERVE)]
     observe: String,
     /// End time T of every cell [default: the scenario's t_end].
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
@@ -296,7 +296,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Presets { explain } => to_stdout(|w| {
             for p in presets::all() {
                 writeln!(w, "{}\n    {}", p.name, p.description)?;
-                if explain && let Some(text) = chaplygin_sleigh::sim::explanations::for_preset(&p.name) {
+                if explain && let Some(text) = chaplygin_sleigh::sim::scenario::explanations::for_preset(&p.name) {
                     writeln!(w, "    About: {text}")?;
                 }
             }
@@ -309,7 +309,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         }
         Command::Shape { scenario, preset } => {
             let s = load_scenario(&scenario, &preset, presets::DEFAULT_PRESET)?;
-            let report = chaplygin_sleigh::sim::shape::report(&s.params);
+            let report = chaplygin_sleigh::sim::model::shape::report(&s.params);
             let text = serde_json::to_string_pretty(&report).map_err(|e| Failure(1, e.to_string()))?;
             to_stdout(|w| writeln!(w, "{text}"))
         }
@@ -442,7 +442,7 @@ fn steer_command(args: SteerArgs) -> Result<(), Failure> {
 }
 
 fn sweep_command(args: SweepArgs) -> Result<(), Failure> {
-    use chaplygin_sleigh::sim::sweep::{self, Observable, Sweep, Vary};
+    use chaplygin_sleigh::sim::explore::sweep::{self, Observable, Sweep, Vary};
     use rayon::prelude::*;
     let base = load_scenario(&args.scenario, &args.preset, presets::DEFAULT_PRESET)?;
     let vary = args
@@ -502,7 +502,7 @@ fn sweep_command(args: SweepArgs) -> Result<(), Failure> {
 }
 
 fn section_command(args: SectionArgs) -> Result<(), Failure> {
-    use chaplygin_sleigh::sim::section::{self, Crossing, Surface};
+    use chaplygin_sleigh::sim::explore::section::{self, Crossing, Surface};
     let scenario = load_scenario(&args.scenario, &args.preset, presets::DEFAULT_PRESET)?;
     let surface = Surface::parse(&args.surface).map_err(|e| bad(format!("--surface: {e}")))?;
     let direction = Crossing::parse(&args.direction)

@@ -7,7 +7,7 @@
 use eframe::egui_wgpu::{self, wgpu};
 use glam::Vec2;
 
-use crate::app::trail::{SharedTrail, TrailPoint};
+use crate::lab::trail::{SharedTrail, TrailPoint};
 
 /// Camera and timing, as the shaders read them (see `shaders/common.wgsl`).
 #[repr(C)]

@@ -5,38 +5,22 @@
 //! [`Dop853`] stepper → [`Simulation`] (drives, schedule switches, samples) →
 //! [`run()`] for whole runs.
 
-pub mod actuator;
-pub mod csv;
-pub mod dop853;
-mod dop853_tableau;
-pub mod dynamics;
-pub mod ensemble;
-pub mod explanations;
-pub mod held;
+pub mod clock;
+pub mod explore;
+pub mod integrate;
 pub mod link;
-pub mod map;
-pub mod orbit;
-pub mod panel;
-pub mod params;
-pub mod presets;
-pub mod run;
+pub mod model;
+pub mod motion;
 pub mod scenario;
-pub mod section;
-pub mod shape;
-pub mod simulation;
 pub mod steer;
-pub mod sweep;
-pub mod texts;
-pub mod views;
-pub mod whatif;
 
-pub use actuator::Schedule;
-pub use dop853::{Dop853, StepError, Tolerance};
-pub use dynamics::{Drive, Model, Observables};
-pub use params::{Inertia, Params};
-pub use run::{PathPoint, RunError, Sample, Trajectory, run};
+pub use integrate::dop853::{Dop853, StepError, Tolerance};
+pub use model::actuator::Schedule;
+pub use model::dynamics::{Drive, Model, Observables};
+pub use model::params::{Inertia, Params};
+pub use motion::simulation::Simulation;
+pub use motion::trajectory::{PathPoint, RunError, Sample, Trajectory, run};
 pub use scenario::{Initial, Mode, Scenario};
-pub use simulation::Simulation;
 
 /// A bad value in a scenario, a link or a control: which field (by its path, as in
 /// `params.A` or `mode.driven.schedule[1][0]`) and what is allowed.

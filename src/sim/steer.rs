@@ -16,11 +16,13 @@
 
 use glam::DVec2;
 
+use crate::sim::clock::stopwatch;
+
 use super::FieldError;
-use super::actuator::TargetPath;
-use super::dop853::Tolerance;
-use super::dynamics::Drive;
-use super::simulation::Simulation;
+use crate::sim::integrate::dop853::Tolerance;
+use crate::sim::model::actuator::TargetPath;
+use crate::sim::model::dynamics::Drive;
+use crate::sim::motion::simulation::Simulation;
 
 // The search links argmin, and through its clock (web-time) the page's
 // JavaScript bindings: the bare wasm32 core, which the Node benchmark loads
@@ -37,10 +39,10 @@ mod strokes;
 use search as strokes;
 use strokes::{STROKE_WINDOW, STROKE_WINDOW_MIN, StrokeSearch};
 mod pump;
-mod run;
+mod trials;
 mod walk;
 use pump::PumpSearch;
-pub use run::{CHECK_DT, Outcome, actuated, median, median_time, random_goals, steer_route, steer_to};
+pub use trials::{CHECK_DT, Outcome, actuated, median, median_time, random_goals, steer_route, steer_to};
 use walk::Circles;
 
 /// Where the controller may put the target, and how fast it may move it.
@@ -270,7 +272,7 @@ pub struct Controller {
     /// [`Controller::walks`]' circles for the model and limits they were
     /// found for: finding the walking cycle searches pairs of levels, and
     /// every prediction asks.
-    walk_cache: std::cell::RefCell<Option<(super::dynamics::Model, Limits, Option<Circles>)>>,
+    walk_cache: std::cell::RefCell<Option<(crate::sim::model::dynamics::Model, Limits, Option<Circles>)>>,
 }
 
 /// A re-plan under way: the candidates still to predict from a snapshot of the
@@ -809,17 +811,6 @@ impl Controller {
 /// Times a re-plan in milliseconds: natively and in the app (whose wasm-bindgen
 /// gives the browser's clock); the bare wasm32 core (the benchmark under Node)
 /// imports nothing from JavaScript, so it has no clock and reports NaN.
-#[cfg(any(not(target_arch = "wasm32"), feature = "app"))]
-pub(crate) fn stopwatch() -> impl FnOnce() -> f64 {
-    let start = web_time::Instant::now();
-    move || start.elapsed().as_secs_f64() * 1e3
-}
-
-#[cfg(all(target_arch = "wasm32", not(feature = "app")))]
-pub(crate) fn stopwatch() -> impl FnOnce() -> f64 {
-    || f64::NAN
-}
-
 /// Steering needs an internal mass: it is the only control.
 pub fn check_steerable(params: &super::Params) -> Result<(), FieldError> {
     if params.m > 0.0 {
@@ -857,9 +848,9 @@ fn position(sim: &Simulation) -> DVec2 {
 /// state at the default tolerance: where the controller's tests start.
 #[cfg(test)]
 fn test_start(name: &str, edit: impl FnOnce(&mut super::Scenario)) -> Simulation {
-    let mut s = actuated(&super::presets::find(name).unwrap().scenario);
+    let mut s = actuated(&crate::sim::scenario::presets::find(name).unwrap().scenario);
     edit(&mut s);
-    let dir = super::simulation::Direction::Forward;
+    let dir = crate::sim::motion::simulation::Direction::Forward;
     Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
 }
 

@@ -1,7 +1,7 @@
 //! Exports the benchmark's workloads as plain functions (no wasm-bindgen), so Node
 //! can time them with nothing but WebAssembly.instantiate.
 
-use chaplygin_sleigh::sim::{Drive, Model, Tolerance, presets, run::integrate_forward};
+use chaplygin_sleigh::sim::{Drive, Model, Tolerance, motion::trajectory::integrate_forward, scenario::presets};
 use std::hint::black_box;
 
 /// fig-3.4.14's run over [0, 2000] at rtol 1e-10; returns the evaluation count
@@ -35,8 +35,8 @@ pub extern "C" fn rhs_loop(n: u32) -> f64 {
 /// (negative on failure).
 #[unsafe(no_mangle)]
 pub extern "C" fn map_cells() -> f64 {
-    use chaplygin_sleigh::sim::map::{Axis, Map, MapSpec};
-    use chaplygin_sleigh::sim::sweep::{Observable, Target};
+    use chaplygin_sleigh::sim::explore::map::{Axis, Map, MapSpec};
+    use chaplygin_sleigh::sim::explore::sweep::{Observable, Target};
     let (Some(p), Some(alpha), Some(a)) = (presets::find("fig-3.4.15"), Target::parse("alpha"), Target::parse("a"))
     else {
         return -1.0;
@@ -59,7 +59,7 @@ pub extern "C" fn map_cells() -> f64 {
 /// chord `chord` (vary it so nothing is reused); returns F_22 (negative on failure).
 #[unsafe(no_mangle)]
 pub extern "C" fn panel_foil(chord: f64) -> f64 {
-    use chaplygin_sleigh::sim::shape::{Body, Naca4, Shape, intern};
+    use chaplygin_sleigh::sim::model::shape::{Body, Naca4, Shape, intern};
     let foil = Body::Naca4(Naca4 { code: Some("2412".into()), thickness: None, camber: None, camber_at: None, chord });
     match intern(&foil) {
         Ok(r) => match r.shape {

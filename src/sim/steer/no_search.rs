@@ -3,7 +3,7 @@
 //! have, so re-plans there end with the candidates.
 
 use super::{Controller, Prediction};
-use crate::sim::simulation::Simulation;
+use crate::sim::motion::simulation::Simulation;
 
 #[derive(Clone, Debug)]
 pub(super) struct PlanSearch;

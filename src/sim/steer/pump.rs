@@ -6,8 +6,8 @@
 use glam::DVec2;
 
 use super::{Controller, PREDICTION_STEPS, Prediction, SAMPLE_DT, position};
-use crate::sim::actuator::TargetPath;
-use crate::sim::simulation::Simulation;
+use crate::sim::model::actuator::TargetPath;
+use crate::sim::motion::simulation::Simulation;
 
 /// The pumping swings tried: from r_min to this fraction of the bounds' span
 /// and back, every so many seconds (the best measured on fig-4.4.1; STEERING.md).
@@ -134,8 +134,8 @@ impl PumpSearch {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_start;
     use super::*;
+    use crate::sim::steer::test_start;
     use crate::sim::steer::{CHECK_DT, Limits, locked_kinetic_energy};
 
     /// A swing of the target between `lo` and `hi` every `half` seconds for

@@ -9,7 +9,7 @@ use argmin::solver::neldermead::NelderMead;
 use argmin_math::{ArgminAdd, ArgminMul, ArgminSub};
 
 use super::{Controller, Planner, Prediction};
-use crate::sim::simulation::Simulation;
+use crate::sim::motion::simulation::Simulation;
 
 /// Levels a [`PlanSearch`] holds in turn: the first from now, each of the
 /// others after a duration (so 2 switches, 5 numbers).

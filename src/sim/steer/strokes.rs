@@ -7,8 +7,8 @@ use glam::DVec2;
 
 use super::search::{Point, Stepped, simplex_about};
 use super::{Controller, SAMPLE_DT, locked_kinetic_energy, position};
-use crate::sim::actuator::TargetPath;
-use crate::sim::simulation::Simulation;
+use crate::sim::model::actuator::TargetPath;
+use crate::sim::motion::simulation::Simulation;
 
 /// Seconds of pumping one search plans.
 pub(super) const STROKE_WINDOW: f64 = 20.0;
@@ -201,8 +201,8 @@ impl Controller {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_start;
     use super::*;
+    use crate::sim::steer::test_start;
     use crate::sim::steer::{Config, Limits};
 
     /// fig-4.4.1 from its start with the swing the pump starts with playing.

@@ -5,9 +5,9 @@
 use glam::DVec2;
 
 use super::{Limits, locked_kinetic_energy};
-use crate::sim::dynamics::Model;
-use crate::sim::held::{self, Heading};
-use crate::sim::simulation::Simulation;
+use crate::sim::model::dynamics::Model;
+use crate::sim::model::held_mass::{self, Heading};
+use crate::sim::motion::simulation::Simulation;
 
 /// Longest a walk of [`Circles::walk_time`] is followed, seconds.
 const WALK_LIMIT: f64 = 3000.0;
@@ -36,7 +36,7 @@ impl Circles {
     /// `None` for a straight-line sleigh (I23 = 0).
     pub(super) fn new(model: &Model, lim: &Limits) -> Option<Self> {
         let (Heading::Circle { radius: r0 }, Heading::Circle { radius: r1 }) =
-            (held::heading(model, lim.r_min), held::heading(model, lim.r_max))
+            (held_mass::heading(model, lim.r_min), held_mass::heading(model, lim.r_max))
         else {
             return None;
         };
@@ -79,7 +79,7 @@ impl Circles {
 
     /// The signed radius of the circle with the mass held at `r`.
     fn radius(&self, r: f64) -> f64 {
-        match held::heading(&self.model, r) {
+        match held_mass::heading(&self.model, r) {
             Heading::Circle { radius } => radius,
             Heading::Line => f64::INFINITY,
         }
@@ -183,10 +183,10 @@ fn arc_time(p: DVec2, e1: DVec2, u: f64, radius: f64, goal: DVec2, speed: f64) -
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_start;
     use super::*;
-    use crate::sim::presets;
+    use crate::sim::scenario::presets;
     use crate::sim::steer::actuated;
+    use crate::sim::steer::test_start;
 
     /// The closed form the pump planner estimates with: with the mass held at r
     /// the integrated sleigh settles on a circle of radius R(r) and runs it at

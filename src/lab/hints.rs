@@ -1,0 +1,157 @@
+//! What the scene draws to explain the motion, derived from the lab's state in one
+//! place: the past trail (t < 0), the circle or line a held mass heads for, and the
+//! schedule's switch points. The past and the heading are updated once per frame
+//! by [`Hints::update`]; while what they depend on keeps changing (a slider or the
+//! mass being dragged) they are recomputed at most every [`RECOMPUTE_EVERY`], and
+//! at once when it holds still for a frame. The clock is passed in, so tests can
+//! count recomputations without a wall clock.
+
+use web_time::{Duration, Instant};
+
+use crate::sim::motion::limit::{Limit, predict_limit};
+use crate::sim::{Initial, Mode, Params, PathPoint, Scenario, Simulation, Tolerance};
+
+/// Real time between recomputations while the user keeps changing what they
+/// depend on.
+pub const RECOMPUTE_EVERY: Duration = Duration::from_millis(60);
+/// Past trail: points per simulated second (at most [`PAST_POINTS`]).
+pub const PAST_DENSITY: f64 = 20.0;
+pub const PAST_POINTS: usize = 4000;
+
+/// A value derived from a key (what it depends on), recomputed under the throttle.
+#[derive(Clone, Debug)]
+struct Derived<K, V> {
+    /// The key the value was computed for, and the value.
+    value: Option<(K, V)>,
+    at: Option<Instant>,
+    /// The key of the previous frame: the same key twice means the user stopped.
+    seen: Option<K>,
+    computed: u64,
+}
+
+impl<K, V> Default for Derived<K, V> {
+    fn default() -> Self {
+        Self { value: None, at: None, seen: None, computed: 0 }
+    }
+}
+
+impl<K: PartialEq + Clone, V> Derived<K, V> {
+    fn update(&mut self, key: K, now: Instant, compute: impl FnOnce(&K) -> V) {
+        let fresh = self.value.as_ref().is_some_and(|(k, _)| *k == key);
+        let due = self.at.is_none_or(|at| now.saturating_duration_since(at) >= RECOMPUTE_EVERY);
+        let settled = self.seen.as_ref() == Some(&key);
+        if !fresh && (due || settled) {
+            self.value = Some((key.clone(), compute(&key)));
+            self.at = Some(now);
+            self.computed += 1;
+        }
+        self.seen = Some(key);
+    }
+
+    fn value(&self) -> Option<&V> {
+        self.value.as_ref().map(|(_, v)| v)
+    }
+}
+
+/// What the past trail depends on.
+#[derive(Clone, Debug, PartialEq)]
+struct PastKey {
+    params: Params,
+    initial: Initial,
+    mode: Mode,
+    t_start: f64,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Hints {
+    past: Derived<PastKey, Vec<PathPoint>>,
+    heading: Derived<(Params, f64), Option<Limit>>,
+    /// Whether the mass is held now (else no heading is shown).
+    held: bool,
+    /// The contact point at each switch of the scenario's schedule so far.
+    switch_marks: Vec<PathPoint>,
+}
+
+impl Hints {
+    /// Once per frame: recompute what is stale, within the throttle.
+    pub fn update(&mut self, scenario: &Scenario, sim: &Simulation, held_r: Option<f64>, now: Instant) {
+        let key = PastKey {
+            params: scenario.params,
+            initial: scenario.initial,
+            mode: scenario.mode.clone(),
+            t_start: scenario.t_start,
+        };
+        self.past.update(key, now, |_| {
+            let span = -scenario.t_start;
+            let points = ((span * PAST_DENSITY) as usize).clamp(2, PAST_POINTS);
+            // The picture only: a looser tolerance than the run's keeps edits fluid.
+            crate::sim::motion::trajectory::past_path(scenario, Tolerance::new(1e-9, 1e-11), points).unwrap_or_default()
+        });
+        self.held = held_r.is_some();
+        if let Some(r) = held_r {
+            self.heading.update((sim.model().params, r), now, |&(_, r)| predict_limit(sim, r));
+        }
+    }
+
+    /// After every sample: a switch of the schedule passed since the last one is
+    /// marked where the sleigh is (per sample, not per frame, so the mark is
+    /// within a sample of the switch at any speed).
+    pub fn after_sample(&mut self, scenario: &Scenario, sim: &Simulation, steering: bool) {
+        if let Mode::Driven(d) = &scenario.mode
+            && !steering
+        {
+            let t = sim.t();
+            let passed = d.schedule.switch_times().filter(|&s| s > 0.0 && s <= t).count();
+            if passed > self.switch_marks.len() && sim.target_path().is_some() {
+                self.switch_marks.push(PathPoint { p: sim.observe().position(), t });
+            }
+        }
+    }
+
+    /// The sleigh started again: no switch has passed.
+    pub fn restart(&mut self) {
+        self.switch_marks.clear();
+    }
+
+    /// The contact point's path for t in [t_start, 0], from 0 down.
+    pub fn past(&self) -> &[PathPoint] {
+        self.past.value().map_or(&[], Vec::as_slice)
+    }
+
+    /// The circle or line the sleigh heads for while the mass is held (the last
+    /// one predicted, while the throttle holds a newer one back).
+    pub fn heading(&self) -> Option<Limit> {
+        if self.held { self.heading.value().copied().flatten() } else { None }
+    }
+
+    pub fn switch_marks(&self) -> &[PathPoint] {
+        &self.switch_marks
+    }
+
+    /// How many times the heading has been predicted (tests count them).
+    pub fn heading_predictions(&self) -> u64 {
+        self.heading.computed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_dragged_key_is_recomputed_at_most_once_per_period_and_at_once_when_it_stops() {
+        let mut d: Derived<f64, f64> = Derived::default();
+        let t0 = Instant::now();
+        let frame = Duration::from_millis(16);
+        // One second of a drag: the key changes every frame.
+        for k in 0..60u32 {
+            d.update(k as f64, t0 + frame * k, |&x| x);
+        }
+        let periods = (60.0 * 16.0 / RECOMPUTE_EVERY.as_millis() as f64).ceil() as u64;
+        assert!(d.computed <= periods + 1, "{} recomputations in 60 frames", d.computed);
+        assert!(d.computed >= periods - 1, "but it does keep up: {}", d.computed);
+        // The drag stops on 59: the next frame computes it.
+        d.update(59.0, t0 + frame * 60, |&x| x);
+        assert_eq!(d.value(), Some(&59.0));
+    }
+}

@@ -1,0 +1,475 @@
+//! The running laboratory without any UI: the scenario, the main sleigh and its
+//! "what if" twin (both a [`Run`]), advanced by real time and speed within a frame
+//! budget, click-to-go and the challenge, and the hints the scene draws. Kept free
+//! of egui and of the renderer, so it can be tested and benchmarked on its own.
+//! The app changes it only through the methods its action path calls.
+
+pub mod edits;
+pub mod ensemble;
+pub mod hints;
+pub mod live_run;
+pub mod live_section;
+pub mod prefs;
+pub mod race;
+pub mod steering;
+pub mod trail;
+pub mod twin;
+
+use web_time::{Duration, Instant};
+
+use crate::lab::hints::Hints;
+use crate::lab::live_run::{Edit, Run};
+use crate::lab::steering::Steering;
+use crate::lab::trail::DEFAULT_CAPACITY;
+use crate::sim::model::dynamics::Drive;
+use crate::sim::motion::simulation::Direction;
+use crate::sim::scenario::Driven;
+use crate::sim::scenario::whatif::Change;
+use crate::sim::steer;
+use crate::sim::{Mode, Observables, Scenario, Simulation, Tolerance, scenario::presets};
+use prefs::LabPrefs;
+use twin::Twin;
+
+/// Simulated time between trail and history samples: fine enough to follow the
+/// oscillating mass, whatever the speed.
+pub const SAMPLE_DT: f64 = 0.02;
+/// The mass counts as held still (for the heading) within this of its target,
+/// moving slower than this.
+pub const HELD_SLACK: f64 = 0.02;
+/// Default CPU budget per frame for the integrator.
+pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
+/// Simulated seconds of history kept for the plots.
+pub const HISTORY_SPAN: f64 = 60.0;
+
+/// What a frame did, for the readouts and the benchmark.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameReport {
+    /// Simulated time advanced.
+    pub advanced: f64,
+    /// The frame ran out of budget before reaching the time it aimed for.
+    pub lagging: bool,
+    pub samples: usize,
+    /// The main sleigh's integration failed this frame (it stays where it was).
+    pub failure: Option<String>,
+    /// CPU time the sleigh's advance took.
+    pub spent: Duration,
+    /// The part of it the steering's re-plans took.
+    pub planning: Duration,
+}
+
+pub struct Lab {
+    /// The configuration a reset returns to (preset or edited).
+    pub(super) scenario: Scenario,
+    pub(super) preset: Option<String>,
+    pub(super) main: Run,
+    pub(super) twin: Option<Twin>,
+    pub playing: bool,
+    pub(super) speed: f64,
+    pub(super) tol: Tolerance,
+    /// Times of live parameter changes, marked on the energy plot.
+    pub(super) change_marks: Vec<f64>,
+    /// Energy and actuator work right after the last change: in driven mode
+    /// E - W is what is conserved.
+    pub(super) reference: (f64, f64),
+    pub(super) lagging: bool,
+    /// CPU time the last frame's advance took (the readouts and the page test).
+    pub(super) spent: Duration,
+    pub(super) next_sample: f64,
+    pub(super) steering: Steering,
+    /// What a frame may spend on steering's re-plans ([`crate::lab::steering::PLAN_BUDGET`]).
+    pub(super) plan_budget: Duration,
+    /// The most any one frame has spent planning (the page test prints it),
+    /// and how many planning steps that frame took: one long step is the
+    /// browser's time, not the planner's.
+    pub(super) plan_frame_max: Duration,
+    pub(super) plan_frame_max_steps: usize,
+    /// That frame's longest planning step ([`crate::lab::steering::PlanBudget::longest_step`]).
+    pub(super) plan_frame_max_step: Duration,
+    /// Frames that planned, and those of them that went over the budget by
+    /// more than [`crate::lab::steering::PLAN_OVERRUN`]: the maximum alone may be
+    /// one frame the machine stalled.
+    pub(super) plan_frames: usize,
+    pub(super) plan_frames_over: usize,
+    pub(super) hints: Hints,
+    /// A parameter map being computed (or done), over the scenario it was opened on.
+    pub(super) map: Option<crate::sim::explore::map::Map>,
+    /// An orbit diagram being computed (or done).
+    pub(super) orbit: Option<crate::sim::explore::orbit::Orbit>,
+    /// The running sleigh's Poincaré section, while one is recorded.
+    pub(super) section: Option<crate::lab::live_section::LiveSection>,
+    /// An ensemble running in lockstep with the sleigh.
+    pub(super) ensemble: Option<crate::lab::ensemble::Ensemble>,
+}
+
+impl Lab {
+    pub fn new(scenario: Scenario, preset: Option<String>) -> Self {
+        let tol = Tolerance::default();
+        let main = Run::new(Self::simulation(&scenario, tol), DEFAULT_CAPACITY);
+        let mut lab = Self {
+            scenario,
+            preset,
+            main,
+            twin: None,
+            playing: true,
+            speed: 1.0,
+            tol,
+            change_marks: Vec::new(),
+            reference: (0.0, 0.0),
+            lagging: false,
+            spent: Duration::ZERO,
+            next_sample: 0.0,
+            steering: Steering::default(),
+            plan_budget: crate::lab::steering::PLAN_BUDGET,
+            plan_frame_max: Duration::ZERO,
+            plan_frame_max_steps: 0,
+            plan_frame_max_step: Duration::ZERO,
+            plan_frames: 0,
+            plan_frames_over: 0,
+            hints: Hints::default(),
+            map: None,
+            orbit: None,
+            section: None,
+            ensemble: None,
+        };
+        lab.reset();
+        lab
+    }
+
+    /// The lab on a preset (by name; the default preset if there is none), with
+    /// the preset's twin when its figure draws two futures.
+    pub fn from_preset(name: &str) -> Self {
+        let p = presets::find(name).unwrap_or_else(|| presets::all()[0].clone());
+        let mut lab = Self::new(p.scenario, Some(p.name));
+        if let Some(c) = p.twin {
+            let _ = lab.start_twin(c);
+        }
+        lab
+    }
+
+    /// The lab from stored preferences (sanitized by `Prefs::sanitized`).
+    pub fn from_prefs(p: &LabPrefs) -> Self {
+        let mut lab = match (&p.scenario, &p.preset) {
+            (_, Some(name)) if presets::find(name).is_some() => Lab::from_preset(name),
+            (Some(s), _) if s.validate().is_ok() => Lab::new(s.clone(), None),
+            _ => Lab::from_preset(presets::DEFAULT_PRESET),
+        };
+        lab.set_speed(p.speed);
+        lab.set_tolerance(p.rtol);
+        let steer = steer::Config { limits: p.steer_limits, capture: p.capture, ..steer::Config::default() };
+        let _ = lab.steering.set_config(steer);
+        lab.steering.set_best_times(&p.best_times);
+        lab
+    }
+
+    pub fn prefs(&self) -> LabPrefs {
+        LabPrefs {
+            scenario: Some(self.scenario.clone()),
+            preset: self.preset.clone(),
+            speed: self.speed,
+            rtol: self.tol.rtol,
+            steer_limits: self.steering.config.limits,
+            capture: self.steering.config.capture,
+            best_times: self.steering.best_times.clone(),
+        }
+    }
+
+    fn simulation(s: &Scenario, tol: Tolerance) -> Simulation {
+        Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol)
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    pub fn preset(&self) -> Option<&str> {
+        self.preset.as_deref()
+    }
+
+    pub fn main(&self) -> &Run {
+        &self.main
+    }
+
+    pub fn twin(&self) -> Option<&Twin> {
+        self.twin.as_ref()
+    }
+
+    pub fn sim(&self) -> &Simulation {
+        self.main.sim()
+    }
+
+    pub fn observe(&self) -> Observables {
+        self.main.observe()
+    }
+
+    pub fn t(&self) -> f64 {
+        self.main.sim().t()
+    }
+
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    pub fn tol(&self) -> Tolerance {
+        self.tol
+    }
+
+    pub fn lagging(&self) -> bool {
+        self.lagging
+    }
+
+    /// CPU time the last frame's advance (sleigh, twin, ensemble, steering) took.
+    pub fn spent(&self) -> Duration {
+        self.spent
+    }
+
+    /// The most CPU time one frame has spent on steering's re-plans so far.
+    pub fn plan_frame_max(&self) -> Duration {
+        self.plan_frame_max
+    }
+
+    /// The planning steps of that frame.
+    pub fn plan_frame_max_steps(&self) -> usize {
+        self.plan_frame_max_steps
+    }
+
+    /// That frame's longest planning step.
+    pub fn plan_frame_max_step(&self) -> Duration {
+        self.plan_frame_max_step
+    }
+
+    /// Frames that planned so far, and how many of them overran the budget
+    /// by more than [`crate::lab::steering::PLAN_OVERRUN`].
+    pub fn plan_frames(&self) -> (usize, usize) {
+        (self.plan_frames, self.plan_frames_over)
+    }
+
+    pub fn steering(&self) -> &Steering {
+        &self.steering
+    }
+
+    pub fn hints(&self) -> &Hints {
+        &self.hints
+    }
+
+    pub fn map(&self) -> Option<&crate::sim::explore::map::Map> {
+        self.map.as_ref()
+    }
+
+    pub fn orbit(&self) -> Option<&crate::sim::explore::orbit::Orbit> {
+        self.orbit.as_ref()
+    }
+
+    pub fn section(&self) -> Option<&crate::lab::live_section::LiveSection> {
+        self.section.as_ref()
+    }
+
+    pub fn ensemble(&self) -> Option<&crate::lab::ensemble::Ensemble> {
+        self.ensemble.as_ref()
+    }
+
+    /// Whether a map or an orbit diagram is still being computed.
+    pub fn background_work(&self) -> bool {
+        self.map.as_ref().is_some_and(|m| !m.complete()) || self.orbit.as_ref().is_some_and(|o| !o.complete())
+    }
+
+    pub fn change_marks(&self) -> &[f64] {
+        &self.change_marks
+    }
+
+    pub fn driven(&self) -> Option<&Driven> {
+        match &self.scenario.mode {
+            Mode::Driven(d) => Some(d),
+            Mode::Free => None,
+        }
+    }
+
+    /// The runs the lab advances together: the sleigh, then its twin.
+    pub(super) fn runs_mut(&mut self) -> impl Iterator<Item = &mut Run> {
+        std::iter::once(&mut self.main).chain(self.twin.as_mut().map(|t| &mut t.run))
+    }
+
+    /// A live change to the sleigh, its twin (adapted to its change) and the
+    /// ensemble's members (each keeping its own spread value).
+    pub(super) fn edit(&mut self, e: Edit) {
+        self.main.edit(e);
+        if let Some(ens) = &mut self.ensemble {
+            ens.edit(e);
+        }
+        if let Some(t) = &mut self.twin
+            && let Some(e) = twin::adapt(t.change, e)
+        {
+            t.run.edit(e);
+        }
+    }
+
+    /// Relative change of the conserved quantity (E, or E - W when driven) since
+    /// the last reset or live change: the integrator's drift.
+    pub fn energy_drift(&self) -> f64 {
+        let o = self.observe();
+        let then = self.reference.0 - self.reference.1;
+        (o.energy - o.work - then) / then.abs().max(f64::MIN_POSITIVE)
+    }
+
+    /// Back to the configured initial conditions; trail, plots, steering and the
+    /// twin start anew (the twin from the same state, with its change).
+    pub fn reset(&mut self) {
+        self.main.restart(Self::simulation(&self.scenario, self.tol));
+        self.change_marks.clear();
+        let o = self.main.observe();
+        self.reference = (o.energy, 0.0);
+        self.next_sample = 0.0;
+        self.steering.restart();
+        self.hints.restart();
+        if let Some(change) = self.twin.as_ref().map(|t| t.change) {
+            self.twin = Twin::new(self.main.sim(), change).ok();
+        }
+        if let Some(spec) = self.ensemble.as_ref().map(|e| e.spec) {
+            self.ensemble = crate::lab::ensemble::Ensemble::new(&self.scenario, spec, self.tol).ok();
+        }
+        self.record();
+    }
+
+    /// Picks a preset: the configuration becomes it (with its twin) and the sleigh resets.
+    pub fn load_preset(&mut self, name: &str) {
+        if let Some(p) = presets::find(name) {
+            self.load_scenario(p.scenario, Some(p.name), p.twin);
+        }
+    }
+
+    /// A whole scenario (a link, a file): it becomes the configuration and the
+    /// sleigh resets, with a twin if one is given. Call with a validated scenario.
+    pub fn load_scenario(&mut self, scenario: Scenario, preset: Option<String>, twin: Option<Change>) {
+        self.scenario = scenario;
+        self.preset = preset;
+        self.twin = None;
+        self.reset();
+        if let Some(c) = twin {
+            let _ = self.start_twin(c);
+        }
+    }
+
+    /// Where the mass is held still, if it is: grabbed, or on a target it has
+    /// reached (not while click-to-go moves it).
+    pub fn held_r(&self) -> Option<f64> {
+        if self.steering.active() {
+            return None;
+        }
+        let o = self.observe();
+        match *self.sim().drive() {
+            Drive::Held => Some(o.r),
+            Drive::Actuated { r_target, .. } if (o.r - r_target).abs() < HELD_SLACK && o.r_dot.abs() < HELD_SLACK => {
+                Some(r_target)
+            }
+            _ => None,
+        }
+    }
+
+    pub(super) fn record(&mut self) {
+        for run in self.runs_mut() {
+            run.record(HISTORY_SPAN);
+        }
+        let t = self.t();
+        if let Some(ens) = &mut self.ensemble {
+            ens.record(t, HISTORY_SPAN);
+            let trail = self.main.trail();
+            ens.record_trail(trail.origin, trail.min_distance);
+        }
+    }
+
+    /// One single step of [`SAMPLE_DT`] (the "step" button, also while paused).
+    pub fn single_step(&mut self) -> FrameReport {
+        self.advance_by(SAMPLE_DT, FRAME_BUDGET)
+    }
+
+    /// One frame: advances by `real_dt * speed` of simulated time, sampling every
+    /// [`SAMPLE_DT`], stopping early if the frame's CPU budget runs out, then
+    /// updates the hints. The budget is the frame's one scheduler: the running
+    /// sleigh (with its twin and its steering plans) takes what it needs first,
+    /// a parameter map what is left, or half the frame's interval where frames
+    /// are slow (at least one cell a frame).
+    pub fn frame(&mut self, real_dt: f64, budget: Duration) -> FrameReport {
+        self.frame_at(real_dt, budget, Instant::now())
+    }
+
+    /// [`Lab::frame`] with the clock the hints' throttle reads (tests inject one).
+    pub fn frame_at(&mut self, real_dt: f64, budget: Duration, now: Instant) -> FrameReport {
+        let report = if self.playing && self.main.error.is_none() {
+            // A long pause (hidden tab) must not turn into a burst of work.
+            self.advance_by(real_dt.clamp(0.0, 0.1) * self.speed, budget)
+        } else {
+            FrameReport::default()
+        };
+        let held = self.held_r();
+        self.hints.update(&self.scenario, self.main.sim(), held, now);
+        if self.background_work() {
+            // What the sleigh left of the budget, or half the frame's interval where
+            // frames are slow anyway (a software-rendered page), at most 50 ms:
+            // maps and orbit diagrams fill in at the page's own pace, the map first.
+            let half_frame = Duration::from_secs_f64((0.5 * real_dt).clamp(0.0, 0.05));
+            let deadline = Instant::now() + budget.saturating_sub(report.spent).max(half_frame);
+            let mut out_of_time = || Instant::now() >= deadline;
+            if let Some(map) = self.map.as_mut().filter(|m| !m.complete()) {
+                map.step(&mut out_of_time);
+            } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete()) {
+                orbit.step(&mut out_of_time);
+            }
+        }
+        report
+    }
+
+    fn advance_by(&mut self, dt: f64, budget: Duration) -> FrameReport {
+        let start = Instant::now();
+        let t0 = self.t();
+        let goal = t0 + dt;
+        let mut report = FrameReport::default();
+        let mut planning = crate::lab::steering::PlanBudget::new(self.plan_budget);
+        while self.t() < goal {
+            let t = self.next_sample.max(self.t()).min(goal);
+            let section = self.section.as_mut().map(|s| (&s.spec, &mut s.main));
+            if let Err(e) = self.main.advance_to(t, section) {
+                report.failure = Some(format!("{e}; the sleigh stays at its last valid state (reset to go on)"));
+                self.playing = false;
+                break;
+            }
+            if let Some(twin) = &mut self.twin {
+                // A failure stops the twin only; the panel says why.
+                let section = self.section.as_mut().map(|s| (&s.spec, &mut s.twin));
+                let _ = twin.run.advance_to(t, section);
+            }
+            if let Some(ens) = &mut self.ensemble {
+                ens.advance_to(t);
+            }
+            self.steering.after_sample(self.main.sim_mut(), &mut planning);
+            if self.after_race_sample() {
+                break;
+            }
+            self.hints.after_sample(&self.scenario, self.main.sim(), self.steering.controller.is_some());
+            if t >= self.next_sample {
+                self.record();
+                report.samples += 1;
+                self.next_sample = t + SAMPLE_DT;
+            }
+            if start.elapsed() > budget {
+                report.lagging = self.t() < goal;
+                break;
+            }
+        }
+        report.advanced = self.t() - t0;
+        report.spent = start.elapsed();
+        report.planning = planning.spent();
+        if planning.steps() > 0 {
+            self.plan_frames += 1;
+            self.plan_frames_over += (report.planning > self.plan_budget + crate::lab::steering::PLAN_OVERRUN) as usize;
+        }
+        if report.planning > self.plan_frame_max {
+            (self.plan_frame_max, self.plan_frame_max_steps, self.plan_frame_max_step) =
+                (report.planning, planning.steps(), planning.longest_step());
+        }
+        self.spent = report.spent;
+        self.lagging = report.lagging;
+        report
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,284 @@
+//! Parameter maps: an observable over a grid of two of the scenario's numbers,
+//! computed coarse to fine (16×16, then 32×32, then 64×64) a few cells at a time,
+//! so a caller with a time budget per frame (the page) always has a whole picture
+//! to show and never freezes. Each cell is a sweep cell (`sweep::Sweep`): the base
+//! scenario with the two values at the cell's centre, run from 0 to T.
+
+use crate::sim::Tolerance;
+use crate::sim::explore::sweep::{Observable, Sweep, Target, Vary};
+use crate::sim::scenario::Scenario;
+
+/// Cells per side of the levels, coarse to fine.
+pub const LEVELS: [usize; 3] = [16, 32, 64];
+
+/// What a map shows: `observe` over `x` (across) and `y` (up), each a range of
+/// one scenario number, for runs to `t_end`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapSpec {
+    pub x: Axis,
+    pub y: Axis,
+    pub observe: Observable,
+    pub t_end: f64,
+}
+
+/// One axis: a scenario number and its range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axis {
+    pub target: Target,
+    pub from: f64,
+    pub to: f64,
+}
+
+impl MapSpec {
+    /// Checks the ranges (distinct, finite ends the numbers allow), T, and that
+    /// `wn` is mapped only for a driven scenario; errors name the axis.
+    pub fn validate(&self, base: &Scenario) -> Result<(), crate::sim::FieldError> {
+        for (name, a) in [("map_x", &self.x), ("map_y", &self.y)] {
+            for v in [a.from, a.to] {
+                a.target
+                    .allowed()
+                    .check(v)
+                    .map_err(|e| crate::sim::FieldError::new(name, format!("{}: {e}", a.target.path())))?;
+            }
+            if a.from == a.to {
+                return Err(crate::sim::FieldError::new(name, "the range is empty: from must differ from to"));
+            }
+        }
+        if self.x.target == self.y.target {
+            return Err(crate::sim::FieldError::new("map_y", "must be another number than map_x"));
+        }
+        Sweep {
+            base: base.clone(),
+            vary: vec![self.x.centres(2), self.y.centres(2)],
+            observe: vec![self.observe],
+            t_end: self.t_end,
+            tol: Tolerance::default(),
+        }
+        .validate()
+    }
+}
+
+impl MapSpec {
+    /// The cells of the `n` × `n` level as a sweep (row-major with the last
+    /// fastest: y rows, x across): a map is this sweep, computed a cell at a time;
+    /// `sleigh sweep` or a thread pool can compute the same rows at once.
+    pub fn level_sweep(&self, base: &Scenario, tol: Tolerance, n: usize) -> Sweep {
+        Sweep {
+            base: base.clone(),
+            vary: vec![self.y.centres(n), self.x.centres(n)],
+            observe: vec![self.observe],
+            t_end: self.t_end,
+            tol,
+        }
+    }
+
+    /// The box between fractions `fx` and `fy` of the ranges (0 = from, 1 = to,
+    /// in either order): a dragged box, recomputed coarse to fine over its own
+    /// ranges, so at four times the resolution when it spans a quarter.
+    pub fn zoomed(&self, fx: (f64, f64), fy: (f64, f64)) -> MapSpec {
+        let sub = |a: &Axis, (f0, f1): (f64, f64)| {
+            let (f0, f1) = (f0.min(f1).clamp(0.0, 1.0), f0.max(f1).clamp(0.0, 1.0));
+            let at = |f: f64| a.from + f * (a.to - a.from);
+            Axis { target: a.target, from: at(f0), to: at(f1) }
+        };
+        MapSpec { x: sub(&self.x, fx), y: sub(&self.y, fy), ..*self }
+    }
+}
+
+impl Axis {
+    /// The centres of `n` equal cells over the range, as a sweep's values.
+    fn centres(&self, n: usize) -> Vary {
+        let w = (self.to - self.from) / n as f64;
+        Vary { target: self.target, from: self.from + 0.5 * w, to: self.to - 0.5 * w, n }
+    }
+
+    /// Which of `n` cells holds `v`, if it is in range.
+    pub fn cell_of(&self, v: f64, n: usize) -> Option<usize> {
+        let f = (v - self.from) / (self.to - self.from);
+        (0.0..1.0).contains(&f).then(|| ((f * n as f64) as usize).min(n - 1))
+    }
+}
+
+/// A grid of values, row `j` (from y's `from` up) after row, `i` across.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    pub n: usize,
+    /// n × n values, NaN where a cell failed.
+    pub values: Vec<f64>,
+    /// Why cells failed: the first failure's reason and how many.
+    pub failed: Option<(String, usize)>,
+}
+
+impl Grid {
+    pub fn at(&self, i: usize, j: usize) -> f64 {
+        self.values[j * self.n + i]
+    }
+}
+
+pub struct Map {
+    pub spec: MapSpec,
+    base: Scenario,
+    tol: Tolerance,
+    /// The finest complete level, shown.
+    shown: Option<Grid>,
+    /// The level being computed: its index in [`LEVELS`], its sweep, and its cells so far.
+    level: usize,
+    sweep: Sweep,
+    partial: Grid,
+}
+
+impl Map {
+    pub fn new(base: Scenario, spec: MapSpec, tol: Tolerance) -> Self {
+        let sweep = spec.level_sweep(&base, tol, LEVELS[0]);
+        Self { spec, base, tol, shown: None, level: 0, sweep, partial: Self::empty(LEVELS[0]) }
+    }
+
+    fn empty(n: usize) -> Grid {
+        Grid { n, values: Vec::with_capacity(n * n), failed: None }
+    }
+
+    /// The picture to show: the finest level done (None before the first is).
+    pub fn shown(&self) -> Option<&Grid> {
+        self.shown.as_ref()
+    }
+
+    /// Whether every level is done.
+    pub fn complete(&self) -> bool {
+        self.level >= LEVELS.len()
+    }
+
+    /// How far the map is: cells done of all the levels' cells.
+    pub fn progress(&self) -> f64 {
+        let total: usize = LEVELS.iter().map(|n| n * n).sum();
+        let done: usize = LEVELS[..self.level.min(LEVELS.len())].iter().map(|n| n * n).sum::<usize>()
+            + if self.complete() { 0 } else { self.partial.values.len() };
+        done as f64 / total as f64
+    }
+
+    /// Computes cells until `out_of_time()` says stop (it is asked after each
+    /// cell, so at least one is done per call); returns how many were done.
+    pub fn step(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
+        let mut done = 0;
+        while !self.complete() {
+            let k = self.partial.values.len();
+            let n = self.partial.n;
+            let cell = self.sweep.scenario(&self.sweep.values(k));
+            let v = match self.sweep.observe_cell(&cell) {
+                Ok(v) => v[0],
+                Err(e) => {
+                    let f = self.partial.failed.get_or_insert((e, 0));
+                    f.1 += 1;
+                    f64::NAN
+                }
+            };
+            self.partial.values.push(v);
+            done += 1;
+            if self.partial.values.len() == n * n {
+                self.level += 1;
+                let next = LEVELS.get(self.level).copied().unwrap_or(n);
+                self.shown = Some(std::mem::replace(&mut self.partial, Self::empty(next)));
+                if !self.complete() {
+                    self.sweep = self.spec.level_sweep(&self.base, self.tol, next);
+                }
+            }
+            if out_of_time() {
+                break;
+            }
+        }
+        done
+    }
+
+    /// The scenario of cell (i, j) of the shown grid: what a click loads.
+    pub fn cell_scenario(&self, i: usize, j: usize) -> Option<Scenario> {
+        let g = self.shown.as_ref()?;
+        let (x, y) = (self.spec.x.centres(g.n).value(i), self.spec.y.centres(g.n).value(j));
+        // The base's own time span and samples: only the two numbers change.
+        let mut s = self.base.clone();
+        self.spec.x.target.set(&mut s, x);
+        self.spec.y.target.set(&mut s, y);
+        Some(s)
+    }
+
+    /// The shown grid as CSV, as `sleigh sweep` would write it for the cell centres.
+    pub fn csv(&self) -> Option<String> {
+        let g = self.shown.as_ref()?;
+        let sweep = self.spec.level_sweep(&self.base, self.tol, g.n);
+        let mut out = sweep.header();
+        out.push('\n');
+        for (k, v) in g.values.iter().enumerate() {
+            let vals = sweep.values(k);
+            let err = if v.is_nan() { "failed" } else { "" };
+            out.push_str(&format!("{},{},{v},{err}\n", vals[0], vals[1]));
+        }
+        Some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::scenario::presets;
+
+    fn spec(observe: &str) -> MapSpec {
+        MapSpec {
+            x: Axis { target: Target::parse("alpha").unwrap(), from: -1.0, to: 1.0 },
+            y: Axis { target: Target::parse("a").unwrap(), from: -0.5, to: 0.5 },
+            observe: Observable::parse_list(observe).unwrap()[0],
+            t_end: 5.0,
+        }
+    }
+
+    #[test]
+    fn a_dragged_box_is_the_sub_range_in_either_drag_direction() {
+        let s = spec("R_limit");
+        let z = s.zoomed((0.75, 0.25), (0.0, 0.5));
+        assert_eq!((z.x.from, z.x.to), (-0.5, 0.5));
+        assert_eq!((z.y.from, z.y.to), (-0.5, 0.0));
+        assert_eq!((z.observe, z.t_end, z.x.target, z.y.target), (s.observe, s.t_end, s.x.target, s.y.target));
+        let out = s.zoomed((-1.0, 2.0), (0.5, 0.5));
+        assert_eq!((out.x.from, out.x.to), (-1.0, 1.0), "clamped to the map");
+        assert!(out.validate(&presets::find("fig-3.4.15").unwrap().scenario).is_err(), "an empty box is refused");
+    }
+
+    /// Coarse to fine, a whole level shown at a time; each cell is its sweep cell.
+    #[test]
+    fn levels_complete_coarse_to_fine_and_cells_are_sweep_cells() {
+        let base = presets::find("fig-3.4.15").unwrap().scenario;
+        let mut map = Map::new(base.clone(), spec("R_limit"), Tolerance::default());
+        assert!(map.shown().is_none());
+        let mut calls = 0;
+        while !map.complete() {
+            let mut budget = 100;
+            map.step(&mut || {
+                budget -= 1;
+                budget == 0
+            });
+            calls += 1;
+            if let Some(g) = map.shown() {
+                assert!(LEVELS.contains(&g.n));
+            }
+        }
+        assert!(calls > 10, "a little at a time");
+        let g = map.shown().unwrap();
+        assert_eq!(g.n, 64);
+        assert_eq!(map.progress(), 1.0);
+        // Cell (10, 40): alpha and a at its centre, the closed-form radius.
+        let s = map.cell_scenario(10, 40).unwrap();
+        let w = 2.0 / 64.0;
+        assert!((s.params.alpha - (-1.0 + 10.5 * w)).abs() < 1e-12);
+        assert!((s.params.a - (-0.5 + 40.5 / 64.0)).abs() < 1e-12);
+        let m = crate::sim::Model::new(s.params);
+        let i = m.inertia.locked(s.initial.r);
+        assert_eq!(g.at(10, 40), -i.I13 / i.I23);
+        assert_eq!(s.t_start, base.t_start, "the loaded scenario keeps its span");
+        assert_eq!(map.csv().unwrap().lines().count(), 1 + 64 * 64);
+    }
+
+    #[test]
+    fn an_axis_finds_the_cell_of_a_value() {
+        let a = Axis { target: Target::parse("eps").unwrap(), from: 0.0, to: 2.0 };
+        assert_eq!(a.cell_of(0.0, 16), Some(0));
+        assert_eq!(a.cell_of(1.99, 16), Some(15));
+        assert_eq!(a.cell_of(2.5, 16), None);
+    }
+}

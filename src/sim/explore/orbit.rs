@@ -1,0 +1,184 @@
+//! Orbit diagrams: one scenario number along x, and for each of its values the
+//! values of a chosen variable at the run's Poincaré crossings after a transient
+//! (the bifurcation picture). Computed a column at a time, in bit-reversed order
+//! over [`COLUMNS`] columns, so the diagram covers the whole range early and fills
+//! in evenly for a caller with a time budget per frame.
+
+use crate::sim::explore::map::Axis;
+use crate::sim::explore::section::{Crossing, Surface, section};
+use crate::sim::explore::sweep::RunColumn;
+use crate::sim::scenario::Scenario;
+use crate::sim::{FieldError, Tolerance};
+
+/// Columns across the range (a power of two, for the bit-reversed order).
+pub const COLUMNS: usize = 128;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrbitSpec {
+    pub x: Axis,
+    /// The section the crossings are taken on (e.g. r = 0 going up).
+    pub surface: Surface,
+    /// What is plotted at each crossing.
+    pub y: RunColumn,
+    /// Crossings before this time are the transient, not shown.
+    pub transient: f64,
+    /// Crossings kept per column, and the latest time looked at.
+    pub count: usize,
+    pub t_end: f64,
+}
+
+impl Default for OrbitSpec {
+    /// The spring's stiffness k from 0.2 to 3 across, p1 at r = 0 going up, after
+    /// 100 s, 30 crossings a column, to t = 400.
+    fn default() -> Self {
+        let k = crate::sim::model::params::PARAMS
+            .iter()
+            .find(|f| f.name == "k")
+            .unwrap_or(&crate::sim::model::params::PARAMS[0]);
+        OrbitSpec {
+            x: Axis { target: crate::sim::explore::sweep::Target::Param(k), from: 0.2, to: 3.0 },
+            surface: Surface { column: RunColumn::R, value: 0.0 },
+            y: RunColumn::P1,
+            transient: 100.0,
+            count: 30,
+            t_end: 400.0,
+        }
+    }
+}
+
+impl OrbitSpec {
+    pub fn validate(&self) -> Result<(), FieldError> {
+        for v in [self.x.from, self.x.to] {
+            self.x
+                .target
+                .allowed()
+                .check(v)
+                .map_err(|e| FieldError::new("orbit_x", format!("{}: {e}", self.x.target.path())))?;
+        }
+        if self.x.from == self.x.to {
+            return Err(FieldError::new("orbit_x", "the range is empty: from must differ from to"));
+        }
+        if !(self.transient >= 0.0 && self.t_end > self.transient && self.t_end <= 1e5) {
+            return Err(FieldError::new(
+                "orbit_t",
+                format!("need 0 <= transient < t_end <= 1e5, got {} and {}", self.transient, self.t_end),
+            ));
+        }
+        if !(1..=10_000).contains(&self.count) {
+            return Err(FieldError::new("orbit_count", format!("must be in [1, 10000], got {}", self.count)));
+        }
+        Ok(())
+    }
+
+    /// The x value of column `c`.
+    pub fn x_of(&self, c: usize) -> f64 {
+        self.x.from + (self.x.to - self.x.from) * (c as f64 + 0.5) / COLUMNS as f64
+    }
+}
+
+pub struct Orbit {
+    pub spec: OrbitSpec,
+    base: Scenario,
+    tol: Tolerance,
+    /// Columns done so far (in the bit-reversed order).
+    done: usize,
+    /// (x, y) points of the columns done.
+    pub points: Vec<[f64; 2]>,
+    /// How many columns failed, and the first reason.
+    pub failed: Option<(String, usize)>,
+}
+
+/// `k` with its `bits` lowest bits reversed: 0, 64, 32, 96, … for 7 bits.
+fn bit_reversed(k: usize, bits: u32) -> usize {
+    k.reverse_bits() >> (usize::BITS - bits)
+}
+
+impl Orbit {
+    pub fn new(base: Scenario, spec: OrbitSpec, tol: Tolerance) -> Self {
+        Self { spec, base, tol, done: 0, points: Vec::new(), failed: None }
+    }
+
+    pub fn complete(&self) -> bool {
+        self.done >= COLUMNS
+    }
+
+    pub fn progress(&self) -> f64 {
+        self.done as f64 / COLUMNS as f64
+    }
+
+    /// The scenario of column `c` (what a click loads).
+    pub fn column_scenario(&self, c: usize) -> Scenario {
+        let mut s = self.base.clone();
+        self.spec.x.target.set(&mut s, self.spec.x_of(c));
+        s
+    }
+
+    /// Computes columns until `out_of_time()` says stop (at least one per call).
+    pub fn step(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
+        let bits = COLUMNS.trailing_zeros();
+        let mut n = 0;
+        while !self.complete() {
+            let c = bit_reversed(self.done, bits);
+            let x = self.spec.x_of(c);
+            let s = self.column_scenario(c);
+            let wanted = self.spec.count;
+            let sp = &self.spec;
+            // Enough crossings to get past the transient: count them all, keep the late ones.
+            match section(&s, sp.surface, Crossing::Up, usize::MAX, sp.t_end, self.tol) {
+                Ok(traj) => {
+                    let late = traj.samples.iter().filter(|c| c.t >= sp.transient).take(wanted);
+                    self.points.extend(late.map(|c| [x, sp.y.of(&c.obs)]));
+                }
+                Err(e) => {
+                    let f = self.failed.get_or_insert((e.to_string(), 0));
+                    f.1 += 1;
+                }
+            }
+            self.done += 1;
+            n += 1;
+            if out_of_time() {
+                break;
+            }
+        }
+        n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::explore::sweep::Target;
+    use crate::sim::scenario::presets;
+
+    #[test]
+    fn columns_fill_in_evenly_and_hold_the_late_crossings() {
+        assert_eq!((0..4).map(|k| bit_reversed(k, 7)).collect::<Vec<_>>(), vec![0, 64, 32, 96]);
+        let base = presets::find("fig-3.4.7").unwrap().scenario;
+        let spec = OrbitSpec {
+            x: Axis { target: Target::parse("k").unwrap(), from: 0.5, to: 2.0 },
+            surface: Surface::parse("r=0").unwrap(),
+            y: RunColumn::parse("p1").unwrap(),
+            transient: 20.0,
+            count: 5,
+            t_end: 60.0,
+        };
+        spec.validate().unwrap();
+        let mut orbit = Orbit::new(base, spec, Tolerance::new(1e-8, 1e-10));
+        orbit.step(&mut || true);
+        orbit.step(&mut || true);
+        let xs: Vec<f64> = orbit.points.iter().map(|p| p[0]).collect();
+        assert!(xs.contains(&spec.x_of(0)) && xs.contains(&spec.x_of(64)), "the first columns span the range");
+        while !orbit.complete() {
+            orbit.step(&mut || false);
+        }
+        assert!(orbit.points.len() >= COLUMNS * 2, "{}", orbit.points.len());
+        // A column's points are its own section after the transient.
+        let col = orbit.column_scenario(10);
+        let traj = section(&col, spec.surface, Crossing::Up, usize::MAX, 60.0, Tolerance::new(1e-8, 1e-10)).unwrap();
+        let want: Vec<f64> = traj.samples.iter().filter(|c| c.t >= 20.0).take(5).map(|c| c.obs.p1).collect();
+        let got: Vec<f64> = orbit.points.iter().filter(|p| p[0] == spec.x_of(10)).map(|p| p[1]).collect();
+        assert_eq!(got, want);
+        let bad = OrbitSpec { transient: 70.0, ..spec };
+        assert_eq!(bad.validate().unwrap_err().field, "orbit_t");
+    }
+}

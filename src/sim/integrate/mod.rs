@@ -1,0 +1,4 @@
+//! The integrator: Dormand–Prince 8(5,3) with dense output, and its tableau.
+
+pub mod dop853;
+mod tableau;

@@ -1,0 +1,10 @@
+//! The model: MODEL.md's parameters and their table, the body's shape and the
+//! fluid's added mass (the panel method), the equations of motion, the actuator's
+//! schedules and the held-mass closed form. Nothing here integrates in time.
+
+pub mod actuator;
+pub mod dynamics;
+pub mod held_mass;
+pub mod panel_method;
+pub mod params;
+pub mod shape;

@@ -1,0 +1,432 @@
+//! Physical parameters of the sleigh (MODEL.md "Geometry") and the inertia they imply
+//! (MODEL.md "Energy" and "Equations in momentum form").
+#![allow(non_snake_case)] // M, A, B, mA, mB, J_F, I_C are MODEL.md's names.
+
+use glam::{DMat3, DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+
+use crate::sim::model::shape::{Body, BodyRef, Shape};
+
+/// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
+/// The body is the ellipse of `A`, `B` unless `body` says otherwise (a file's
+/// `params.body`, see `sim::shape`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ParamsFile", into = "ParamsFile")]
+pub struct Params {
+    /// Mass of the plate.
+    pub M: f64,
+    /// Semi-axis along the body axis f1 (the ellipse's; another body's half
+    /// length along f1, used only to size what is drawn).
+    pub A: f64,
+    /// Semi-axis along f2.
+    pub B: f64,
+    /// Offset of the centroid (the ellipse's centre) from the contact point along f1.
+    pub a: f64,
+    /// Offset along f2.
+    pub b: f64,
+    /// Angle of the blade from the body axis f1.
+    pub alpha: f64,
+    /// The internal point mass on the blade line.
+    pub m: f64,
+    /// Spring constant, U(r) = k r^2 / 2.
+    pub k: f64,
+    /// Fluid density as a multiple of the plate's (0: vacuum, 1: the dissertation).
+    pub eps: f64,
+    /// The body when it is not the ellipse of `A`, `B`.
+    pub body: BodyRef,
+}
+
+/// `Params` as a scenario file holds them: `A`, `B` for the ellipse, or a
+/// `body` of another shape (whose `A`, `B` may be left out).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ParamsFile {
+    M: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    A: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    B: Option<f64>,
+    #[serde(default)]
+    a: f64,
+    #[serde(default)]
+    b: f64,
+    #[serde(default)]
+    alpha: f64,
+    #[serde(default)]
+    m: f64,
+    #[serde(default = "default_k")]
+    k: f64,
+    #[serde(default = "default_eps")]
+    eps: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    body: Option<Body>,
+}
+
+impl TryFrom<ParamsFile> for Params {
+    type Error = String;
+
+    fn try_from(f: ParamsFile) -> Result<Self, String> {
+        let missing = |k: &str| format!("missing field `{k}` (the ellipse's semi-axis; or give `body`)");
+        let (body, axes) = match &f.body {
+            None => (BodyRef::default(), None),
+            Some(Body::Ellipse { A, B }) => (BodyRef::default(), Some((*A, *B))),
+            Some(other) => {
+                let r = crate::sim::model::shape::intern(other).map_err(|e| format!("{}: {}", e.field, e.message))?;
+                let extent = r.shaped().map_or([1.0, 1.0], |s| s.half_extent);
+                (r, Some((f.A.unwrap_or(extent[0]), f.B.unwrap_or(extent[1]))))
+            }
+        };
+        let (A, B) = match axes {
+            Some(ab) => ab,
+            None => (f.A.ok_or_else(|| missing("A"))?, f.B.ok_or_else(|| missing("B"))?),
+        };
+        Ok(Params { M: f.M, A, B, a: f.a, b: f.b, alpha: f.alpha, m: f.m, k: f.k, eps: f.eps, body })
+    }
+}
+
+impl From<Params> for ParamsFile {
+    fn from(p: Params) -> Self {
+        let body = p.body.body();
+        // Another body's A, B only size the drawing: written only for the ellipse.
+        let (A, B) = if body.is_none() { (Some(p.A), Some(p.B)) } else { (None, None) };
+        ParamsFile { M: p.M, A, B, a: p.a, b: p.b, alpha: p.alpha, m: p.m, k: p.k, eps: p.eps, body }
+    }
+}
+
+fn default_k() -> f64 {
+    1.0
+}
+
+fn default_eps() -> f64 {
+    1.0
+}
+
+impl Default for Params {
+    /// The scenario-file example of the CLI: an elliptic sleigh with a blade offset.
+    fn default() -> Self {
+        Self { M: 2.0, A: 2.0, B: 1.0, a: 0.2, b: 0.0, alpha: 0.0, m: 1.0, k: 1.0, eps: 1.0, body: BodyRef::default() }
+    }
+}
+
+/// Bound on every length, mass and stiffness: far beyond any physical use, it keeps
+/// squares and products of parameters finite.
+pub const PARAM_LIMIT: f64 = 1e6;
+/// Smallest M, A, B: they must be positive, and this keeps ratios such as B / A
+/// (in the added mass) finite.
+pub const POSITIVE_MIN: f64 = 1e-6;
+/// Largest |alpha| in radians: any angle, kept away from where sin/cos lose digits.
+pub const ANGLE_LIMIT: f64 = 1e3;
+
+/// The values a field accepts; its message names the range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Allowed {
+    /// In [POSITIVE_MIN, PARAM_LIMIT].
+    Positive,
+    /// In [0, PARAM_LIMIT].
+    NonNegative,
+    /// 0, or in [POSITIVE_MIN, PARAM_LIMIT] (a lighter internal mass makes the
+    /// spring's frequency sqrt(k / m) needlessly extreme).
+    ZeroOrPositive,
+    /// In [-PARAM_LIMIT, PARAM_LIMIT].
+    Signed,
+    /// A finite angle in radians in [-ANGLE_LIMIT, ANGLE_LIMIT].
+    Angle,
+    /// In [lo, hi] (the actuator's rate, the view's speed and zoom).
+    Within(f64, f64),
+}
+
+impl Allowed {
+    /// The range in words: `in [0, 1e6]`.
+    pub fn range(self) -> String {
+        let lim = PARAM_LIMIT;
+        match self {
+            Allowed::Positive => format!("in [{POSITIVE_MIN:e}, {lim:e}]"),
+            Allowed::NonNegative => format!("in [0, {lim:e}]"),
+            Allowed::ZeroOrPositive => format!("0 or in [{POSITIVE_MIN:e}, {lim:e}]"),
+            Allowed::Signed => format!("in [-{lim:e}, {lim:e}]"),
+            Allowed::Angle => format!("a finite angle in radians in [-{ANGLE_LIMIT:e}, {ANGLE_LIMIT:e}]"),
+            Allowed::Within(lo, hi) => format!("in [{lo:e}, {hi:e}]"),
+        }
+    }
+
+    pub fn contains(self, v: f64) -> bool {
+        let lim = PARAM_LIMIT;
+        v.is_finite()
+            && match self {
+                Allowed::Positive => (POSITIVE_MIN..=lim).contains(&v),
+                Allowed::NonNegative => (0.0..=lim).contains(&v),
+                Allowed::ZeroOrPositive => v == 0.0 || (POSITIVE_MIN..=lim).contains(&v),
+                Allowed::Signed => v.abs() <= lim,
+                Allowed::Angle => v.abs() <= ANGLE_LIMIT,
+                Allowed::Within(lo, hi) => (lo..=hi).contains(&v),
+            }
+    }
+
+    /// `Ok`, or the message that follows the field's path: `must be in [0, 1e6], got -1`.
+    pub fn check(self, v: f64) -> Result<(), String> {
+        if self.contains(v) {
+            return Ok(());
+        }
+        // Below zero, "at least 0" is what a user needs to hear about the mass.
+        let range = match self {
+            Allowed::ZeroOrPositive if v < 0.0 || v.is_nan() => Allowed::NonNegative.range(),
+            _ => self.range(),
+        };
+        Err(format!("must be {range}, got {v}"))
+    }
+}
+
+/// One named number of a scenario: its name (as in the scenario file, the link and
+/// MODEL.md), what it accepts, the range its slider offers, its unit and a one-line
+/// doc, and how to read and write it. The tables ([`PARAMS`], the initial
+/// conditions' `INITIAL`, the actuator's `WN`) are the one list of these names:
+/// sliders, link keys, "what if" nudges, validation and `sleigh params` go
+/// through them.
+pub struct Field<T: 'static> {
+    pub name: &'static str,
+    /// What its slider says (the name, or e.g. `r0` for the initial r).
+    pub label: &'static str,
+    pub allowed: Allowed,
+    /// The slider's range (the number field beside it accepts all of `allowed`);
+    /// `None`: no slider (the initial pose).
+    pub slider: Option<(f64, f64)>,
+    /// Whether the slider is logarithmic.
+    pub log: bool,
+    pub unit: &'static str,
+    pub doc: &'static str,
+    pub get: fn(&T) -> f64,
+    pub set: fn(&mut T, f64),
+}
+
+impl<T> Field<T> {
+    /// Checks the field's value in `of`, naming it `prefix.name`.
+    pub fn validate(&self, of: &T, prefix: &str) -> Result<(), crate::sim::FieldError> {
+        self.allowed
+            .check((self.get)(of))
+            .map_err(|message| crate::sim::FieldError::new(format!("{prefix}.{}", self.name), message))
+    }
+}
+
+/// A table entry: `field!(Params, A, Positive, (0.1, 5.0), "length", "…")`; the
+/// name is the struct field's, so the two cannot drift apart.
+macro_rules! field {
+    ($T:ty, $name:ident, $allowed:expr, $slider:expr, $unit:expr, $doc:expr) => {
+        $crate::sim::model::params::field!($T, $name as stringify!($name), $allowed, $slider, $unit, $doc)
+    };
+    ($T:ty, $name:ident as $label:expr, $allowed:expr, $slider:expr, $unit:expr, $doc:expr) => {
+        $crate::sim::model::params::Field::<$T> {
+            name: stringify!($name),
+            label: $label,
+            allowed: $allowed,
+            slider: $slider,
+            log: false,
+            unit: $unit,
+            doc: $doc,
+            get: |p| p.$name,
+            set: |p, v| p.$name = v,
+        }
+    };
+}
+pub(crate) use field;
+
+/// MODEL.md's parameters, in the order the panel, the link and the docs show them:
+/// the body (A … M), the internal mass (m, k), the fluid (eps).
+pub const PARAMS: &[Field<Params>] = &[
+    field!(
+        Params,
+        A,
+        Allowed::Positive,
+        Some((0.1, 5.0)),
+        "length",
+        "Semi-axis of the elliptic plate along its body axis f1 (the ellipse only)"
+    ),
+    field!(
+        Params,
+        B,
+        Allowed::Positive,
+        Some((0.1, 5.0)),
+        "length",
+        "Semi-axis of the elliptic plate along f2 (the ellipse only)"
+    ),
+    field!(
+        Params,
+        a,
+        Allowed::Signed,
+        Some((-3.0, 3.0)),
+        "length",
+        "Offset of the body's centroid (the ellipse's centre) from the blade contact point along the body axis f1"
+    ),
+    field!(
+        Params,
+        b,
+        Allowed::Signed,
+        Some((-3.0, 3.0)),
+        "length",
+        "Offset of the body's centroid from the contact point along f2"
+    ),
+    field!(
+        Params,
+        alpha,
+        Allowed::Angle,
+        Some((-std::f64::consts::PI, std::f64::consts::PI)),
+        "rad",
+        "Angle of the blade from the body axis f1"
+    ),
+    field!(Params, M, Allowed::Positive, Some((0.1, 10.0)), "mass", "Mass of the plate"),
+    field!(
+        Params,
+        m,
+        Allowed::ZeroOrPositive,
+        Some((0.0, 5.0)),
+        "mass",
+        "The point mass sliding along the blade line, at P + r e1"
+    ),
+    field!(
+        Params,
+        k,
+        Allowed::NonNegative,
+        Some((0.0, 20.0)),
+        "force/length",
+        "Spring constant: U(r) = k r² / 2, equilibrium above the contact point"
+    ),
+    field!(
+        Params,
+        eps,
+        Allowed::NonNegative,
+        Some((0.0, 3.0)),
+        "ratio",
+        "Fluid density as a multiple of the plate's: 0 = vacuum, 1 = the dissertation's ideal fluid"
+    ),
+];
+
+impl Params {
+    /// Checks every field of [`PARAMS`]; errors name the field by its path under
+    /// `prefix` (e.g. `params.A`) and give the allowed range.
+    pub fn validate(&self, prefix: &str) -> Result<(), crate::sim::FieldError> {
+        PARAMS.iter().try_for_each(|f| f.validate(self, prefix))
+    }
+}
+
+/// The inertia that does not depend on the mass position r, computed once per
+/// parameter set so the right-hand side only adds the r-dependent terms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Plate moment of inertia about its centroid (the ellipse's M (A^2 + B^2) / 4).
+    pub I_C: f64,
+    /// Kirchhoff added masses and added moment of inertia (the diagonal of F).
+    pub mA: f64,
+    pub mB: f64,
+    pub J_F: f64,
+    /// `Jᵀ D J`: the body with its fluid, without the internal mass, ordered
+    /// (rotation, along the blade, across it).
+    pub body: DMat3,
+    /// The internal mass m (repeated for the r-dependent terms).
+    pub m: f64,
+    /// D itself: plate and fluid about the centroid, ordered (rotation, f1, f2).
+    pub body_d: [[f64; 3]; 3],
+}
+
+/// The locked inertia I(r) restricted to what the constrained equations use.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Locked {
+    pub I11: f64,
+    pub I12: f64,
+    pub I13: f64,
+    /// I22 including the internal mass m.
+    pub I22: f64,
+    pub I23: f64,
+}
+
+impl Inertia {
+    pub fn new(p: &Params) -> Self {
+        // MODEL.md: D about the centroid in (rotation, f1, f2): the plate's M and
+        // I_C and the fluid's Kirchhoff tensor F.
+        let (I_C, f) = match p.body.shape {
+            Shape::Ellipse => {
+                let mA = p.eps * p.M * p.B / p.A;
+                let mB = p.eps * p.M * p.A / p.B;
+                let J_F = p.eps * p.M * (p.A * p.A - p.B * p.B).powi(2) / (8.0 * p.A * p.B);
+                (p.M * (p.A * p.A + p.B * p.B) / 4.0, [[J_F, 0.0, 0.0], [0.0, mA, 0.0], [0.0, 0.0, mB]])
+            }
+            Shape::Outline { area, i_c, f } => {
+                let rho_f = p.eps * p.M / area;
+                (p.M * i_c, f.map(|row| row.map(|v| rho_f * v)))
+            }
+            Shape::Tensor { i_c, f } => (i_c, f),
+        };
+        let (mA, mB, J_F) = (f[1][1], f[2][2], f[0][0]);
+        let plate = DMat3::from_diagonal(DVec3::new(I_C, p.M, p.M));
+        // J takes (omega, u, v) at P along the blade to the centroid's twist.
+        let d = plate + DMat3::from_cols_array_2d(&f);
+        let (s, c) = p.alpha.sin_cos();
+        let j = DMat3::from_cols_array_2d(&[[1.0, 0.0, 0.0], [-p.b, c, -s], [p.a, s, c]]).transpose();
+        Self { I_C, mA, mB, J_F, body: j.transpose() * d * j, m: p.m, body_d: d.transpose().to_cols_array_2d() }
+    }
+
+    /// I(r) on the constraint v = 0: the internal mass adds m r^2, m r and m.
+    #[inline]
+    pub fn locked(&self, r: f64) -> Locked {
+        let (c0, c1, c2) = (self.body.x_axis, self.body.y_axis, self.body.z_axis);
+        Locked { I11: c0.x + self.m * r * r, I12: c1.x, I13: c2.x + self.m * r, I22: c1.y + self.m, I23: c2.y }
+    }
+
+    /// The full 3x3 I(r), for tests and for anyone who needs p3 off the constraint.
+    pub fn full(&self, r: f64) -> DMat3 {
+        let m = self.m;
+        self.body + DMat3::from_cols_array_2d(&[[m * r * r, 0.0, m * r], [0.0, m, 0.0], [m * r, 0.0, m]])
+    }
+}
+
+impl Locked {
+    /// Solves [[I11, I12], [I12, i22]] (omega, u) = q. The matrix is a principal
+    /// block of a positive definite inertia, so its determinant is positive.
+    /// Cramer's rule written out: this runs in every right-hand side, and
+    /// `DMat2::inverse() * q` measured 20% slower per evaluation there.
+    #[inline]
+    pub fn solve(&self, i22: f64, q: DVec2) -> DVec2 {
+        let det = self.I11 * i22 - self.I12 * self.I12;
+        DVec2::new((i22 * q.x - self.I12 * q.y) / det, (self.I11 * q.y - self.I12 * q.x) / det)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With no fluid, alpha = 0 and no offsets, I(r) is the dissertation's (2.2.2).
+    #[test]
+    fn vacuum_inertia_is_the_plate_plus_mass() {
+        let p = Params { a: 0.0, b: 0.0, eps: 0.0, ..Params::default() };
+        let i = Inertia::new(&p).locked(0.7);
+        let ic = p.M * (p.A * p.A + p.B * p.B) / 4.0;
+        assert!((i.I11 - (ic + p.m * 0.49)).abs() < 1e-14);
+        assert_eq!(i.I12, 0.0);
+        assert_eq!(i.I13, p.m * 0.7);
+        assert_eq!(i.I22, p.M + p.m);
+        assert_eq!(i.I23, 0.0);
+    }
+
+    /// MODEL.md difference 2: for alpha != 0 the couplings are
+    /// M (a sin(alpha) - b cos(alpha)) and M (a cos(alpha) + b sin(alpha)).
+    #[test]
+    fn rotated_blade_couplings() {
+        let p = Params { a: 0.3, b: -0.2, alpha: 0.7, eps: 0.0, m: 0.0, ..Params::default() };
+        let i = Inertia::new(&p).locked(0.0);
+        let (s, c) = p.alpha.sin_cos();
+        assert!((i.I12 - p.M * (p.a * s - p.b * c)).abs() < 1e-15);
+        assert!((i.I13 - p.M * (p.a * c + p.b * s)).abs() < 1e-15);
+        assert!((i.I11 - (p.M * (p.A * p.A + p.B * p.B) / 4.0 + p.M * (p.a * p.a + p.b * p.b))).abs() < 1e-14);
+    }
+
+    /// The added-mass coefficients of an elliptic cylinder (Lamb; MODEL.md difference 1).
+    #[test]
+    fn fluid_added_mass() {
+        let p = Params::default();
+        let i = Inertia::new(&p);
+        let rho_f = p.eps * p.M / (std::f64::consts::PI * p.A * p.B);
+        let pi = std::f64::consts::PI;
+        assert!((i.mA - pi * rho_f * p.B * p.B).abs() < 1e-14);
+        assert!((i.mB - pi * rho_f * p.A * p.A).abs() < 1e-14);
+        assert!((i.J_F - pi * rho_f * (p.A * p.A - p.B * p.B).powi(2) / 8.0).abs() < 1e-14);
+    }
+}

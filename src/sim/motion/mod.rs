@@ -1,0 +1,8 @@
+//! One sleigh in time: the running [`simulation::Simulation`], whole runs from
+//! t = 0 both ways ([`trajectory`]), the trajectory CSV, and where a held mass's
+//! motion settles ([`limit`]).
+
+pub mod csv;
+pub mod limit;
+pub mod simulation;
+pub mod trajectory;
