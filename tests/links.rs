@@ -110,7 +110,7 @@ fn twin() -> impl Strategy<Value = Option<Change>> {
         Just(Some(Change::FluidOff)),
         value(1e6).prop_map(|d| Some(Change::MassMoved(d))),
         (0..PARAMS.len(), value(1e6))
-            .prop_map(|(k, by)| Some(Change::Nudge(ParamId::by_name(PARAMS[k].name).unwrap(), by))),
+            .prop_map(|(k, by)| Some(Change::Nudge(ParamId::param(PARAMS[k].name).unwrap(), by))),
     ]
 }
 

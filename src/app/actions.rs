@@ -146,7 +146,7 @@ pub enum Action {
     FoldPanel(bool),
     ToggleLessons,
     /// A lesson's step: its scenario opens and its control is highlighted.
-    OpenLesson(super::lessons::At),
+    OpenLesson(super::lessons::LessonStep),
 }
 
 impl SleighApp {
@@ -475,7 +475,7 @@ impl SleighApp {
 
     /// A lesson's step: its scenario (the page's presenter or embed mode kept),
     /// the lessons window on it, the drawer on the tab holding its control.
-    fn open_lesson(&mut self, at: super::lessons::At, ctx: &egui::Context) -> Result<(), String> {
+    fn open_lesson(&mut self, at: super::lessons::LessonStep, ctx: &egui::Context) -> Result<(), String> {
         let step = super::lessons::step(at)?;
         let show = self.ui.show;
         self.open_link(&step.link, ctx);
@@ -488,7 +488,7 @@ impl SleighApp {
         // The step's text takes the figure note's place.
         self.view.show_figure_note = false;
         if self.ui.layout == super::layout::Layout::Narrow {
-            self.ui.drawer = super::layout::Tab::holding(&step.try_control);
+            self.ui.drawer = super::layout::Tab::holding(step.try_control);
         }
         Ok(())
     }
@@ -530,7 +530,7 @@ impl SleighApp {
         if let Some([lesson, step]) = link.show.lesson
             && problem.is_none()
         {
-            let at = super::lessons::At { lesson: lesson - 1, step: step - 1 };
+            let at = super::lessons::LessonStep { lesson: lesson - 1, step: step - 1 };
             if let Err(e) = self.open_lesson(at, ctx) {
                 self.ui.notice = Some(format!("This link's lesson could not be opened — {e}."));
             }

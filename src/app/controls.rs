@@ -1,18 +1,20 @@
 //! The side panel: presets, playback, the body, the mass, the fluid, initial
 //! conditions and readouts (the tools below them are `tools`). Every slider has a
 //! number field and a tooltip; the model's sliders come from the parameter tables
-//! (`sim::params::PARAMS`, `sim::scenario::INITIAL`, `WN`). The panel reads the app
+//! (`sim::model::params::PARAMS`, `sim::scenario::INITIAL`, `WN`) by group. The panel reads the app
 //! and returns actions; body, mass and fluid changes apply to the running sleigh.
 
 use eframe::egui::{self, Slider};
 
 use super::actions::Action;
+use super::lessons::{self, Control};
 use super::prefs::TRAIL_FADE_RANGE;
 use super::{SleighApp, hook, tools};
 use crate::sim::link::SPEED_RANGE;
-use crate::sim::model::params::{Field, PARAMS};
-use crate::sim::scenario::{Driven, INITIAL, R_SLIDER, WN};
-use crate::sim::{Mode, Schedule, scenario::presets};
+use crate::sim::model::params::Group;
+use crate::sim::scenario::target::Target;
+use crate::sim::scenario::{Driven, R_SLIDER, WN};
+use crate::sim::{Mode, Scenario, Schedule, scenario::presets};
 
 pub(super) fn slider<'a>(value: &'a mut f64, range: (f64, f64), label: &str) -> Slider<'a> {
     Slider::new(value, range.0..=range.1).text(label).clamping(egui::SliderClamping::Always)
@@ -34,13 +36,40 @@ pub(super) fn run_column_menu(ui: &mut egui::Ui, id: &str, c: &mut crate::sim::e
     });
 }
 
-/// A table field's slider over `of`; the new value if the user moved it.
-fn field_slider<T>(ui: &mut egui::Ui, f: &Field<T>, of: &T) -> Option<f64> {
-    let range = f.slider?;
-    let mut v = (f.get)(of);
-    let r = add(ui, f.label, slider(&mut v, range, f.label).logarithmic(f.log)).on_hover_text(f.doc);
-    hook::track(f.name, r.rect);
+/// A scenario number's slider, as its table entry describes it, at `v`; the
+/// new value if the user moved it.
+fn number_slider(ui: &mut egui::Ui, t: Target, mut v: f64) -> Option<f64> {
+    let m = t.meta();
+    let range = m.slider?;
+    let r = add(ui, m.label, slider(&mut v, range, m.label).logarithmic(m.log)).on_hover_text(m.doc);
+    hook::track(m.label, r.rect);
+    lessons::drawn(Control::Number(t), r.rect);
     r.changed().then_some(v)
+}
+
+/// The sliders of the table's numbers in `group` that `shown` keeps, over the
+/// running sleigh's parameters and the scenario's initial conditions; a change
+/// is one `SetParams` (live) or one `SetInitial` (a reset).
+fn number_sliders(
+    app: &SleighApp,
+    ui: &mut egui::Ui,
+    group: Group,
+    shown: impl Fn(Target) -> bool,
+    out: &mut Vec<Action>,
+) {
+    let before = Scenario { params: app.lab.sim().model().params, ..app.lab.scenario().clone() };
+    let mut s = before.clone();
+    for t in Target::all().filter(|&t| t.group() == group && shown(t)) {
+        if let Some(v) = number_slider(ui, t, t.get(&before)) {
+            t.set(&mut s, v);
+        }
+    }
+    if s.params != before.params {
+        out.push(Action::SetParams(s.params));
+    }
+    if s.initial != before.initial {
+        out.push(Action::SetInitial(s.initial));
+    }
 }
 
 pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
@@ -117,7 +146,8 @@ pub(super) fn speed_slider(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Act
     let mut speed = app.lab.speed();
     let r = add(ui, "speed", slider(&mut speed, SPEED_RANGE, "speed").logarithmic(true).suffix("×"))
         .on_hover_text("Simulated seconds per real second (+ / − keys)");
-    hook::track("speed", r.rect);
+    hook::track(lessons::SPEED, r.rect);
+    lessons::drawn(Control::Speed, r.rect);
     if r.changed() {
         out.push(Action::SetSpeed(speed));
     }
@@ -151,7 +181,8 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         let label = if lab.playing { "Pause" } else { "Play" };
         let play = ui.button(label).on_hover_text("Space");
-        hook::track("play", play.rect);
+        hook::track(lessons::PLAY, play.rect);
+        lessons::drawn(Control::Play, play.rect);
         if play.clicked() {
             out.push(Action::TogglePlay);
         }
@@ -206,36 +237,22 @@ fn body_mass_fluid(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     fluid(app, ui, out);
 }
 
-/// The parameter table's sliders `fields` (the body's, the mass's, the fluid's);
-/// a live change of any is one `SetParams`.
-fn param_sliders(app: &SleighApp, ui: &mut egui::Ui, fields: &[Field<crate::sim::Params>], out: &mut Vec<Action>) {
-    let before = app.lab.sim().model().params;
-    let mut p = before;
-    for f in fields {
-        if let Some(v) = field_slider(ui, f, &before) {
-            (f.set)(&mut p, v);
-        }
-    }
-    if p != before {
-        out.push(Action::SetParams(p));
-    }
-}
-
 /// The body: its shape, its size (the ellipse's A, B), the contact point and the
 /// blade (a, b, alpha) and the plate's mass M, in the table's order.
 pub fn body(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Body").strong());
+    let ellipse_only = |t: Target| matches!(t, Target::Param(p) if p.ellipse_only());
     if super::shape_view::picker(app, ui, out) {
-        param_sliders(app, ui, &PARAMS[..2], out);
+        number_sliders(app, ui, Group::Body, ellipse_only, out);
     }
-    param_sliders(app, ui, &PARAMS[2..6], out);
+    number_sliders(app, ui, Group::Body, |t| !ellipse_only(t), out);
 }
 
 /// The internal mass: m, the spring k, where it is, free or driven, and where a
 /// held mass takes the sleigh.
 pub fn mass(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Internal mass").strong());
-    param_sliders(app, ui, &PARAMS[6..8], out);
+    number_sliders(app, ui, Group::Mass, |_| true, out);
     mass_position(app, ui, out);
     mode_choice(app, ui, out);
     tools::heading_line(app, ui);
@@ -244,7 +261,7 @@ pub fn mass(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 /// The fluid (eps), and the model's explanation beside it.
 pub fn fluid(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Fluid").strong());
-    param_sliders(app, ui, &PARAMS[8..], out);
+    number_sliders(app, ui, Group::Fluid, |_| true, out);
 }
 
 /// The phone drawer's Play tab: the preset, playback, the initial conditions and
@@ -270,7 +287,8 @@ fn mass_position(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         "Position of the mass along the blade: dragging grabs and holds it, release hands it back to the spring"
     };
     let resp = add(ui, label, slider(&mut r, R_SLIDER, label)).on_hover_text(tip);
-    hook::track("r", resp.rect);
+    hook::track(lessons::MASS_R, resp.rect);
+    lessons::drawn(Control::MassR, resp.rect);
     if resp.changed() {
         out.push(Action::MoveMass { r, hold: resp.dragged() });
         if !resp.dragged() {
@@ -297,7 +315,7 @@ fn mode_choice(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         }
     });
     if let Some(d) = driven
-        && let Some(wn) = field_slider(ui, &WN, &d)
+        && let Some(wn) = number_slider(ui, Target::Wn, (WN.get)(&d))
     {
         out.push(Action::SetWn(wn));
     }
@@ -305,16 +323,7 @@ fn mode_choice(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 
 fn initial_conditions(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Initial conditions (reset)").strong());
-    let before = app.lab.scenario().initial;
-    let mut i = before;
-    for f in INITIAL {
-        if let Some(v) = field_slider(ui, f, &before) {
-            (f.set)(&mut i, v);
-        }
-    }
-    if i != before {
-        out.push(Action::SetInitial(i));
-    }
+    number_sliders(app, ui, Group::Initial, |_| true, out);
 }
 
 fn readouts(app: &SleighApp, ui: &mut egui::Ui) {

@@ -10,6 +10,7 @@ use std::cell::RefCell;
 use eframe::egui;
 
 use super::SleighApp;
+use crate::sim::model::params::EPS;
 
 #[derive(Default)]
 struct Probe {
@@ -100,7 +101,9 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "past_points": lab.hints().past().len(),
         "twin": lab.twin().map(|t| {
             let o = t.run.observe();
-            serde_json::json!({ "change": t.change.describe(), "t": t.run.sim().t(), "x": o.x, "y": o.y, "eps": t.run.sim().model().params.eps, "history": t.run.history.len() })
+            let mut twin = serde_json::json!({ "change": t.change.describe(), "t": t.run.sim().t(), "x": o.x, "y": o.y, "history": t.run.history.len() });
+            twin[EPS.name()] = (EPS.field().get)(&t.run.sim().model().params).into();
+            twin
         }),
         "held_r": lab.held_r(),
         "figure_note": app.view.show_figure_note && lab.preset().and_then(crate::sim::scenario::explanations::for_preset).is_some(),

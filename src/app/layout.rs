@@ -8,7 +8,9 @@ use eframe::egui;
 
 use super::SleighApp;
 use super::actions::Action;
+use super::lessons::Control;
 use super::{controls, hook, tools};
+use crate::sim::model::params::Group;
 
 /// Below this width (points) the controls move into the bottom drawer.
 pub const NARROW_BELOW: f32 = 700.0;
@@ -64,14 +66,19 @@ impl Tab {
         }
     }
 
-    /// The tab that holds a control (by its tracked name), so a lesson can open it.
-    pub fn holding(control: &str) -> Option<Tab> {
+    /// The tab that holds a control, so a lesson can open it: a number's by its
+    /// table's group.
+    pub fn holding(control: Control) -> Option<Tab> {
         Some(match control {
-            "A" | "B" | "a" | "b" | "alpha" | "M" => Tab::Body,
-            "m" | "k" | "r" | "wn" => Tab::Mass,
-            "eps" => Tab::Fluid,
-            "p1" | "p2" | "r0" | "r_dot0" | "speed" | "play" => Tab::Play,
-            _ => return None,
+            Control::Number(t) => match t.group() {
+                Group::Body => Tab::Body,
+                Group::Mass | Group::Drive => Tab::Mass,
+                Group::Fluid => Tab::Fluid,
+                Group::Initial => Tab::Play,
+            },
+            Control::MassR => Tab::Mass,
+            Control::Speed | Control::Play => Tab::Play,
+            Control::Scene => return None,
         })
     }
 }
@@ -207,6 +214,7 @@ pub fn unfold_button(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::scenario::target::Target;
 
     #[test]
     fn widths_choose_the_layout() {
@@ -217,9 +225,17 @@ mod tests {
 
     #[test]
     fn every_lesson_control_but_the_scene_is_in_a_tab() {
-        for c in crate::app::lessons::CONTROLS.iter().filter(|&&c| c != "scene") {
-            assert!(Tab::holding(c).is_some(), "{c}");
+        let numbers = Target::all().filter(|t| t.slider().is_some()).map(Control::Number);
+        for c in numbers.chain([Control::MassR, Control::Speed, Control::Play]) {
+            assert!(Tab::holding(c).is_some(), "{c:?}");
         }
-        assert_eq!(Tab::holding("scene"), None);
+        for step in crate::app::lessons::all().iter().flat_map(|l| &l.steps) {
+            assert_eq!(
+                Tab::holding(step.try_control).is_none(),
+                step.try_control == Control::Scene,
+                "{:?}",
+                step.title
+            );
+        }
     }
 }

@@ -10,6 +10,7 @@ use serde::Deserialize;
 
 use super::actions::Action;
 use super::{SleighApp, hook, windows};
+use crate::sim::scenario::target::Target;
 
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -18,10 +19,10 @@ pub struct Step {
     /// The scenario, as a page link's query (`preset=fig-3.4.1&m=0`).
     pub link: String,
     pub text: String,
-    /// The control to try, by the name the panel tracks it under (`eps`, `r`,
-    /// `speed`, `play`) or `scene` (tap it to steer).
+    /// The control to try: a number's slider by its label in the tables
+    /// (`eps`, `r0`), the mass's `r`, `speed`, `play`, or `scene` (tap it to steer).
     #[serde(rename = "try")]
-    pub try_control: String,
+    pub try_control: Control,
     pub question: String,
 }
 
@@ -40,15 +41,67 @@ struct LessonsFile {
 
 /// Where a lesson is: lesson and step, from 0.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct At {
+pub struct LessonStep {
     pub lesson: usize,
     pub step: usize,
 }
 
-/// What a step may ask to try: the panel's tracked controls, or the scene.
-pub const CONTROLS: &[&str] = &[
-    "A", "B", "a", "b", "alpha", "M", "m", "k", "eps", "p1", "p2", "r0", "r_dot0", "wn", "speed", "r", "play", "scene",
-];
+/// What a step may ask to try. A name in the lessons' file outside these is a
+/// parse error, which the shipped file's test catches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "String")]
+pub enum Control {
+    /// A number's slider in the panel (a parameter, an initial condition, wn).
+    Number(Target),
+    /// The mass's r slider (its target when driven).
+    MassR,
+    Speed,
+    Play,
+    /// The scene itself (tap or click it to steer).
+    Scene,
+}
+
+impl TryFrom<String> for Control {
+    type Error = String;
+
+    fn try_from(name: String) -> Result<Self, String> {
+        Ok(match name.as_str() {
+            MASS_R => Control::MassR,
+            SPEED => Control::Speed,
+            PLAY => Control::Play,
+            "scene" => Control::Scene,
+            label => Control::Number(
+                Target::all()
+                    .find(|t| t.slider().is_some() && t.label() == label)
+                    .ok_or_else(|| format!("no control is called {label:?}"))?,
+            ),
+        })
+    }
+}
+
+/// The names the panel's own controls go by, in lessons and the test hook.
+pub const MASS_R: &str = "r";
+pub const SPEED: &str = "speed";
+pub const PLAY: &str = "play";
+
+thread_local! {
+    /// Where the controls a lesson may name were drawn this frame.
+    static DRAWN: std::cell::RefCell<Vec<(Control, egui::Rect)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Remembers where `control` is this frame, for the highlight.
+pub fn drawn(control: Control, rect: egui::Rect) {
+    DRAWN.with(|d| d.borrow_mut().push((control, rect)));
+}
+
+/// A new frame: the panel draws its controls again.
+pub fn begin_frame() {
+    DRAWN.with(|d| d.borrow_mut().clear());
+}
+
+fn drawn_at(control: Control) -> Option<egui::Rect> {
+    DRAWN.with(|d| d.borrow().iter().find(|(c, _)| *c == control).map(|(_, r)| *r))
+}
 
 /// The lessons the app ships (parsed once; a test checks the file parses and
 /// every step's link opens).
@@ -62,7 +115,7 @@ fn parse(json: &str) -> Result<Vec<Lesson>, String> {
 }
 
 /// The step at `at`, or the field's message (`lesson: 1 to 4`) when there is none.
-pub fn step(at: At) -> Result<&'static Step, String> {
+pub fn step(at: LessonStep) -> Result<&'static Step, String> {
     let lessons = all();
     let lesson =
         lessons.get(at.lesson).ok_or_else(|| format!("lesson: 1 to {}, got {}", lessons.len(), at.lesson + 1))?;
@@ -91,7 +144,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 for (i, lesson) in all().iter().enumerate() {
                     let chosen = at.is_some_and(|a| a.lesson == i);
                     if ui.selectable_label(chosen, format!("{}. {}", i + 1, lesson.title)).clicked() {
-                        out.push(Action::OpenLesson(At { lesson: i, step: 0 }));
+                        out.push(Action::OpenLesson(LessonStep { lesson: i, step: 0 }));
                     }
                 }
             });
@@ -104,18 +157,18 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             ui.separator();
             ui.label(egui::RichText::new(format!("Step {} of {n}: {}", at.step + 1, step.title)).strong());
             ui.label(&step.text);
-            ui.label(egui::RichText::new(format!("Try: {}", control_words(&step.try_control))).color(HIGHLIGHT));
+            ui.label(egui::RichText::new(format!("Try: {}", control_words(step.try_control))).color(HIGHLIGHT));
             ui.label(egui::RichText::new(&step.question).italics());
             ui.horizontal(|ui| {
                 let back = ui.add_enabled(at.step > 0, egui::Button::new("Back")).on_hover_text("[");
                 hook::track("lesson back", back.rect);
                 if back.clicked() {
-                    out.push(Action::OpenLesson(At { step: at.step - 1, ..at }));
+                    out.push(Action::OpenLesson(LessonStep { step: at.step - 1, ..at }));
                 }
                 let next = ui.add_enabled(at.step + 1 < n, egui::Button::new("Next")).on_hover_text("]");
                 hook::track("lesson next", next.rect);
                 if next.clicked() {
-                    out.push(Action::OpenLesson(At { step: at.step + 1, ..at }));
+                    out.push(Action::OpenLesson(LessonStep { step: at.step + 1, ..at }));
                 }
             });
         });
@@ -126,20 +179,21 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
 }
 
 /// The step before or after the current one (the \[ and \] keys), if any.
-pub fn neighbour(at: Option<At>, forward: bool) -> Option<At> {
+pub fn neighbour(at: Option<LessonStep>, forward: bool) -> Option<LessonStep> {
     let at = at?;
     let n = all().get(at.lesson)?.steps.len();
     let step = if forward { at.step + 1 } else { at.step.checked_sub(1)? };
-    (step < n).then_some(At { step, ..at })
+    (step < n).then_some(LessonStep { step, ..at })
 }
 
 /// How the step names its control, in the words the panel uses.
-fn control_words(name: &str) -> String {
-    match name {
-        "scene" => "tap or click the scene to steer there".into(),
-        "play" => "the Play / Pause button".into(),
-        "r" => "the mass's r slider (dragging it holds the mass)".into(),
-        other => format!("the {other} slider"),
+fn control_words(control: Control) -> String {
+    match control {
+        Control::Scene => "tap or click the scene to steer there".into(),
+        Control::Play => "the Play / Pause button".into(),
+        Control::MassR => "the mass's r slider (dragging it holds the mass)".into(),
+        Control::Speed => "the speed slider".into(),
+        Control::Number(t) => format!("the {} slider", t.label()),
     }
 }
 
@@ -150,9 +204,9 @@ pub const HIGHLIGHT: egui::Color32 = egui::Color32::from_rgb(255, 190, 40);
 pub fn highlight(app: &SleighApp, ctx: &egui::Context) {
     let Some(at) = app.ui.lesson.filter(|_| app.ui.show_lessons) else { return };
     let Ok(step) = step(at) else { return };
-    let rect = match step.try_control.as_str() {
-        "scene" => Some(app.ui.scene_rect.shrink(4.0)),
-        name => hook::rect(name).map(|r| r.expand(3.0)),
+    let rect = match step.try_control {
+        Control::Scene => Some(app.ui.scene_rect.shrink(4.0)),
+        control => drawn_at(control).map(|r| r.expand(3.0)),
     };
     if let Some(rect) = rect {
         let layer = egui::LayerId::new(egui::Order::Foreground, egui::Id::unique("lesson highlight"));
@@ -165,8 +219,8 @@ mod tests {
     use super::*;
     use crate::sim::link::Link;
 
-    /// The shipped file parses, has 3 to 5 lessons of steps, and every step's
-    /// link opens without a problem and names a control the panel tracks.
+    /// The shipped file parses (so every step names a control the panel has),
+    /// has 3 to 5 lessons of steps, and every step's link opens without a problem.
     #[test]
     fn the_shipped_lessons_parse_and_every_step_opens() {
         let lessons = parse(include_str!("../../assets/lessons.json")).expect("assets/lessons.json parses");
@@ -177,7 +231,6 @@ mod tests {
                 let at = format!("lesson {} step {}", i + 1, k + 1);
                 Link::from_query(&s.link).unwrap_or_else(|e| panic!("{at}: {e}"));
                 assert!(s.link.starts_with("preset="), "{at}: a step starts from a preset");
-                assert!(CONTROLS.contains(&s.try_control.as_str()), "{at}: try {:?}", s.try_control);
                 assert!(!s.text.is_empty() && !s.question.is_empty(), "{at}");
             }
         }
@@ -185,10 +238,20 @@ mod tests {
 
     #[test]
     fn steps_out_of_range_are_named() {
-        assert!(step(At { lesson: 99, step: 0 }).unwrap_err().starts_with("lesson: 1 to"));
-        assert!(step(At { lesson: 0, step: 99 }).unwrap_err().starts_with("step: 1 to"));
-        assert_eq!(neighbour(Some(At { lesson: 0, step: 0 }), false), None);
-        assert_eq!(neighbour(Some(At { lesson: 0, step: 0 }), true), Some(At { lesson: 0, step: 1 }));
+        assert!(step(LessonStep { lesson: 99, step: 0 }).unwrap_err().starts_with("lesson: 1 to"));
+        assert!(step(LessonStep { lesson: 0, step: 99 }).unwrap_err().starts_with("step: 1 to"));
+        assert_eq!(neighbour(Some(LessonStep { lesson: 0, step: 0 }), false), None);
+        assert_eq!(neighbour(Some(LessonStep { lesson: 0, step: 0 }), true), Some(LessonStep { lesson: 0, step: 1 }));
         assert!(parse("{\"lessons\": [{\"title\": \"x\"}]}").is_err(), "a lesson without steps is refused");
+        let step = |control: &str| {
+            format!(
+                r#"{{"lessons": [{{"title": "x", "steps": [{{"title": "s", "link": "preset=fig-3.4.1", "text": "t", "try": "{control}", "question": "q"}}]}}]}}"#
+            )
+        };
+        assert!(parse(&step("r0")).is_ok() && parse(&step("scene")).is_ok());
+        assert!(
+            parse(&step("PARAMS[0]")).unwrap_err().contains("no control is called"),
+            "a name outside the table is refused"
+        );
     }
 }

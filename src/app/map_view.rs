@@ -8,33 +8,18 @@ use eframe::egui;
 
 use super::SleighApp;
 use super::actions::Action;
-use crate::sim::explore::map::{Axis, Grid, MapSpec};
+use crate::sim::explore::map::{Grid, MapSpec};
 use crate::sim::explore::sweep::{Observable, Target};
-use crate::sim::model::params::PARAMS;
-use crate::sim::scenario::{INITIAL, Scenario, WN};
+use crate::sim::scenario::{Scenario, WN};
 
 /// The observables a map offers (the sweep's, by name).
 const OBSERVABLES: &[&str] = &["R_limit", "u", "omega", "energy", "net", "turning", "mean_speed", "distance", "ftle"];
 /// The map's side on screen, points.
 const SIDE: f32 = 320.0;
 
-/// The form's defaults: the blade's angle across, its offset a up, the limit radius.
-pub fn default_spec() -> MapSpec {
-    let target = |n: &str| Target::parse(n).unwrap_or(Target::Param(&PARAMS[0]));
-    MapSpec {
-        x: Axis { target: target("alpha"), from: -std::f64::consts::PI, to: std::f64::consts::PI },
-        y: Axis { target: target("a"), from: -1.0, to: 1.0 },
-        observe: Observable::RLimit,
-        t_end: 200.0,
-    }
-}
-
-/// Every number a map can vary, as targets.
+/// Every number a map can vary (those with a slider), as targets.
 fn targets() -> Vec<Target> {
-    let mut t: Vec<Target> = PARAMS.iter().map(Target::Param).collect();
-    t.extend(INITIAL.iter().filter(|f| f.slider.is_some()).map(Target::Initial));
-    t.push(Target::Wn);
-    t
+    Target::all().filter(|t| t.slider().is_some()).collect()
 }
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
@@ -186,9 +171,8 @@ fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, g: &Grid, out: &m
     // The running sleigh's place, if it lies on the map.
     let s: &Scenario = app.lab.scenario();
     let value_of = |t: &Target| match t {
-        Target::Param(f) => (f.get)(&s.params),
-        Target::Initial(f) => (f.get)(&s.initial),
         Target::Wn => app.lab.driven().map_or(f64::NAN, |d| (WN.get)(d)),
+        t => t.get(s),
     };
     let fx = (value_of(&spec.x.target) - spec.x.from) / (spec.x.to - spec.x.from);
     let fy = (value_of(&spec.y.target) - spec.y.from) / (spec.y.to - spec.y.from);
@@ -327,7 +311,7 @@ mod tests {
         assert_ne!(px(0, 0), px(0, 63));
         assert_eq!(px(0, 70), px(0, 63), "the bar starts at the low end");
         assert_eq!(px(63, 70), px(63, 0), "and ends at the high end");
-        let text = description(&default_spec(), &g);
+        let text = description(&MapSpec::default(), &g);
         let bytes = crate::app::share::encode_png(w, h, &rgba, &[("Description", &text)]).unwrap();
         let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
         let reader = decoder.read_info().unwrap();

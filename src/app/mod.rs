@@ -101,7 +101,7 @@ pub struct UiState {
     pub route_mode: bool,
     /// The lessons window, and the step it is on.
     pub show_lessons: bool,
-    pub lesson: Option<lessons::At>,
+    pub lesson: Option<lessons::LessonStep>,
 }
 
 impl Default for UiState {
@@ -115,10 +115,10 @@ impl Default for UiState {
             notice: None,
             scene_rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0)),
             show_map: false,
-            map_form: map_view::default_spec(),
+            map_form: crate::sim::explore::map::MapSpec::default(),
             map_history: Vec::new(),
             show_orbit: false,
-            orbit_form: orbit_view::default_spec(),
+            orbit_form: crate::sim::explore::orbit::OrbitSpec::default(),
             show_section: false,
             section_form: live_section::SectionSpec::default(),
             ensemble_form: crate::sim::explore::ensemble::EnsembleSpec::default(),
@@ -297,6 +297,7 @@ impl eframe::App for SleighApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         hook::begin_frame();
+        lessons::begin_frame();
         let mut actions = Vec::new();
         self.choose_layout(&ctx);
         use layout::Layout;

@@ -9,14 +9,9 @@ use egui_plot::{Plot, Points, VLine};
 use super::SleighApp;
 use super::actions::Action;
 use super::controls::run_column_menu;
-use crate::sim::explore::orbit::{COLUMNS, OrbitSpec};
+use crate::sim::explore::orbit::COLUMNS;
 use crate::sim::explore::sweep::Target;
-use crate::sim::model::params::PARAMS;
-
-/// The form's defaults: fig-3.4.7's spring stiffness across, p1 at r = 0 going up.
-pub fn default_spec() -> OrbitSpec {
-    OrbitSpec::default()
-}
+use crate::sim::model::params::ParamId;
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut out = Vec::new();
@@ -35,7 +30,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(f.x.target.key()).show_ui(
                     ui,
                     |ui| {
-                        for t in PARAMS.iter().map(Target::Param) {
+                        for t in ParamId::all().map(Target::Param) {
                             if ui.selectable_label(t == f.x.target, t.key()).clicked() {
                                 f.x.target = t;
                             }
@@ -80,7 +75,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             }
             let spec = orbit.spec;
             let here = match spec.x.target {
-                Target::Param(field) => Some((field.get)(&app.lab.scenario().params)),
+                t @ Target::Param(_) => Some(t.get(app.lab.scenario())),
                 _ => None,
             };
             let r = Plot::new("orbit").height(260.0).show(ui, |plot| {

@@ -168,8 +168,7 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 /// Ensembles: N sleighs from a spread in one number (or a disc in p1, p2),
 /// started with the sleigh at t = 0, drawn as dots coloured by their value.
 pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
-    use crate::sim::explore::ensemble::{MAX_MEMBERS, Spread};
-    use crate::sim::explore::sweep::Target;
+    use crate::sim::explore::ensemble::{MAX_MEMBERS, SPREADS, Spread};
     ui.label(egui::RichText::new("Ensemble").strong()).on_hover_text(
         "Many sleighs started from a cloud around the scenario, run in lockstep with it: watch nearby starts \
          stay together or fly apart. Start resets to t = 0.",
@@ -186,10 +185,8 @@ pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             let width = match f.spread {
                 Spread::Along(_, w) | Spread::Disc(w) => w,
             };
-            for n in ["p1", "p2", "r", "r_dot", "theta", "alpha", "a", "b", "m", "eps"] {
-                if let Some(t) = Target::parse(n)
-                    && ui.selectable_label(name(&f.spread) == n, n).clicked()
-                {
+            for t in SPREADS {
+                if ui.selectable_label(name(&f.spread) == t.key(), t.key()).clicked() {
                     f.spread = Spread::Along(t, width);
                 }
             }

@@ -96,7 +96,7 @@ impl Ensemble {
         for (run, value) in &mut self.members {
             let e = match (e, self.spec.spread) {
                 (Edit::Params(mut p), Spread::Along(Target::Param(f), _)) => {
-                    (f.set)(&mut p, *value);
+                    (f.field().set)(&mut p, *value);
                     if p.validate("params").is_err() {
                         continue;
                     }

@@ -49,7 +49,6 @@ pub fn adapt(change: Change, e: Edit) -> Option<Edit> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::scenario::whatif::ParamId;
     use crate::sim::{Params, Tolerance, scenario::presets};
 
     fn sim(name: &str) -> Simulation {
@@ -77,7 +76,7 @@ mod tests {
         assert_eq!(twin.run.sim().model().params.eps, 0.0);
         let moved = Twin::new(&main, Change::MassMoved(0.5)).unwrap();
         assert_eq!(moved.run.observe().r, a.r + 0.5);
-        let a_axis = ParamId::by_name("A").unwrap();
+        let a_axis = crate::sim::model::params::SEMI_AXIS_A;
         let bad = Twin::new(&main, Change::Nudge(a_axis, -100.0)).err().unwrap();
         assert_eq!(bad.field, "params.A");
     }
@@ -85,7 +84,7 @@ mod tests {
     #[test]
     fn the_twin_diverges_and_keeps_its_difference_through_edits() {
         let mut main = sim("fig-3.4.15");
-        let change = Change::Nudge(ParamId::by_name("alpha").unwrap(), 0.3);
+        let change = Change::Nudge(crate::sim::model::params::ALPHA, 0.3);
         let mut twin = Twin::new(&main, change).unwrap();
         for k in 1..=200 {
             let t = 0.1 * k as f64;

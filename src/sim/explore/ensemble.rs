@@ -5,7 +5,23 @@
 
 use crate::sim::FieldError;
 use crate::sim::explore::sweep::Target;
-use crate::sim::scenario::Scenario;
+use crate::sim::model::params::{ALPHA, EPS, MASS, OFFSET_A, OFFSET_B};
+use crate::sim::scenario::{P1, P2, R_DOT0, R0, Scenario, THETA0};
+
+/// The numbers an ensemble's panel offers to spread along: the state at t = 0,
+/// then the blade's place and angle, the internal mass and the fluid.
+pub const SPREADS: [Target; 10] = [
+    Target::Initial(P1),
+    Target::Initial(P2),
+    Target::Initial(R0),
+    Target::Initial(R_DOT0),
+    Target::Initial(THETA0),
+    Target::Param(ALPHA),
+    Target::Param(OFFSET_A),
+    Target::Param(OFFSET_B),
+    Target::Param(MASS),
+    Target::Param(EPS),
+];
 
 /// Most members an ensemble may have.
 pub const MAX_MEMBERS: usize = 10_000;
@@ -26,7 +42,7 @@ pub struct EnsembleSpec {
 
 impl Default for EnsembleSpec {
     fn default() -> Self {
-        let p1 = Target::parse("p1").map_or(Spread::Disc(0.1), |t| Spread::Along(t, 0.1));
+        let p1 = Spread::Along(Target::Initial(P1), 0.1);
         Self { n: 100, spread: p1 }
     }
 }

@@ -6,6 +6,7 @@
 
 use crate::sim::Tolerance;
 use crate::sim::explore::sweep::{Observable, Sweep, Target, Vary};
+use crate::sim::model::params::{ALPHA, OFFSET_A};
 use crate::sim::scenario::Scenario;
 
 /// Cells per side of the levels, coarse to fine.
@@ -19,6 +20,19 @@ pub struct MapSpec {
     pub y: Axis,
     pub observe: Observable,
     pub t_end: f64,
+}
+
+impl Default for MapSpec {
+    /// The map window's defaults: the blade's angle across, the centroid's offset
+    /// a up, the limit radius.
+    fn default() -> Self {
+        MapSpec {
+            x: Axis { target: Target::Param(ALPHA), from: -std::f64::consts::PI, to: std::f64::consts::PI },
+            y: Axis { target: Target::Param(OFFSET_A), from: -1.0, to: 1.0 },
+            observe: Observable::RLimit,
+            t_end: 200.0,
+        }
+    }
 }
 
 /// One axis: a scenario number and its range.

@@ -7,7 +7,9 @@
 use crate::sim::explore::map::Axis;
 use crate::sim::explore::section::{Crossing, Surface, section};
 use crate::sim::explore::sweep::RunColumn;
+use crate::sim::model::params::SPRING_K;
 use crate::sim::scenario::Scenario;
+use crate::sim::scenario::target::Target;
 use crate::sim::{FieldError, Tolerance};
 
 /// Columns across the range (a power of two, for the bit-reversed order).
@@ -31,12 +33,8 @@ impl Default for OrbitSpec {
     /// The spring's stiffness k from 0.2 to 3 across, p1 at r = 0 going up, after
     /// 100 s, 30 crossings a column, to t = 400.
     fn default() -> Self {
-        let k = crate::sim::model::params::PARAMS
-            .iter()
-            .find(|f| f.name == "k")
-            .unwrap_or(&crate::sim::model::params::PARAMS[0]);
         OrbitSpec {
-            x: Axis { target: crate::sim::explore::sweep::Target::Param(k), from: 0.2, to: 3.0 },
+            x: Axis { target: Target::Param(SPRING_K), from: 0.2, to: 3.0 },
             surface: Surface { column: RunColumn::R, value: 0.0 },
             y: RunColumn::P1,
             transient: 100.0,

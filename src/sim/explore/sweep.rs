@@ -6,95 +6,11 @@
 
 use crate::sim::FieldError;
 use crate::sim::model::held_mass::{Heading, heading};
-use crate::sim::model::params::{Field, PARAMS, Params};
 use crate::sim::motion::simulation::{Direction, Simulation};
 use crate::sim::motion::trajectory::MAX_STEPS;
-use crate::sim::scenario::{INITIAL, Initial, Mode, Samples, Scenario, WN};
+pub use crate::sim::scenario::target::{self, Target};
+use crate::sim::scenario::{Mode, Samples, Scenario};
 use crate::sim::{Model, Tolerance};
-
-/// A number of the scenario a sweep can vary, by its table field.
-#[derive(Clone, Copy)]
-pub enum Target {
-    Param(&'static Field<Params>),
-    Initial(&'static Field<Initial>),
-    Wn,
-}
-
-impl std::fmt::Debug for Target {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.path())
-    }
-}
-
-impl PartialEq for Target {
-    fn eq(&self, other: &Self) -> bool {
-        self.path() == other.path()
-    }
-}
-
-impl Target {
-    /// A scenario path (`params.alpha`, `initial.r`, `mode.driven.wn`) or its bare
-    /// key (`alpha`, `r`, `wn`: the names are unique across the tables).
-    pub fn parse(name: &str) -> Option<Target> {
-        let bare = name.strip_prefix("params.").or(name.strip_prefix("initial.")).or(name.strip_prefix("mode.driven."));
-        let key = bare.unwrap_or(name);
-        let p = PARAMS.iter().find(|f| f.name == key).map(Target::Param);
-        let i = INITIAL.iter().find(|f| f.name == key).map(Target::Initial);
-        let w = (key == WN.name).then_some(Target::Wn);
-        let found = p.or(i).or(w)?;
-        // A full path must name the right table.
-        (bare.is_none() || found.path() == name).then_some(found)
-    }
-
-    /// Its bare key, as links and the app's menus name it (`alpha`, `r`, `wn`).
-    pub fn key(&self) -> &'static str {
-        match self {
-            Target::Param(f) => f.name,
-            Target::Initial(f) => f.name,
-            Target::Wn => WN.name,
-        }
-    }
-
-    pub fn path(&self) -> String {
-        match self {
-            Target::Param(f) => format!("params.{}", f.name),
-            Target::Initial(f) => format!("initial.{}", f.name),
-            Target::Wn => format!("mode.driven.{}", WN.name),
-        }
-    }
-
-    pub fn allowed(&self) -> crate::sim::model::params::Allowed {
-        match self {
-            Target::Param(f) => f.allowed,
-            Target::Initial(f) => f.allowed,
-            Target::Wn => WN.allowed,
-        }
-    }
-
-    /// Its value in `s` (NaN for `wn` in free mode).
-    pub fn get(&self, s: &Scenario) -> f64 {
-        match self {
-            Target::Param(f) => (f.get)(&s.params),
-            Target::Initial(f) => (f.get)(&s.initial),
-            Target::Wn => match &s.mode {
-                Mode::Driven(d) => (WN.get)(d),
-                Mode::Free => f64::NAN,
-            },
-        }
-    }
-
-    pub fn set(&self, s: &mut Scenario, v: f64) {
-        match self {
-            Target::Param(f) => (f.set)(&mut s.params, v),
-            Target::Initial(f) => (f.set)(&mut s.initial, v),
-            Target::Wn => {
-                if let Mode::Driven(d) = &mut s.mode {
-                    (WN.set)(d, v);
-                }
-            }
-        }
-    }
-}
 
 /// One `--vary NAME=FROM:TO:N`: N evenly spaced values from FROM to TO inclusive.
 #[derive(Clone, Copy, Debug)]
@@ -110,12 +26,7 @@ impl Vary {
     pub fn parse(text: &str) -> Result<Vary, String> {
         let (name, range) = text.split_once('=').ok_or_else(|| format!("expected NAME=FROM:TO:N, got {text:?}"))?;
         let target = Target::parse(name.trim()).ok_or_else(|| {
-            let names: Vec<&str> = PARAMS.iter().map(|f| f.name).chain(INITIAL.iter().map(|f| f.name)).collect();
-            format!(
-                "{name:?} is not a scenario number; one of {}, {} (or its path, e.g. params.alpha)",
-                names.join(", "),
-                WN.name
-            )
+            format!("{name:?} is not a scenario number; one of {} (or its path, e.g. params.alpha)", target::names())
         })?;
         let parts: Vec<&str> = range.split(':').collect();
         let [from, to, n] = parts[..] else { return Err(format!("{name}: expected FROM:TO:N, got {range:?}")) };

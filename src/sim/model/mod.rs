@@ -4,6 +4,7 @@
 
 pub mod actuator;
 pub mod dynamics;
+pub mod field;
 pub mod held_mass;
 pub mod panel_method;
 pub mod params;

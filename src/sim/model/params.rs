@@ -5,6 +5,8 @@
 use glam::{DMat3, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
+pub(crate) use crate::sim::model::field::field;
+pub use crate::sim::model::field::{Field, FieldId, Group};
 use crate::sim::model::shape::{Body, BodyRef, Shape};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
@@ -176,64 +178,52 @@ impl Allowed {
     }
 }
 
-/// One named number of a scenario: its name (as in the scenario file, the link and
-/// MODEL.md), what it accepts, the range its slider offers, its unit and a one-line
-/// doc, and how to read and write it. The tables ([`PARAMS`], the initial
-/// conditions' `INITIAL`, the actuator's `WN`) are the one list of these names:
-/// sliders, link keys, "what if" nudges, validation and `sleigh params` go
-/// through them.
-pub struct Field<T: 'static> {
-    pub name: &'static str,
-    /// What its slider says (the name, or e.g. `r0` for the initial r).
-    pub label: &'static str,
-    pub allowed: Allowed,
-    /// The slider's range (the number field beside it accepts all of `allowed`);
-    /// `None`: no slider (the initial pose).
-    pub slider: Option<(f64, f64)>,
-    /// Whether the slider is logarithmic.
-    pub log: bool,
-    pub unit: &'static str,
-    pub doc: &'static str,
-    pub get: fn(&T) -> f64,
-    pub set: fn(&mut T, f64),
-}
+/// A parameter of [`PARAMS`], stored by its place and written by its name.
+pub type ParamId = FieldId<Params>;
 
-impl<T> Field<T> {
-    /// Checks the field's value in `of`, naming it `prefix.name`.
-    pub fn validate(&self, of: &T, prefix: &str) -> Result<(), crate::sim::FieldError> {
-        self.allowed
-            .check((self.get)(of))
-            .map_err(|message| crate::sim::FieldError::new(format!("{prefix}.{}", self.name), message))
+impl ParamId {
+    pub fn all() -> impl Iterator<Item = ParamId> {
+        FieldId::every(PARAMS)
+    }
+
+    pub fn param(name: &str) -> Option<ParamId> {
+        FieldId::by_name(PARAMS, name)
     }
 }
 
-/// A table entry: `field!(Params, A, Positive, (0.1, 5.0), "length", "…")`; the
-/// name is the struct field's, so the two cannot drift apart.
-macro_rules! field {
-    ($T:ty, $name:ident, $allowed:expr, $slider:expr, $unit:expr, $doc:expr) => {
-        $crate::sim::model::params::field!($T, $name as stringify!($name), $allowed, $slider, $unit, $doc)
-    };
-    ($T:ty, $name:ident as $label:expr, $allowed:expr, $slider:expr, $unit:expr, $doc:expr) => {
-        $crate::sim::model::params::Field::<$T> {
-            name: stringify!($name),
-            label: $label,
-            allowed: $allowed,
-            slider: $slider,
-            log: false,
-            unit: $unit,
-            doc: $doc,
-            get: |p| p.$name,
-            set: |p, v| p.$name = v,
-        }
-    };
+impl<'de> Deserialize<'de> for ParamId {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        ParamId::param(&name).ok_or_else(|| serde::de::Error::custom(format!("no parameter is called {name:?}")))
+    }
 }
-pub(crate) use field;
+
+/// The handles of [`PARAMS`]: the ellipse's semi-axes, the centroid's offset from
+/// the contact point, the blade's angle, the plate's mass, the internal mass, its
+/// spring and the fluid's density (MODEL.md's A, B, a, b, alpha, M, m, k, eps).
+pub const SEMI_AXIS_A: ParamId = FieldId::named(PARAMS, "A");
+pub const SEMI_AXIS_B: ParamId = FieldId::named(PARAMS, "B");
+pub const OFFSET_A: ParamId = FieldId::named(PARAMS, "a");
+pub const OFFSET_B: ParamId = FieldId::named(PARAMS, "b");
+pub const ALPHA: ParamId = FieldId::named(PARAMS, "alpha");
+pub const PLATE_MASS: ParamId = FieldId::named(PARAMS, "M");
+pub const MASS: ParamId = FieldId::named(PARAMS, "m");
+pub const SPRING_K: ParamId = FieldId::named(PARAMS, "k");
+pub const EPS: ParamId = FieldId::named(PARAMS, "eps");
+
+impl ParamId {
+    /// Only the ellipse has them: another body's size comes from its outline.
+    pub fn ellipse_only(self) -> bool {
+        self == SEMI_AXIS_A || self == SEMI_AXIS_B
+    }
+}
 
 /// MODEL.md's parameters, in the order the panel, the link and the docs show them:
 /// the body (A … M), the internal mass (m, k), the fluid (eps).
 pub const PARAMS: &[Field<Params>] = &[
     field!(
         Params,
+        Body,
         A,
         Allowed::Positive,
         Some((0.1, 5.0)),
@@ -242,6 +232,7 @@ pub const PARAMS: &[Field<Params>] = &[
     ),
     field!(
         Params,
+        Body,
         B,
         Allowed::Positive,
         Some((0.1, 5.0)),
@@ -250,6 +241,7 @@ pub const PARAMS: &[Field<Params>] = &[
     ),
     field!(
         Params,
+        Body,
         a,
         Allowed::Signed,
         Some((-3.0, 3.0)),
@@ -258,6 +250,7 @@ pub const PARAMS: &[Field<Params>] = &[
     ),
     field!(
         Params,
+        Body,
         b,
         Allowed::Signed,
         Some((-3.0, 3.0)),
@@ -266,15 +259,17 @@ pub const PARAMS: &[Field<Params>] = &[
     ),
     field!(
         Params,
+        Body,
         alpha,
         Allowed::Angle,
         Some((-std::f64::consts::PI, std::f64::consts::PI)),
         "rad",
         "Angle of the blade from the body axis f1"
     ),
-    field!(Params, M, Allowed::Positive, Some((0.1, 10.0)), "mass", "Mass of the plate"),
+    field!(Params, Body, M, Allowed::Positive, Some((0.1, 10.0)), "mass", "Mass of the plate"),
     field!(
         Params,
+        Mass,
         m,
         Allowed::ZeroOrPositive,
         Some((0.0, 5.0)),
@@ -283,6 +278,7 @@ pub const PARAMS: &[Field<Params>] = &[
     ),
     field!(
         Params,
+        Mass,
         k,
         Allowed::NonNegative,
         Some((0.0, 20.0)),
@@ -291,6 +287,7 @@ pub const PARAMS: &[Field<Params>] = &[
     ),
     field!(
         Params,
+        Fluid,
         eps,
         Allowed::NonNegative,
         Some((0.0, 3.0)),

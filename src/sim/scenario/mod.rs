@@ -4,6 +4,7 @@
 
 pub mod explanations;
 pub mod presets;
+pub mod target;
 pub mod texts;
 pub mod whatif;
 
@@ -12,7 +13,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::sim::FieldError;
 use crate::sim::model::actuator::Schedule;
-use crate::sim::model::params::{Allowed, Field, PARAM_LIMIT, Params, field};
+use crate::sim::model::params::{Allowed, Field, FieldId, PARAM_LIMIT, Params, field};
 
 /// A whole run: parameters, initial conditions, how the mass moves, the time span
 /// and the times at which to report the state.
@@ -120,14 +121,43 @@ pub const WN_RANGE: (f64, f64) = (1e-6, 1e4);
 /// The initial conditions' table (see [`Field`]): their names, ranges and docs.
 /// The pose has no slider: the scene's camera follows the sleigh anyway.
 pub const INITIAL: &[Field<Initial>] = &[
-    field!(Initial, p1, Allowed::Signed, Some((-5.0, 5.0)), "momentum", "Angular momentum p1 = ∂T/∂ω at t = 0"),
-    field!(Initial, p2, Allowed::Signed, Some((-5.0, 5.0)), "momentum", "Momentum along the blade p2 = ∂T/∂u at t = 0"),
-    field!(Initial, r as "r0", Allowed::Signed, Some(R_SLIDER), "length", "Mass position along the blade at t = 0"),
-    field!(Initial, r_dot as "r_dot0", Allowed::Signed, Some((-5.0, 5.0)), "length/time", "Mass velocity along the blade at t = 0"),
-    field!(Initial, x, Allowed::Signed, None, "length", "Contact point P at t = 0, x"),
-    field!(Initial, y, Allowed::Signed, None, "length", "Contact point P at t = 0, y"),
-    field!(Initial, theta, Allowed::Signed, None, "rad", "Blade heading at t = 0"),
+    field!(
+        Initial,
+        Initial,
+        p1,
+        Allowed::Signed,
+        Some((-5.0, 5.0)),
+        "momentum",
+        "Angular momentum p1 = ∂T/∂ω at t = 0"
+    ),
+    field!(
+        Initial,
+        Initial,
+        p2,
+        Allowed::Signed,
+        Some((-5.0, 5.0)),
+        "momentum",
+        "Momentum along the blade p2 = ∂T/∂u at t = 0"
+    ),
+    field!(Initial, Initial, r as "r0", Allowed::Signed, Some(R_SLIDER), "length", "Mass position along the blade at t = 0"),
+    field!(Initial, Initial, r_dot as "r_dot0", Allowed::Signed, Some((-5.0, 5.0)), "length/time", "Mass velocity along the blade at t = 0"),
+    field!(Initial, Initial, x, Allowed::Signed, None, "length", "Contact point P at t = 0, x"),
+    field!(Initial, Initial, y, Allowed::Signed, None, "length", "Contact point P at t = 0, y"),
+    field!(Initial, Initial, theta, Allowed::Signed, None, "rad", "Blade heading at t = 0"),
 ];
+
+/// An initial condition of [`INITIAL`] by its place.
+pub type InitialId = FieldId<Initial>;
+
+/// The handles of [`INITIAL`]: the momenta, the mass's place and velocity along
+/// the blade, and the pose.
+pub const P1: InitialId = FieldId::named(INITIAL, "p1");
+pub const P2: InitialId = FieldId::named(INITIAL, "p2");
+pub const R0: InitialId = FieldId::named(INITIAL, "r");
+pub const R_DOT0: InitialId = FieldId::named(INITIAL, "r_dot");
+pub const X0: InitialId = FieldId::named(INITIAL, "x");
+pub const Y0: InitialId = FieldId::named(INITIAL, "y");
+pub const THETA0: InitialId = FieldId::named(INITIAL, "theta");
 
 /// The range of every slider that places the mass (r0, the live r and its target):
 /// wide enough for every preset, fig-4.4.3's spin point at r = −3√2 included.
@@ -138,6 +168,7 @@ pub const WN: Field<Driven> = Field {
     log: true,
     ..field!(
         Driven,
+        Drive,
         wn,
         Allowed::Within(WN_RANGE.0, WN_RANGE.1),
         Some((0.1, 50.0)),

@@ -2,10 +2,11 @@
 //! The app runs the twin beside the sleigh; presets whose figure draws two futures
 //! (fig-4.2.4, fig-4.4.2) and links carry one.
 
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
 use crate::sim::FieldError;
-use crate::sim::model::params::{Field, PARAMS, Params};
+pub use crate::sim::model::params::ParamId;
+use crate::sim::model::params::{ALPHA, PARAMS, Params};
 
 /// The one thing the twin does differently.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -18,45 +19,10 @@ pub enum Change {
     Nudge(ParamId, f64),
 }
 
-/// A parameter of [`PARAMS`], stored by its place and written by its name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ParamId(usize);
-
-impl ParamId {
-    pub fn all() -> impl Iterator<Item = ParamId> {
-        (0..PARAMS.len()).map(ParamId)
-    }
-
-    pub fn by_name(name: &str) -> Option<ParamId> {
-        PARAMS.iter().position(|f| f.name == name).map(ParamId)
-    }
-
-    pub fn field(self) -> &'static Field<Params> {
-        &PARAMS[self.0.min(PARAMS.len() - 1)]
-    }
-
-    pub fn name(self) -> &'static str {
-        self.field().name
-    }
-}
-
-impl Serialize for ParamId {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(self.name())
-    }
-}
-
-impl<'de> Deserialize<'de> for ParamId {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let name = String::deserialize(d)?;
-        ParamId::by_name(&name).ok_or_else(|| serde::de::Error::custom(format!("no parameter is called {name:?}")))
-    }
-}
-
 impl Change {
     /// The nudge the panel offers first: the blade's angle, by 0.1.
     pub fn default_nudge() -> Change {
-        Change::Nudge(ParamId::by_name("alpha").unwrap_or(ParamId(0)), 0.1)
+        Change::Nudge(ALPHA, 0.1)
     }
 
     /// The twin's parameters for the main sleigh's `p`.
@@ -118,7 +84,7 @@ impl Change {
         let by: f64 = by.parse().ok().filter(|b: &f64| b.is_finite()).ok_or_else(bad)?;
         match what {
             "mass" => Ok(Change::MassMoved(by)),
-            name => ParamId::by_name(name).map(|p| Change::Nudge(p, by)).ok_or_else(bad),
+            name => ParamId::param(name).map(|p| Change::Nudge(p, by)).ok_or_else(bad),
         }
     }
 }
@@ -129,7 +95,7 @@ mod tests {
 
     #[test]
     fn changes_round_trip_through_links_and_files() {
-        let alpha = ParamId::by_name("alpha").unwrap();
+        let alpha = crate::sim::model::params::ALPHA;
         for c in [Change::FluidOff, Change::MassMoved(-0.5), Change::Nudge(alpha, 0.1)] {
             assert_eq!(Change::from_link(&c.to_link(|v| format!("{v:?}"))).unwrap(), c);
             let json = serde_json::to_string(&c).unwrap();
