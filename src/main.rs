@@ -3,7 +3,7 @@
 //! `chaplygin-sleigh [SCENARIO.json]` opens a scenario file, `chaplygin-sleigh
 //! --link 'A=2&eps=0'` a page link's query (what "Copy link" gives natively).
 
-use chaplygin_sleigh::app::{Action, SleighApp, share};
+use chaplygin_sleigh::app::{Action, SleighApp, actions::UiAction, share};
 
 enum Start {
     Stored,
@@ -52,11 +52,11 @@ fn main() -> eframe::Result {
             let mut app = SleighApp::restored(cc);
             match start {
                 Start::Stored => {}
-                Start::Link(q) => app.apply(Action::OpenLink(q), &cc.egui_ctx),
+                Start::Link(q) => app.apply(Action::Ui(UiAction::OpenLink(q)), &cc.egui_ctx),
                 Start::File(path) => {
                     let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read: {e}"));
-                    let file = share::Opened { name: path.display().to_string(), text };
-                    app.apply(Action::OpenFile(file), &cc.egui_ctx);
+                    let file = share::OpenedFile { name: path.display().to_string(), text };
+                    app.apply(Action::Ui(UiAction::OpenFile(file)), &cc.egui_ctx);
                 }
             }
             Ok(Box::new(app))

@@ -1,7 +1,8 @@
 //! The app as a user sees it, through egui_kittest: widgets found by label through
 //! AccessKit, driven, and frames rendered with wgpu on the CPU (lavapipe).
 
-use chaplygin_sleigh::app::{Action, SleighApp};
+use chaplygin_sleigh::app::{Action, SleighApp, actions::UiAction};
+use chaplygin_sleigh::lab::command::LabCommand;
 use eframe::egui;
 use eframe::egui::accesskit::Role;
 use egui_kittest::Harness;
@@ -185,10 +186,10 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
 fn a_far_goal_on_a_rotated_blade_pumps_first_and_the_panel_says_so() {
     use chaplygin_sleigh::sim::steer::Planner;
     let mut h = harness_of_height(1400.0);
-    act(&mut h, Action::LoadPreset("fig-4.4.1".into()));
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-4.4.1".into())));
     h.state_mut().lab.set_plan_budget(web_time::Duration::from_secs(5));
     let far = glam::DVec2::new(-20.9, -4.6);
-    act(&mut h, Action::SteerTo(far));
+    act(&mut h, Action::Lab(LabCommand::SteerTo(far)));
     h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
     h.run_steps(2);
     let until = h.state().lab.steering().controller.as_ref().and_then(|c| c.pump_until);
@@ -197,7 +198,7 @@ fn a_far_goal_on_a_rotated_blade_pumps_first_and_the_panel_says_so() {
     h.get_by_label("Pump energy in first").click();
     h.run_steps(2);
     assert_eq!(h.state().lab.steering().config.planner, Planner::Steer);
-    act(&mut h, Action::SteerTo(far));
+    act(&mut h, Action::Lab(LabCommand::SteerTo(far)));
     h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
     h.run_steps(2);
     let ctl = h.state().lab.steering().controller.as_ref().expect("steering");
@@ -241,7 +242,7 @@ fn a_reached_challenge_keeps_its_best_time() {
 fn a_link_opens_its_scenario_and_a_bad_one_says_why() {
     use chaplygin_sleigh::sim::scenario::presets;
     let mut h = harness();
-    act(&mut h, Action::OpenLink("preset=fig-4.2.1&A=3&eps=0&speed=4&zoom=25".into()));
+    act(&mut h, Action::Ui(UiAction::OpenLink("preset=fig-4.2.1&A=3&eps=0&speed=4&zoom=25".into())));
     h.run_steps(2);
     let app = h.state();
     assert_eq!(app.lab.sim().model().params.A, 3.0);
@@ -251,7 +252,7 @@ fn a_link_opens_its_scenario_and_a_bad_one_says_why() {
     let a = h.get_by_role_and_label(Role::Slider, "A");
     assert_eq!(a.accesskit_node().numeric_value(), Some(3.0), "the slider shows the link's A");
 
-    act(&mut h, Action::OpenLink("A=-1&eps=0".into()));
+    act(&mut h, Action::Ui(UiAction::OpenLink("A=-1&eps=0".into())));
     h.run_steps(2);
     assert_eq!(h.state().lab.preset(), Some(presets::DEFAULT_PRESET));
     let notice = h.state().ui.notice.clone().expect("a notice");
@@ -266,7 +267,7 @@ fn a_link_opens_an_orbit_diagram_and_a_section_and_copies_them_back() {
     let q =
         "preset=fig-3.4.7&view=orbit&orbit_x=k:0.5:2&orbit_count=5&orbit_t=150&section=p1:0:down&section_plane=r:r_dot";
     let mut h = harness_of_height(1400.0);
-    act(&mut h, Action::OpenLink(q.into()));
+    act(&mut h, Action::Ui(UiAction::OpenLink(q.into())));
     h.run_steps(4);
     let app = h.state();
     assert!(app.ui.notice.is_none(), "{:?}", app.ui.notice);
@@ -303,20 +304,20 @@ fn copy_link_makes_a_link_to_what_is_on_screen() {
 /// refused with the field's message and nothing changes; a good one opens.
 #[test]
 fn opening_a_scenario_file_validates_it() {
-    use chaplygin_sleigh::app::share::Opened;
+    use chaplygin_sleigh::app::share::OpenedFile;
     use chaplygin_sleigh::sim::scenario::presets;
     let mut h = harness();
     h.run_steps(1);
     let before = h.state().lab.scenario().clone();
     let bad = before.to_json_pretty().replacen("\"A\": ", "\"A\": -", 1);
-    act(&mut h, Action::OpenFile(Opened { name: "bad.json".into(), text: Ok(bad) }));
+    act(&mut h, Action::Ui(UiAction::OpenFile(OpenedFile { name: "bad.json".into(), text: Ok(bad) })));
     h.run_steps(2);
     let notice = h.state().ui.notice.clone().expect("a notice");
     assert!(notice.starts_with("bad.json: params.A: must be in"), "{notice}");
     assert_eq!(h.state().lab.scenario(), &before, "nothing changed");
     let good = presets::find("fig-4.2.6").unwrap().scenario.to_json_pretty();
-    act(&mut h, Action::DismissNotice);
-    act(&mut h, Action::OpenFile(Opened { name: "good.json".into(), text: Ok(good) }));
+    act(&mut h, Action::Ui(UiAction::DismissNotice));
+    act(&mut h, Action::Ui(UiAction::OpenFile(OpenedFile { name: "good.json".into(), text: Ok(good) })));
     h.run_steps(2);
     assert_eq!(h.state().lab.preset(), Some("fig-4.2.6"), "recognised as the preset it is");
     assert!(h.query_by_label_contains("opened good.json").is_some());
@@ -408,7 +409,7 @@ fn the_past_trail_follows_the_time_span() {
     assert!(past.len() > 100);
     assert_eq!(past[0].p, app.lab.observe().position(), "it starts at the initial pose");
     assert_eq!(past.last().unwrap().t, app.lab.scenario().t_start);
-    act(&mut h, Action::SetSpan { past: 0.0, t_end: 100.0 });
+    act(&mut h, Action::Lab(LabCommand::SetSpan { past: 0.0, t_end: 100.0 }));
     h.run_steps(2);
     assert!(h.state().lab.hints().past().is_empty());
 }
@@ -418,12 +419,12 @@ fn the_past_trail_follows_the_time_span() {
 #[test]
 fn two_future_presets_open_with_their_twin_and_the_r_slider_reaches_every_preset() {
     let mut h = harness_of_height(1400.0);
-    act(&mut h, Action::LoadPreset("fig-4.2.4".into()));
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-4.2.4".into())));
     h.run_steps(2);
     let twin = h.state().lab.twin().expect("the other future");
     assert_eq!(twin.run.sim().r_target(), Some(2.0));
     assert!(h.query_by_label_contains("Twin (mass moved by +1)").is_some());
-    act(&mut h, Action::LoadPreset("fig-4.4.3".into()));
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-4.4.3".into())));
     h.run_steps(2);
     let target = -3.0 * std::f64::consts::SQRT_2;
     h.get_by_role_and_label(Role::Slider, "r (target)").set_value_accesskit(target);
@@ -492,11 +493,11 @@ fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
 fn an_orbit_diagram_fills_in_and_a_click_loads_its_column() {
     use chaplygin_sleigh::sim::explore::orbit::COLUMNS;
     let mut h = harness_of_height(1400.0);
-    act(&mut h, Action::LoadPreset("fig-3.4.7".into()));
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-3.4.7".into())));
     let mut spec = chaplygin_sleigh::sim::explore::orbit::OrbitSpec::default();
     (spec.transient, spec.count, spec.t_end) = (20.0, 5, 60.0);
-    act(&mut h, Action::SetOrbitForm(spec));
-    act(&mut h, Action::ShowOrbit(true));
+    act(&mut h, Action::Ui(UiAction::SetOrbitForm(spec)));
+    act(&mut h, Action::Ui(UiAction::ShowOrbit(true)));
     h.run_steps(3);
     h.get_by_label("Compute orbit").click();
     for _ in 0..400 {
@@ -526,7 +527,7 @@ fn an_orbit_diagram_fills_in_and_a_click_loads_its_column() {
 fn the_live_section_records_the_crossings_sleigh_section_finds() {
     use chaplygin_sleigh::sim::explore::section::{Crossing, Surface, section};
     let mut h = harness_of_height(1400.0);
-    act(&mut h, Action::LoadPreset("fig-3.4.7".into()));
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-3.4.7".into())));
     h.run_steps(1);
     h.get_by_label("Poincaré section…").click();
     h.run_steps(4);
@@ -665,9 +666,9 @@ fn escape_closes_the_topmost_window_first_and_a_scene_click_folds_the_note() {
     let mut h = harness_of_height(1000.0);
     h.run_steps(2);
     assert!(h.state().ui.figure_note_open);
-    act(&mut h, Action::ToggleHelp);
+    act(&mut h, Action::Ui(UiAction::ToggleHelp));
     h.run_steps(2);
-    act(&mut h, Action::ShowMap(true));
+    act(&mut h, Action::Ui(UiAction::ShowMap(true)));
     h.run_steps(4);
     assert!(h.state().ui.show_help && h.state().ui.show_map);
     h.key_press(egui::Key::Escape);
@@ -700,7 +701,7 @@ fn escape_closes_the_topmost_window_first_and_a_scene_click_folds_the_note() {
 #[test]
 fn embed_and_presenter_modes_show_what_they_promise() {
     let mut h = harness();
-    act(&mut h, Action::OpenLink("preset=fig-4.2.1&embed=1".into()));
+    act(&mut h, Action::Ui(UiAction::OpenLink("preset=fig-4.2.1&embed=1".into())));
     h.run_steps(3);
     assert!(h.query_by_label("Copy link").is_none() && h.query_by_label("Start twin").is_none(), "no panel");
     assert!(h.query_by_label("Pause").or(h.query_by_label("Play")).is_some() && h.query_by_label("Reset").is_some());
@@ -801,15 +802,15 @@ fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
     h.run_steps(2);
     assert_eq!(h.state().ui.drawer, None, "a press on the open tab folds the drawer");
     // A lesson on the phone: its window fits, the drawer opens on the control to try.
-    act(&mut h, Action::OpenLink("lesson=2&step=1".into()));
+    act(&mut h, Action::Ui(UiAction::OpenLink("lesson=2&step=1".into())));
     h.run_steps(4);
     let lesson = h.ctx.memory(|m| m.area_rect(chaplygin_sleigh::app::windows::id("Lessons"))).expect("shown");
     assert!(lesson.width() <= 390.0 && lesson.max.y <= 844.0, "the lesson fits: {lesson:?}");
     assert_eq!(h.state().ui.drawer, Some(Tab::Fluid), "the drawer shows eps, the control to try");
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/phone-lesson.png")).unwrap();
-    act(&mut h, Action::ToggleLessons);
+    act(&mut h, Action::Ui(UiAction::ToggleLessons));
     // About the model fits the phone.
-    act(&mut h, Action::ToggleInfo);
+    act(&mut h, Action::Ui(UiAction::ToggleInfo));
     h.run_steps(4);
     let about = h.ctx.memory(|m| m.area_rect(chaplygin_sleigh::app::windows::id("About the model"))).expect("shown");
     assert!(about.width() <= 390.0 && about.min.x >= 0.0 && about.max.y <= 844.0, "the window fits: {about:?}");
@@ -838,7 +839,7 @@ fn a_tablets_side_panel_folds_away_and_back() {
 fn lessons_open_from_a_link_and_step_on() {
     use chaplygin_sleigh::app::lessons;
     let mut h = harness_of_height(1000.0);
-    act(&mut h, Action::OpenLink("lesson=2&step=1".into()));
+    act(&mut h, Action::Ui(UiAction::OpenLink("lesson=2&step=1".into())));
     h.run_steps(3);
     assert_eq!(h.state().ui.notice, None);
     let step = lessons::step(lessons::LessonStep { lesson: 1, step: 0 }).unwrap();
@@ -853,7 +854,7 @@ fn lessons_open_from_a_link_and_step_on() {
     h.key_press(egui::Key::OpenBracket);
     h.run_steps(2);
     assert_eq!(h.state().ui.lesson, Some(lessons::LessonStep { lesson: 1, step: 0 }), "[ goes back");
-    act(&mut h, Action::OpenLink("lesson=9".into()));
+    act(&mut h, Action::Ui(UiAction::OpenLink("lesson=9".into())));
     h.run_steps(2);
     let notice = h.state().ui.notice.clone().unwrap_or_default();
     assert!(notice.contains("lesson: 1 to"), "a lesson that is not there is named: {notice}");
@@ -863,7 +864,7 @@ fn lessons_open_from_a_link_and_step_on() {
 #[test]
 fn the_race_button_lays_a_course_and_starts_the_clock() {
     let mut h = harness_of_height(1400.0);
-    act(&mut h, Action::LoadPreset("fig-4.2.1".into()));
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-4.2.1".into())));
     h.run_steps(2);
     h.get_by_label("Race").click();
     h.run_steps(3);
@@ -898,17 +899,17 @@ fn tab_walks_the_controls_with_a_visible_ring() {
 #[test]
 fn route_mode_turns_taps_into_waypoints() {
     let mut h = harness();
-    act(&mut h, Action::LoadPreset("fig-4.2.1".into()));
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-4.2.1".into())));
     h.run_steps(1);
     h.key_press(egui::Key::W);
     h.run_steps(1);
     assert!(h.state().ui.route_mode);
     for goal in [glam::DVec2::new(4.0, 2.0), glam::DVec2::new(6.0, -2.0), glam::DVec2::new(2.0, -5.0)] {
-        act(&mut h, Action::SteerTo(goal));
+        act(&mut h, Action::Lab(LabCommand::SteerTo(goal)));
     }
     assert_eq!(h.state().lab.steering().route.len(), 2, "one goal steered to, two waiting");
     h.key_press(egui::Key::W);
     h.run_steps(1);
-    act(&mut h, Action::SteerTo(glam::DVec2::new(1.0, 1.0)));
+    act(&mut h, Action::Lab(LabCommand::SteerTo(glam::DVec2::new(1.0, 1.0))));
     assert!(h.state().lab.steering().route.is_empty(), "a single goal ends the route");
 }

@@ -1,81 +1,67 @@
 //! The one path by which anything changes: controls, shortcuts, the scene's
-//! pointer and wheel, links and files each emit an [`Action`]; [`SleighApp::apply`]
-//! carries it out on the lab and the view, and is the only place that sets the
-//! notice. For any button, its action's arm here says what it does.
+//! pointer and wheel, links and files each emit an [`Action`], either a
+//! [`LabCommand`] (carried out by `Lab::apply`, in `lab::command`) or a
+//! [`UiAction`] (carried out here). [`SleighApp::apply`] is the only place that
+//! sets the notice, from either's `Result`. For any button, its action's arm in
+//! one of those two matches says what it does.
 
 use eframe::egui;
 use glam::DVec2;
 
 use super::SleighApp;
 use super::files;
-use super::share::{self, Opened};
+use super::layout::{Layout, Tab};
+use super::lessons::LessonStep;
+use super::share::{self, OpenedFile};
+use crate::lab::command::LabCommand;
+use crate::lab::live_section::SectionSpec;
+use crate::sim::explore::ensemble::EnsembleSpec;
+use crate::sim::explore::map::MapSpec;
+use crate::sim::explore::orbit::OrbitSpec;
 use crate::sim::link::Link;
-use crate::sim::scenario::Driven;
+use crate::sim::scenario::presets;
 use crate::sim::scenario::whatif::Change;
-use crate::sim::{Initial, Mode, Params, scenario::presets, steer};
 
+/// Anything a view, a key, a link or a file asks for: a command for the lab, or
+/// a change to what the app shows.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
-    TogglePlay,
-    /// One sample of simulated time, also while paused.
-    Step,
-    Reset,
-    SetSpeed(f64),
-    /// Speed times this factor (the + and − keys).
-    SpeedBy(f64),
-    /// The integrator's relative tolerance.
-    SetTolerance(f64),
-    LoadPreset(String),
+    Lab(LabCommand),
+    Ui(UiAction),
+}
+
+impl From<LabCommand> for Action {
+    fn from(c: LabCommand) -> Self {
+        Action::Lab(c)
+    }
+}
+
+impl From<UiAction> for Action {
+    fn from(a: UiAction) -> Self {
+        Action::Ui(a)
+    }
+}
+
+/// What changes the app's view of the lab (windows, camera, forms, files), or
+/// what mixes such a change with lab commands.
+#[derive(Clone, Debug, PartialEq)]
+pub enum UiAction {
+    /// A preset picked: the lab loads it and its figure note shows.
+    OpenPreset(String),
     /// A page link's query.
     OpenLink(String),
-    OpenFile(Opened),
-    /// The running sleigh's parameters, changed live.
-    SetParams(Params),
-    /// Another body (a, b and the rest kept); velocities kept.
-    SetBody(crate::sim::model::shape::Body),
-    /// The polygon's vertices edited: the rest of the outline stays where it is
-    /// in the scene (a, b follow the centroid).
-    SetOutline(Vec<[f64; 2]>),
+    OpenFile(OpenedFile),
     /// Outline editing in the scene on or off.
     EditOutline(bool),
-    /// New initial conditions (the sleigh resets).
-    SetInitial(Initial),
-    /// Free spring, or the actuator (the sleigh resets).
-    SetMode(Mode),
-    /// The actuator's rate, the current target kept.
-    SetWn(f64),
-    /// `past` seconds before 0 and `t_end`: the past trail's and the CSV's span.
-    SetSpan {
-        past: f64,
-        t_end: f64,
-    },
-    /// The mass to r (its target when driven), held while `hold` in free mode.
-    MoveMass {
-        r: f64,
-        hold: bool,
-    },
-    ReleaseMass,
-    SteerTo(DVec2),
-    /// A waypoint after the route's last (shift-click, route mode).
-    AddWaypoint(DVec2),
     /// Taps on the scene add waypoints (on), or steer to one goal (off).
     SetRouteMode(bool),
-    CancelSteering,
-    SetSteerConfig(steer::Config),
-    StartChallenge,
-    /// Race mode: gates by hand, then the controller over the same course.
-    StartRace,
-    StopRace,
     /// The "what if" change shown in the panel.
     ChooseTwin(Change),
-    StartTwin(Change),
-    StopTwin,
     /// Pan by a drag of this many points.
     Pan(DVec2),
     ZoomBy(f64),
     SetFollow(bool),
     FitTrail,
-    ClearTrail,
     SetTrailFade(f64),
     ShowPlots(bool),
     ToggleHelp,
@@ -103,217 +89,98 @@ pub enum Action {
     Notify(String),
     ShowMap(bool),
     /// The map window's choices, before Compute.
-    SetMapForm(crate::sim::explore::map::MapSpec),
-    /// Compute a parameter map over the current scenario.
-    OpenMap(crate::sim::explore::map::MapSpec),
-    CloseMap,
-    /// Load the sleigh of the map's cell (i across, j up).
-    LoadMapCell {
-        i: usize,
-        j: usize,
-    },
+    SetMapForm(MapSpec),
     ExportMapCsv,
     ExportMapPng,
     /// Recompute the map over a dragged box (the map before it is kept for Zoom out).
-    ZoomMap(crate::sim::explore::map::MapSpec),
+    ZoomMap(MapSpec),
     /// Back to the map before the last box.
     MapBack,
     ShowOrbit(bool),
-    SetOrbitForm(crate::sim::explore::orbit::OrbitSpec),
-    OpenOrbit(crate::sim::explore::orbit::OrbitSpec),
-    CloseOrbit,
-    /// Load the sleigh of the orbit diagram's column.
-    LoadOrbitColumn(usize),
+    SetOrbitForm(OrbitSpec),
     ShowSection(bool),
-    SetSectionForm(crate::lab::live_section::SectionSpec),
-    /// Record the running sleigh's crossings of this section from now on.
-    RecordSection(crate::lab::live_section::SectionSpec),
-    StopSection,
-    ClearSection,
+    SetSectionForm(SectionSpec),
     ExportSectionCsv,
-    /// Start a sleigh on the section at this point of its plane, at the same energy.
-    SeedSection {
-        x: f64,
-        y: f64,
-    },
-    SetEnsembleForm(crate::sim::explore::ensemble::EnsembleSpec),
-    /// N sleighs from a cloud around the scenario (the lab resets to t = 0).
-    StartEnsemble(crate::sim::explore::ensemble::EnsembleSpec),
-    StopEnsemble,
+    SetEnsembleForm(EnsembleSpec),
     /// The phone drawer shows this tab (None: collapsed).
-    OpenDrawer(Option<super::layout::Tab>),
+    OpenDrawer(Option<Tab>),
     /// The tablet's side panel folded away (true) or back.
     FoldPanel(bool),
     ToggleLessons,
     /// A lesson's step: its scenario opens and its control is highlighted.
-    OpenLesson(super::lessons::LessonStep),
+    OpenLesson(LessonStep),
 }
 
 impl SleighApp {
-    /// Carries out one action. Bad values are refused with the field's message in
-    /// the notice; the lab stays on its last valid state.
-    pub fn apply(&mut self, action: Action, ctx: &egui::Context) {
-        // Esc closes what is on top, found before the lab is borrowed.
-        let top = if matches!(action, Action::Escape) { super::windows::topmost(self, ctx) } else { None };
-        let lab = &mut self.lab;
-        let problem: Result<(), String> = match action {
-            Action::TogglePlay => {
-                lab.playing = !lab.playing;
-                Ok(())
+    /// Carries out one action. A refused one (a bad value, a failed file or
+    /// integration) says why in the notice, the one place it is set; the lab
+    /// stays on its last valid state.
+    pub fn apply(&mut self, action: impl Into<Action>, ctx: &egui::Context) {
+        let result = match action.into() {
+            // In route mode a tap on the scene adds a waypoint instead.
+            Action::Lab(LabCommand::SteerTo(goal)) if self.ui.route_mode => {
+                self.lab.apply(LabCommand::AddWaypoint(goal)).map_err(|e| e.to_string())
             }
-            Action::Step => lab.single_step().failure.map_or(Ok(()), Err),
-            Action::Reset => {
-                lab.reset();
-                Ok(())
-            }
-            Action::SetSpeed(s) => {
-                lab.set_speed(s);
-                Ok(())
-            }
-            Action::SpeedBy(f) => {
-                lab.set_speed(lab.speed() * f);
-                Ok(())
-            }
-            Action::SetTolerance(rtol) => {
-                lab.set_tolerance(rtol);
-                Ok(())
-            }
-            Action::LoadPreset(name) => {
-                lab.load_preset(&name);
+            Action::Lab(cmd) => self.lab.apply(cmd).map_err(|e| e.to_string()),
+            Action::Ui(a) => self.apply_ui(a, ctx),
+        };
+        if let Err(msg) = result {
+            self.ui.notice = Some(msg);
+        }
+    }
+
+    /// A file operation's outcome: what it did goes to the file status.
+    fn filed(&mut self, r: Result<String, String>) -> Result<(), String> {
+        r.map(|msg| self.ui.file_status = Some(msg))
+    }
+
+    fn apply_ui(&mut self, action: UiAction, ctx: &egui::Context) -> Result<(), String> {
+        use UiAction as U;
+        let lab = |app: &mut Self, cmd| app.lab.apply(cmd).map_err(|e| e.to_string());
+        match action {
+            U::OpenPreset(name) => {
                 self.view.show_figure_note = true;
-                Ok(())
+                return lab(self, LabCommand::LoadPreset(name));
             }
-            Action::OpenLink(query) => {
-                self.open_link(&query, ctx);
-                Ok(())
-            }
-            Action::OpenFile(file) => files::open(lab, file).map(|msg| self.ui.file_status = Some(msg)),
-            Action::SetParams(p) => lab.set_params(p).map_err(|e| e.to_string()),
-            Action::SetBody(b) => lab.set_body(&b, false).map_err(|e| format!("params.{e}")),
-            Action::SetOutline(v) => {
-                lab.set_body(&crate::sim::model::shape::Body::Polygon(v), true).map_err(|e| format!("params.{e}"))
-            }
-            Action::EditOutline(on) => {
-                self.ui.edit_outline = on;
-                Ok(())
-            }
-            Action::SetInitial(i) => lab.set_initial(i).map_err(|e| e.to_string()),
-            Action::SetMode(m) => lab.set_mode(m).map_err(|e| e.to_string()),
-            Action::SetWn(wn) => match lab.driven().cloned() {
-                Some(d) => {
-                    let target = lab.sim().r_target();
-                    let r = lab.set_mode(Mode::Driven(Driven { wn, ..d })).map_err(|e| e.to_string());
-                    if let (Ok(()), Some(t)) = (&r, target) {
-                        lab.move_mass(t, false);
-                    }
-                    r
+            U::OpenLink(query) => return self.open_link(&query, ctx),
+            U::OpenFile(file) => return files::open(&mut self.lab, file).and_then(|m| self.filed(Ok(m))),
+            U::EditOutline(on) => self.ui.edit_outline = on,
+            U::SetRouteMode(on) => self.ui.route_mode = on,
+            U::ChooseTwin(c) => self.view.twin_change = c,
+            U::Pan(d) => self.view.camera.pan(d),
+            U::ZoomBy(f) => self.view.camera.zoom_by(f),
+            U::SetFollow(on) => self.view.camera.follow = on,
+            U::FitTrail => {
+                if let Some(b) = self.lab.main().trail().bounds() {
+                    self.view.camera.fit(b, super::scene::to_dvec2(self.ui.scene_rect.size()), 1.0);
                 }
-                None => Err("wn: only in driven mode".to_string()),
-            },
-            Action::SetSpan { past, t_end } => lab.set_span(past, t_end).map_err(|e| e.to_string()),
-            Action::MoveMass { r, hold } => {
-                lab.move_mass(r, hold);
-                Ok(())
             }
-            Action::ReleaseMass => {
-                lab.release_mass();
-                Ok(())
-            }
-            Action::SteerTo(goal) if self.ui.route_mode => lab.add_waypoint(goal).map_err(|e| e.to_string()),
-            Action::SteerTo(goal) => lab.steer_to(goal).map_err(|e| e.to_string()),
-            Action::AddWaypoint(goal) => lab.add_waypoint(goal).map_err(|e| e.to_string()),
-            Action::SetRouteMode(on) => {
-                self.ui.route_mode = on;
-                Ok(())
-            }
-            Action::CancelSteering => {
-                lab.cancel_steering();
-                Ok(())
-            }
-            Action::SetSteerConfig(c) => lab.set_steer_config(c).map_err(|e| e.to_string()),
-            Action::StartChallenge => {
-                lab.start_challenge();
-                Ok(())
-            }
-            Action::StartRace => lab.start_race().map_err(|e| e.to_string()),
-            Action::StopRace => {
-                lab.stop_race();
-                Ok(())
-            }
-            Action::ChooseTwin(c) => {
-                self.view.twin_change = c;
-                Ok(())
-            }
-            Action::StartTwin(c) => lab.start_twin(c).map_err(|e| format!("what if ({}): {e}", c.describe())),
-            Action::StopTwin => {
-                lab.stop_twin();
-                Ok(())
-            }
-            Action::Pan(d) => {
-                self.view.camera.pan(d);
-                Ok(())
-            }
-            Action::ZoomBy(f) => {
-                self.view.camera.zoom_by(f);
-                Ok(())
-            }
-            Action::SetFollow(on) => {
-                self.view.camera.follow = on;
-                Ok(())
-            }
-            Action::FitTrail => {
-                let bounds = lab.main().trail().bounds();
-                let size = self.ui.scene_rect.size();
-                if let Some(b) = bounds {
-                    self.view.camera.fit(b, DVec2::new(size.x as f64, size.y as f64), 1.0);
-                }
-                Ok(())
-            }
-            Action::ClearTrail => {
-                lab.clear_trail();
-                Ok(())
-            }
-            Action::SetTrailFade(s) => {
+            U::SetTrailFade(s) => {
                 let (lo, hi) = super::prefs::TRAIL_FADE_RANGE;
                 if s.is_finite() {
                     self.view.trail_fade = s.clamp(lo, hi);
                 }
-                Ok(())
             }
-            Action::ShowPlots(on) => {
-                if self.ui.layout == super::layout::Layout::Narrow {
+            U::ShowPlots(on) => {
+                if self.ui.layout == Layout::Narrow {
                     self.ui.narrow_plots = on;
                 } else {
                     self.view.show_plots = on;
                 }
-                Ok(())
             }
-            Action::ToggleHelp => {
-                self.ui.show_help = !self.ui.show_help;
-                Ok(())
-            }
-            Action::ToggleInfo => {
-                self.ui.show_info = !self.ui.show_info;
-                Ok(())
-            }
-            Action::ShowFigureNote(on) => {
-                self.view.show_figure_note = on;
-                Ok(())
-            }
-            Action::TogglePresent => {
+            U::ToggleHelp => self.ui.show_help = !self.ui.show_help,
+            U::ToggleInfo => self.ui.show_info = !self.ui.show_info,
+            U::ShowFigureNote(on) => self.view.show_figure_note = on,
+            U::TogglePresent => {
                 self.ui.show.present = !self.ui.show.present;
                 super::presenter::apply_style(ctx, self.ui.show.present);
                 self.ui.figure_note_open &= !self.ui.show.present;
-                Ok(())
             }
-            Action::Fullscreen => share::fullscreen(ctx),
-            Action::FoldFigureNote(fold) => {
-                self.ui.figure_note_open = !fold;
-                Ok(())
-            }
-            Action::Escape => {
+            U::Fullscreen => return share::fullscreen(ctx),
+            U::FoldFigureNote(fold) => self.ui.figure_note_open = !fold,
+            U::Escape => {
                 use super::windows::Topmost;
-                match top {
+                match super::windows::topmost(self, ctx) {
                     Some(Topmost::Notice) => self.ui.notice = None,
                     Some(Topmost::Help) => self.ui.show_help = false,
                     Some(Topmost::Info) => self.ui.show_info = false,
@@ -322,139 +189,59 @@ impl SleighApp {
                     Some(Topmost::Section) => self.ui.show_section = false,
                     Some(Topmost::Lessons) => self.ui.show_lessons = false,
                     Some(Topmost::FigureNote) => self.view.show_figure_note = false,
-                    None => lab.cancel_steering(),
+                    None => return lab(self, LabCommand::CancelSteering),
                 }
-                Ok(())
             }
-            Action::DismissNotice => {
-                self.ui.notice = None;
-                Ok(())
-            }
-            Action::CopyLink => {
+            U::DismissNotice => self.ui.notice = None,
+            U::CopyLink => {
                 self.ui.link = share::page_link(&self.current_link().to_query());
                 ctx.copy_text(self.ui.link.clone());
                 self.ui.file_status = Some("link copied".to_string());
-                Ok(())
             }
-            Action::ExportJson => files::save_json(lab).map(|msg| self.ui.file_status = Some(msg)),
-            Action::ExportCsv => files::save_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
-            Action::ExportPng => {
-                self.gpu.request_png(ctx);
-                Ok(())
+            U::ExportJson => return self.filed(files::save_json(&self.lab)),
+            U::ExportCsv => return self.filed(files::save_csv(&self.lab)),
+            U::ExportPng => self.gpu.request_png(ctx),
+            U::Open if share::HAS_PICKER => share::pick(ctx),
+            U::Open => {
+                let opened = files::open_path(&self.ui.open_path).and_then(|file| files::open(&mut self.lab, file));
+                return self.filed(opened);
             }
-            Action::Open => {
-                if share::HAS_PICKER {
-                    share::pick(ctx);
-                    Ok(())
-                } else {
-                    files::open_path(&self.ui.open_path)
-                        .and_then(|file| files::open(lab, file))
-                        .map(|msg| self.ui.file_status = Some(msg))
+            U::SetOpenPath(p) => self.ui.open_path = p,
+            U::Saved(r) => return self.filed(r),
+            U::Notify(msg) => return Err(msg),
+            U::ShowMap(on) => self.ui.show_map = on,
+            U::SetMapForm(f) => self.ui.map_form = f,
+            U::ExportMapCsv => return self.filed(files::save_map_csv(&self.lab)),
+            U::ExportMapPng => return self.filed(files::save_map_png(&self.lab)),
+            U::ZoomMap(spec) => {
+                let before = self.lab.map().map(|m| m.spec);
+                lab(self, LabCommand::OpenMap(spec))?;
+                self.ui.map_history.extend(before);
+                self.ui.map_form = spec;
+            }
+            U::MapBack => {
+                if let Some(spec) = self.ui.map_history.pop() {
+                    self.ui.map_form = spec;
+                    return lab(self, LabCommand::OpenMap(spec));
                 }
             }
-            Action::SetOpenPath(p) => {
-                self.ui.open_path = p;
-                Ok(())
-            }
-            Action::Saved(r) => r.map(|msg| self.ui.file_status = Some(msg)),
-            Action::Notify(msg) => Err(msg),
-            Action::ShowMap(on) => {
-                self.ui.show_map = on;
-                Ok(())
-            }
-            Action::SetMapForm(f) => {
-                self.ui.map_form = f;
-                Ok(())
-            }
-            Action::OpenMap(spec) => lab.open_map(spec).map_err(|e| e.to_string()),
-            Action::CloseMap => {
-                lab.close_map();
-                Ok(())
-            }
-            Action::LoadMapCell { i, j } => lab.load_map_cell(i, j).map_err(|e| e.to_string()),
-            Action::ExportMapCsv => files::save_map_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
-            Action::ExportMapPng => files::save_map_png(lab).map(|msg| self.ui.file_status = Some(msg)),
-            Action::ZoomMap(spec) => {
-                let before = lab.map().map(|m| m.spec);
-                lab.open_map(spec).map_err(|e| e.to_string()).map(|()| {
-                    self.ui.map_history.extend(before);
-                    self.ui.map_form = spec;
-                })
-            }
-            Action::MapBack => match self.ui.map_history.pop() {
-                Some(spec) => {
-                    self.ui.map_form = spec;
-                    lab.open_map(spec).map_err(|e| e.to_string())
-                }
-                None => Ok(()),
-            },
-            Action::ShowOrbit(on) => {
-                self.ui.show_orbit = on;
-                Ok(())
-            }
-            Action::SetOrbitForm(f) => {
-                self.ui.orbit_form = f;
-                Ok(())
-            }
-            Action::OpenOrbit(spec) => lab.open_orbit(spec).map_err(|e| e.to_string()),
-            Action::CloseOrbit => {
-                lab.close_orbit();
-                Ok(())
-            }
-            Action::LoadOrbitColumn(c) => lab.load_orbit_column(c).map_err(|e| e.to_string()),
-            Action::ShowSection(on) => {
-                self.ui.show_section = on;
-                Ok(())
-            }
-            Action::SetSectionForm(f) => {
-                self.ui.section_form = f;
-                Ok(())
-            }
-            Action::RecordSection(spec) => {
-                lab.record_section(spec);
-                Ok(())
-            }
-            Action::StopSection => {
-                lab.stop_section();
-                Ok(())
-            }
-            Action::ClearSection => {
-                lab.clear_section();
-                Ok(())
-            }
-            Action::ExportSectionCsv => files::save_section_csv(lab).map(|msg| self.ui.file_status = Some(msg)),
-            Action::SeedSection { x, y } => lab.seed_section(x, y).map_err(|e| format!("section: {e}")),
-            Action::SetEnsembleForm(f) => {
-                self.ui.ensemble_form = f;
-                Ok(())
-            }
-            Action::StartEnsemble(spec) => lab.start_ensemble(spec).map_err(|e| e.to_string()),
-            Action::StopEnsemble => {
-                lab.stop_ensemble();
-                Ok(())
-            }
-            Action::OpenDrawer(tab) => {
-                self.ui.drawer = tab;
-                Ok(())
-            }
-            Action::FoldPanel(folded) => {
-                self.ui.panel_folded = folded;
-                Ok(())
-            }
-            Action::ToggleLessons => {
-                self.ui.show_lessons = !self.ui.show_lessons;
-                Ok(())
-            }
-            Action::OpenLesson(at) => self.open_lesson(at, ctx),
-        };
-        if let Err(msg) = problem {
-            self.ui.notice = Some(msg);
+            U::ShowOrbit(on) => self.ui.show_orbit = on,
+            U::SetOrbitForm(f) => self.ui.orbit_form = f,
+            U::ShowSection(on) => self.ui.show_section = on,
+            U::SetSectionForm(f) => self.ui.section_form = f,
+            U::ExportSectionCsv => return self.filed(files::save_section_csv(&self.lab)),
+            U::SetEnsembleForm(f) => self.ui.ensemble_form = f,
+            U::OpenDrawer(tab) => self.ui.drawer = tab,
+            U::FoldPanel(folded) => self.ui.panel_folded = folded,
+            U::ToggleLessons => self.ui.show_lessons = !self.ui.show_lessons,
+            U::OpenLesson(at) => return self.open_lesson(at, ctx),
         }
+        Ok(())
     }
 
     /// The link to what is on screen now: the scenario, its twin, the speed and the view.
     pub fn current_link(&self) -> Link {
-        let c = &self.view.camera;
+        let c = self.view.camera;
         Link {
             scenario: self.lab.scenario().clone(),
             preset: self.lab.preset().map(str::to_string),
@@ -465,7 +252,7 @@ impl SleighApp {
                 section: self.lab.section().map(|s| s.spec),
             },
             ensemble: self.lab.ensemble().map(|e| e.spec),
-            view: crate::sim::link::View { speed: self.lab.speed(), center: c.center, zoom: c.zoom, follow: c.follow },
+            view: c.view(self.lab.speed()),
             show: crate::sim::link::Show {
                 lesson: self.ui.lesson.filter(|_| self.ui.show_lessons).map(|a| [a.lesson + 1, a.step + 1]),
                 ..self.ui.show
@@ -475,10 +262,10 @@ impl SleighApp {
 
     /// A lesson's step: its scenario (the page's presenter or embed mode kept),
     /// the lessons window on it, the drawer on the tab holding its control.
-    fn open_lesson(&mut self, at: super::lessons::LessonStep, ctx: &egui::Context) -> Result<(), String> {
+    fn open_lesson(&mut self, at: LessonStep, ctx: &egui::Context) -> Result<(), String> {
         let step = super::lessons::step(at)?;
         let show = self.ui.show;
-        self.open_link(&step.link, ctx);
+        let opened = self.open_link(&step.link, ctx);
         if self.ui.show != show {
             self.ui.show = show;
             super::presenter::apply_style(ctx, show.present);
@@ -487,25 +274,25 @@ impl SleighApp {
         self.ui.show_lessons = true;
         // The step's text takes the figure note's place.
         self.view.show_figure_note = false;
-        if self.ui.layout == super::layout::Layout::Narrow {
-            self.ui.drawer = super::layout::Tab::holding(step.try_control);
+        if self.ui.layout == Layout::Narrow {
+            self.ui.drawer = Tab::holding(step.try_control);
         }
-        Ok(())
+        opened
     }
 
     /// Opens a link's query string. A malformed or out-of-range link opens the
     /// default scenario and says which key was wrong and what it allows.
-    fn open_link(&mut self, query: &str, ctx: &egui::Context) {
+    fn open_link(&mut self, query: &str, ctx: &egui::Context) -> Result<(), String> {
         let (link, problem) = Link::open(query);
         self.lab.load_scenario(link.scenario, link.preset, link.twin);
         self.lab.set_speed(link.view.speed);
-        self.view.camera =
-            super::scene::Camera { center: link.view.center, zoom: link.view.zoom, follow: link.view.follow };
+        self.view.camera = link.view.into();
+        let mut result = Ok(());
         if let Some(spec) = link.ensemble {
             self.ui.ensemble_form = spec;
             // Valid by the link's checks; a scenario no member can start from is said so.
             if let Err(e) = self.lab.start_ensemble(spec) {
-                self.ui.notice = Some(format!("ensemble: {e}"));
+                result = Err(format!("ensemble: {e}"));
             }
         }
         self.ui.show = link.show;
@@ -530,17 +317,18 @@ impl SleighApp {
         if let Some([lesson, step]) = link.show.lesson
             && problem.is_none()
         {
-            let at = super::lessons::LessonStep { lesson: lesson - 1, step: step - 1 };
-            if let Err(e) = self.open_lesson(at, ctx) {
-                self.ui.notice = Some(format!("This link's lesson could not be opened — {e}."));
-            }
-            return;
+            let at = LessonStep { lesson: lesson - 1, step: step - 1 };
+            return self
+                .open_lesson(at, ctx)
+                .map_err(|e| format!("This link's lesson could not be opened — {e}."))
+                .and(result);
         }
-        if let Some(e) = problem {
-            self.ui.notice = Some(format!(
+        match problem {
+            Some(e) => Err(format!(
                 "This link could not be opened — {e}. The default scenario ({}) is shown instead.",
                 presets::DEFAULT_PRESET
-            ));
+            )),
+            None => result,
         }
     }
 }

@@ -4,9 +4,10 @@
 //! (`sim::model::params::PARAMS`, `sim::scenario::INITIAL`, `WN`) by group. The panel reads the app
 //! and returns actions; body, mass and fluid changes apply to the running sleigh.
 
+use crate::lab::command::LabCommand;
 use eframe::egui::{self, Slider};
 
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::lessons::{self, Control};
 use super::prefs::TRAIL_FADE_RANGE;
 use super::{SleighApp, hook, tools};
@@ -65,10 +66,10 @@ fn number_sliders(
         }
     }
     if s.params != before.params {
-        out.push(Action::SetParams(s.params));
+        out.push(Action::Lab(LabCommand::SetParams(s.params)));
     }
     if s.initial != before.initial {
-        out.push(Action::SetInitial(s.initial));
+        out.push(Action::Lab(LabCommand::SetInitial(s.initial)));
     }
 }
 
@@ -84,7 +85,7 @@ pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
         ui.horizontal(|ui| {
             super::presenter::fullscreen_button(ui, &mut out);
             if ui.button("Leave presenter mode").on_hover_text("P").clicked() {
-                out.push(Action::TogglePresent);
+                out.push(Action::Ui(UiAction::TogglePresent));
             }
         });
         ui.separator();
@@ -114,15 +115,15 @@ fn heading(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.horizontal_wrapped(|ui| {
         ui.heading("Chaplygin sleigh");
         if ui.button("About the model").on_hover_text("I: the sleigh, the blade, the fluid, the equations").clicked() {
-            out.push(Action::ToggleInfo);
+            out.push(Action::Ui(UiAction::ToggleInfo));
         }
         if ui.button("Lessons").on_hover_text("L: guided lessons, step by step").clicked() {
-            out.push(Action::ToggleLessons);
+            out.push(Action::Ui(UiAction::ToggleLessons));
         }
         if app.ui.layout == super::layout::Layout::Tablet
             && ui.button("Hide").on_hover_text("Fold the panel away (the Controls button brings it back)").clicked()
         {
-            out.push(Action::FoldPanel(true));
+            out.push(Action::Ui(UiAction::FoldPanel(true)));
         }
     });
 }
@@ -134,7 +135,7 @@ pub(super) fn preset_combo(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Act
         for p in presets::all() {
             let chosen = app.lab.preset() == Some(p.name.as_str());
             if ui.selectable_label(chosen, &p.name).on_hover_text(&p.description).clicked() {
-                out.push(Action::LoadPreset(p.name.clone()));
+                out.push(Action::Ui(UiAction::OpenPreset(p.name.clone())));
             }
         }
     });
@@ -149,7 +150,7 @@ pub(super) fn speed_slider(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Act
     hook::track(lessons::SPEED, r.rect);
     lessons::drawn(Control::Speed, r.rect);
     if r.changed() {
-        out.push(Action::SetSpeed(speed));
+        out.push(Action::Lab(LabCommand::SetSpeed(speed)));
     }
 }
 
@@ -162,7 +163,7 @@ fn preset_menu(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             .on_hover_text("What the figure shows and what to look for")
             .clicked()
         {
-            out.push(Action::ShowFigureNote(!app.view.show_figure_note));
+            out.push(Action::Ui(UiAction::ShowFigureNote(!app.view.show_figure_note)));
         }
     });
 }
@@ -184,13 +185,13 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         hook::track(lessons::PLAY, play.rect);
         lessons::drawn(Control::Play, play.rect);
         if play.clicked() {
-            out.push(Action::TogglePlay);
+            out.push(Action::Lab(LabCommand::TogglePlay));
         }
         if ui.button("Step").on_hover_text(". : advance by one sample (0.02 s of simulated time)").clicked() {
-            out.push(Action::Step);
+            out.push(Action::Lab(LabCommand::Step));
         }
         if ui.button("Reset").on_hover_text("R: back to the initial conditions").clicked() {
-            out.push(Action::Reset);
+            out.push(Action::Lab(LabCommand::Reset));
         }
     });
     speed_slider(app, ui, out);
@@ -201,7 +202,7 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         )
         .changed()
     {
-        out.push(Action::SetTrailFade(fade));
+        out.push(Action::Ui(UiAction::SetTrailFade(fade)));
     }
     let mut rtol = lab.tol().rtol;
     if ui
@@ -211,22 +212,22 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         .on_hover_text("Relative error tolerance of the DOP853 integrator (absolute: 1% of it)")
         .changed()
     {
-        out.push(Action::SetTolerance(rtol));
+        out.push(Action::Lab(LabCommand::SetTolerance(rtol)));
     }
     ui.horizontal_wrapped(|ui| {
         let mut follow = app.view.camera.follow;
         if ui.checkbox(&mut follow, "Follow").on_hover_text("F: keep the sleigh in the centre").changed() {
-            out.push(Action::SetFollow(follow));
+            out.push(Action::Ui(UiAction::SetFollow(follow)));
         }
         if ui.button("Fit trail").on_hover_text("Frame the whole trail").clicked() {
-            out.push(Action::FitTrail);
+            out.push(Action::Ui(UiAction::FitTrail));
         }
         if ui.button("Clear trail").on_hover_text("C").clicked() {
-            out.push(Action::ClearTrail);
+            out.push(Action::Lab(LabCommand::ClearTrail));
         }
         let mut plots = app.plots_shown();
         if ui.checkbox(&mut plots, "Plots").changed() {
-            out.push(Action::ShowPlots(plots));
+            out.push(Action::Ui(UiAction::ShowPlots(plots)));
         }
     });
 }
@@ -290,13 +291,13 @@ fn mass_position(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     hook::track(lessons::MASS_R, resp.rect);
     lessons::drawn(Control::MassR, resp.rect);
     if resp.changed() {
-        out.push(Action::MoveMass { r, hold: resp.dragged() });
+        out.push(Action::Lab(LabCommand::MoveMass { r, hold: resp.dragged() }));
         if !resp.dragged() {
-            out.push(Action::ReleaseMass);
+            out.push(Action::Lab(LabCommand::ReleaseMass));
         }
     }
     if resp.drag_stopped() {
-        out.push(Action::ReleaseMass);
+        out.push(Action::Lab(LabCommand::ReleaseMass));
     }
 }
 
@@ -306,18 +307,21 @@ fn mode_choice(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         let free =
             ui.radio(driven.is_none(), "free spring").on_hover_text("The spring moves the mass; energy is conserved");
         if free.clicked() && driven.is_some() {
-            out.push(Action::SetMode(Mode::Free));
+            out.push(Action::Lab(LabCommand::SetMode(Mode::Free)));
         }
         let actuated = ui.radio(driven.is_some(), "driven").on_hover_text(WN.doc);
         if actuated.clicked() && driven.is_none() {
             let r = app.lab.scenario().initial.r;
-            out.push(Action::SetMode(Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) })));
+            out.push(Action::Lab(LabCommand::SetMode(Mode::Driven(Driven {
+                wn: presets::PRESET_WN,
+                schedule: Schedule::constant(r),
+            }))));
         }
     });
     if let Some(d) = driven
         && let Some(wn) = number_slider(ui, Target::Wn, (WN.get)(&d))
     {
-        out.push(Action::SetWn(wn));
+        out.push(Action::Lab(LabCommand::SetWn(wn)));
     }
 }
 

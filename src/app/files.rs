@@ -6,7 +6,7 @@
 
 use eframe::egui;
 
-use super::share::{self, Opened};
+use super::share::{self, OpenedFile};
 use crate::lab::Lab;
 use crate::sim::{Scenario, scenario::presets};
 
@@ -17,7 +17,7 @@ fn stem(lab: &Lab) -> String {
 
 /// A scenario file (picked, dropped or named): a bad one is refused with the
 /// command line's message and nothing changes; one equal to a preset opens as it.
-pub fn open(lab: &mut Lab, file: Opened) -> Result<String, String> {
+pub fn open(lab: &mut Lab, file: OpenedFile) -> Result<String, String> {
     let parsed = file.text.and_then(|t| Scenario::from_json(&t).map_err(|e| e.to_string()));
     match parsed {
         Ok(s) => {
@@ -30,13 +30,13 @@ pub fn open(lab: &mut Lab, file: Opened) -> Result<String, String> {
 }
 
 /// Natively: the file whose path the user typed.
-pub fn open_path(path: &str) -> Result<Opened, String> {
+pub fn open_path(path: &str) -> Result<OpenedFile, String> {
     let path = path.trim();
     if path.is_empty() {
         return Err("Type a scenario file's path in the field below, or drop the file on the window.".into());
     }
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"));
-    Ok(Opened { name: path.to_string(), text })
+    Ok(OpenedFile { name: path.to_string(), text })
 }
 
 fn saved(r: Result<String, String>) -> Result<String, String> {

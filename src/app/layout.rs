@@ -7,7 +7,7 @@
 use eframe::egui;
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::lessons::Control;
 use super::{controls, hook, tools};
 use crate::sim::model::params::Group;
@@ -135,11 +135,11 @@ pub fn drawer(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
             let r = ui.selectable_label(open == Some(t), t.name());
             hook::track(tab_track_name(t), r.rect);
             if pressed_on(ui, r.id, r.rect) || (r.clicked() && !r.clicked_by(egui::PointerButton::Primary)) {
-                out.push(Action::OpenDrawer(if open == Some(t) { None } else { Some(t) }));
+                out.push(Action::Ui(UiAction::OpenDrawer(if open == Some(t) { None } else { Some(t) })));
             }
         }
         if open.is_some() && ui.button("Hide").on_hover_text("Fold the controls away").clicked() {
-            out.push(Action::OpenDrawer(None));
+            out.push(Action::Ui(UiAction::OpenDrawer(None)));
         }
     });
     if let Some(t) = open {
@@ -205,7 +205,7 @@ pub fn unfold_button(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             let r = ui.button("Controls").on_hover_text("Show the controls panel");
             hook::track("Controls", r.rect);
             if r.clicked() {
-                out.push(Action::FoldPanel(false));
+                out.push(Action::Ui(UiAction::FoldPanel(false)));
             }
         });
     out

@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 use eframe::egui;
 use serde::Deserialize;
 
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::{SleighApp, hook, windows};
 use crate::sim::scenario::target::Target;
 
@@ -144,7 +144,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 for (i, lesson) in all().iter().enumerate() {
                     let chosen = at.is_some_and(|a| a.lesson == i);
                     if ui.selectable_label(chosen, format!("{}. {}", i + 1, lesson.title)).clicked() {
-                        out.push(Action::OpenLesson(LessonStep { lesson: i, step: 0 }));
+                        out.push(Action::Ui(UiAction::OpenLesson(LessonStep { lesson: i, step: 0 })));
                     }
                 }
             });
@@ -163,17 +163,17 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 let back = ui.add_enabled(at.step > 0, egui::Button::new("Back")).on_hover_text("[");
                 hook::track("lesson back", back.rect);
                 if back.clicked() {
-                    out.push(Action::OpenLesson(LessonStep { step: at.step - 1, ..at }));
+                    out.push(Action::Ui(UiAction::OpenLesson(LessonStep { step: at.step - 1, ..at })));
                 }
                 let next = ui.add_enabled(at.step + 1 < n, egui::Button::new("Next")).on_hover_text("]");
                 hook::track("lesson next", next.rect);
                 if next.clicked() {
-                    out.push(Action::OpenLesson(LessonStep { step: at.step + 1, ..at }));
+                    out.push(Action::Ui(UiAction::OpenLesson(LessonStep { step: at.step + 1, ..at })));
                 }
             });
         });
     if !open {
-        out.push(Action::ToggleLessons);
+        out.push(Action::Ui(UiAction::ToggleLessons));
     }
     out
 }

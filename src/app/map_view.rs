@@ -4,10 +4,11 @@
 //! signed values) and a legend; hovering reads a cell, clicking loads its sleigh,
 //! the running sleigh's place is marked. It reads the app and returns actions.
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use crate::sim::explore::map::{Grid, MapSpec};
 use crate::sim::explore::sweep::{Observable, Target};
 use crate::sim::scenario::{Scenario, WN};
@@ -59,12 +60,12 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                         }
                         ui.horizontal(|ui| {
                         if ui.button("Export map CSV").on_hover_text("The cells as `sleigh sweep` rows").clicked() {
-                            out.push(Action::ExportMapCsv);
+                            out.push(Action::Ui(UiAction::ExportMapCsv));
                         }
                         let png =
                             "One pixel block per cell and the colour bar; the axes and scale are in its text chunks";
                         if ui.button("Export map PNG").on_hover_text(png).clicked() {
-                            out.push(Action::ExportMapPng);
+                            out.push(Action::Ui(UiAction::ExportMapPng));
                         }
                         let back = !app.ui.map_history.is_empty();
                         if ui
@@ -72,7 +73,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                             .on_hover_text("Back to the map before the last box")
                             .clicked()
                         {
-                            out.push(Action::MapBack);
+                            out.push(Action::Ui(UiAction::MapBack));
                         }
                     });
                     }
@@ -80,7 +81,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             }
         });
     if !open {
-        out.push(Action::ShowMap(false));
+        out.push(Action::Ui(UiAction::ShowMap(false)));
     }
     out
 }
@@ -112,14 +113,14 @@ fn form(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         ui.add(egui::DragValue::new(&mut f.t_end).range(1.0..=1e4).speed(1.0).prefix("T "));
     });
     if f != before {
-        out.push(Action::SetMapForm(f));
+        out.push(Action::Ui(UiAction::SetMapForm(f)));
     }
     ui.horizontal(|ui| {
         if ui.button("Compute").on_hover_text("Over the current scenario, coarse to fine").clicked() {
-            out.push(Action::OpenMap(f));
+            out.push(Action::Lab(LabCommand::OpenMap(f)));
         }
         if ui.add_enabled(app.lab.map().is_some(), egui::Button::new("Clear")).clicked() {
-            out.push(Action::CloseMap);
+            out.push(Action::Lab(LabCommand::CloseMap));
         }
     });
 }
@@ -212,10 +213,10 @@ fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, g: &Grid, out: &m
     if response.clicked()
         && let Some((i, j)) = response.interact_pointer_pos().and_then(under)
     {
-        out.push(Action::LoadMapCell { i, j });
+        out.push(Action::Lab(LabCommand::LoadMapCell { i, j }));
     }
     if let Some(zoom) = dragged_box(ui, &response, rect, &painter) {
-        out.push(Action::ZoomMap(spec.zoomed(zoom.0, zoom.1)));
+        out.push(Action::Ui(UiAction::ZoomMap(spec.zoomed(zoom.0, zoom.1))));
     }
 }
 

@@ -38,7 +38,7 @@ use std::sync::{Arc, Mutex};
 use eframe::egui;
 use web_time::Duration;
 
-pub use actions::Action;
+pub use actions::{Action, UiAction};
 pub use prefs::{Prefs, ViewPrefs};
 
 use crate::lab::{self, Lab, live_section, trail};
@@ -206,7 +206,7 @@ impl SleighApp {
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         let mut app = Self::restored(cc);
         if let Some(query) = share::page_query() {
-            app.apply(Action::OpenLink(query), &cc.egui_ctx);
+            app.apply(Action::Ui(UiAction::OpenLink(query)), &cc.egui_ctx);
         }
         app
     }
@@ -269,16 +269,17 @@ impl eframe::App for SleighApp {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
         let mut actions = shortcuts::read(ctx, self);
         actions.extend(page_controls::take());
-        actions.extend(share::dropped(ctx).into_iter().chain(share::picked()).map(Action::OpenFile));
+        actions
+            .extend(share::dropped(ctx).into_iter().chain(share::picked()).map(|f| Action::Ui(UiAction::OpenFile(f))));
         if let Some(image) = self.gpu.take_screenshot() {
             let saved = files::save_png(&self.lab, &image, self.ui.scene_rect, ctx.pixels_per_point());
-            actions.push(Action::Saved(saved));
+            actions.push(Action::Ui(UiAction::Saved(saved)));
         }
         self.apply_all(actions, ctx);
         self.lab.set_trail_spacing(TRAIL_SPACING_PX / self.view.camera.zoom);
         let dt = ctx.input(|i| i.stable_dt as f64);
         if let Some(e) = self.lab.frame(dt, self.budget).failure {
-            self.apply(Action::Notify(e), ctx);
+            self.apply(Action::Ui(UiAction::Notify(e)), ctx);
         }
         if self.view.camera.follow {
             self.view.camera.center = self.lab.observe().position();

@@ -3,11 +3,12 @@
 //! filled in column by column within the frame budget; a click loads the sleigh of
 //! the column under the pointer. It reads the app and returns actions.
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 use egui_plot::{Plot, Points, VLine};
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::controls::run_column_menu;
 use crate::sim::explore::orbit::COLUMNS;
 use crate::sim::explore::sweep::Target;
@@ -54,14 +55,14 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 ui.add(egui::DragValue::new(&mut f.t_end).range(1.0..=1e5).speed(1.0).prefix("until "));
             });
             if f != before {
-                out.push(Action::SetOrbitForm(f));
+                out.push(Action::Ui(UiAction::SetOrbitForm(f)));
             }
             ui.horizontal(|ui| {
                 if ui.button("Compute orbit").on_hover_text("Over the current scenario, column by column").clicked() {
-                    out.push(Action::OpenOrbit(f));
+                    out.push(Action::Lab(LabCommand::OpenOrbit(f)));
                 }
                 if ui.add_enabled(app.lab.orbit().is_some(), egui::Button::new("Clear orbit")).clicked() {
-                    out.push(Action::CloseOrbit);
+                    out.push(Action::Lab(LabCommand::CloseOrbit));
                 }
             });
             let Some(orbit) = app.lab.orbit() else {
@@ -91,13 +92,13 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             {
                 let c = ((p.x - spec.x.from) / (spec.x.to - spec.x.from) * COLUMNS as f64).floor();
                 if (0.0..COLUMNS as f64).contains(&c) {
-                    out.push(Action::LoadOrbitColumn(c as usize));
+                    out.push(Action::Lab(LabCommand::LoadOrbitColumn(c as usize)));
                 }
             }
             ui.label(egui::RichText::new("Click a column to load its sleigh.").small());
         });
     if !open {
-        out.push(Action::ShowOrbit(false));
+        out.push(Action::Ui(UiAction::ShowOrbit(false)));
     }
     out
 }

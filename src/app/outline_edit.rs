@@ -1,8 +1,9 @@
 //! Editing a polygon body's outline in the scene: drag a vertex to move it,
 //! click an edge to add a vertex there, double-click a vertex to remove it (at
-//! least 3 stay). Each edit is an `Action::SetOutline`; the lab keeps the other
+//! least 3 stay). Each edit is an `Action::Lab(LabCommand::SetOutline)`; the lab keeps the other
 //! vertices where they are. Also draws the vertex handles.
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 use glam::DVec2;
 
@@ -17,7 +18,7 @@ const PICK_PX: f64 = 10.0;
 /// The polygon being edited: its vertices in the body's coordinates, and the
 /// maps from them to the world and back.
 struct Editing {
-    vertices: Vec<[f64; 2]>,
+    vertices: Vec<DVec2>,
     centroid: DVec2,
     centre: DVec2,
     f1: DVec2,
@@ -30,17 +31,22 @@ impl Editing {
         let Body::Polygon(vertices) = &shaped.body else { return None };
         let g = Geometry::new(&params, &lab.observe());
         let centroid = DVec2::from(shaped.centroid?);
-        Some(Self { vertices: vertices.clone(), centroid, centre: g.centre, f1: DVec2::from_angle(g.body_angle) })
+        Some(Self {
+            vertices: vertices.iter().map(|&v| DVec2::from(v)).collect(),
+            centroid,
+            centre: g.centre,
+            f1: DVec2::from_angle(g.body_angle),
+        })
     }
 
-    fn world(&self, v: [f64; 2]) -> DVec2 {
-        let d = DVec2::from(v) - self.centroid;
+    fn world(&self, v: DVec2) -> DVec2 {
+        let d = v - self.centroid;
         self.centre + d.x * self.f1 + d.y * self.f1.perp()
     }
 
-    fn body(&self, w: DVec2) -> [f64; 2] {
+    fn body(&self, w: DVec2) -> DVec2 {
         let d = w - self.centre;
-        (self.centroid + DVec2::new(d.dot(self.f1), d.dot(self.f1.perp()))).into()
+        self.centroid + DVec2::new(d.dot(self.f1), d.dot(self.f1.perp()))
     }
 
     /// The vertex within `PICK_PX` of `w`, nearest first.
@@ -85,7 +91,7 @@ pub fn input(
         let mut v = e.vertices.clone();
         if k < v.len() {
             v[k] = e.body(world(p));
-            out.push(Action::SetOutline(v));
+            out.push(Action::Lab(LabCommand::SetOutline(v)));
         }
     }
     if response.drag_stopped() {
@@ -98,7 +104,7 @@ pub fn input(
             if let Some(k) = e.vertex_at(w, camera.zoom).filter(|_| e.vertices.len() > 3) {
                 let mut v = e.vertices.clone();
                 v.remove(k);
-                out.push(Action::SetOutline(v));
+                out.push(Action::Lab(LabCommand::SetOutline(v)));
             }
             took = true;
         } else if response.clicked() {
@@ -107,7 +113,7 @@ pub fn input(
             {
                 let mut v = e.vertices.clone();
                 v.insert(k + 1, e.body(w));
-                out.push(Action::SetOutline(v));
+                out.push(Action::Lab(LabCommand::SetOutline(v)));
             }
             took = true;
         }

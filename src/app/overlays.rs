@@ -34,10 +34,7 @@ fn thin(points: impl Iterator<Item = egui::Pos2>) -> Vec<egui::Pos2> {
 }
 
 pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rect) {
-    let at = |w: DVec2| {
-        let v = camera.to_view(w);
-        rect.center() + egui::vec2(v.x as f32, v.y as f32)
-    };
+    let at = |w: DVec2| camera.to_screen(rect, w);
     let px = |d: f64| (d * camera.zoom) as f32;
     let past = lab.hints().past();
     if past.len() > 1 {

@@ -5,12 +5,13 @@
 //! [`state`] is what they show, read back each half second, so the two stay in
 //! step both ways.
 
+use crate::lab::command::LabCommand;
 use std::cell::RefCell;
 
 use glam::DVec2;
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use crate::sim::link::SPEED_RANGE;
 use crate::sim::scenario::R_SLIDER;
 use crate::sim::scenario::presets;
@@ -26,19 +27,22 @@ pub fn command(name: &str, value: &str) -> Result<Vec<Action>, String> {
         _ => Err(format!("{field}: a number from {lo} to {hi}, got {value:?}")),
     };
     Ok(match name {
-        "play" => vec![Action::TogglePlay],
-        "reset" => vec![Action::Reset],
+        "play" => vec![Action::Lab(LabCommand::TogglePlay)],
+        "reset" => vec![Action::Lab(LabCommand::Reset)],
         "preset" => match presets::find(value) {
-            Some(p) => vec![Action::LoadPreset(p.name)],
+            Some(p) => vec![Action::Ui(UiAction::OpenPreset(p.name))],
             None => return Err(format!("preset: one of the {} presets' names, got {value:?}", presets::all().len())),
         },
-        "speed" => vec![Action::SetSpeed(number("speed", SPEED_RANGE)?)],
-        "r" => vec![Action::MoveMass { r: number("r", R_SLIDER)?, hold: false }, Action::ReleaseMass],
+        "speed" => vec![Action::Lab(LabCommand::SetSpeed(number("speed", SPEED_RANGE)?))],
+        "r" => vec![
+            Action::Lab(LabCommand::MoveMass { r: number("r", R_SLIDER)?, hold: false }),
+            Action::Lab(LabCommand::ReleaseMass),
+        ],
         "goal" => {
             let xy: Vec<Result<f64, _>> = value.split(',').map(|v| v.trim().parse::<f64>()).collect();
             match xy[..] {
                 [Ok(x), Ok(y)] if x.is_finite() && y.is_finite() && x.abs() < 1e6 && y.abs() < 1e6 => {
-                    vec![Action::SteerTo(DVec2::new(x, y))]
+                    vec![Action::Lab(LabCommand::SteerTo(DVec2::new(x, y)))]
                 }
                 _ => return Err(format!("goal: two numbers x, y within ±1e6, got {value:?}")),
             }
@@ -82,10 +86,10 @@ mod tests {
 
     #[test]
     fn commands_become_the_panels_actions_and_bad_values_are_named() {
-        assert_eq!(command("speed", "2").unwrap(), vec![Action::SetSpeed(2.0)]);
-        assert_eq!(command("goal", "3, -4").unwrap(), vec![Action::SteerTo(DVec2::new(3.0, -4.0))]);
-        assert_eq!(command("preset", "fig-4.2.1").unwrap(), vec![Action::LoadPreset("fig-4.2.1".into())]);
-        assert!(matches!(command("r", "1.5").unwrap()[0], Action::MoveMass { r: 1.5, hold: false }));
+        assert_eq!(command("speed", "2").unwrap(), vec![Action::Lab(LabCommand::SetSpeed(2.0))]);
+        assert_eq!(command("goal", "3, -4").unwrap(), vec![Action::Lab(LabCommand::SteerTo(DVec2::new(3.0, -4.0)))]);
+        assert_eq!(command("preset", "fig-4.2.1").unwrap(), vec![Action::Ui(UiAction::OpenPreset("fig-4.2.1".into()))]);
+        assert!(matches!(command("r", "1.5").unwrap()[0], Action::Lab(LabCommand::MoveMass { r: 1.5, hold: false })));
         assert!(command("speed", "1e9").unwrap_err().starts_with("speed: a number from 0.1 to 1000"));
         assert!(command("r", "NaN").unwrap_err().starts_with("r:"));
         assert!(command("goal", "3").unwrap_err().starts_with("goal:"));
@@ -94,7 +98,7 @@ mod tests {
         assert!(command("jump", "").is_err());
         push("play", "").unwrap();
         assert!(push("speed", "x").is_err(), "a bad value queues nothing");
-        assert_eq!(take(), vec![Action::TogglePlay]);
+        assert_eq!(take(), vec![Action::Lab(LabCommand::TogglePlay)]);
         assert!(take().is_empty());
     }
 }

@@ -4,10 +4,11 @@
 //! slides or a course page, the scene under one minimal bar (play/pause, reset,
 //! preset, speed).
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 
 /// How much larger presenter mode draws everything (text, lines, the scene).
 pub const PRESENT_ZOOM: f32 = 1.5;
@@ -31,7 +32,7 @@ pub fn apply_style(ctx: &egui::Context, present: bool) {
 /// The fullscreen button (presenter mode's panel and the embed bar).
 pub fn fullscreen_button(ui: &mut egui::Ui, out: &mut Vec<Action>) {
     if ui.button("Fullscreen").on_hover_text("Fill the screen (Esc leaves it)").clicked() {
-        out.push(Action::Fullscreen);
+        out.push(Action::Ui(UiAction::Fullscreen));
     }
 }
 
@@ -41,10 +42,10 @@ pub fn embed_bar(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     let lab = &app.lab;
     ui.horizontal(|ui| {
         if ui.button(if lab.playing { "Pause" } else { "Play" }).clicked() {
-            out.push(Action::TogglePlay);
+            out.push(Action::Lab(LabCommand::TogglePlay));
         }
         if ui.button("Reset").clicked() {
-            out.push(Action::Reset);
+            out.push(Action::Lab(LabCommand::Reset));
         }
         super::controls::preset_combo(app, ui, &mut out);
         super::controls::speed_slider(app, ui, &mut out);

@@ -1,11 +1,23 @@
 //! From the sleigh's state to what the GPU draws: the camera, the body, the blade,
 //! the mass, the spring, the centre of mass and the grid spacing.
 
+use eframe::egui;
 use glam::{DVec2, Vec2};
 use serde::{Deserialize, Serialize};
 
 use crate::render::{CameraUniform, SceneFrame, ShapeInstance};
+use crate::sim::link::View;
 use crate::sim::{Observables, Params};
+
+/// egui's points as the f64 vectors the lab works in.
+pub fn to_dvec2(v: egui::Vec2) -> DVec2 {
+    DVec2::new(v.x as f64, v.y as f64)
+}
+
+/// The lab's f64 vectors as egui's points.
+pub fn to_egui(v: DVec2) -> egui::Vec2 {
+    egui::vec2(v.x as f32, v.y as f32)
+}
 
 /// The view: a world point at the centre and a zoom, following the sleigh unless
 /// the user pans.
@@ -21,6 +33,25 @@ pub struct Camera {
 impl Default for Camera {
     fn default() -> Self {
         Self { center: DVec2::ZERO, zoom: 40.0, follow: true }
+    }
+}
+
+/// A link's view is where the camera looks.
+impl From<View> for Camera {
+    fn from(v: View) -> Self {
+        Camera { center: v.center, zoom: v.zoom, follow: v.follow }
+    }
+}
+
+impl Camera {
+    /// The link's view of this camera at the lab's `speed`.
+    pub fn view(self, speed: f64) -> View {
+        View { speed, center: self.center, zoom: self.zoom, follow: self.follow }
+    }
+
+    /// Where the world point `w` is drawn in the scene's `rect`.
+    pub fn to_screen(&self, rect: egui::Rect, w: DVec2) -> egui::Pos2 {
+        rect.center() + to_egui(self.to_view(w))
     }
 }
 

@@ -3,11 +3,12 @@
 //! sleigh's crossings (the twin's in orange) as it runs. It reads the app and
 //! returns actions.
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 use egui_plot::{Legend, Plot, Points};
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::controls::run_column_menu;
 use super::overlays::TWIN_COLOUR;
 use crate::lab::live_section::SectionSpec;
@@ -46,22 +47,22 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 run_column_menu(ui, "section y", &mut f.y);
             });
             if f != before {
-                out.push(Action::SetSectionForm(f));
+                out.push(Action::Ui(UiAction::SetSectionForm(f)));
             }
             let recording = app.lab.section();
             ui.horizontal(|ui| {
                 let label = if recording.is_some_and(|s| s.spec == f) { "Recording" } else { "Record" };
                 if ui.button(label).on_hover_text("Add the crossings from now on, as the sleigh runs").clicked() {
-                    out.push(Action::RecordSection(f));
+                    out.push(Action::Lab(LabCommand::RecordSection(f)));
                 }
                 if ui.add_enabled(recording.is_some(), egui::Button::new("Stop")).clicked() {
-                    out.push(Action::StopSection);
+                    out.push(Action::Lab(LabCommand::StopSection));
                 }
                 if ui.add_enabled(recording.is_some(), egui::Button::new("Clear")).clicked() {
-                    out.push(Action::ClearSection);
+                    out.push(Action::Lab(LabCommand::ClearSection));
                 }
                 if ui.add_enabled(recording.is_some(), egui::Button::new("Export section CSV")).clicked() {
-                    out.push(Action::ExportSectionCsv);
+                    out.push(Action::Ui(UiAction::ExportSectionCsv));
                 }
             });
             let Some(s) = recording else {
@@ -82,7 +83,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             if r.response.clicked()
                 && let Some(p) = r.inner
             {
-                out.push(Action::SeedSection { x: p.x, y: p.y });
+                out.push(Action::Lab(LabCommand::SeedSection { x: p.x, y: p.y }));
             }
             ui.label(
                 egui::RichText::new("Click the section to start a sleigh there at the same energy (free mode).")
@@ -90,7 +91,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             );
         });
     if !open {
-        out.push(Action::ShowSection(false));
+        out.push(Action::Ui(UiAction::ShowSection(false)));
     }
     out
 }

@@ -3,10 +3,11 @@
 //! editing for a polygon. It reads the app and returns actions; a new body
 //! applies to the running sleigh (velocities kept), as a parameter change does.
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::controls::{add, slider};
 use crate::sim::model::shape::{Body, Naca4};
 
@@ -56,7 +57,7 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
         egui::ComboBox::new("body shape", "shape").selected_text(name(&current)).show_ui(ui, |ui| {
             for (label, start) in starts(p.A, p.B) {
                 if ui.selectable_label(name(&current) == label, label).clicked() && name(&current) != label {
-                    out.push(Action::SetBody(start));
+                    out.push(Action::Lab(LabCommand::SetBody(start)));
                 }
             }
         });
@@ -69,8 +70,8 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
             .clicked()
         && let Some(v) = body.outline(24)
     {
-        out.push(Action::SetBody(Body::Polygon(v)));
-        out.push(Action::EditOutline(true));
+        out.push(Action::Lab(LabCommand::SetBody(Body::Polygon(v))));
+        out.push(Action::Ui(UiAction::EditOutline(true)));
     }
     match &mut body {
         Body::Ellipse { .. } => return true,
@@ -115,7 +116,7 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
             let mut editing = app.ui.edit_outline;
             let tip = "Drag a vertex to move it, click an edge to add one, double-click a vertex to remove it";
             if ui.checkbox(&mut editing, format!("Edit outline ({} vertices)", v.len())).on_hover_text(tip).changed() {
-                out.push(Action::EditOutline(editing));
+                out.push(Action::Ui(UiAction::EditOutline(editing)));
             }
         }
         Body::Tensor(_) => {
@@ -123,7 +124,7 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
         }
     }
     if body != current {
-        out.push(Action::SetBody(body));
+        out.push(Action::Lab(LabCommand::SetBody(body)));
     }
     false
 }

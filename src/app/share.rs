@@ -6,14 +6,14 @@ use eframe::egui;
 
 /// A file the user opened (picked or dropped): its name and text.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Opened {
+pub struct OpenedFile {
     pub name: String,
     pub text: Result<String, String>,
 }
 
 /// Files dropped on the window this frame (natively; on the web they are read
 /// asynchronously and arrive through [`picked`]).
-pub fn dropped(ctx: &egui::Context) -> Vec<Opened> {
+pub fn dropped(ctx: &egui::Context) -> Vec<OpenedFile> {
     let files: Vec<_> = ctx.input(|i| i.raw.dropped_files.clone());
     files.into_iter().filter_map(|f| platform::read_dropped(ctx, f)).collect()
 }
@@ -70,10 +70,10 @@ mod platform {
     use eframe::egui;
     use eframe::wasm_bindgen::{JsCast, JsValue, closure::Closure};
 
-    use super::Opened;
+    use super::OpenedFile;
 
     thread_local! {
-        static PICKED: RefCell<Vec<Opened>> = const { RefCell::new(Vec::new()) };
+        static PICKED: RefCell<Vec<OpenedFile>> = const { RefCell::new(Vec::new()) };
     }
 
     fn js_error(e: JsValue) -> String {
@@ -146,7 +146,7 @@ mod platform {
                     .await
                     .map_err(js_error)
                     .and_then(|v| v.as_string().ok_or_else(|| "is not text".to_string()));
-                PICKED.with(|p| p.borrow_mut().push(Opened { name, text }));
+                PICKED.with(|p| p.borrow_mut().push(OpenedFile { name, text }));
                 ctx.request_repaint();
             });
         });
@@ -155,19 +155,19 @@ mod platform {
     }
 
     /// Reads a dropped file in the background; it arrives through [`picked`].
-    pub fn read_dropped(ctx: &egui::Context, f: egui::DroppedFileHandle) -> Option<Opened> {
+    pub fn read_dropped(ctx: &egui::Context, f: egui::DroppedFileHandle) -> Option<OpenedFile> {
         let ctx = ctx.clone();
         wasm_bindgen_futures::spawn_local(async move {
             let name = super::file_name(f.path());
             let text = f.bytes_async().await.and_then(super::utf8);
-            PICKED.with(|p| p.borrow_mut().push(Opened { name, text }));
+            PICKED.with(|p| p.borrow_mut().push(OpenedFile { name, text }));
             ctx.request_repaint();
         });
         None
     }
 
     /// Files the picker delivered since the last call.
-    pub fn picked() -> Vec<Opened> {
+    pub fn picked() -> Vec<OpenedFile> {
         PICKED.with(|p| std::mem::take(&mut *p.borrow_mut()))
     }
 }
@@ -176,7 +176,7 @@ mod platform {
 mod platform {
     use eframe::egui;
 
-    use super::Opened;
+    use super::OpenedFile;
 
     pub fn page_query() -> Option<String> {
         None
@@ -203,15 +203,15 @@ mod platform {
         Ok(format!("saved {}", path.display()))
     }
 
-    pub fn read_dropped(_ctx: &egui::Context, f: egui::DroppedFileHandle) -> Option<Opened> {
-        Some(Opened { name: super::file_name(f.path()), text: f.bytes().and_then(super::utf8) })
+    pub fn read_dropped(_ctx: &egui::Context, f: egui::DroppedFileHandle) -> Option<OpenedFile> {
+        Some(OpenedFile { name: super::file_name(f.path()), text: f.bytes().and_then(super::utf8) })
     }
 
     /// No picker natively: files are dropped on the window or given on the
     /// command line.
     pub fn pick(_ctx: &egui::Context) {}
 
-    pub fn picked() -> Vec<Opened> {
+    pub fn picked() -> Vec<OpenedFile> {
         Vec::new()
     }
 }

@@ -2,10 +2,11 @@
 //! the keyboard. Holding ← / → moves the mass (its target when driven); letting go
 //! hands a grabbed mass back to its spring.
 
+use crate::lab::command::LabCommand;
 use eframe::egui::{self, Key};
 
 use super::SleighApp;
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 
 /// The keys and what they do, as the help window lists them.
 pub const KEYS: &[(&str, &str)] = &[
@@ -39,19 +40,19 @@ pub fn read(ctx: &egui::Context, app: &SleighApp) -> Vec<Action> {
     let (left, right, dt) =
         ctx.input(|i| (i.key_down(Key::ArrowLeft), i.key_down(Key::ArrowRight), (i.stable_dt as f64).min(0.1)));
     for (keys, action) in [
-        (&[Key::Space][..], Action::TogglePlay),
-        (&[Key::R], Action::Reset),
-        (&[Key::Plus, Key::Equals], Action::SpeedBy(2.0)),
-        (&[Key::Minus], Action::SpeedBy(0.5)),
-        (&[Key::F], Action::SetFollow(!follow)),
-        (&[Key::C], Action::ClearTrail),
-        (&[Key::Questionmark, Key::Slash], Action::ToggleHelp),
-        (&[Key::I], Action::ToggleInfo),
-        (&[Key::P], Action::TogglePresent),
-        (&[Key::Escape], Action::Escape),
-        (&[Key::Period], Action::Step),
-        (&[Key::L], Action::ToggleLessons),
-        (&[Key::W], Action::SetRouteMode(!app.ui.route_mode)),
+        (&[Key::Space][..], Action::Lab(LabCommand::TogglePlay)),
+        (&[Key::R], Action::Lab(LabCommand::Reset)),
+        (&[Key::Plus, Key::Equals], Action::Lab(LabCommand::SpeedBy(2.0))),
+        (&[Key::Minus], Action::Lab(LabCommand::SpeedBy(0.5))),
+        (&[Key::F], Action::Ui(UiAction::SetFollow(!follow))),
+        (&[Key::C], Action::Lab(LabCommand::ClearTrail)),
+        (&[Key::Questionmark, Key::Slash], Action::Ui(UiAction::ToggleHelp)),
+        (&[Key::I], Action::Ui(UiAction::ToggleInfo)),
+        (&[Key::P], Action::Ui(UiAction::TogglePresent)),
+        (&[Key::Escape], Action::Ui(UiAction::Escape)),
+        (&[Key::Period], Action::Lab(LabCommand::Step)),
+        (&[Key::L], Action::Ui(UiAction::ToggleLessons)),
+        (&[Key::W], Action::Ui(UiAction::SetRouteMode(!app.ui.route_mode))),
     ] {
         if pressed(keys) {
             out.push(action);
@@ -61,7 +62,7 @@ pub fn read(ctx: &egui::Context, app: &SleighApp) -> Vec<Action> {
         if pressed(&[key])
             && let Some(at) = super::lessons::neighbour(app.ui.lesson, forward)
         {
-            out.push(Action::OpenLesson(at));
+            out.push(Action::Ui(UiAction::OpenLesson(at)));
         }
     }
     // Whether the arrows held the mass last frame: the keys' own state, in egui's memory.
@@ -70,9 +71,9 @@ pub fn read(ctx: &egui::Context, app: &SleighApp) -> Vec<Action> {
     if left || right {
         let current = lab.sim().r_target().unwrap_or(lab.observe().r);
         let step = if right { 1.0 } else { -1.0 } * dt;
-        out.push(Action::MoveMass { r: current + step, hold: lab.driven().is_none() });
+        out.push(Action::Lab(LabCommand::MoveMass { r: current + step, hold: lab.driven().is_none() }));
     } else if was_moving {
-        out.push(Action::ReleaseMass);
+        out.push(Action::Lab(LabCommand::ReleaseMass));
     }
     ctx.data_mut(|d| d.insert_temp(id, left || right));
     out

@@ -2,9 +2,10 @@
 //! "what if", and the line that names where a held mass takes the sleigh. Like
 //! the rest of the panel they read the app and return actions.
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::controls::{add, slider};
 use super::overlays::{HEADING_COLOUR, TWIN_COLOUR};
 use super::{SleighApp, hook, share as platform};
@@ -25,10 +26,10 @@ pub fn share(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.horizontal_wrapped(|ui| {
         let link_tip = "A link holding the whole scenario, the speed and the view; opening it reproduces this run";
         if tracked(ui, "Copy link", link_tip) {
-            out.push(Action::CopyLink);
+            out.push(Action::Ui(UiAction::CopyLink));
         }
         if tracked(ui, "JSON", "Save the scenario as the JSON file `sleigh run FILE` reads") {
-            out.push(Action::ExportJson);
+            out.push(Action::Ui(UiAction::ExportJson));
         }
         let tip = if platform::HAS_PICKER {
             "Open a scenario JSON file (or drop one on the page)"
@@ -36,7 +37,7 @@ pub fn share(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             "Open the scenario file named below (or drop one on the window)"
         };
         if tracked(ui, "Open…", tip) {
-            out.push(Action::Open);
+            out.push(Action::Ui(UiAction::Open));
         }
         let csv_tip = format!(
             "The scenario's run over [t_start, t_end] in the command line's columns, at the tolerance above: \
@@ -44,10 +45,10 @@ pub fn share(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             tol.rtol, tol.atol
         );
         if tracked(ui, "CSV", csv_tip) {
-            out.push(Action::ExportCsv);
+            out.push(Action::Ui(UiAction::ExportCsv));
         }
         if tracked(ui, "PNG", "Save the scene as a PNG image") {
-            out.push(Action::ExportPng);
+            out.push(Action::Ui(UiAction::ExportPng));
         }
     });
     if !platform::HAS_PICKER {
@@ -55,7 +56,7 @@ pub fn share(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             ui.label("file");
             let mut path = app.ui.open_path.clone();
             if ui.add(egui::TextEdit::singleline(&mut path).hint_text("scenario.json").desired_width(220.0)).changed() {
-                out.push(Action::SetOpenPath(path));
+                out.push(Action::Ui(UiAction::SetOpenPath(path)));
             }
         });
     }
@@ -74,7 +75,7 @@ pub fn share(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             .add(egui::DragValue::new(&mut t_end).range(0.0..=1e5).speed(1.0).prefix("t_end "))
             .on_hover_text("Where the CSV export's run ends");
         if a.changed() || b.changed() {
-            out.push(Action::SetSpan { past, t_end });
+            out.push(Action::Lab(LabCommand::SetSpan { past, t_end }));
         }
     });
     ui.label(app.ui.file_status.as_deref().unwrap_or("Drop a scenario file here to open it."));
@@ -117,16 +118,16 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         }
     });
     if change != app.view.twin_change {
-        out.push(Action::ChooseTwin(change));
+        out.push(Action::Ui(UiAction::ChooseTwin(change)));
     }
     let twin = app.lab.twin();
     ui.horizontal(|ui| {
         let label = if twin.is_some() { "Restart twin" } else { "Start twin" };
         if ui.button(label).on_hover_text("From the running sleigh's state now").clicked() {
-            out.push(Action::StartTwin(change));
+            out.push(Action::Lab(LabCommand::StartTwin(change)));
         }
         if ui.add_enabled(twin.is_some(), egui::Button::new("Stop twin")).clicked() {
-            out.push(Action::StopTwin);
+            out.push(Action::Lab(LabCommand::StopTwin));
         }
     });
     if ui
@@ -134,21 +135,21 @@ pub fn what_if(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         .on_hover_text("Colour a grid of two numbers by what the sleigh does there; click a cell to load it")
         .clicked()
     {
-        out.push(Action::ShowMap(!app.ui.show_map));
+        out.push(Action::Ui(UiAction::ShowMap(!app.ui.show_map)));
     }
     if ui
         .button("Orbit diagram…")
         .on_hover_text("One number across, a variable at the run's section crossings up: the bifurcation picture")
         .clicked()
     {
-        out.push(Action::ShowOrbit(!app.ui.show_orbit));
+        out.push(Action::Ui(UiAction::ShowOrbit(!app.ui.show_orbit)));
     }
     if ui
         .button("Poincaré section…")
         .on_hover_text("Where the running sleigh crosses a surface, accumulated as it runs")
         .clicked()
     {
-        out.push(Action::ShowSection(!app.ui.show_section));
+        out.push(Action::Ui(UiAction::ShowSection(!app.ui.show_section)));
     }
     if let Some(t) = twin {
         let (a, b) = (app.lab.observe(), t.run.observe());
@@ -201,15 +202,15 @@ pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         }
     });
     if f != before {
-        out.push(Action::SetEnsembleForm(f));
+        out.push(Action::Ui(UiAction::SetEnsembleForm(f)));
     }
     let ens = app.lab.ensemble();
     ui.horizontal(|ui| {
         if ui.button(if ens.is_some() { "Restart ensemble" } else { "Start ensemble" }).clicked() {
-            out.push(Action::StartEnsemble(f));
+            out.push(Action::Lab(LabCommand::StartEnsemble(f)));
         }
         if ui.add_enabled(ens.is_some(), egui::Button::new("Stop ensemble")).clicked() {
-            out.push(Action::StopEnsemble);
+            out.push(Action::Lab(LabCommand::StopEnsemble));
         }
     });
     if let Some(e) = ens {
@@ -290,7 +291,7 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
                 c.limits.r_min = c.limits.r_max - 0.1;
             }
         }
-        out.push(Action::SetSteerConfig(c));
+        out.push(Action::Lab(LabCommand::SetSteerConfig(c)));
     }
     let status = match &steering.controller {
         None => "Click the scene to steer the sleigh there.".to_string(),
@@ -327,7 +328,7 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     );
     hook::track("Route mode", r.rect);
     if r.changed() {
-        out.push(Action::SetRouteMode(route));
+        out.push(Action::Ui(UiAction::SetRouteMode(route)));
     }
     if !steering.route.is_empty() || steering.waypoints_reached > 0 {
         ui.label(format!(
@@ -338,14 +339,14 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     }
     ui.horizontal(|ui| {
         if ui.add_enabled(steering.controller.is_some(), egui::Button::new("Cancel")).on_hover_text("Esc").clicked() {
-            out.push(Action::CancelSteering);
+            out.push(Action::Lab(LabCommand::CancelSteering));
         }
         if ui
             .button("Challenge")
             .on_hover_text("A goal ring appears; steer there by hand (← / →, the r slider, dragging the mass)")
             .clicked()
         {
-            out.push(Action::StartChallenge);
+            out.push(Action::Lab(LabCommand::StartChallenge));
         }
     });
     race(app, ui, out);
@@ -372,10 +373,10 @@ fn race(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         let tip = "Race: pass the numbered gates in order by hand (← / →, the r slider, dragging the mass); \
                    then the controller flies the same course from the same start";
         if tracked(ui, "Race", tip) {
-            out.push(Action::StartRace);
+            out.push(Action::Lab(LabCommand::StartRace));
         }
         if race.is_some() && ui.button("End race").clicked() {
-            out.push(Action::StopRace);
+            out.push(Action::Lab(LabCommand::StopRace));
         }
     });
     let Some(race) = race else { return };

@@ -2,10 +2,11 @@
 //! mass along the blade, drag empty space to pan, click to steer, wheel or pinch
 //! to zoom), and the frame the GPU draws (also built by the frame benchmark).
 
+use crate::lab::command::LabCommand;
 use eframe::egui;
 use glam::{DVec2, Vec2};
 
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::scene::{self, Camera, Geometry};
 use super::{SleighApp, overlays};
 use crate::lab::Lab;
@@ -18,7 +19,7 @@ const GRAB_PX: f64 = 14.0;
 
 /// Points from the rectangle's centre, as the camera reads them.
 fn from_center(rect: egui::Rect, p: egui::Pos2) -> DVec2 {
-    DVec2::new((p.x - rect.center().x) as f64, (p.y - rect.center().y) as f64)
+    scene::to_dvec2(p - rect.center())
 }
 
 /// Draws the scene into `rect` and returns what the pointer asked for.
@@ -27,7 +28,7 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
     let mut actions = input(&app.lab, &app.view.camera, app.ui.edit_outline, ui, rect, &response);
     // The first click or drag on the scene folds the figure note out of the way.
     if (response.clicked() || response.drag_started()) && app.view.show_figure_note && app.ui.figure_note_open {
-        actions.push(Action::FoldFigureNote(true));
+        actions.push(Action::Ui(UiAction::FoldFigureNote(true)));
     }
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
@@ -48,10 +49,7 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
     }
     overlays::draw(&app.lab, &app.view.camera, &painter, rect);
     if app.ui.edit_outline {
-        let at = |w: glam::DVec2| {
-            let v = app.view.camera.to_view(w);
-            rect.center() + egui::vec2(v.x as f32, v.y as f32)
-        };
+        let at = |w: glam::DVec2| app.view.camera.to_screen(rect, w);
         super::outline_edit::draw(&app.lab, &at, &painter, rect);
     }
     actions
@@ -80,7 +78,7 @@ fn input(
     if let Some(touch) = ui.input(|i| i.multi_touch()) {
         let d = touch.translation_delta;
         if d != egui::Vec2::ZERO {
-            out.push(Action::Pan(DVec2::new(d.x as f64, d.y as f64)));
+            out.push(Action::Ui(UiAction::Pan(scene::to_dvec2(d))));
         }
         return out;
     }
@@ -94,16 +92,16 @@ fn input(
     if response.dragged() {
         if dragging_mass {
             if let Some(pos) = response.interact_pointer_pos() {
-                out.push(Action::MoveMass { r: g.r_at(world(pos)), hold: true });
+                out.push(Action::Lab(LabCommand::MoveMass { r: g.r_at(world(pos)), hold: true }));
             }
         } else {
             let d = response.drag_delta();
-            out.push(Action::Pan(DVec2::new(d.x as f64, d.y as f64)));
+            out.push(Action::Ui(UiAction::Pan(scene::to_dvec2(d))));
         }
     }
     if response.drag_stopped() && dragging_mass {
         dragging_mass = false;
-        out.push(Action::ReleaseMass);
+        out.push(Action::Lab(LabCommand::ReleaseMass));
     }
     ui.data_mut(|d| d.insert_temp(id, dragging_mass));
     // A click or tap (not a drag) is a goal for click-to-go; with shift, the
@@ -112,7 +110,11 @@ fn input(
         && let Some(pos) = response.interact_pointer_pos()
     {
         let shift = ui.input(|i| i.modifiers.shift);
-        out.push(if shift { Action::AddWaypoint(world(pos)) } else { Action::SteerTo(world(pos)) });
+        out.push(if shift {
+            Action::Lab(LabCommand::AddWaypoint(world(pos)))
+        } else {
+            Action::Lab(LabCommand::SteerTo(world(pos)))
+        });
     }
     out
 }
@@ -123,7 +125,7 @@ fn wheel(ui: &egui::Ui, response: &egui::Response, out: &mut Vec<Action>) {
         let (zoom, scroll) = ui.ctx().input(|i| (i.zoom_delta() as f64, i.smooth_scroll_delta().y as f64));
         let factor = zoom * (scroll * 0.0015).exp();
         if factor != 1.0 {
-            out.push(Action::ZoomBy(factor));
+            out.push(Action::Ui(UiAction::ZoomBy(factor)));
         }
     }
 }

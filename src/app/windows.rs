@@ -4,13 +4,13 @@
 
 use eframe::egui;
 
-use super::actions::Action;
+use super::actions::{Action, UiAction};
 use super::{SleighApp, info};
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut out = Vec::new();
     if app.ui.show_help && !help(ctx) {
-        out.push(Action::ToggleHelp);
+        out.push(Action::Ui(UiAction::ToggleHelp));
     }
     if app.ui.show_info {
         let mut open = true;
@@ -21,7 +21,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             .default_height(520.0)
             .show(ctx, |ui| info::show(ui, &app.lab.sim().model().params));
         if !open {
-            out.push(Action::ToggleInfo);
+            out.push(Action::Ui(UiAction::ToggleInfo));
         }
     }
     if app.view.show_figure_note
@@ -34,7 +34,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         fitted_text(egui::Window::new("Notice").id(id("Notice")), ctx).collapsible(false).show(ctx, |ui| {
             ui.label(msg.as_str());
             if ui.button("OK").clicked() {
-                out.push(Action::DismissNotice);
+                out.push(Action::Ui(UiAction::DismissNotice));
             }
         });
     }
@@ -59,10 +59,10 @@ fn figure_note(app: &SleighApp, ctx: &egui::Context, name: &str, text: &str) -> 
                     let arrow = if open { "−" } else { "+" };
                     let tip = if open { "Fold the note to its title" } else { "Show what the figure shows" };
                     if ui.button(format!("{arrow} About {name}")).on_hover_text(tip).clicked() {
-                        out.push(Action::FoldFigureNote(open));
+                        out.push(Action::Ui(UiAction::FoldFigureNote(open)));
                     }
                     if ui.small_button("Close").on_hover_text("Esc").clicked() {
-                        out.push(Action::ShowFigureNote(false));
+                        out.push(Action::Ui(UiAction::ShowFigureNote(false)));
                     }
                 });
                 if open {

@@ -4,6 +4,7 @@
 //! of egui and of the renderer, so it can be tested and benchmarked on its own.
 //! The app changes it only through the methods its action path calls.
 
+pub mod command;
 pub mod edits;
 pub mod ensemble;
 pub mod hints;
