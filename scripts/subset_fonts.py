@@ -48,7 +48,7 @@ def app_characters():
     """Every non-ASCII character in the app's sources and assets."""
     found = set()
     root = os.path.join(HERE, "..")
-    for pattern in ("src/**/*.rs", "assets/*.md"):
+    for pattern in ("src/**/*.rs", "assets/*.md", "assets/*.json"):
         for path in glob.glob(os.path.join(root, pattern), recursive=True):
             with open(path, encoding="utf-8") as f:
                 found.update(ord(c) for c in f.read() if ord(c) > 0x7E)
