@@ -102,7 +102,7 @@ fn steering_plans() {
                     ms[ms.len() / 2],
                     ms[ms.len() * 99 / 100],
                     ms[ms.len() - 1],
-                    lab.plan_frame_max_step().as_secs_f64() * 1e3
+                    lab.plan_record().frame_max_step.as_secs_f64() * 1e3
                 );
             }
         }

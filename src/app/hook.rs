@@ -1,9 +1,11 @@
-//! A small window into the app for the browser tests: eframe builds no
-//! accessibility tree on the web, so the page cannot find widgets in the DOM.
-//! The panel reports where its tracked controls are ([`track`]); each frame the
-//! app publishes its state and those rectangles (CSS pixels) as JSON, which the
-//! page reads through `test_state()`. This test-only state lives here, not in
-//! the app.
+//! A small window into the app for the browser tests and the page benchmark:
+//! eframe builds no accessibility tree on the web, so the page cannot find
+//! widgets in the DOM. Each frame the app publishes its state as JSON, which
+//! the page reads through `test_state()` (the map's progress, the run, the
+//! steering). With the `test-hook` feature (the page `make test` and `make
+//! serve` build, and the UI tests) it also says where the panel's tracked
+//! controls are ([`track`]), what the narration said and what the frames'
+//! planning took; without it (`make dist`, native release) that is compiled out.
 
 use std::cell::RefCell;
 
@@ -14,7 +16,11 @@ use crate::sim::model::params::EPS;
 
 #[derive(Default)]
 struct Probe {
+    #[cfg(feature = "test-hook")]
     rects: Vec<(&'static str, egui::Rect)>,
+    /// The sentence the narration said last.
+    #[cfg(feature = "test-hook")]
+    spoken: String,
     frames: u64,
     json: String,
     /// What the page's HTML controls show (`page_controls::state`).
@@ -26,18 +32,31 @@ thread_local! {
 }
 
 /// Remembers where a control is this frame.
+#[cfg(feature = "test-hook")]
 pub fn track(name: &'static str, rect: egui::Rect) {
     PROBE.with(|p| p.borrow_mut().rects.push((name, rect)));
 }
 
+#[cfg(not(feature = "test-hook"))]
+#[inline(always)]
+pub fn track(_name: &'static str, _rect: egui::Rect) {}
+
 /// Where a tracked control was last drawn (the native UI tests click the map).
+#[cfg(feature = "test-hook")]
 pub fn rect(name: &str) -> Option<egui::Rect> {
     PROBE.with(|p| p.borrow().rects.iter().find(|(n, _)| *n == name).map(|(_, r)| *r))
 }
 
 /// A new frame: the panel reports its controls again.
 pub fn begin_frame() {
+    #[cfg(feature = "test-hook")]
     PROBE.with(|p| p.borrow_mut().rects.clear());
+}
+
+/// What the narration said, for the page test.
+pub fn spoken(_sentence: &str) {
+    #[cfg(feature = "test-hook")]
+    PROBE.with(|p| p.borrow_mut().spoken = _sentence.to_string());
 }
 
 /// A rectangle as the page reads it: [x0, y0, x1, y1] in points.
@@ -50,12 +69,10 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     let p = lab.sim().model().params;
     let o = lab.observe();
     let ppp = ctx.pixels_per_point();
-    let (rects, frames) = PROBE.with(|probe| {
+    let frames = PROBE.with(|probe| {
         let mut probe = probe.borrow_mut();
         probe.frames += 1;
-        let rects: serde_json::Map<String, serde_json::Value> =
-            probe.rects.iter().map(|(name, r)| (name.to_string(), serde_json::json!(corners(*r)))).collect();
-        (rects, probe.frames)
+        probe.frames
     });
     let s = lab.scenario();
     let camera = &app.view.camera;
@@ -70,7 +87,6 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "backend": app.gpu.backend(),
         "preset": lab.preset(),
         "pixels_per_point": ppp,
-        "rects": rects,
         "notice": app.ui.notice,
         "steering": lab.steering().controller.as_ref().map(|c| serde_json::json!({
             "goal": c.goal.to_array(),
@@ -78,11 +94,6 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "replans": c.plan_ms.len(),
             "plan_ms_median": crate::sim::steer::median(&c.plan_ms),
             "plan_frames_max": c.plan_frames.iter().max(),
-            "plan_frame_ms_max": lab.plan_frame_max().as_secs_f64() * 1e3,
-            "plan_frame_max_steps": lab.plan_frame_max_steps(),
-            "plan_frame_step_ms_max": lab.plan_frame_max_step().as_secs_f64() * 1e3,
-            "plan_frames": lab.plan_frames().0,
-            "plan_frames_over": lab.plan_frames().1,
             "plan_step_ms": lab.steering().step_estimate().as_secs_f64() * 1e3,
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
             "pump_until": c.pump_until,
@@ -115,7 +126,6 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "lagging": lab.lagging(),
         "ensemble": lab.ensemble().map_or(0, |e| e.members.len()),
         "present": app.ui.show.present,
-        "spoken": app.ui.spoken,
         "embed": app.ui.show.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),
         "body_ms": p.body.shaped().map(|s| s.compute_ms),
@@ -143,7 +153,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "windows": windows,
         "scene": corners(app.ui.scene_rect),
     });
-    for more in [extra, layout] {
+    for more in [extra, layout, test_only(app)] {
         if let (Some(all), serde_json::Value::Object(more)) = (json.as_object_mut(), more) {
             all.extend(more);
         }
@@ -154,6 +164,35 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         probe.json = json.to_string();
         probe.controls = controls;
     });
+}
+
+/// The state only the tests read: the tracked controls' rectangles, the last
+/// sentence narrated, the frames' planning.
+#[cfg(feature = "test-hook")]
+fn test_only(app: &SleighApp) -> serde_json::Value {
+    let (rects, spoken) = PROBE.with(|probe| {
+        let probe = probe.borrow();
+        let rects: serde_json::Map<String, serde_json::Value> =
+            probe.rects.iter().map(|(name, r)| (name.to_string(), serde_json::json!(corners(*r)))).collect();
+        (rects, probe.spoken.clone())
+    });
+    let plans = app.lab.plan_record();
+    serde_json::json!({
+        "rects": rects,
+        "spoken": spoken,
+        "planning": {
+            "frame_ms_max": plans.frame_max.as_secs_f64() * 1e3,
+            "frame_max_steps": plans.frame_max_steps,
+            "frame_step_ms_max": plans.frame_max_step.as_secs_f64() * 1e3,
+            "frames": plans.frames,
+            "frames_over": plans.frames_over,
+        },
+    })
+}
+
+#[cfg(not(feature = "test-hook"))]
+fn test_only(_app: &SleighApp) -> serde_json::Value {
+    serde_json::json!({})
 }
 
 /// The page controls' state, as published last.

@@ -83,8 +83,6 @@ pub struct UiState {
     pub show: crate::sim::link::Show,
     /// What the live region said last, and when.
     pub narrator: narrate::Narrator,
-    /// The sentence said last (the page test reads it).
-    pub spoken: String,
     /// The layout the screen's width chose this frame.
     pub layout: layout::Layout,
     /// The phone drawer's open tab (None: collapsed to its row of tabs).
@@ -126,7 +124,6 @@ impl Default for UiState {
             figure_note_open: true,
             show: Default::default(),
             narrator: Default::default(),
-            spoken: String::new(),
             layout: layout::Layout::default(),
             drawer: None,
             panel_folded: false,
@@ -287,7 +284,7 @@ impl eframe::App for SleighApp {
         let now = ctx.input(|i| i.time);
         if let Some(sentence) = self.ui.narrator.next(narrate::describe(&self.lab), now) {
             share::announce(&sentence);
-            self.ui.spoken = sentence;
+            hook::spoken(&sentence);
         }
         if self.lab.playing || self.lab.background_work() {
             ctx.request_repaint();

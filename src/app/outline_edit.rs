@@ -79,15 +79,15 @@ pub fn input(
 ) -> bool {
     let Some(e) = Editing::of(lab) else { return false };
     let id = response.id.with("dragging vertex");
-    let mut held: Option<usize> = ui.data(|d| d.get_temp(id)).flatten();
+    let mut dragged: Option<usize> = ui.data(|d| d.get_temp(id)).flatten();
     if response.drag_started()
         && let Some(p) = ui.input(|i| i.pointer.press_origin())
     {
-        held = e.vertex_at(world(p), camera.zoom);
+        dragged = e.vertex_at(world(p), camera.zoom);
     }
-    let mut took = held.is_some();
+    let mut took = dragged.is_some();
     let moving = response.dragged() || response.drag_stopped();
-    if let (Some(k), true, Some(p)) = (held, moving, response.interact_pointer_pos()) {
+    if let (Some(k), true, Some(p)) = (dragged, moving, response.interact_pointer_pos()) {
         let mut v = e.vertices.clone();
         if k < v.len() {
             v[k] = e.body(world(p));
@@ -95,9 +95,9 @@ pub fn input(
         }
     }
     if response.drag_stopped() {
-        held = None;
+        dragged = None;
     }
-    ui.data_mut(|d| d.insert_temp(id, held));
+    ui.data_mut(|d| d.insert_temp(id, dragged));
     if let Some(p) = response.interact_pointer_pos() {
         let w = world(p);
         if response.double_clicked() {

@@ -5,7 +5,7 @@
 
 use std::collections::VecDeque;
 
-use crate::lab::live_section::{Points, SectionSpec};
+use crate::lab::live_section::{SectionPoints, SectionSpec};
 use crate::lab::trail::{SharedTrail, Trail};
 use crate::sim::{Observables, Params, Simulation, Tolerance};
 
@@ -85,7 +85,7 @@ impl Run {
 
     /// Advances to `t`, recording its section crossings when `section` is given;
     /// a failure is kept in [`Run::error`] and the run stops there.
-    pub fn advance_to(&mut self, t: f64, section: Option<(&SectionSpec, &mut Points)>) -> Result<(), String> {
+    pub fn advance_to(&mut self, t: f64, section: Option<(&SectionSpec, &mut SectionPoints)>) -> Result<(), String> {
         if let Some(e) = &self.error {
             return Err(e.clone());
         }

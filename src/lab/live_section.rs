@@ -8,9 +8,9 @@ use crate::sim::explore::section::crossings_in_step;
 
 pub use crate::sim::explore::section::SectionSpec;
 
-/// Points of one run on the section, in the plane.
+/// The crossings of one run, in the section's plane.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Points {
+pub struct SectionPoints {
     /// (x, y) in the plane, and when.
     pub xy: Vec<[f64; 2]>,
     pub t: Vec<f64>,
@@ -19,7 +19,7 @@ pub struct Points {
 /// Most points kept per run (the oldest go first).
 pub const MAX_POINTS: usize = 100_000;
 
-impl Points {
+impl SectionPoints {
     /// A step of the run: its crossings, if any, are added.
     pub fn observe(&mut self, spec: &SectionSpec, t0: f64, t1: f64, at: &mut dyn FnMut(f64) -> Observables) {
         for t in crossings_in_step(spec.surface, spec.direction, t0, t1, at) {
@@ -38,6 +38,6 @@ impl Points {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LiveSection {
     pub spec: SectionSpec,
-    pub main: Points,
-    pub twin: Points,
+    pub main: SectionPoints,
+    pub twin: SectionPoints,
 }

@@ -42,6 +42,38 @@ pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
 /// Simulated seconds of history kept for the plots.
 pub const HISTORY_SPAN: f64 = 60.0;
 
+/// What the frames' steering re-plans took, for the page test: whether the
+/// planning spread over frames keeps to its budget in a real browser.
+#[cfg(any(test, feature = "test-hook"))]
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanRecord {
+    /// The most any one frame has spent planning, and how many planning steps
+    /// that frame took: one long step is the browser's time, not the planner's.
+    pub frame_max: Duration,
+    pub frame_max_steps: usize,
+    /// That frame's longest planning step ([`steering::PlanBudget::longest_step`]).
+    pub frame_max_step: Duration,
+    /// Frames that planned, and those of them that went over the budget by
+    /// more than [`steering::PLAN_OVERRUN`]: the maximum alone may be one frame
+    /// the machine stalled.
+    pub frames: usize,
+    pub frames_over: usize,
+}
+
+#[cfg(any(test, feature = "test-hook"))]
+impl PlanRecord {
+    fn add(&mut self, planning: &steering::PlanBudget, budget: Duration) {
+        if planning.steps() > 0 {
+            self.frames += 1;
+            self.frames_over += (planning.spent() > budget + steering::PLAN_OVERRUN) as usize;
+        }
+        if planning.spent() > self.frame_max {
+            (self.frame_max, self.frame_max_steps, self.frame_max_step) =
+                (planning.spent(), planning.steps(), planning.longest_step());
+        }
+    }
+}
+
 /// What a frame did, for the readouts and the benchmark.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FrameReport {
@@ -79,18 +111,9 @@ pub struct Lab {
     pub(super) steering: Steering,
     /// What a frame may spend on steering's re-plans ([`crate::lab::steering::PLAN_BUDGET`]).
     pub(super) plan_budget: Duration,
-    /// The most any one frame has spent planning (the page test prints it),
-    /// and how many planning steps that frame took: one long step is the
-    /// browser's time, not the planner's.
-    pub(super) plan_frame_max: Duration,
-    pub(super) plan_frame_max_steps: usize,
-    /// That frame's longest planning step ([`crate::lab::steering::PlanBudget::longest_step`]).
-    pub(super) plan_frame_max_step: Duration,
-    /// Frames that planned, and those of them that went over the budget by
-    /// more than [`crate::lab::steering::PLAN_OVERRUN`]: the maximum alone may be
-    /// one frame the machine stalled.
-    pub(super) plan_frames: usize,
-    pub(super) plan_frames_over: usize,
+    /// What the frames' planning took, for the page test.
+    #[cfg(any(test, feature = "test-hook"))]
+    pub(super) plan_record: PlanRecord,
     pub(super) hints: Hints,
     /// A parameter map being computed (or done), over the scenario it was opened on.
     pub(super) map: Option<crate::sim::explore::map::Map>,
@@ -121,11 +144,8 @@ impl Lab {
             next_sample: 0.0,
             steering: Steering::default(),
             plan_budget: crate::lab::steering::PLAN_BUDGET,
-            plan_frame_max: Duration::ZERO,
-            plan_frame_max_steps: 0,
-            plan_frame_max_step: Duration::ZERO,
-            plan_frames: 0,
-            plan_frames_over: 0,
+            #[cfg(any(test, feature = "test-hook"))]
+            plan_record: PlanRecord::default(),
             hints: Hints::default(),
             map: None,
             orbit: None,
@@ -223,25 +243,10 @@ impl Lab {
         self.spent
     }
 
-    /// The most CPU time one frame has spent on steering's re-plans so far.
-    pub fn plan_frame_max(&self) -> Duration {
-        self.plan_frame_max
-    }
-
-    /// The planning steps of that frame.
-    pub fn plan_frame_max_steps(&self) -> usize {
-        self.plan_frame_max_steps
-    }
-
-    /// That frame's longest planning step.
-    pub fn plan_frame_max_step(&self) -> Duration {
-        self.plan_frame_max_step
-    }
-
-    /// Frames that planned so far, and how many of them overran the budget
-    /// by more than [`crate::lab::steering::PLAN_OVERRUN`].
-    pub fn plan_frames(&self) -> (usize, usize) {
-        (self.plan_frames, self.plan_frames_over)
+    /// What the frames' planning took so far (the page test prints it).
+    #[cfg(any(test, feature = "test-hook"))]
+    pub fn plan_record(&self) -> &PlanRecord {
+        &self.plan_record
     }
 
     pub fn steering(&self) -> &Steering {
@@ -458,14 +463,8 @@ impl Lab {
         report.advanced = self.t() - t0;
         report.spent = start.elapsed();
         report.planning = planning.spent();
-        if planning.steps() > 0 {
-            self.plan_frames += 1;
-            self.plan_frames_over += (report.planning > self.plan_budget + crate::lab::steering::PLAN_OVERRUN) as usize;
-        }
-        if report.planning > self.plan_frame_max {
-            (self.plan_frame_max, self.plan_frame_max_steps, self.plan_frame_max_step) =
-                (report.planning, planning.steps(), planning.longest_step());
-        }
+        #[cfg(any(test, feature = "test-hook"))]
+        self.plan_record.add(&planning, self.plan_budget);
         self.spent = report.spent;
         self.lagging = report.lagging;
         report

@@ -85,7 +85,7 @@ fn steering_spreads_a_re_plan_over_frames_within_the_planning_budget() {
     let candidates = lab.steering().config.levels + 1; // the levels and I13 = 0
     assert_eq!(ctl.plan_frames, vec![candidates], "one candidate a frame");
     assert_eq!(frames, candidates);
-    let (planned, over) = lab.plan_frames();
+    let (planned, over) = (lab.plan_record().frames, lab.plan_record().frames_over);
     assert_eq!(planned, candidates, "every frame that planned is counted");
     assert!(over <= planned);
     assert_eq!(ctl.prediction.as_ref().unwrap().commands, whole.commands, "the same choice");

@@ -94,8 +94,8 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       assert.ok(s4.steering && s4.steering.replans > 0, `the click started steering (${JSON.stringify(s4.steering)})`);
       assert.ok(s4.steering.predicted_points > 10, 'a predicted path to draw');
       console.log(`${name}: click-to-go: ${s4.steering.replans} re-plans, median ${s4.steering.plan_ms_median.toFixed(2)} ms, ` +
-        `spread over at most ${s4.steering.plan_frames_max} frames; the most one frame spent planning: ${s4.steering.plan_frame_ms_max.toFixed(2)} ms ` +
-        `(${s4.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s4.steering.plan_frame_step_ms_max.toFixed(2)} ms); ` +
+        `spread over at most ${s4.steering.plan_frames_max} frames; the most one frame spent planning: ${s4.planning.frame_ms_max.toFixed(2)} ms ` +
+        `(${s4.planning.frame_max_steps} planning steps in that frame, the longest ${s4.planning.frame_step_ms_max.toFixed(2)} ms); ` +
         `pumps until ${s4.steering.pump_until}, ${s4.steering.stroke_windows} windows of strokes`);
       // The scheduler's step estimate is a running mean that weighs the last
       // step by 0.3, so one stalled step (SwiftShader's threads take the 2 cores
@@ -109,7 +109,7 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       }
       steps.sort((a, b) => a - b);
       const stepMedian = steps[Math.floor(steps.length / 2)];
-      console.log(`${name}: click-to-go: ${s4.steering.plan_frames} frames planned, ${s4.steering.plan_frames_over} of them over the budget ` +
+      console.log(`${name}: click-to-go: ${s4.planning.frames} frames planned, ${s4.planning.frames_over} of them over the budget ` +
         `by more than 1 ms; a planning step takes ${stepMedian.toFixed(2)} ms (the scheduler's running mean, median of ${steps.length} ` +
         `readings over a second, ${steps[0].toFixed(2)} to ${steps[steps.length - 1].toFixed(2)} ms)`);
       // The scheduler can keep a frame near its 4-ms budget only if a step is
@@ -137,9 +137,9 @@ for (const [name, backend] of Object.entries(BACKENDS)) {
       const s5 = await state(page);
       assert.ok(s5.steering && s5.steering.pump_until > 0, `a far goal on fig-4.4.1 pumps first (${JSON.stringify(s5.steering)})`);
       console.log(`${name}: fig-4.4.1 far goal: pumps until t = ${s5.steering.pump_until}; the choice took ` +
-        `${s5.steering.plan_frames_max} frames, the most one frame spent planning: ${s5.steering.plan_frame_ms_max.toFixed(2)} ms ` +
-        `(${s5.steering.plan_frame_max_steps} planning steps in that frame, the longest ${s5.steering.plan_frame_step_ms_max.toFixed(2)} ms); ` +
-        `${s5.steering.plan_frames} frames planned, ${s5.steering.plan_frames_over} over the budget by more than 1 ms`);
+        `${s5.steering.plan_frames_max} frames, the most one frame spent planning: ${s5.planning.frame_ms_max.toFixed(2)} ms ` +
+        `(${s5.planning.frame_max_steps} planning steps in that frame, the longest ${s5.planning.frame_step_ms_max.toFixed(2)} ms); ` +
+        `${s5.planning.frames} frames planned, ${s5.planning.frames_over} over the budget by more than 1 ms`);
       assert.deepEqual(errors, [], 'no console errors');
     } finally {
       if (browser) await browser.close();
