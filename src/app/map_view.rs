@@ -24,41 +24,32 @@ fn targets() -> Vec<Target> {
 }
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
-    let mut out = Vec::new();
-    if !app.ui.show_map {
-        return out;
-    }
-    let mut open = true;
-    super::windows::fitted(egui::Window::new("Parameter map").id(super::windows::id("Parameter map")), ctx)
-        .open(&mut open)
-        .default_pos(super::windows::over_scene(app, 0))
-        .default_width(SIDE + 40.0)
-        .resizable(false)
-        .show(ctx, |ui| {
-            form(app, ui, &mut out);
-            ui.separator();
-            match app.lab.map() {
-                None => {
-                    ui.label("Choose two numbers and what to show, then Compute.");
-                }
-                Some(map) => {
-                    let text = if map.complete() {
-                        "done (64 × 64)".to_string()
-                    } else {
-                        format!("computing … {:.0}%", 100.0 * map.progress())
-                    };
-                    ui.label(format!(
-                        "{} over {} × {}: {text}",
-                        map.spec.observe.name(),
-                        map.spec.x.target.key(),
-                        map.spec.y.target.key()
-                    ));
-                    if let Some(g) = map.shown() {
-                        picture(app, ui, &map.spec, g, &mut out);
-                        if let Some((why, n)) = &g.failed {
-                            ui.label(egui::RichText::new(format!("{n} cells failed (grey): {why}")).small());
-                        }
-                        ui.horizontal(|ui| {
+    let window = super::windows::ToolWindow { title: "Parameter map", slot: 0, width: SIDE + 40.0, resizable: false };
+    window.show(app, ctx, app.ui.show_map, UiAction::ShowMap(false), |ui, out| {
+        form(app, ui, out);
+        ui.separator();
+        match app.lab.map() {
+            None => {
+                ui.label("Choose two numbers and what to show, then Compute.");
+            }
+            Some(map) => {
+                let text = if map.complete() {
+                    "done (64 × 64)".to_string()
+                } else {
+                    format!("computing … {:.0}%", 100.0 * map.progress())
+                };
+                ui.label(format!(
+                    "{} over {} × {}: {text}",
+                    map.spec.observe.name(),
+                    map.spec.x.target.key(),
+                    map.spec.y.target.key()
+                ));
+                if let Some(g) = map.shown() {
+                    picture(app, ui, &map.spec, g, out);
+                    if let Some((why, n)) = &g.failed {
+                        ui.label(egui::RichText::new(format!("{n} cells failed (grey): {why}")).small());
+                    }
+                    ui.horizontal(|ui| {
                         if ui.button("Export map CSV").on_hover_text("The cells as `sleigh sweep` rows").clicked() {
                             out.push(Action::Ui(UiAction::ExportMapCsv));
                         }
@@ -76,14 +67,10 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                             out.push(Action::Ui(UiAction::MapBack));
                         }
                     });
-                    }
                 }
             }
-        });
-    if !open {
-        out.push(Action::Ui(UiAction::ShowMap(false)));
-    }
-    out
+        }
+    })
 }
 
 fn form(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {

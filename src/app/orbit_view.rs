@@ -15,90 +15,75 @@ use crate::sim::explore::sweep::Target;
 use crate::sim::model::params::ParamId;
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
-    let mut out = Vec::new();
-    if !app.ui.show_orbit {
-        return out;
-    }
-    let mut open = true;
-    super::windows::fitted(egui::Window::new("Orbit diagram").id(super::windows::id("Orbit diagram")), ctx)
-        .open(&mut open)
-        .default_pos(super::windows::over_scene(app, 1))
-        .default_width(420.0)
-        .show(ctx, |ui| {
-            let before = app.ui.orbit_form;
-            let mut f = before;
-            ui.horizontal(|ui| {
-                egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(f.x.target.key()).show_ui(
-                    ui,
-                    |ui| {
-                        for t in ParamId::all().map(Target::Param) {
-                            if ui.selectable_label(t == f.x.target, t.key()).clicked() {
-                                f.x.target = t;
-                            }
-                        }
-                    },
-                );
-                ui.add(egui::DragValue::new(&mut f.x.from).speed(0.01).prefix("from "));
-                ui.add(egui::DragValue::new(&mut f.x.to).speed(0.01).prefix("to "));
-            });
-            ui.horizontal(|ui| {
-                ui.label("up:");
-                run_column_menu(ui, "orbit y", &mut f.y);
-                ui.label("where");
-                run_column_menu(ui, "orbit surface", &mut f.surface.column);
-                ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
-                ui.label("going up");
-            });
-            ui.horizontal(|ui| {
-                ui.add(egui::DragValue::new(&mut f.transient).range(0.0..=1e4).speed(1.0).prefix("after t = "));
-                ui.add(egui::DragValue::new(&mut f.count).range(1..=1000).prefix("keep "));
-                ui.add(egui::DragValue::new(&mut f.t_end).range(1.0..=1e5).speed(1.0).prefix("until "));
-            });
-            if f != before {
-                out.push(Action::Ui(UiAction::SetOrbitForm(f)));
-            }
-            ui.horizontal(|ui| {
-                if ui.button("Compute orbit").on_hover_text("Over the current scenario, column by column").clicked() {
-                    out.push(Action::Lab(LabCommand::OpenOrbit(f)));
-                }
-                if ui.add_enabled(app.lab.orbit().is_some(), egui::Button::new("Clear orbit")).clicked() {
-                    out.push(Action::Lab(LabCommand::CloseOrbit));
+    let window = super::windows::ToolWindow { title: "Orbit diagram", slot: 1, width: 420.0, resizable: true };
+    window.show(app, ctx, app.ui.show_orbit, UiAction::ShowOrbit(false), |ui, out| {
+        let before = app.ui.orbit_form;
+        let mut f = before;
+        ui.horizontal(|ui| {
+            egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(f.x.target.key()).show_ui(ui, |ui| {
+                for t in ParamId::all().map(Target::Param) {
+                    if ui.selectable_label(t == f.x.target, t.key()).clicked() {
+                        f.x.target = t;
+                    }
                 }
             });
-            let Some(orbit) = app.lab.orbit() else {
-                ui.label("Choose the number across and the section, then Compute orbit.");
-                return;
-            };
-            let done = if orbit.complete() { "done".to_string() } else { format!("{:.0}%", 100.0 * orbit.progress()) };
-            ui.label(format!("{} points, {COLUMNS} columns: {done}", orbit.points.len()));
-            if let Some((why, n)) = &orbit.failed {
-                ui.label(egui::RichText::new(format!("{n} columns failed: {why}")).small());
-            }
-            let spec = orbit.spec;
-            let here = match spec.x.target {
-                t @ Target::Param(_) => Some(t.get(app.lab.scenario())),
-                _ => None,
-            };
-            let r = Plot::new("orbit").height(260.0).show(ui, |plot| {
-                plot.points(Points::new(spec.y.name(), orbit.points.clone()).radius(1.2));
-                if let Some(x) = here {
-                    plot.vline(VLine::new("the sleigh", x));
-                }
-                plot.pointer_coordinate()
-            });
-            super::hook::track("orbit", r.response.rect);
-            if r.response.clicked()
-                && let Some(p) = r.inner
-            {
-                let c = ((p.x - spec.x.from) / (spec.x.to - spec.x.from) * COLUMNS as f64).floor();
-                if (0.0..COLUMNS as f64).contains(&c) {
-                    out.push(Action::Lab(LabCommand::LoadOrbitColumn(c as usize)));
-                }
-            }
-            ui.label(egui::RichText::new("Click a column to load its sleigh.").small());
+            ui.add(egui::DragValue::new(&mut f.x.from).speed(0.01).prefix("from "));
+            ui.add(egui::DragValue::new(&mut f.x.to).speed(0.01).prefix("to "));
         });
-    if !open {
-        out.push(Action::Ui(UiAction::ShowOrbit(false)));
-    }
-    out
+        ui.horizontal(|ui| {
+            ui.label("up:");
+            run_column_menu(ui, "orbit y", &mut f.y);
+            ui.label("where");
+            run_column_menu(ui, "orbit surface", &mut f.surface.column);
+            ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
+            ui.label("going up");
+        });
+        ui.horizontal(|ui| {
+            ui.add(egui::DragValue::new(&mut f.transient).range(0.0..=1e4).speed(1.0).prefix("after t = "));
+            ui.add(egui::DragValue::new(&mut f.count).range(1..=1000).prefix("keep "));
+            ui.add(egui::DragValue::new(&mut f.t_end).range(1.0..=1e5).speed(1.0).prefix("until "));
+        });
+        if f != before {
+            out.push(Action::Ui(UiAction::SetOrbitForm(f)));
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Compute orbit").on_hover_text("Over the current scenario, column by column").clicked() {
+                out.push(Action::Lab(LabCommand::OpenOrbit(f)));
+            }
+            if ui.add_enabled(app.lab.orbit().is_some(), egui::Button::new("Clear orbit")).clicked() {
+                out.push(Action::Lab(LabCommand::CloseOrbit));
+            }
+        });
+        let Some(orbit) = app.lab.orbit() else {
+            ui.label("Choose the number across and the section, then Compute orbit.");
+            return;
+        };
+        let done = if orbit.complete() { "done".to_string() } else { format!("{:.0}%", 100.0 * orbit.progress()) };
+        ui.label(format!("{} points, {COLUMNS} columns: {done}", orbit.points.len()));
+        if let Some((why, n)) = &orbit.failed {
+            ui.label(egui::RichText::new(format!("{n} columns failed: {why}")).small());
+        }
+        let spec = orbit.spec;
+        let here = match spec.x.target {
+            t @ Target::Param(_) => Some(t.get(app.lab.scenario())),
+            _ => None,
+        };
+        let r = Plot::new("orbit").height(260.0).show(ui, |plot| {
+            plot.points(Points::new(spec.y.name(), orbit.points.clone()).radius(1.2));
+            if let Some(x) = here {
+                plot.vline(VLine::new("the sleigh", x));
+            }
+            plot.pointer_coordinate()
+        });
+        super::hook::track("orbit", r.response.rect);
+        if r.response.clicked()
+            && let Some(p) = r.inner
+        {
+            let c = ((p.x - spec.x.from) / (spec.x.to - spec.x.from) * COLUMNS as f64).floor();
+            if (0.0..COLUMNS as f64).contains(&c) {
+                out.push(Action::Lab(LabCommand::LoadOrbitColumn(c as usize)));
+            }
+        }
+        ui.label(egui::RichText::new("Click a column to load its sleigh.").small());
+    })
 }

@@ -82,6 +82,45 @@ pub fn fitted<'a>(w: egui::Window<'a>, ctx: &egui::Context) -> egui::Window<'a> 
     w.constrain(true).max_width(screen.width()).max_height(screen.height())
 }
 
+/// A tool window (the parameter map, the orbit diagram, the Poincaré section):
+/// placed over the scene in its slot, fitted to the screen, closed by its ×.
+pub struct ToolWindow {
+    pub title: &'static str,
+    /// Which of the places [`over_scene`] offers.
+    pub slot: usize,
+    pub width: f32,
+    pub resizable: bool,
+}
+
+impl ToolWindow {
+    /// The window while `shown`: what its contents ask for, and `close` when
+    /// its × is pressed.
+    pub fn show(
+        &self,
+        app: &SleighApp,
+        ctx: &egui::Context,
+        shown: bool,
+        close: UiAction,
+        contents: impl FnOnce(&mut egui::Ui, &mut Vec<Action>),
+    ) -> Vec<Action> {
+        let mut out = Vec::new();
+        if !shown {
+            return out;
+        }
+        let mut open = true;
+        fitted(egui::Window::new(self.title).id(id(self.title)), ctx)
+            .open(&mut open)
+            .default_pos(over_scene(app, self.slot))
+            .default_width(self.width)
+            .resizable(self.resizable)
+            .show(ctx, |ui| contents(ui, &mut out));
+        if !open {
+            out.push(close.into());
+        }
+        out
+    }
+}
+
 /// [`fitted`], scrolling what does not fit (help, About the model, lessons, notices).
 pub fn fitted_text<'a>(w: egui::Window<'a>, ctx: &egui::Context) -> egui::Window<'a> {
     fitted(w, ctx).vscroll(true)
