@@ -76,7 +76,7 @@ fn teaching_aids() {
     use chaplygin_sleigh::sim::motion::limit::predict_limit;
     for name in ["fig-4.4.1", "fig-4.2.1", "fig-3.4.15"] {
         let sc = &presets::find(name).expect("preset").scenario;
-        let mut sim = Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, TOL);
+        let mut sim = Simulation::forward(&sc, TOL);
         sim.advance_to(5.0).expect("runs");
         let r = sim.observe().r;
         let (secs, limit) = best_of(20, || black_box(predict_limit(&sim, r)));
@@ -106,7 +106,7 @@ fn steer_plans() {
         if let Some(e) = eps {
             sc.params.eps = e;
         }
-        let sim = Simulation::new(sc.params, &sc.initial, &sc.mode, Direction::Forward, f64::INFINITY, TOL);
+        let sim = Simulation::forward(&sc, TOL);
         let ctl = Controller::new(glam::DVec2::new(10.0, 10.0), Config::default()).expect("valid");
         let (secs, _) = best_of(20, || black_box(ctl.plan(&sim)));
         let goals = steer::random_goals(8, 1, glam::DVec2::ZERO);

@@ -509,7 +509,7 @@ fn a_live_target_is_followed() {
 #[test]
 fn set_params_keeps_velocities() {
     let p = presets::find("fig-3.4.15").unwrap().scenario;
-    let mut sim = Simulation::new(p.params, &p.initial, &p.mode, Direction::Forward, f64::INFINITY, TIGHT);
+    let mut sim = Simulation::forward(&p, TIGHT);
     sim.advance_to(3.0).unwrap();
     let before = sim.observe();
     sim.set_params(Params { A: 3.0, ..p.params });
@@ -626,7 +626,7 @@ fn dense_interpolation_error_on_the_sleigh() {
 fn dense_output_just_before_a_switch_is_the_state_there() {
     let s = presets::find("fig-4.2.6").unwrap().scenario;
     let tol = Tolerance::default();
-    let make = || Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol);
+    let make = || Simulation::forward(&s, tol);
     let (mut dense, mut exact) = (make(), make());
     for t in [9.99, 29.9, 30.0, 31.0] {
         let a = *dense.advance_to(t).unwrap();
@@ -650,7 +650,7 @@ fn dense_output_just_before_a_switch_is_the_state_there() {
 fn a_ramped_target_is_followed_no_faster_than_its_rate() {
     use chaplygin_sleigh::sim::model::actuator::TargetPath;
     let s = presets::find("fig-4.2.1").unwrap().scenario;
-    let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, TIGHT);
+    let mut sim = Simulation::forward(&s, TIGHT);
     sim.set_target_path(TargetPath::rate_limited(0.0, 1.0, &[[0.0, 3.0], [1.0, -1.0]], 0.5));
     let mut fastest: f64 = 0.0;
     for i in 1..=400 {

@@ -178,12 +178,12 @@ fn circles_of_both_senses_walk_to_a_far_goal() {
 /// the controller does not pump there.
 #[test]
 fn a_straight_blade_steers_at_once() {
-    use chaplygin_sleigh::sim::motion::simulation::{Direction, Simulation};
+    use chaplygin_sleigh::sim::motion::simulation::Simulation;
     for eps in [1.0, 0.0] {
         let s = steer::actuated(&scenario("fig-4.2.1", |s| s.params.eps = eps));
         for g in seeded(&s, 4) {
             let mut sim =
-                Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+                Simulation::forward(&s, Tolerance::default());
             let mut ctl = steer::Controller::new(g, Config::default()).unwrap();
             ctl.update(&mut sim);
             assert_eq!(ctl.pump_until, None, "eps {eps}, goal {g:?}");

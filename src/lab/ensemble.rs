@@ -11,7 +11,6 @@ use crate::lab::live_run::{Edit, Run};
 use crate::lab::trail::{SharedTrail, Trail};
 use crate::sim::explore::ensemble::{EnsembleSpec, Spread};
 use crate::sim::explore::sweep::Target;
-use crate::sim::motion::simulation::Direction;
 use crate::sim::{FieldError, Scenario, Simulation, Tolerance};
 
 /// The 10th, 50th and 90th percentiles of E, p1, p2 and r over the members at t.
@@ -70,7 +69,7 @@ impl Ensemble {
                 skipped += 1;
                 continue;
             }
-            let sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol);
+            let sim = Simulation::forward(&s, tol);
             // No trail ring of their own: members are drawn where they are.
             members.push((Run::new(sim, 0), value));
         }

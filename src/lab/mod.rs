@@ -23,7 +23,6 @@ use crate::lab::live_run::{Edit, Run};
 use crate::lab::steering::Steering;
 use crate::lab::trail::DEFAULT_CAPACITY;
 use crate::sim::model::dynamics::Drive;
-use crate::sim::motion::simulation::Direction;
 use crate::sim::scenario::Driven;
 use crate::sim::scenario::whatif::Change;
 use crate::sim::steer;
@@ -195,7 +194,7 @@ impl Lab {
     }
 
     fn simulation(s: &Scenario, tol: Tolerance) -> Simulation {
-        Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol)
+        Simulation::forward(&s, tol)
     }
 
     pub fn scenario(&self) -> &Scenario {

@@ -134,11 +134,6 @@ impl<const N: usize> Dop853<N> {
         self.tol
     }
 
-    /// Size of the step the stepper will try next (0 before the first step).
-    pub fn step_size(&self) -> f64 {
-        self.h_abs
-    }
-
     /// Time interval `(t_old, t)` of the last accepted step, in integration order.
     pub fn last_step(&self) -> Option<(f64, f64)> {
         self.last.as_ref().map(|l| (l.t_old, l.t_old + l.h))

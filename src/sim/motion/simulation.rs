@@ -11,7 +11,7 @@ use crate::sim::integrate::dop853::{Dop853, Stats, StepError, Tolerance};
 use crate::sim::model::actuator::{Segment, TargetPath};
 use crate::sim::model::dynamics::{Drive, Model, N, Observables, Vector};
 use crate::sim::model::params::Params;
-use crate::sim::scenario::{Initial, Mode};
+use crate::sim::scenario::{Initial, Mode, Scenario};
 
 /// Which way time runs for this simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,6 +76,12 @@ pub enum AdvanceError {
 pub type StepObserver<'a> = dyn FnMut(f64, f64, &mut dyn FnMut(f64) -> Observables) + 'a;
 
 impl Simulation {
+    /// A scenario's sleigh from t = 0 forward, open-ended: the app's running
+    /// sleigh, an ensemble's member, a steering run.
+    pub fn forward(s: &Scenario, tol: Tolerance) -> Self {
+        Self::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol)
+    }
+
     /// A simulation from t = 0 with the scenario's initial conditions, running
     /// `direction`, up to `horizon` (use an infinite one for open-ended runs).
     ///

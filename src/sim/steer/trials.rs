@@ -82,7 +82,6 @@ pub fn steer_route(
     tol: Tolerance,
     max_work: Option<f64>,
 ) -> Result<Vec<Outcome>, FieldError> {
-    use crate::sim::motion::simulation::Direction;
     let s = actuated(scenario);
     s.validate().map_err(|e| FieldError::new("scenario", e.to_string()))?;
     check_steerable(&s.params)?;
@@ -91,7 +90,7 @@ pub fn steer_route(
     {
         return Err(FieldError::new("max_work", "must be a number >= 0"));
     }
-    let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol);
+    let mut sim = Simulation::forward(&s, tol);
     sim.set_max_steps(crate::sim::motion::trajectory::MAX_STEPS);
     let widen = |range: &mut (f64, f64), v: f64| *range = (range.0.min(v), range.1.max(v));
     let mut step = 0u64;
