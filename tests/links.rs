@@ -10,6 +10,8 @@ use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
 use chaplygin_sleigh::sim::{Initial, Mode, Params, Scenario, Schedule};
 use proptest::prelude::*;
 
+mod common;
+
 /// Any finite value in [-lim, lim], with round and awkward ones (0.1, 1e-7, 1/3)
 /// mixed in, so the shortest-form printing is exercised.
 fn value(lim: f64) -> impl Strategy<Value = f64> {
@@ -31,23 +33,11 @@ fn positive() -> impl Strategy<Value = f64> {
 }
 
 fn params() -> impl Strategy<Value = Params> {
-    (
+    common::params(
         (positive(), positive(), positive()),
         (value(1e6), value(1e6), value(1e6)),
         (prop_oneof![Just(0.0), 1e-6f64..1e6], prop_oneof![Just(0.0), 0.0f64..1e6], 0.0f64..1e6),
     )
-        .prop_map(|((big_m, a_axis, b_axis), (a, b, alpha), (m, k, eps))| Params {
-            M: big_m,
-            A: a_axis,
-            B: b_axis,
-            a,
-            b,
-            alpha,
-            m,
-            k,
-            eps,
-            body: Default::default(),
-        })
 }
 
 fn initial() -> impl Strategy<Value = Initial> {

@@ -5,29 +5,19 @@ use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
 use chaplygin_sleigh::sim::{Initial, Mode, Params, Scenario, Schedule, Tolerance, run};
 use proptest::prelude::*;
 
+mod common;
+
 /// Relative energy drift allowed over t in [-20, 20] at rtol 1e-10.
 const DRIFT: f64 = 1e-7;
 /// |E - E0 - W| relative to the energy scale in driven mode.
 const BALANCE: f64 = 1e-7;
 
 fn params() -> impl Strategy<Value = Params> {
-    (
+    common::params(
         (0.2f64..5.0, 0.3f64..3.0, 0.3f64..3.0),
         (-1.0f64..1.0, -1.0f64..1.0, -3.2f64..3.2),
         (prop_oneof![Just(0.0), 0.01f64..2.0], 0.0f64..4.0, prop_oneof![Just(0.0), 0.0f64..2.0]),
     )
-        .prop_map(|((big_m, a_axis, b_axis), (a, b, alpha), (m, k, eps))| Params {
-            M: big_m,
-            A: a_axis,
-            B: b_axis,
-            a,
-            b,
-            alpha,
-            m,
-            k,
-            eps,
-            body: Default::default(),
-        })
 }
 
 fn initial() -> impl Strategy<Value = Initial> {

@@ -182,8 +182,7 @@ fn a_straight_blade_steers_at_once() {
     for eps in [1.0, 0.0] {
         let s = steer::actuated(&scenario("fig-4.2.1", |s| s.params.eps = eps));
         for g in seeded(&s, 4) {
-            let mut sim =
-                Simulation::forward(&s, Tolerance::default());
+            let mut sim = Simulation::forward(&s, Tolerance::default());
             let mut ctl = steer::Controller::new(g, Config::default()).unwrap();
             ctl.update(&mut sim);
             assert_eq!(ctl.pump_until, None, "eps {eps}, goal {g:?}");

@@ -30,6 +30,15 @@ pub enum Group {
 /// `sleigh params` go through them, and code names an entry by its handle
 /// ([`FieldId`], e.g. [`ALPHA`](super::params::ALPHA)), never by a string.
 pub struct Field<T: 'static> {
+    pub meta: Meta,
+    pub get: fn(&T) -> f64,
+    pub set: fn(&mut T, f64),
+}
+
+/// What a table entry says of its number, whatever its table: what code that
+/// handles any scenario number ([`crate::sim::scenario::target::Target`]) reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Meta {
     pub name: &'static str,
     /// What its slider says (the name, or e.g. `r0` for the initial r).
     pub label: &'static str,
@@ -42,8 +51,15 @@ pub struct Field<T: 'static> {
     pub log: bool,
     pub unit: &'static str,
     pub doc: &'static str,
-    pub get: fn(&T) -> f64,
-    pub set: fn(&mut T, f64),
+}
+
+/// A field reads as its description: `f.name`, `f.allowed`.
+impl<T> std::ops::Deref for Field<T> {
+    type Target = Meta;
+
+    fn deref(&self) -> &Meta {
+        &self.meta
+    }
 }
 
 impl<T> Field<T> {
@@ -63,14 +79,16 @@ macro_rules! field {
     };
     ($T:ty, $group:ident, $name:ident as $label:expr, $allowed:expr, $slider:expr, $unit:expr, $doc:expr) => {
         $crate::sim::model::field::Field::<$T> {
-            name: stringify!($name),
-            label: $label,
-            group: $crate::sim::model::field::Group::$group,
-            allowed: $allowed,
-            slider: $slider,
-            log: false,
-            unit: $unit,
-            doc: $doc,
+            meta: $crate::sim::model::field::Meta {
+                name: stringify!($name),
+                label: $label,
+                group: $crate::sim::model::field::Group::$group,
+                allowed: $allowed,
+                slider: $slider,
+                log: false,
+                unit: $unit,
+                doc: $doc,
+            },
             get: |p| p.$name,
             set: |p, v| p.$name = v,
         }
@@ -93,7 +111,7 @@ impl<T> FieldId<T> {
     pub const fn named(table: &'static [Field<T>], name: &str) -> Self {
         let mut index = 0;
         while index < table.len() {
-            if same(table[index].name, name) {
+            if same(table[index].meta.name, name) {
                 return FieldId { table, index };
             }
             index += 1;

@@ -13,6 +13,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::sim::FieldError;
 use crate::sim::model::actuator::Schedule;
+use crate::sim::model::field::Meta;
 use crate::sim::model::params::{Allowed, Field, FieldId, PARAM_LIMIT, Params, field};
 
 /// A whole run: parameters, initial conditions, how the mass moves, the time span
@@ -164,9 +165,8 @@ pub const THETA0: InitialId = FieldId::named(INITIAL, "theta");
 pub const R_SLIDER: (f64, f64) = (-6.0, 6.0);
 
 /// The actuator's response rate (see [`Field`]).
-pub const WN: Field<Driven> = Field {
-    log: true,
-    ..field!(
+pub const WN: Field<Driven> = {
+    let f = field!(
         Driven,
         Drive,
         wn,
@@ -174,7 +174,8 @@ pub const WN: Field<Driven> = Field {
         Some((0.1, 50.0)),
         "1/time",
         "Actuator response rate: r'' = wn² (r_target − r) − 2 wn r'"
-    )
+    );
+    Field { meta: Meta { log: true, ..f.meta }, ..f }
 };
 
 /// The tables of [`PARAMS`](crate::sim::model::params::PARAMS), [`INITIAL`] and [`WN`] as one

@@ -2,20 +2,9 @@
 //! the actuator's rate. Sweeps, maps, orbit diagrams, ensembles and the app's
 //! menus name what they vary with it.
 
-use crate::sim::model::params::{Allowed, Field, Group, PARAMS, ParamId};
+use crate::sim::model::field::Meta;
+use crate::sim::model::params::{Allowed, Group, PARAMS, ParamId};
 use crate::sim::scenario::{INITIAL, InitialId, Mode, Scenario, WN};
-
-/// What a table entry says of its number, whatever the table.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Meta {
-    pub name: &'static str,
-    pub label: &'static str,
-    pub group: Group,
-    pub allowed: Allowed,
-    pub slider: Option<(f64, f64)>,
-    pub log: bool,
-    pub doc: &'static str,
-}
 
 /// A number of the scenario, by its table's handle.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -52,21 +41,10 @@ impl Target {
 
     /// Its table entry's description: name, label, group, range, slider, doc.
     pub fn meta(&self) -> Meta {
-        fn of<T>(f: &'static Field<T>) -> Meta {
-            Meta {
-                name: f.name,
-                label: f.label,
-                group: f.group,
-                allowed: f.allowed,
-                slider: f.slider,
-                log: f.log,
-                doc: f.doc,
-            }
-        }
         match self {
-            Target::Param(f) => of(f.field()),
-            Target::Initial(f) => of(f.field()),
-            Target::Wn => of(&WN),
+            Target::Param(f) => f.field().meta,
+            Target::Initial(f) => f.field().meta,
+            Target::Wn => WN.meta,
         }
     }
 

@@ -1,0 +1,25 @@
+//! Strategies the property tests share: a sleigh's parameters from strategies
+//! for its groups of numbers, so each test file says only the ranges it needs.
+
+use chaplygin_sleigh::sim::Params;
+use proptest::prelude::*;
+
+/// Parameters from (M, A, B), (a, b, alpha) and (m, k, eps); the ellipse body.
+pub fn params(
+    plate: impl Strategy<Value = (f64, f64, f64)>,
+    blade: impl Strategy<Value = (f64, f64, f64)>,
+    mass_and_fluid: impl Strategy<Value = (f64, f64, f64)>,
+) -> impl Strategy<Value = Params> {
+    (plate, blade, mass_and_fluid).prop_map(|((big_m, a_axis, b_axis), (a, b, alpha), (m, k, eps))| Params {
+        M: big_m,
+        A: a_axis,
+        B: b_axis,
+        a,
+        b,
+        alpha,
+        m,
+        k,
+        eps,
+        body: Default::default(),
+    })
+}
