@@ -10,7 +10,7 @@
 use std::io::Read;
 use std::time::Instant;
 
-use chaplygin_sleigh::app::{SleighApp, viewport};
+use chaplygin_sleigh::app::{SleighApp, scene::viewport};
 use chaplygin_sleigh::render::SceneRenderer;
 use chaplygin_sleigh::sim::explore::ensemble::EnsembleSpec;
 use chaplygin_sleigh::sim::scenario::whatif::Change;

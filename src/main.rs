@@ -3,7 +3,7 @@
 //! `chaplygin-sleigh [SCENARIO.json]` opens a scenario file, `chaplygin-sleigh
 //! --link 'A=2&eps=0'` a page link's query (what "Copy link" gives natively).
 
-use chaplygin_sleigh::app::{Action, SleighApp, actions::UiAction, share};
+use chaplygin_sleigh::app::{Action, SleighApp, actions::UiAction, platform::share};
 
 enum Start {
     Stored,

@@ -55,7 +55,7 @@ pub fn start() {
 /// The app's state as JSON, for the browser tests (see `app::hook`).
 #[wasm_bindgen]
 pub fn test_state() -> String {
-    crate::app::hook::state()
+    crate::app::platform::test_hook::state()
 }
 
 /// A command from the page's HTML controls (index.html): `play`, `reset`,
@@ -63,11 +63,11 @@ pub fn test_state() -> String {
 /// message naming the field and its range (the page shows it by the control).
 #[wasm_bindgen]
 pub fn page_command(name: &str, value: &str) -> String {
-    crate::app::page_controls::push(name, value).err().unwrap_or_default()
+    crate::app::platform::page_controls::push(name, value).err().unwrap_or_default()
 }
 
 /// What the page's HTML controls show (JSON; see `app::page_controls::state`).
 #[wasm_bindgen]
 pub fn page_controls_state() -> String {
-    crate::app::hook::controls_state()
+    crate::app::platform::test_hook::controls_state()
 }

@@ -304,7 +304,7 @@ fn copy_link_makes_a_link_to_what_is_on_screen() {
 /// refused with the field's message and nothing changes; a good one opens.
 #[test]
 fn opening_a_scenario_file_validates_it() {
-    use chaplygin_sleigh::app::share::OpenedFile;
+    use chaplygin_sleigh::app::platform::share::OpenedFile;
     use chaplygin_sleigh::sim::scenario::presets;
     let mut h = harness();
     h.run_steps(1);
@@ -454,7 +454,7 @@ fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
     assert!(h.state().lab.map().is_some_and(|m| m.complete()), "the map is done");
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/parameter-map.png")).unwrap();
     assert!(h.query_by_label_contains("done (64 × 64)").is_some());
-    let rect = chaplygin_sleigh::app::hook::rect("map").expect("the map is drawn");
+    let rect = chaplygin_sleigh::app::platform::test_hook::rect("map").expect("the map is drawn");
     // Cell (48, 16) of 64: three quarters across, a quarter up.
     let at = egui::pos2(rect.left() + rect.width() * 48.5 / 64.0, rect.bottom() - rect.height() * 16.5 / 64.0);
     h.drag_at(at);
@@ -511,7 +511,7 @@ fn an_orbit_diagram_fills_in_and_a_click_loads_its_column() {
     assert!(orbit.complete() && orbit.points.len() >= COLUMNS, "{} points", orbit.points.len());
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/orbit-diagram.png")).unwrap();
     let columns: Vec<f64> = (0..COLUMNS).map(|c| spec.x_of(c)).collect();
-    let rect = chaplygin_sleigh::app::hook::rect("orbit").expect("the diagram is drawn");
+    let rect = chaplygin_sleigh::app::platform::test_hook::rect("orbit").expect("the diagram is drawn");
     let at = rect.center();
     h.drag_at(at);
     h.drop_at(at);
@@ -744,7 +744,7 @@ fn harness_of_size(w: f32, h: f32) -> Harness<'static, SleighApp> {
 /// at least 44 points tall; a window fits the screen.
 #[test]
 fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
-    use chaplygin_sleigh::app::layout::{Layout, TOUCH_TARGET, Tab};
+    use chaplygin_sleigh::app::panel::layout::{Layout, TOUCH_TARGET, Tab};
     let mut h = harness_of_size(390.0, 844.0);
     h.state_mut().ui.touch = true;
     h.run_steps(3);
@@ -754,7 +754,8 @@ fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
     assert!(share > 0.85, "collapsed, the scene covers {:.0}% of the screen", share * 100.0);
     assert!(h.query_by_label("A").is_none() && h.query_by_label("Copy link").is_none(), "the drawer is collapsed");
     for t in ["Play", "Body", "Mass", "Fluid", "Steer", "Share"] {
-        let r = chaplygin_sleigh::app::hook::rect(&format!("tab {t}")).unwrap_or_else(|| panic!("tab {t}"));
+        let r =
+            chaplygin_sleigh::app::platform::test_hook::rect(&format!("tab {t}")).unwrap_or_else(|| panic!("tab {t}"));
         assert!(r.height() >= TOUCH_TARGET, "tab {t} is {} tall", r.height());
     }
     h.get_by_label("Body").click();
@@ -772,7 +773,8 @@ fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
     h.run_steps(2);
     assert_eq!(h.state().ui.drawer, None, "tapping the open tab folds it");
     // Raw presses and releases on a tab, as a touch screen sends them.
-    let tab = |name: &str| chaplygin_sleigh::app::hook::rect(&format!("tab {name}")).expect("tab").center();
+    let tab =
+        |name: &str| chaplygin_sleigh::app::platform::test_hook::rect(&format!("tab {name}")).expect("tab").center();
     let press = |pos, pressed| egui::Event::PointerButton {
         pos,
         button: egui::PointerButton::Primary,
@@ -822,7 +824,7 @@ fn a_phone_has_the_scene_and_a_drawer_of_tabs() {
 fn a_tablets_side_panel_folds_away_and_back() {
     let mut h = harness_of_size(768.0, 1024.0);
     h.run_steps(3);
-    assert_eq!(h.state().ui.layout, chaplygin_sleigh::app::layout::Layout::Tablet);
+    assert_eq!(h.state().ui.layout, chaplygin_sleigh::app::panel::layout::Layout::Tablet);
     let with_panel = h.state().ui.scene_rect.width();
     h.get_by_label("Hide").click();
     h.run_steps(3);
@@ -837,7 +839,7 @@ fn a_tablets_side_panel_folds_away_and_back() {
 /// highlighted); Next moves on and the link follows.
 #[test]
 fn lessons_open_from_a_link_and_step_on() {
-    use chaplygin_sleigh::app::lessons;
+    use chaplygin_sleigh::app::windows::lessons;
     let mut h = harness_of_height(1000.0);
     act(&mut h, Action::Ui(UiAction::OpenLink("lesson=2&step=1".into())));
     h.run_steps(3);

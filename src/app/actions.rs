@@ -9,10 +9,10 @@ use eframe::egui;
 use glam::DVec2;
 
 use super::SleighApp;
-use super::files;
-use super::layout::{Layout, Tab};
-use super::lessons::LessonStep;
-use super::share::{self, OpenedFile};
+use crate::app::panel::layout::{Layout, Tab};
+use crate::app::platform::files;
+use crate::app::platform::share::{self, OpenedFile};
+use crate::app::windows::lessons::LessonStep;
 use crate::lab::command::LabCommand;
 use crate::lab::live_section::SectionSpec;
 use crate::sim::explore::ensemble::EnsembleSpec;
@@ -173,7 +173,7 @@ impl SleighApp {
             U::ShowFigureNote(on) => self.view.show_figure_note = on,
             U::TogglePresent => {
                 self.ui.show.present = !self.ui.show.present;
-                super::presenter::apply_style(ctx, self.ui.show.present);
+                crate::app::panel::presenter::apply_style(ctx, self.ui.show.present);
                 self.ui.figure_note_open &= !self.ui.show.present;
             }
             U::Fullscreen => return share::fullscreen(ctx),
@@ -263,12 +263,12 @@ impl SleighApp {
     /// A lesson's step: its scenario (the page's presenter or embed mode kept),
     /// the lessons window on it, the drawer on the tab holding its control.
     fn open_lesson(&mut self, at: LessonStep, ctx: &egui::Context) -> Result<(), String> {
-        let step = super::lessons::step(at)?;
+        let step = crate::app::windows::lessons::step(at)?;
         let show = self.ui.show;
         let opened = self.open_link(&step.link, ctx);
         if self.ui.show != show {
             self.ui.show = show;
-            super::presenter::apply_style(ctx, show.present);
+            crate::app::panel::presenter::apply_style(ctx, show.present);
         }
         self.ui.lesson = Some(at);
         self.ui.show_lessons = true;
@@ -299,7 +299,7 @@ impl SleighApp {
         // An embedded or presented scene's figure note starts folded: the class
         // watches the scene, and the note opens with one click.
         self.ui.figure_note_open = !(link.show.embed || link.show.present);
-        super::presenter::apply_style(ctx, link.show.present);
+        crate::app::panel::presenter::apply_style(ctx, link.show.present);
         let views = link.views;
         if let Some(spec) = views.map {
             self.ui.map_form = spec;

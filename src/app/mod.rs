@@ -8,29 +8,12 @@
 //! is handed.
 
 pub mod actions;
-pub mod controls;
-pub mod files;
-pub mod fonts;
-pub mod hook;
-pub mod info;
-pub mod layout;
-pub mod lessons;
-pub mod map_view;
-pub mod narrate;
-pub mod orbit_view;
-pub mod outline_edit;
-pub mod overlays;
-pub mod page_controls;
+pub mod panel;
+pub mod platform;
 pub mod plots;
 pub mod prefs;
-pub mod presenter;
 pub mod scene;
-pub mod section_view;
-pub mod shape_view;
-pub mod share;
 mod shortcuts;
-pub mod tools;
-pub mod viewport;
 pub mod windows;
 
 use std::sync::{Arc, Mutex};
@@ -43,6 +26,11 @@ pub use prefs::{Prefs, ViewPrefs};
 
 use crate::lab::{self, Lab, live_section, trail};
 use crate::render::SceneRenderer;
+use panel::{layout, presenter};
+use platform::test_hook;
+use platform::{files, fonts, narrate, page_controls, share};
+use scene::viewport;
+use windows::lessons;
 
 /// What the app shows besides the lab and the stored view: windows, the last
 /// link and file message, the notice, where the scene is.
@@ -284,7 +272,7 @@ impl eframe::App for SleighApp {
         let now = ctx.input(|i| i.time);
         if let Some(sentence) = self.ui.narrator.next(narrate::describe(&self.lab), now) {
             share::announce(&sentence);
-            hook::spoken(&sentence);
+            test_hook::spoken(&sentence);
         }
         if self.lab.playing || self.lab.background_work() {
             ctx.request_repaint();
@@ -294,7 +282,7 @@ impl eframe::App for SleighApp {
     /// Layout: every view reads the app and returns actions, applied after.
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        hook::begin_frame();
+        test_hook::begin_frame();
         lessons::begin_frame();
         let mut actions = Vec::new();
         self.choose_layout(&ctx);
@@ -314,7 +302,7 @@ impl eframe::App for SleighApp {
                 Layout::Tablet | Layout::Wide => {
                     let width = if self.ui.layout == Layout::Wide { 300.0 } else { 280.0 };
                     egui::Panel::left("controls").resizable(false).exact_size(width).show(ui, |ui| {
-                        egui::ScrollArea::vertical().show(ui, |ui| actions.extend(controls::panel(self, ui)));
+                        egui::ScrollArea::vertical().show(ui, |ui| actions.extend(panel::panel(self, ui)));
                     });
                 }
             }
@@ -334,9 +322,9 @@ impl eframe::App for SleighApp {
         self.ui.scene_rect = rect;
         actions.extend(scene_actions);
         actions.extend(windows::show(self, &ctx));
-        actions.extend(map_view::show(self, &ctx));
-        actions.extend(orbit_view::show(self, &ctx));
-        actions.extend(section_view::show(self, &ctx));
+        actions.extend(windows::map::show(self, &ctx));
+        actions.extend(windows::orbit::show(self, &ctx));
+        actions.extend(windows::section::show(self, &ctx));
         actions.extend(lessons::show(self, &ctx));
         if self.ui.layout == Layout::Tablet && self.ui.panel_folded && !self.ui.show.embed {
             actions.extend(layout::unfold_button(self, &ctx));
@@ -345,7 +333,7 @@ impl eframe::App for SleighApp {
         shortcuts::focus_ring(&ctx);
         self.apply_all(actions, &ctx);
         #[cfg(target_arch = "wasm32")]
-        hook::publish(self, &ctx);
+        test_hook::publish(self, &ctx);
     }
 
     #[cfg(target_arch = "wasm32")]

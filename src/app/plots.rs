@@ -8,7 +8,7 @@ use eframe::egui;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
 
 use super::Lab;
-use super::overlays::TWIN_COLOUR;
+use crate::app::scene::overlays::TWIN_COLOUR;
 use crate::lab::live_run::HistoryPoint;
 
 type Pick = fn(&HistoryPoint) -> f64;

@@ -60,7 +60,7 @@ pub fn read(ctx: &egui::Context, app: &SleighApp) -> Vec<Action> {
     }
     for (key, forward) in [(Key::OpenBracket, false), (Key::CloseBracket, true)] {
         if pressed(&[key])
-            && let Some(at) = super::lessons::neighbour(app.ui.lesson, forward)
+            && let Some(at) = crate::app::windows::lessons::neighbour(app.ui.lesson, forward)
         {
             out.push(Action::Ui(UiAction::OpenLesson(at)));
         }
@@ -85,6 +85,6 @@ pub fn focus_ring(ctx: &egui::Context) {
     let Some(id) = ctx.memory(|m| m.focused()) else { return };
     let Some(r) = ctx.read_response(id) else { return };
     let layer = egui::LayerId::new(egui::Order::Foreground, egui::Id::unique("focus ring"));
-    let stroke = egui::Stroke::new(2.0, super::lessons::HIGHLIGHT);
+    let stroke = egui::Stroke::new(2.0, crate::app::windows::lessons::HIGHLIGHT);
     ctx.layer_painter(layer).rect_stroke(r.rect.expand(2.0), 3.0, stroke, egui::StrokeKind::Outside);
 }

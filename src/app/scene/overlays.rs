@@ -6,7 +6,7 @@
 use eframe::egui;
 use glam::DVec2;
 
-use super::scene::{self, Camera};
+use crate::app::scene::{self, Camera};
 use crate::lab::Lab;
 use crate::sim::motion::limit::Limit;
 
@@ -162,7 +162,7 @@ fn legend(painter: &egui::Painter, rect: egui::Rect, ens: &crate::lab::ensemble:
     let steps = 28;
     for k in 0..steps {
         let f = (k as f64 + 0.5) / steps as f64;
-        let [r, g, b] = super::viewport::viridis(f);
+        let [r, g, b] = crate::app::scene::viewport::viridis(f);
         let x0 = bar.left() + bar.width() * k as f32 / steps as f32;
         let cell = egui::Rect::from_min_max(
             egui::pos2(x0, bar.top()),

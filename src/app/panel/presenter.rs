@@ -7,8 +7,8 @@
 use crate::lab::command::LabCommand;
 use eframe::egui;
 
-use super::SleighApp;
-use super::actions::{Action, UiAction};
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
 
 /// How much larger presenter mode draws everything (text, lines, the scene).
 pub const PRESENT_ZOOM: f32 = 1.5;
@@ -47,8 +47,8 @@ pub fn embed_bar(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
         if ui.button("Reset").clicked() {
             out.push(Action::Lab(LabCommand::Reset));
         }
-        super::controls::preset_combo(app, ui, &mut out);
-        super::controls::speed_slider(app, ui, &mut out);
+        crate::app::panel::preset_combo(app, ui, &mut out);
+        crate::app::panel::speed_slider(app, ui, &mut out);
         fullscreen_button(ui, &mut out);
     });
     out

@@ -6,7 +6,7 @@
 
 use eframe::egui;
 
-use super::share::{self, OpenedFile};
+use crate::app::platform::share::{self, OpenedFile};
 use crate::lab::Lab;
 use crate::sim::{Scenario, scenario::presets};
 
@@ -67,8 +67,8 @@ pub fn save_map_csv(lab: &Lab) -> Result<String, String> {
 pub fn save_map_png(lab: &Lab) -> Result<String, String> {
     let map = lab.map().ok_or("no map to export")?;
     let g = map.shown().ok_or("the map has no complete level yet")?;
-    let (w, h, rgba) = super::map_view::image(g, 8);
-    let text = super::map_view::description(&map.spec, g);
+    let (w, h, rgba) = crate::app::windows::map::image(g, 8);
+    let text = crate::app::windows::map::description(&map.spec, g);
     let bytes = share::encode_png(w, h, &rgba, &[("Title", "chaplygin-sleigh parameter map"), ("Description", &text)]);
     saved(bytes.and_then(|b| share::save(&format!("{}-map.png", stem(lab)), "image/png", &b)))
 }

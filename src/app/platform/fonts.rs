@@ -10,8 +10,8 @@ use std::sync::Arc;
 
 use eframe::egui::{self, FontData, FontDefinitions, FontFamily};
 
-const UBUNTU_LIGHT: &[u8] = include_bytes!("../../assets/fonts/Ubuntu-Light-subset.ttf");
-const HACK: &[u8] = include_bytes!("../../assets/fonts/Hack-Regular-subset.ttf");
+const UBUNTU_LIGHT: &[u8] = include_bytes!("../../../assets/fonts/Ubuntu-Light-subset.ttf");
+const HACK: &[u8] = include_bytes!("../../../assets/fonts/Hack-Regular-subset.ttf");
 
 /// The font definitions: egui's names and fallback order.
 pub fn definitions() -> FontDefinitions {

@@ -7,15 +7,15 @@ use crate::lab::command::LabCommand;
 use eframe::egui;
 use egui_plot::{Legend, Plot, Points};
 
-use super::SleighApp;
-use super::actions::{Action, UiAction};
-use super::controls::run_column_menu;
-use super::overlays::TWIN_COLOUR;
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
+use crate::app::panel::run_column_menu;
+use crate::app::scene::overlays::TWIN_COLOUR;
 use crate::lab::live_section::SectionSpec;
 use crate::sim::explore::section::Crossing;
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
-    let window = super::windows::ToolWindow { title: "Poincaré section", slot: 2, width: 380.0, resizable: true };
+    let window = crate::app::windows::ToolWindow { title: "Poincaré section", slot: 2, width: 380.0, resizable: true };
     window.show(app, ctx, app.ui.show_section, UiAction::ShowSection(false), |ui, out| {
         let before: SectionSpec = app.ui.section_form;
         let mut f = before;
@@ -69,7 +69,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             }
             plot.pointer_coordinate()
         });
-        super::hook::track("section", r.response.rect);
+        crate::app::platform::test_hook::track("section", r.response.rect);
         if r.response.clicked()
             && let Some(p) = r.inner
         {

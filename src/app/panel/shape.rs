@@ -6,9 +6,9 @@
 use crate::lab::command::LabCommand;
 use eframe::egui;
 
-use super::SleighApp;
-use super::actions::{Action, UiAction};
-use super::controls::{add, slider};
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
+use crate::app::panel::{add, slider};
 use crate::sim::model::shape::{Body, Naca4};
 
 /// The kinds the picker offers, with the body each starts from.
@@ -85,7 +85,7 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
                 (&mut at, (0.1, 0.9), "camber at"),
             ] {
                 let r = add(ui, label, slider(v, range, label));
-                super::hook::track(label, r.rect);
+                crate::app::platform::test_hook::track(label, r.rect);
                 changed |= r.changed();
             }
             if changed {

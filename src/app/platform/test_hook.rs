@@ -11,7 +11,7 @@ use std::cell::RefCell;
 
 use eframe::egui;
 
-use super::SleighApp;
+use crate::app::SleighApp;
 use crate::sim::model::params::EPS;
 
 #[derive(Default)]
@@ -139,10 +139,10 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "x_range": [m.spec.x.from, m.spec.x.to], "y_range": [m.spec.y.from, m.spec.y.to],
         })),
     });
-    let windows: Vec<serde_json::Value> = super::windows::open(app)
+    let windows: Vec<serde_json::Value> = crate::app::windows::open(app)
         .into_iter()
         .filter_map(|(name, _)| {
-            let r = ctx.memory(|m| m.area_rect(super::windows::id(name)))?;
+            let r = ctx.memory(|m| m.area_rect(crate::app::windows::id(name)))?;
             Some(serde_json::json!({ "title": name, "rect": corners(r) }))
         })
         .collect();
@@ -158,7 +158,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             all.extend(more);
         }
     }
-    let controls = super::page_controls::state(app);
+    let controls = crate::app::platform::page_controls::state(app);
     PROBE.with(|probe| {
         let mut probe = probe.borrow_mut();
         probe.json = json.to_string();

@@ -5,16 +5,16 @@
 use crate::lab::command::LabCommand;
 use eframe::egui;
 
-use super::actions::{Action, UiAction};
-use super::controls::{add, slider};
-use super::overlays::{HEADING_COLOUR, TWIN_COLOUR};
-use super::{SleighApp, hook, share as platform};
+use crate::app::actions::{Action, UiAction};
+use crate::app::panel::{add, slider};
+use crate::app::scene::overlays::{HEADING_COLOUR, TWIN_COLOUR};
+use crate::app::{SleighApp, platform::share as platform, platform::test_hook};
 use crate::sim::scenario::whatif::{Change, ParamId};
 
 /// A button the browser tests find through the hook.
 fn tracked(ui: &mut egui::Ui, name: &'static str, tip: impl Into<egui::WidgetText>) -> bool {
     let r = ui.button(name).on_hover_text(tip);
-    hook::track(name.trim_end_matches('…'), r.rect);
+    test_hook::track(name.trim_end_matches('…'), r.rect);
     r.clicked()
 }
 
@@ -326,7 +326,7 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let r = ui.checkbox(&mut route, "Route mode").on_hover_text(
         "W: taps and clicks add waypoints, visited in order in one run (shift-click does this without the mode)",
     );
-    hook::track("Route mode", r.rect);
+    test_hook::track("Route mode", r.rect);
     if r.changed() {
         out.push(Action::Ui(UiAction::SetRouteMode(route)));
     }

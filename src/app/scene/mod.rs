@@ -1,6 +1,10 @@
 //! From the sleigh's state to what the GPU draws: the camera, the body, the blade,
 //! the mass, the spring, the centre of mass and the grid spacing.
 
+pub mod outline_edit;
+pub mod overlays;
+pub mod viewport;
+
 use eframe::egui;
 use glam::{DVec2, Vec2};
 use serde::{Deserialize, Serialize};

@@ -7,8 +7,8 @@
 use crate::lab::command::LabCommand;
 use eframe::egui;
 
-use super::SleighApp;
-use super::actions::{Action, UiAction};
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
 use crate::sim::explore::map::{Grid, MapSpec};
 use crate::sim::explore::sweep::{Observable, Target};
 use crate::sim::scenario::{Scenario, WN};
@@ -24,7 +24,8 @@ fn targets() -> Vec<Target> {
 }
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
-    let window = super::windows::ToolWindow { title: "Parameter map", slot: 0, width: SIDE + 40.0, resizable: false };
+    let window =
+        crate::app::windows::ToolWindow { title: "Parameter map", slot: 0, width: SIDE + 40.0, resizable: false };
     window.show(app, ctx, app.ui.show_map, UiAction::ShowMap(false), |ui, out| {
         form(app, ui, out);
         ui.separator();
@@ -143,7 +144,7 @@ pub fn scale(g: &Grid) -> ((f64, f64), bool) {
 
 fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, g: &Grid, out: &mut Vec<Action>) {
     let (rect, response) = ui.allocate_exact_size(egui::vec2(SIDE, SIDE), egui::Sense::click_and_drag());
-    super::hook::track("map", rect);
+    crate::app::platform::test_hook::track("map", rect);
     let (range, diverging) = scale(g);
     let cell = SIDE / g.n as f32;
     let mut mesh = egui::Mesh::default();
@@ -300,7 +301,7 @@ mod tests {
         assert_eq!(px(0, 70), px(0, 63), "the bar starts at the low end");
         assert_eq!(px(63, 70), px(63, 0), "and ends at the high end");
         let text = description(&MapSpec::default(), &g);
-        let bytes = crate::app::share::encode_png(w, h, &rgba, &[("Description", &text)]).unwrap();
+        let bytes = crate::app::platform::share::encode_png(w, h, &rgba, &[("Description", &text)]).unwrap();
         let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
         let reader = decoder.read_info().unwrap();
         assert_eq!((reader.info().width, reader.info().height), (64, 76));

@@ -7,15 +7,15 @@ use crate::lab::command::LabCommand;
 use eframe::egui;
 use egui_plot::{Plot, Points, VLine};
 
-use super::SleighApp;
-use super::actions::{Action, UiAction};
-use super::controls::run_column_menu;
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
+use crate::app::panel::run_column_menu;
 use crate::sim::explore::orbit::COLUMNS;
 use crate::sim::explore::sweep::Target;
 use crate::sim::model::params::ParamId;
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
-    let window = super::windows::ToolWindow { title: "Orbit diagram", slot: 1, width: 420.0, resizable: true };
+    let window = crate::app::windows::ToolWindow { title: "Orbit diagram", slot: 1, width: 420.0, resizable: true };
     window.show(app, ctx, app.ui.show_orbit, UiAction::ShowOrbit(false), |ui, out| {
         let before = app.ui.orbit_form;
         let mut f = before;
@@ -75,7 +75,7 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             }
             plot.pointer_coordinate()
         });
-        super::hook::track("orbit", r.response.rect);
+        crate::app::platform::test_hook::track("orbit", r.response.rect);
         if r.response.clicked()
             && let Some(p) = r.inner
         {

@@ -7,8 +7,8 @@ use crate::lab::command::LabCommand;
 use eframe::egui;
 use glam::DVec2;
 
-use super::actions::Action;
-use super::scene::{Camera, Geometry};
+use crate::app::actions::Action;
+use crate::app::scene::{Camera, Geometry};
 use crate::lab::Lab;
 use crate::sim::model::shape::Body;
 

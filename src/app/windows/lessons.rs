@@ -8,8 +8,8 @@ use std::sync::OnceLock;
 use eframe::egui;
 use serde::Deserialize;
 
-use super::actions::{Action, UiAction};
-use super::{SleighApp, hook, windows};
+use crate::app::actions::{Action, UiAction};
+use crate::app::{SleighApp, platform::test_hook, windows};
 use crate::sim::scenario::target::Target;
 
 #[derive(Clone, Debug, Deserialize)]
@@ -107,7 +107,7 @@ fn drawn_at(control: Control) -> Option<egui::Rect> {
 /// every step's link opens).
 pub fn all() -> &'static [Lesson] {
     static LESSONS: OnceLock<Vec<Lesson>> = OnceLock::new();
-    LESSONS.get_or_init(|| parse(include_str!("../../assets/lessons.json")).unwrap_or_default())
+    LESSONS.get_or_init(|| parse(include_str!("../../../assets/lessons.json")).unwrap_or_default())
 }
 
 fn parse(json: &str) -> Result<Vec<Lesson>, String> {
@@ -161,12 +161,12 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             ui.label(egui::RichText::new(&step.question).italics());
             ui.horizontal(|ui| {
                 let back = ui.add_enabled(at.step > 0, egui::Button::new("Back")).on_hover_text("[");
-                hook::track("lesson back", back.rect);
+                test_hook::track("lesson back", back.rect);
                 if back.clicked() {
                     out.push(Action::Ui(UiAction::OpenLesson(LessonStep { step: at.step - 1, ..at })));
                 }
                 let next = ui.add_enabled(at.step + 1 < n, egui::Button::new("Next")).on_hover_text("]");
-                hook::track("lesson next", next.rect);
+                test_hook::track("lesson next", next.rect);
                 if next.clicked() {
                     out.push(Action::Ui(UiAction::OpenLesson(LessonStep { step: at.step + 1, ..at })));
                 }
@@ -223,7 +223,7 @@ mod tests {
     /// has 3 to 5 lessons of steps, and every step's link opens without a problem.
     #[test]
     fn the_shipped_lessons_parse_and_every_step_opens() {
-        let lessons = parse(include_str!("../../assets/lessons.json")).expect("assets/lessons.json parses");
+        let lessons = parse(include_str!("../../../assets/lessons.json")).expect("assets/lessons.json parses");
         assert!((3..=5).contains(&lessons.len()), "{} lessons", lessons.len());
         for (i, l) in lessons.iter().enumerate() {
             assert!(!l.steps.is_empty(), "lesson {}", i + 1);

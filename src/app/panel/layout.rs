@@ -6,10 +6,10 @@
 
 use eframe::egui;
 
-use super::SleighApp;
-use super::actions::{Action, UiAction};
-use super::lessons::Control;
-use super::{controls, hook, tools};
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
+use crate::app::windows::lessons::Control;
+use crate::app::{panel, panel::tools, platform::test_hook};
 use crate::sim::model::params::Group;
 
 /// Below this width (points) the controls move into the bottom drawer.
@@ -108,10 +108,10 @@ pub fn apply_spacing(ctx: &egui::Context, touch: bool) {
 pub fn tab(app: &SleighApp, ui: &mut egui::Ui, tab: Tab) -> Vec<Action> {
     let mut out = Vec::new();
     match tab {
-        Tab::Play => controls::play_tab(app, ui, &mut out),
-        Tab::Body => controls::body(app, ui, &mut out),
-        Tab::Mass => controls::mass(app, ui, &mut out),
-        Tab::Fluid => controls::fluid(app, ui, &mut out),
+        Tab::Play => panel::play_tab(app, ui, &mut out),
+        Tab::Body => panel::body(app, ui, &mut out),
+        Tab::Mass => panel::mass(app, ui, &mut out),
+        Tab::Fluid => panel::fluid(app, ui, &mut out),
         Tab::Steer => tools::steering(app, ui, &mut out),
         Tab::Share => {
             tools::share(app, ui, &mut out);
@@ -133,7 +133,7 @@ pub fn drawer(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     ui.horizontal_wrapped(|ui| {
         for t in TABS {
             let r = ui.selectable_label(open == Some(t), t.name());
-            hook::track(tab_track_name(t), r.rect);
+            test_hook::track(tab_track_name(t), r.rect);
             if pressed_on(ui, r.id, r.rect) || (r.clicked() && !r.clicked_by(egui::PointerButton::Primary)) {
                 out.push(Action::Ui(UiAction::OpenDrawer(if open == Some(t) { None } else { Some(t) })));
             }
@@ -198,12 +198,12 @@ pub fn tab_track_name(t: Tab) -> &'static str {
 /// The tablet's folded panel: one button over the scene's upper left opens it.
 pub fn unfold_button(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut out = Vec::new();
-    egui::Area::new(super::windows::id("unfold controls"))
+    egui::Area::new(crate::app::windows::id("unfold controls"))
         .order(egui::Order::Middle)
         .fixed_pos(app.ui.scene_rect.left_top() + egui::vec2(8.0, 8.0))
         .show(ctx, |ui| {
             let r = ui.button("Controls").on_hover_text("Show the controls panel");
-            hook::track("Controls", r.rect);
+            test_hook::track("Controls", r.rect);
             if r.clicked() {
                 out.push(Action::Ui(UiAction::FoldPanel(false)));
             }
@@ -229,7 +229,7 @@ mod tests {
         for c in numbers.chain([Control::MassR, Control::Speed, Control::Play]) {
             assert!(Tab::holding(c).is_some(), "{c:?}");
         }
-        for step in crate::app::lessons::all().iter().flat_map(|l| &l.steps) {
+        for step in crate::app::windows::lessons::all().iter().flat_map(|l| &l.steps) {
             assert_eq!(
                 Tab::holding(step.try_control).is_none(),
                 step.try_control == Control::Scene,

@@ -10,7 +10,7 @@ use crate::sim::scenario::texts::Section;
 /// plain Unicode text, shown in monospace when a paragraph starts with "    ".
 pub fn sections() -> &'static [Section] {
     static ALL: std::sync::OnceLock<Vec<Section>> = std::sync::OnceLock::new();
-    ALL.get_or_init(|| crate::sim::scenario::texts::sections(include_str!("../../assets/model-info.md")))
+    ALL.get_or_init(|| crate::sim::scenario::texts::sections(include_str!("../../../assets/model-info.md")))
 }
 
 /// The running sleigh's body: what it is, how its fluid tensor was found, F and

@@ -2,10 +2,16 @@
 //! preset's teaching note and the notice. They read the app and return the
 //! actions their buttons (and close boxes) ask for.
 
+pub mod info;
+pub mod lessons;
+pub mod map;
+pub mod orbit;
+pub mod section;
+
 use eframe::egui;
 
-use super::actions::{Action, UiAction};
-use super::{SleighApp, info};
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let mut out = Vec::new();
@@ -177,7 +183,7 @@ fn help(ctx: &egui::Context) -> bool {
     let mut open = true;
     fitted_text(egui::Window::new("Help").id(id("Help")), ctx).open(&mut open).collapsible(false).show(ctx, |ui| {
         egui::Grid::new("keys").show(ui, |ui| {
-            for (k, what) in super::shortcuts::KEYS {
+            for (k, what) in crate::app::shortcuts::KEYS {
                 ui.monospace(*k);
                 ui.label(*what);
                 ui.end_row();

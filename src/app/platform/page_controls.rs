@@ -10,8 +10,8 @@ use std::cell::RefCell;
 
 use glam::DVec2;
 
-use super::SleighApp;
-use super::actions::{Action, UiAction};
+use crate::app::SleighApp;
+use crate::app::actions::{Action, UiAction};
 use crate::sim::link::SPEED_RANGE;
 use crate::sim::scenario::R_SLIDER;
 use crate::sim::scenario::presets;

@@ -4,13 +4,18 @@
 //! (`sim::model::params::PARAMS`, `sim::scenario::INITIAL`, `WN`) by group. The panel reads the app
 //! and returns actions; body, mass and fluid changes apply to the running sleigh.
 
+pub mod layout;
+pub mod presenter;
+pub mod shape;
+pub mod tools;
+
 use crate::lab::command::LabCommand;
 use eframe::egui::{self, Slider};
 
-use super::actions::{Action, UiAction};
-use super::lessons::{self, Control};
-use super::prefs::TRAIL_FADE_RANGE;
-use super::{SleighApp, hook, tools};
+use crate::app::actions::{Action, UiAction};
+use crate::app::prefs::TRAIL_FADE_RANGE;
+use crate::app::windows::lessons::{self, Control};
+use crate::app::{SleighApp, platform::test_hook};
 use crate::sim::link::SPEED_RANGE;
 use crate::sim::model::params::Group;
 use crate::sim::scenario::target::Target;
@@ -43,7 +48,7 @@ fn number_slider(ui: &mut egui::Ui, t: Target, mut v: f64) -> Option<f64> {
     let m = t.meta();
     let range = m.slider?;
     let r = add(ui, m.label, slider(&mut v, range, m.label).logarithmic(m.log)).on_hover_text(m.doc);
-    hook::track(m.label, r.rect);
+    test_hook::track(m.label, r.rect);
     lessons::drawn(Control::Number(t), r.rect);
     r.changed().then_some(v)
 }
@@ -83,7 +88,7 @@ pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     if app.ui.show.present {
         // Presenter mode: what a class watches; the expert panels wait.
         ui.horizontal(|ui| {
-            super::presenter::fullscreen_button(ui, &mut out);
+            crate::app::panel::presenter::fullscreen_button(ui, &mut out);
             if ui.button("Leave presenter mode").on_hover_text("P").clicked() {
                 out.push(Action::Ui(UiAction::TogglePresent));
             }
@@ -120,7 +125,7 @@ fn heading(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         if ui.button("Lessons").on_hover_text("L: guided lessons, step by step").clicked() {
             out.push(Action::Ui(UiAction::ToggleLessons));
         }
-        if app.ui.layout == super::layout::Layout::Tablet
+        if app.ui.layout == crate::app::panel::layout::Layout::Tablet
             && ui.button("Hide").on_hover_text("Fold the panel away (the Controls button brings it back)").clicked()
         {
             out.push(Action::Ui(UiAction::FoldPanel(true)));
@@ -147,7 +152,7 @@ pub(super) fn speed_slider(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Act
     let mut speed = app.lab.speed();
     let r = add(ui, "speed", slider(&mut speed, SPEED_RANGE, "speed").logarithmic(true).suffix("×"))
         .on_hover_text("Simulated seconds per real second (+ / − keys)");
-    hook::track(lessons::SPEED, r.rect);
+    test_hook::track(lessons::SPEED, r.rect);
     lessons::drawn(Control::Speed, r.rect);
     if r.changed() {
         out.push(Action::Lab(LabCommand::SetSpeed(speed)));
@@ -182,7 +187,7 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         let label = if lab.playing { "Pause" } else { "Play" };
         let play = ui.button(label).on_hover_text("Space");
-        hook::track(lessons::PLAY, play.rect);
+        test_hook::track(lessons::PLAY, play.rect);
         lessons::drawn(Control::Play, play.rect);
         if play.clicked() {
             out.push(Action::Lab(LabCommand::TogglePlay));
@@ -243,7 +248,7 @@ fn body_mass_fluid(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 pub fn body(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Body").strong());
     let ellipse_only = |t: Target| matches!(t, Target::Param(p) if p.ellipse_only());
-    if super::shape_view::picker(app, ui, out) {
+    if crate::app::panel::shape::picker(app, ui, out) {
         number_sliders(app, ui, Group::Body, ellipse_only, out);
     }
     number_sliders(app, ui, Group::Body, |t| !ellipse_only(t), out);
@@ -288,7 +293,7 @@ fn mass_position(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         "Position of the mass along the blade: dragging grabs and holds it, release hands it back to the spring"
     };
     let resp = add(ui, label, slider(&mut r, R_SLIDER, label)).on_hover_text(tip);
-    hook::track(lessons::MASS_R, resp.rect);
+    test_hook::track(lessons::MASS_R, resp.rect);
     lessons::drawn(Control::MassR, resp.rect);
     if resp.changed() {
         out.push(Action::Lab(LabCommand::MoveMass { r, hold: resp.dragged() }));

@@ -6,9 +6,9 @@ use crate::lab::command::LabCommand;
 use eframe::egui;
 use glam::{DVec2, Vec2};
 
-use super::actions::{Action, UiAction};
-use super::scene::{self, Camera, Geometry};
-use super::{SleighApp, overlays};
+use crate::app::actions::{Action, UiAction};
+use crate::app::scene::{self, Camera, Geometry};
+use crate::app::{SleighApp, scene::overlays};
 use crate::lab::Lab;
 use crate::lab::ensemble::{FAINT_BODIES, colour_value};
 use crate::render::{SceneCallback, SceneFrame, ShapeInstance};
@@ -50,7 +50,7 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
     overlays::draw(&app.lab, &app.view.camera, &painter, rect);
     if app.ui.edit_outline {
         let at = |w: glam::DVec2| app.view.camera.to_screen(rect, w);
-        super::outline_edit::draw(&app.lab, &at, &painter, rect);
+        crate::app::scene::outline_edit::draw(&app.lab, &at, &painter, rect);
     }
     actions
 }
@@ -70,7 +70,7 @@ fn input(
     let g = Geometry::new(&params, &lab.observe());
     let world = |p: egui::Pos2| camera.to_world(from_center(rect, p));
     wheel(ui, response, &mut out);
-    if editing && super::outline_edit::input(lab, camera, &world, ui, response, &mut out) {
+    if editing && crate::app::scene::outline_edit::input(lab, camera, &world, ui, response, &mut out) {
         return out;
     }
     // Two fingers: the pinch zooms (in `wheel`) and their middle pans; neither
