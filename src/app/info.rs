@@ -14,9 +14,9 @@ pub fn sections() -> &'static [Section] {
 }
 
 /// The running sleigh's body: what it is, how its fluid tensor was found, F and
-/// the principal directions of its translational part (`sim::shape::report`).
+/// the principal directions of its translational part (`sim::model::body_report::report`).
 fn this_body(ui: &mut egui::Ui, params: &crate::sim::Params) {
-    let r = crate::sim::model::shape::report(params);
+    let r = crate::sim::model::body_report::report(params);
     egui::CollapsingHeader::new(format!("This body: {}", r.body)).default_open(!params.body.is_ellipse()).show(
         ui,
         |ui| {

@@ -309,7 +309,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         }
         Command::Shape { scenario, preset } => {
             let s = load_scenario(&scenario, &preset, presets::DEFAULT_PRESET)?;
-            let report = chaplygin_sleigh::sim::model::shape::report(&s.params);
+            let report = chaplygin_sleigh::sim::model::body_report::report(&s.params);
             let text = serde_json::to_string_pretty(&report).map_err(|e| Failure(1, e.to_string()))?;
             to_stdout(|w| writeln!(w, "{text}"))
         }

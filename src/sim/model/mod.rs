@@ -3,8 +3,10 @@
 //! schedules and the held-mass closed form. Nothing here integrates in time.
 
 pub mod actuator;
+pub mod body_report;
 pub mod dynamics;
 pub mod held_mass;
+pub mod limits;
 pub mod panel_method;
 pub mod params;
 pub mod shape;

@@ -5,6 +5,7 @@
 use glam::{DMat3, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
+pub use crate::sim::model::limits::{ANGLE_LIMIT, Allowed, PARAM_LIMIT, POSITIVE_MIN};
 use crate::sim::model::shape::{Body, BodyRef, Shape};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
@@ -105,74 +106,6 @@ impl Default for Params {
     /// The scenario-file example of the CLI: an elliptic sleigh with a blade offset.
     fn default() -> Self {
         Self { M: 2.0, A: 2.0, B: 1.0, a: 0.2, b: 0.0, alpha: 0.0, m: 1.0, k: 1.0, eps: 1.0, body: BodyRef::default() }
-    }
-}
-
-/// Bound on every length, mass and stiffness: far beyond any physical use, it keeps
-/// squares and products of parameters finite.
-pub const PARAM_LIMIT: f64 = 1e6;
-/// Smallest M, A, B: they must be positive, and this keeps ratios such as B / A
-/// (in the added mass) finite.
-pub const POSITIVE_MIN: f64 = 1e-6;
-/// Largest |alpha| in radians: any angle, kept away from where sin/cos lose digits.
-pub const ANGLE_LIMIT: f64 = 1e3;
-
-/// The values a field accepts; its message names the range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Allowed {
-    /// In [POSITIVE_MIN, PARAM_LIMIT].
-    Positive,
-    /// In [0, PARAM_LIMIT].
-    NonNegative,
-    /// 0, or in [POSITIVE_MIN, PARAM_LIMIT] (a lighter internal mass makes the
-    /// spring's frequency sqrt(k / m) needlessly extreme).
-    ZeroOrPositive,
-    /// In [-PARAM_LIMIT, PARAM_LIMIT].
-    Signed,
-    /// A finite angle in radians in [-ANGLE_LIMIT, ANGLE_LIMIT].
-    Angle,
-    /// In [lo, hi] (the actuator's rate, the view's speed and zoom).
-    Within(f64, f64),
-}
-
-impl Allowed {
-    /// The range in words: `in [0, 1e6]`.
-    pub fn range(self) -> String {
-        let lim = PARAM_LIMIT;
-        match self {
-            Allowed::Positive => format!("in [{POSITIVE_MIN:e}, {lim:e}]"),
-            Allowed::NonNegative => format!("in [0, {lim:e}]"),
-            Allowed::ZeroOrPositive => format!("0 or in [{POSITIVE_MIN:e}, {lim:e}]"),
-            Allowed::Signed => format!("in [-{lim:e}, {lim:e}]"),
-            Allowed::Angle => format!("a finite angle in radians in [-{ANGLE_LIMIT:e}, {ANGLE_LIMIT:e}]"),
-            Allowed::Within(lo, hi) => format!("in [{lo:e}, {hi:e}]"),
-        }
-    }
-
-    pub fn contains(self, v: f64) -> bool {
-        let lim = PARAM_LIMIT;
-        v.is_finite()
-            && match self {
-                Allowed::Positive => (POSITIVE_MIN..=lim).contains(&v),
-                Allowed::NonNegative => (0.0..=lim).contains(&v),
-                Allowed::ZeroOrPositive => v == 0.0 || (POSITIVE_MIN..=lim).contains(&v),
-                Allowed::Signed => v.abs() <= lim,
-                Allowed::Angle => v.abs() <= ANGLE_LIMIT,
-                Allowed::Within(lo, hi) => (lo..=hi).contains(&v),
-            }
-    }
-
-    /// `Ok`, or the message that follows the field's path: `must be in [0, 1e6], got -1`.
-    pub fn check(self, v: f64) -> Result<(), String> {
-        if self.contains(v) {
-            return Ok(());
-        }
-        // Below zero, "at least 0" is what a user needs to hear about the mass.
-        let range = match self {
-            Allowed::ZeroOrPositive if v < 0.0 || v.is_nan() => Allowed::NonNegative.range(),
-            _ => self.range(),
-        };
-        Err(format!("must be {range}, got {v}"))
     }
 }
 
