@@ -8,7 +8,7 @@ use crate::sim::explore::map::{Axis, MapSpec};
 use crate::sim::explore::orbit::OrbitSpec;
 use crate::sim::explore::section::{Crossing, SectionSpec, Surface};
 use crate::sim::explore::sweep::{Observable, RunColumn, Target};
-use crate::sim::link::{number, shorten};
+use crate::sim::link::codec::{number, shorten};
 use crate::sim::scenario::Scenario;
 
 /// The keys, in the order they are written.
