@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use chaplygin_sleigh::sim::{model::shape, scenario::presets};
+use chaplygin_sleigh::sim::{model::body_report, scenario::presets};
 use clap::Args;
 
 use crate::{Failure, load_scenario, to_stdout};
@@ -21,7 +21,7 @@ pub struct ShapeArgs {
 
 pub fn shape(args: ShapeArgs) -> Result<(), Failure> {
     let s = load_scenario(args.scenario.as_deref(), args.preset.as_deref(), presets::DEFAULT_PRESET)?;
-    let report = shape::report(&s.params);
+    let report = body_report::report(&s.params);
     let text = serde_json::to_string_pretty(&report).map_err(|e| Failure(1, e.to_string()))?;
     to_stdout(|w| writeln!(w, "{text}"))
 }
