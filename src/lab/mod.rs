@@ -7,6 +7,7 @@
 pub mod command;
 pub mod edits;
 pub mod ensemble;
+pub mod frame;
 pub mod hints;
 pub mod live_run;
 pub mod live_section;
@@ -16,7 +17,7 @@ pub mod steering;
 pub mod trail;
 pub mod twin;
 
-use web_time::{Duration, Instant};
+use web_time::Duration;
 
 use crate::lab::hints::Hints;
 use crate::lab::live_run::{Edit, Run};
@@ -27,6 +28,9 @@ use crate::sim::scenario::Driven;
 use crate::sim::scenario::whatif::Change;
 use crate::sim::steer;
 use crate::sim::{Mode, Observables, Scenario, Simulation, Tolerance, scenario::presets};
+pub use frame::FrameReport;
+#[cfg(any(test, feature = "test-hook"))]
+pub use frame::PlanRecord;
 use prefs::LabPrefs;
 use twin::Twin;
 
@@ -40,54 +44,6 @@ pub const HELD_SLACK: f64 = 0.02;
 pub const FRAME_BUDGET: Duration = Duration::from_millis(8);
 /// Simulated seconds of history kept for the plots.
 pub const HISTORY_SPAN: f64 = 60.0;
-
-/// What the frames' steering re-plans took, for the page test: whether the
-/// planning spread over frames keeps to its budget in a real browser.
-#[cfg(any(test, feature = "test-hook"))]
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PlanRecord {
-    /// The most any one frame has spent planning, and how many planning steps
-    /// that frame took: one long step is the browser's time, not the planner's.
-    pub frame_max: Duration,
-    pub frame_max_steps: usize,
-    /// That frame's longest planning step ([`steering::PlanBudget::longest_step`]).
-    pub frame_max_step: Duration,
-    /// Frames that planned, and those of them that went over the budget by
-    /// more than [`steering::PLAN_OVERRUN`]: the maximum alone may be one frame
-    /// the machine stalled.
-    pub frames: usize,
-    pub frames_over: usize,
-}
-
-#[cfg(any(test, feature = "test-hook"))]
-impl PlanRecord {
-    fn add(&mut self, planning: &steering::PlanBudget, budget: Duration) {
-        if planning.steps() > 0 {
-            self.frames += 1;
-            self.frames_over += (planning.spent() > budget + steering::PLAN_OVERRUN) as usize;
-        }
-        if planning.spent() > self.frame_max {
-            (self.frame_max, self.frame_max_steps, self.frame_max_step) =
-                (planning.spent(), planning.steps(), planning.longest_step());
-        }
-    }
-}
-
-/// What a frame did, for the readouts and the benchmark.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct FrameReport {
-    /// Simulated time advanced.
-    pub advanced: f64,
-    /// The frame ran out of budget before reaching the time it aimed for.
-    pub lagging: bool,
-    pub samples: usize,
-    /// The main sleigh's integration failed this frame (it stays where it was).
-    pub failure: Option<String>,
-    /// CPU time the sleigh's advance took.
-    pub spent: Duration,
-    /// The part of it the steering's re-plans took.
-    pub planning: Duration,
-}
 
 pub struct Lab {
     /// The configuration a reset returns to (preset or edited).
@@ -379,94 +335,6 @@ impl Lab {
             let trail = self.main.trail();
             ens.record_trail(trail.origin, trail.min_distance);
         }
-    }
-
-    /// One single step of [`SAMPLE_DT`] (the "step" button, also while paused).
-    pub fn single_step(&mut self) -> FrameReport {
-        self.advance_by(SAMPLE_DT, FRAME_BUDGET)
-    }
-
-    /// One frame: advances by `real_dt * speed` of simulated time, sampling every
-    /// [`SAMPLE_DT`], stopping early if the frame's CPU budget runs out, then
-    /// updates the hints. The budget is the frame's one scheduler: the running
-    /// sleigh (with its twin and its steering plans) takes what it needs first,
-    /// a parameter map what is left, or half the frame's interval where frames
-    /// are slow (at least one cell a frame).
-    pub fn frame(&mut self, real_dt: f64, budget: Duration) -> FrameReport {
-        self.frame_at(real_dt, budget, Instant::now())
-    }
-
-    /// [`Lab::frame`] with the clock the hints' throttle reads (tests inject one).
-    pub fn frame_at(&mut self, real_dt: f64, budget: Duration, now: Instant) -> FrameReport {
-        let report = if self.playing && self.main.error.is_none() {
-            // A long pause (hidden tab) must not turn into a burst of work.
-            self.advance_by(real_dt.clamp(0.0, 0.1) * self.speed, budget)
-        } else {
-            FrameReport::default()
-        };
-        let held = self.held_r();
-        self.hints.update(&self.scenario, self.main.sim(), held, now);
-        if self.background_work() {
-            // What the sleigh left of the budget, or half the frame's interval where
-            // frames are slow anyway (a software-rendered page), at most 50 ms:
-            // maps and orbit diagrams fill in at the page's own pace, the map first.
-            let half_frame = Duration::from_secs_f64((0.5 * real_dt).clamp(0.0, 0.05));
-            let deadline = Instant::now() + budget.saturating_sub(report.spent).max(half_frame);
-            let mut out_of_time = || Instant::now() >= deadline;
-            if let Some(map) = self.map.as_mut().filter(|m| !m.complete()) {
-                map.step(&mut out_of_time);
-            } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete()) {
-                orbit.step(&mut out_of_time);
-            }
-        }
-        report
-    }
-
-    fn advance_by(&mut self, dt: f64, budget: Duration) -> FrameReport {
-        let start = Instant::now();
-        let t0 = self.t();
-        let goal = t0 + dt;
-        let mut report = FrameReport::default();
-        let mut planning = crate::lab::steering::PlanBudget::new(self.plan_budget);
-        while self.t() < goal {
-            let t = self.next_sample.max(self.t()).min(goal);
-            let section = self.section.as_mut().map(|s| (&s.spec, &mut s.main));
-            if let Err(e) = self.main.advance_to(t, section) {
-                report.failure = Some(format!("{e}; the sleigh stays at its last valid state (reset to go on)"));
-                self.playing = false;
-                break;
-            }
-            if let Some(twin) = &mut self.twin {
-                // A failure stops the twin only; the panel says why.
-                let section = self.section.as_mut().map(|s| (&s.spec, &mut s.twin));
-                let _ = twin.run.advance_to(t, section);
-            }
-            if let Some(ens) = &mut self.ensemble {
-                ens.advance_to(t);
-            }
-            self.steering.after_sample(self.main.sim_mut(), &mut planning);
-            if self.after_race_sample() {
-                break;
-            }
-            self.hints.after_sample(&self.scenario, self.main.sim(), self.steering.controller.is_some());
-            if t >= self.next_sample {
-                self.record();
-                report.samples += 1;
-                self.next_sample = t + SAMPLE_DT;
-            }
-            if start.elapsed() > budget {
-                report.lagging = self.t() < goal;
-                break;
-            }
-        }
-        report.advanced = self.t() - t0;
-        report.spent = start.elapsed();
-        report.planning = planning.spent();
-        #[cfg(any(test, feature = "test-hook"))]
-        self.plan_record.add(&planning, self.plan_budget);
-        self.spent = report.spent;
-        self.lagging = report.lagging;
-        report
     }
 }
 

@@ -1,4 +1,5 @@
 use glam::DVec2;
+use web_time::Instant;
 
 use super::*;
 use crate::sim::{Params, scenario::presets};

@@ -3,6 +3,7 @@
 
 pub mod ensemble;
 pub mod map;
+pub mod observable;
 pub mod orbit;
 pub mod section;
 pub mod sweep;

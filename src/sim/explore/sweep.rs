@@ -5,6 +5,7 @@
 //! the cell alone, so the output is the same whatever runs it.
 
 use crate::sim::FieldError;
+pub use crate::sim::explore::observable::{DEFAULT_OBSERVE, Observable, RunColumn};
 use crate::sim::model::held_mass::{Heading, heading};
 use crate::sim::motion::simulation::{Direction, Simulation};
 use crate::sim::motion::trajectory::MAX_STEPS;
@@ -59,80 +60,6 @@ impl Vary {
         } else {
             self.from + (self.to - self.from) * k as f64 / (self.n - 1) as f64
         }
-    }
-}
-
-/// What a row reports about its cell.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Observable {
-    /// A column of `sleigh run`'s row at T.
-    Run(RunColumn),
-    /// The held-mass limit radius −I13/I23 at r = initial.r (±inf: a straight line).
-    RLimit,
-    /// ∫|u| dt over [0, T].
-    Distance,
-    /// |P(T) − P(0)|.
-    Net,
-    /// θ(T) − θ(0).
-    Turning,
-    /// Distance / T.
-    MeanSpeed,
-    /// The largest finite-time Lyapunov exponent of the reduced state.
-    Ftle,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RunColumn {
-    X,
-    Y,
-    Theta,
-    R,
-    RDot,
-    Omega,
-    U,
-    P1,
-    P2,
-    Energy,
-}
-
-/// The observables a sweep reports unless told otherwise: `sleigh run`'s columns at T.
-pub const DEFAULT_OBSERVE: &str = "x,y,theta,r,r_dot,omega,u,p1,p2,energy";
-
-const NAMES: &[(&str, Observable)] = &[
-    ("x", Observable::Run(RunColumn::X)),
-    ("y", Observable::Run(RunColumn::Y)),
-    ("theta", Observable::Run(RunColumn::Theta)),
-    ("r", Observable::Run(RunColumn::R)),
-    ("r_dot", Observable::Run(RunColumn::RDot)),
-    ("omega", Observable::Run(RunColumn::Omega)),
-    ("u", Observable::Run(RunColumn::U)),
-    ("p1", Observable::Run(RunColumn::P1)),
-    ("p2", Observable::Run(RunColumn::P2)),
-    ("energy", Observable::Run(RunColumn::Energy)),
-    ("R_limit", Observable::RLimit),
-    ("distance", Observable::Distance),
-    ("net", Observable::Net),
-    ("turning", Observable::Turning),
-    ("mean_speed", Observable::MeanSpeed),
-    ("ftle", Observable::Ftle),
-];
-
-impl Observable {
-    pub fn name(self) -> &'static str {
-        NAMES.iter().find(|(_, o)| *o == self).map_or("?", |(n, _)| n)
-    }
-
-    /// A comma-separated list of names.
-    pub fn parse_list(text: &str) -> Result<Vec<Observable>, String> {
-        text.split(',')
-            .map(|n| {
-                let n = n.trim();
-                NAMES.iter().find(|(name, _)| *name == n).map(|(_, o)| *o).ok_or_else(|| {
-                    let all: Vec<&str> = NAMES.iter().map(|(n, _)| *n).collect();
-                    format!("{n:?} is not an observable; one of {}", all.join(", "))
-                })
-            })
-            .collect()
     }
 }
 
@@ -244,7 +171,7 @@ impl Sweep {
             .observe
             .iter()
             .map(|o| match o {
-                Observable::Run(c) => run_column(&last, *c),
+                Observable::Run(c) => c.of(&last),
                 Observable::RLimit => match heading(&Model::new(s.params), s.initial.r) {
                     Heading::Circle { radius } => radius,
                     // −I13 / 0: a straight line, signed as the circle's radius would be.
@@ -343,40 +270,6 @@ pub(crate) fn integral_of_abs(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> 
     }
     cuts.push(b);
     cuts.windows(2).map(|w| gauss(w[0], w[1], f)).sum()
-}
-
-impl RunColumn {
-    /// A run column by its CSV name (`x` … `energy`).
-    pub fn parse(name: &str) -> Option<RunColumn> {
-        NAMES.iter().find_map(|(n, o)| match o {
-            Observable::Run(c) if *n == name => Some(*c),
-            _ => None,
-        })
-    }
-
-    pub fn name(self) -> &'static str {
-        Observable::Run(self).name()
-    }
-
-    /// Its value in `o`.
-    pub fn of(self, o: &crate::sim::Observables) -> f64 {
-        run_column(o, self)
-    }
-}
-
-fn run_column(o: &crate::sim::Observables, c: RunColumn) -> f64 {
-    match c {
-        RunColumn::X => o.x,
-        RunColumn::Y => o.y,
-        RunColumn::Theta => o.theta,
-        RunColumn::R => o.r,
-        RunColumn::RDot => o.r_dot,
-        RunColumn::Omega => o.omega,
-        RunColumn::U => o.u,
-        RunColumn::P1 => o.p1,
-        RunColumn::P2 => o.p2,
-        RunColumn::Energy => o.energy,
-    }
 }
 
 /// An end time T for runs from 0 (sweeps, sections): in (0, TIME_LIMIT].
