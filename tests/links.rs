@@ -115,7 +115,7 @@ fn mutated() -> impl Strategy<Value = String> {
                 views: Default::default(),
                 ensemble: None,
                 view: v,
-                show: Default::default(),
+                page_mode: Default::default(),
             }
             .to_query()
             .chars()
@@ -139,7 +139,7 @@ proptest! {
     #[test]
     fn every_valid_scenario_survives_a_link(s in scenario(), v in view(), twin in twin()) {
         prop_assume!(s.validate().is_ok());
-        let link = Link { scenario: s, preset: None, twin, views: Default::default(), ensemble: None, view: v, show: Default::default() };
+        let link = Link { scenario: s, preset: None, twin, views: Default::default(), ensemble: None, view: v, page_mode: Default::default() };
         let q = link.to_query();
         let back = Link::from_query(&q);
         prop_assert_eq!(back.as_ref(), Ok(&link), "{}", q);

@@ -715,7 +715,7 @@ fn embed_and_presenter_modes_show_what_they_promise() {
     assert!(h.query_by_label("Copy link").is_some());
     h.key_press(egui::Key::P);
     h.run_steps(3);
-    assert!(h.state().ui.show.present);
+    assert!(h.state().ui.page_mode.present);
     assert_eq!(h.ctx.zoom_factor(), 1.5);
     assert!(
         h.query_by_label("Copy link").is_none() && h.query_by_label("Start twin").is_none(),

@@ -172,9 +172,9 @@ impl SleighApp {
             U::ToggleInfo => self.ui.show_info = !self.ui.show_info,
             U::ShowFigureNote(on) => self.view.show_figure_note = on,
             U::TogglePresent => {
-                self.ui.show.present = !self.ui.show.present;
-                crate::app::panel::presenter::apply_style(ctx, self.ui.show.present);
-                self.ui.figure_note_open &= !self.ui.show.present;
+                self.ui.page_mode.present = !self.ui.page_mode.present;
+                crate::app::panel::presenter::apply_style(ctx, self.ui.page_mode.present);
+                self.ui.figure_note_open &= !self.ui.page_mode.present;
             }
             U::Fullscreen => return share::fullscreen(ctx),
             U::FoldFigureNote(fold) => self.ui.figure_note_open = !fold,
@@ -253,9 +253,9 @@ impl SleighApp {
             },
             ensemble: self.lab.ensemble().map(|e| e.spec),
             view: c.view(self.lab.speed()),
-            show: crate::sim::link::Show {
+            page_mode: crate::sim::link::PageMode {
                 lesson: self.ui.lesson.filter(|_| self.ui.show_lessons).map(|a| [a.lesson + 1, a.step + 1]),
-                ..self.ui.show
+                ..self.ui.page_mode
             },
         }
     }
@@ -264,10 +264,10 @@ impl SleighApp {
     /// the lessons window on it, the drawer on the tab holding its control.
     fn open_lesson(&mut self, at: LessonStep, ctx: &egui::Context) -> Result<(), String> {
         let step = crate::app::windows::lessons::step(at)?;
-        let show = self.ui.show;
+        let show = self.ui.page_mode;
         let opened = self.open_link(&step.link, ctx);
-        if self.ui.show != show {
-            self.ui.show = show;
+        if self.ui.page_mode != show {
+            self.ui.page_mode = show;
             crate::app::panel::presenter::apply_style(ctx, show.present);
         }
         self.ui.lesson = Some(at);
@@ -295,11 +295,11 @@ impl SleighApp {
                 result = Err(format!("ensemble: {e}"));
             }
         }
-        self.ui.show = link.show;
+        self.ui.page_mode = link.page_mode;
         // An embedded or presented scene's figure note starts folded: the class
         // watches the scene, and the note opens with one click.
-        self.ui.figure_note_open = !(link.show.embed || link.show.present);
-        crate::app::panel::presenter::apply_style(ctx, link.show.present);
+        self.ui.figure_note_open = !(link.page_mode.embed || link.page_mode.present);
+        crate::app::panel::presenter::apply_style(ctx, link.page_mode.present);
         let views = link.views;
         if let Some(spec) = views.map {
             self.ui.map_form = spec;
@@ -314,7 +314,7 @@ impl SleighApp {
             self.lab.record_section(spec);
             self.ui.show_section = true;
         }
-        if let Some([lesson, step]) = link.show.lesson
+        if let Some([lesson, step]) = link.page_mode.lesson
             && problem.is_none()
         {
             let at = LessonStep { lesson: lesson - 1, step: step - 1 };

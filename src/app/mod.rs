@@ -68,7 +68,7 @@ pub struct UiState {
     /// The figure note shows its text (else only its title line).
     pub figure_note_open: bool,
     /// Presenter and embed mode (`present=1`, `embed=1`, P).
-    pub show: crate::sim::link::Show,
+    pub page_mode: crate::sim::link::PageMode,
     /// What the live region said last, and when.
     pub narrator: narrate::Narrator,
     /// The layout the screen's width chose this frame.
@@ -110,7 +110,7 @@ impl Default for UiState {
             ensemble_form: crate::sim::explore::ensemble::EnsembleSpec::default(),
             edit_outline: false,
             figure_note_open: true,
-            show: Default::default(),
+            page_mode: Default::default(),
             narrator: Default::default(),
             layout: layout::Layout::default(),
             drawer: None,
@@ -287,7 +287,7 @@ impl eframe::App for SleighApp {
         let mut actions = Vec::new();
         self.choose_layout(&ctx);
         use layout::Layout;
-        if self.ui.show.embed {
+        if self.ui.page_mode.embed {
             egui::Panel::top("embed bar").show(ui, |ui| actions.extend(presenter::embed_bar(self, ui)));
         } else {
             match self.ui.layout {
@@ -307,7 +307,7 @@ impl eframe::App for SleighApp {
                 }
             }
         }
-        if self.plots_shown() && !self.ui.show.embed {
+        if self.plots_shown() && !self.ui.page_mode.embed {
             let height = if self.ui.layout == Layout::Narrow { 150.0 } else { 220.0 };
             egui::Panel::bottom("plots")
                 .resizable(true)
@@ -326,7 +326,7 @@ impl eframe::App for SleighApp {
         actions.extend(windows::orbit::show(self, &ctx));
         actions.extend(windows::section::show(self, &ctx));
         actions.extend(lessons::show(self, &ctx));
-        if self.ui.layout == Layout::Tablet && self.ui.panel_folded && !self.ui.show.embed {
+        if self.ui.layout == Layout::Tablet && self.ui.panel_folded && !self.ui.page_mode.embed {
             actions.extend(layout::unfold_button(self, &ctx));
         }
         lessons::highlight(self, &ctx);

@@ -85,7 +85,7 @@ pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
     ui.separator();
     playback(app, ui, &mut out);
     ui.separator();
-    if app.ui.show.present {
+    if app.ui.page_mode.present {
         // Presenter mode: what a class watches; the expert panels wait.
         ui.horizontal(|ui| {
             crate::app::panel::presenter::fullscreen_button(ui, &mut out);

@@ -47,7 +47,7 @@ impl Default for View {
 /// contrast, the expert panels hidden) and `embed=1` (the scene and a minimal
 /// bar, for an iframe).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Show {
+pub struct PageMode {
     pub present: bool,
     pub embed: bool,
     /// A guided lesson's step, from 1 (`lesson=2&step=3`; the app checks that it exists).
@@ -70,7 +70,7 @@ pub struct Link {
     /// An ensemble around the scenario (`ensemble=100&spread=p1:0.1`).
     pub ensemble: Option<EnsembleSpec>,
     pub view: View,
-    pub show: Show,
+    pub page_mode: PageMode,
 }
 
 impl Default for Link {
@@ -90,7 +90,7 @@ impl Link {
             views: Views::default(),
             ensemble: None,
             view: View::default(),
-            show: Show::default(),
+            page_mode: PageMode::default(),
         }
     }
 }
@@ -127,13 +127,13 @@ mod tests {
     #[test]
     fn presenter_and_embed_modes_travel_in_links() {
         let l = Link::from_query("preset=fig-4.2.1&present=1&embed=1").unwrap();
-        assert_eq!(l.show, Show { present: true, embed: true, lesson: None });
+        assert_eq!(l.page_mode, PageMode { present: true, embed: true, lesson: None });
         assert_eq!(Link::from_query(&l.to_query()).unwrap(), l);
         assert!(!Link::default().to_query().contains("present"), "written only when on");
         let l = Link::from_query("preset=fig-4.2.1&lesson=2&step=3").unwrap();
-        assert_eq!(l.show.lesson, Some([2, 3]));
-        assert_eq!(Link::from_query(&l.to_query()).unwrap().show.lesson, Some([2, 3]));
-        assert_eq!(Link::from_query("lesson=4").unwrap().show.lesson, Some([4, 1]), "step 1 unless named");
+        assert_eq!(l.page_mode.lesson, Some([2, 3]));
+        assert_eq!(Link::from_query(&l.to_query()).unwrap().page_mode.lesson, Some([2, 3]));
+        assert_eq!(Link::from_query("lesson=4").unwrap().page_mode.lesson, Some([4, 1]), "step 1 unless named");
         assert_eq!(Link::from_query("step=2").unwrap_err().field, "step");
         assert_eq!(Link::from_query("lesson=0").unwrap_err().field, "lesson");
         assert_eq!(Link::from_query("lesson=1&step=x").unwrap_err().field, "step");

@@ -3,7 +3,7 @@
 
 use super::codec::{decode, number, shorten};
 use super::window_keys::Views;
-use super::{CENTER_LIMIT, Link, MAX_LESSON, MAX_QUERY, SPEED_RANGE, Show, View, ZOOM_RANGE, keys};
+use super::{CENTER_LIMIT, Link, MAX_LESSON, MAX_QUERY, SPEED_RANGE, PageMode, View, ZOOM_RANGE, keys};
 use crate::sim::FieldError;
 use crate::sim::explore::ensemble::EnsembleSpec;
 use crate::sim::model::actuator::Schedule;
@@ -105,7 +105,7 @@ impl Link {
             (None, Some(_)) => return Err(FieldError::new("step", "only with lesson=N")),
             (Some(l), step) => Some([count("lesson", l)?, step.map_or(Ok(1), |k| count("step", k))?]),
         };
-        let show = Show { present: flag("present")?, embed: flag("embed")?, lesson };
+        let page_mode = PageMode { present: flag("present")?, embed: flag("embed")?, lesson };
         s.mode = mode(&s, get("mode"), get(WN.name), get("schedule"))?;
         let twin = match get("twin") {
             None => base.twin,
@@ -134,7 +134,7 @@ impl Link {
             }
         };
         let preset = base.preset.filter(|name| presets::find(name).is_some_and(|p| p.scenario == s));
-        Ok(Link { scenario: s, preset, twin, views, ensemble, view, show })
+        Ok(Link { scenario: s, preset, twin, views, ensemble, view, page_mode })
     }
 
     /// What opening a link gives: the link, or the default and why the link was

@@ -58,12 +58,12 @@ impl Link {
         q.push(("cy", num(v.center.y)));
         q.push(("zoom", num(v.zoom)));
         q.push(("follow", if v.follow { "1" } else { "0" }.into()));
-        for (key, on) in [("present", self.show.present), ("embed", self.show.embed)] {
+        for (key, on) in [("present", self.page_mode.present), ("embed", self.page_mode.embed)] {
             if on {
                 q.push((key, "1".into()));
             }
         }
-        if let Some([lesson, step]) = self.show.lesson {
+        if let Some([lesson, step]) = self.page_mode.lesson {
             q.push(("lesson", lesson.to_string()));
             q.push(("step", step.to_string()));
         }
