@@ -9,7 +9,7 @@ use eframe::egui;
 use crate::app::SleighApp;
 use crate::app::actions::{Action, UiAction};
 use crate::app::windows::lessons::Control;
-use crate::app::{panel, panel::tools, platform::test_hook};
+use crate::app::{panel, platform::test_hook};
 use crate::sim::model::params::Group;
 
 /// Below this width (points) the controls move into the bottom drawer.
@@ -112,13 +112,13 @@ pub fn tab(app: &SleighApp, ui: &mut egui::Ui, tab: Tab) -> Vec<Action> {
         Tab::Body => panel::body(app, ui, &mut out),
         Tab::Mass => panel::mass(app, ui, &mut out),
         Tab::Fluid => panel::fluid(app, ui, &mut out),
-        Tab::Steer => tools::steering(app, ui, &mut out),
+        Tab::Steer => super::steering::steering(app, ui, &mut out),
         Tab::Share => {
-            tools::share(app, ui, &mut out);
+            super::share::share(app, ui, &mut out);
             ui.separator();
-            tools::what_if(app, ui, &mut out);
+            super::explore::what_if(app, ui, &mut out);
             ui.separator();
-            tools::ensemble(app, ui, &mut out);
+            super::explore::ensemble(app, ui, &mut out);
         }
     }
     out

@@ -4,18 +4,21 @@
 //! (`sim::model::params::PARAMS`, `sim::scenario::INITIAL`, `WN`) by group. The panel reads the app
 //! and returns actions; body, mass and fluid changes apply to the running sleigh.
 
+pub mod explore;
 pub mod layout;
 pub mod presenter;
 pub mod shape;
-pub mod tools;
+pub mod share;
+pub mod steering;
 
-use crate::lab::command::LabCommand;
 use eframe::egui::{self, Slider};
 
 use crate::app::actions::{Action, UiAction};
 use crate::app::prefs::TRAIL_FADE_RANGE;
+use crate::app::scene::overlays::HEADING_COLOUR;
 use crate::app::windows::lessons::{self, Control};
 use crate::app::{SleighApp, platform::test_hook};
+use crate::lab::command::LabCommand;
 use crate::sim::link::SPEED_RANGE;
 use crate::sim::model::params::Group;
 use crate::sim::scenario::target::Target;
@@ -98,15 +101,15 @@ pub fn panel(app: &SleighApp, ui: &mut egui::Ui) -> Vec<Action> {
         caption(app, ui);
         return out;
     }
-    tools::share(app, ui, &mut out);
+    share::share(app, ui, &mut out);
     ui.separator();
     body_mass_fluid(app, ui, &mut out);
     ui.separator();
-    tools::steering(app, ui, &mut out);
+    steering::steering(app, ui, &mut out);
     ui.separator();
-    tools::what_if(app, ui, &mut out);
+    explore::what_if(app, ui, &mut out);
     ui.separator();
-    tools::ensemble(app, ui, &mut out);
+    explore::ensemble(app, ui, &mut out);
     ui.separator();
     initial_conditions(app, ui, &mut out);
     ui.separator();
@@ -261,7 +264,7 @@ pub fn mass(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     number_sliders(app, ui, Group::Mass, |_| true, out);
     mass_position(app, ui, out);
     mode_choice(app, ui, out);
-    tools::heading_line(app, ui);
+    heading_line(app, ui);
 }
 
 /// The fluid (eps), and the model's explanation beside it.
@@ -358,4 +361,32 @@ fn readouts(app: &SleighApp, ui: &mut egui::Ui) {
         row("constraint", format!("{:.1e}", o.constraint));
         row("backend", app.gpu.backend().to_string());
     });
+}
+
+/// One line, always there (so nothing below moves): where a held mass takes the
+/// sleigh, from MODEL.md's closed form, as drawn in the scene.
+pub fn heading_line(app: &SleighApp, ui: &mut egui::Ui) {
+    use crate::sim::model::held_mass::{Heading, heading};
+    let lab = &app.lab;
+    let drawn = if lab.hints().heading().is_some() { "dashed green" } else { "none found within 600 s ahead" };
+    let text = match lab.held_r() {
+        Some(r) => match heading(lab.sim().model(), r) {
+            Heading::Circle { radius } => {
+                format!("Held at r = {r:.2}: heading for a circle of radius {:.2} ({drawn})", radius.abs())
+            }
+            Heading::Line => format!("Held at r = {r:.2}: heading for a straight line ({drawn})"),
+        },
+        None => "Hold the mass still (drag it) to see where the sleigh heads.".to_string(),
+    };
+    ui.label(egui::RichText::new(text).small().color(HEADING_COLOUR)).on_hover_text(
+        "With the mass held, the sleigh ends on a circle of radius R = −I13/I23 or, when I23 = 0 (no fluid, or \
+         the blade along a principal axis), on a straight line; where it lies is found by running ahead.",
+    );
+}
+
+/// A button the browser tests find through the hook.
+pub(super) fn tracked(ui: &mut egui::Ui, name: &'static str, tip: impl Into<egui::WidgetText>) -> bool {
+    let r = ui.button(name).on_hover_text(tip);
+    test_hook::track(name.trim_end_matches('…'), r.rect);
+    r.clicked()
 }

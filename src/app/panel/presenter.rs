@@ -4,11 +4,11 @@
 //! slides or a course page, the scene under one minimal bar (play/pause, reset,
 //! preset, speed).
 
-use crate::lab::command::LabCommand;
 use eframe::egui;
 
 use crate::app::SleighApp;
 use crate::app::actions::{Action, UiAction};
+use crate::lab::command::LabCommand;
 
 /// How much larger presenter mode draws everything (text, lines, the scene).
 pub const PRESENT_ZOOM: f32 = 1.5;

@@ -3,12 +3,12 @@
 //! editing for a polygon. It reads the app and returns actions; a new body
 //! applies to the running sleigh (velocities kept), as a parameter change does.
 
-use crate::lab::command::LabCommand;
 use eframe::egui;
 
 use crate::app::SleighApp;
 use crate::app::actions::{Action, UiAction};
 use crate::app::panel::{add, slider};
+use crate::lab::command::LabCommand;
 use crate::sim::model::shape::{Body, Naca4};
 
 /// The kinds the picker offers, with the body each starts from.

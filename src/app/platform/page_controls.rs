@@ -5,13 +5,13 @@
 //! [`state`] is what they show, read back each half second, so the two stay in
 //! step both ways.
 
-use crate::lab::command::LabCommand;
 use std::cell::RefCell;
 
 use glam::DVec2;
 
 use crate::app::SleighApp;
 use crate::app::actions::{Action, UiAction};
+use crate::lab::command::LabCommand;
 use crate::sim::link::SPEED_RANGE;
 use crate::sim::scenario::R_SLIDER;
 use crate::sim::scenario::presets;

@@ -3,13 +3,13 @@
 //! least 3 stay). Each edit is an `Action::Lab(LabCommand::SetOutline)`; the lab keeps the other
 //! vertices where they are. Also draws the vertex handles.
 
-use crate::lab::command::LabCommand;
 use eframe::egui;
 use glam::DVec2;
 
 use crate::app::actions::Action;
 use crate::app::scene::{Camera, Geometry};
 use crate::lab::Lab;
+use crate::lab::command::LabCommand;
 use crate::sim::model::shape::Body;
 
 /// A press or click within this many points of a vertex or an edge takes it.

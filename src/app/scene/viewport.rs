@@ -2,7 +2,6 @@
 //! mass along the blade, drag empty space to pan, click to steer, wheel or pinch
 //! to zoom), and the frame the GPU draws (also built by the frame benchmark).
 
-use crate::lab::command::LabCommand;
 use eframe::egui;
 use glam::{DVec2, Vec2};
 
@@ -10,6 +9,7 @@ use crate::app::actions::{Action, UiAction};
 use crate::app::scene::{self, Camera, Geometry};
 use crate::app::{SleighApp, scene::overlays};
 use crate::lab::Lab;
+use crate::lab::command::LabCommand;
 use crate::lab::ensemble::{FAINT_BODIES, colour_value};
 use crate::render::{SceneCallback, SceneFrame, ShapeInstance};
 use crate::sim::{Drive, Mode};

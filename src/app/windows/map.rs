@@ -4,11 +4,11 @@
 //! signed values) and a legend; hovering reads a cell, clicking loads its sleigh,
 //! the running sleigh's place is marked. It reads the app and returns actions.
 
-use crate::lab::command::LabCommand;
 use eframe::egui;
 
 use crate::app::SleighApp;
 use crate::app::actions::{Action, UiAction};
+use crate::lab::command::LabCommand;
 use crate::sim::explore::map::{Grid, MapSpec};
 use crate::sim::explore::sweep::{Observable, Target};
 use crate::sim::scenario::{Scenario, WN};

@@ -3,13 +3,13 @@
 //! filled in column by column within the frame budget; a click loads the sleigh of
 //! the column under the pointer. It reads the app and returns actions.
 
-use crate::lab::command::LabCommand;
 use eframe::egui;
 use egui_plot::{Plot, Points, VLine};
 
 use crate::app::SleighApp;
 use crate::app::actions::{Action, UiAction};
 use crate::app::panel::run_column_menu;
+use crate::lab::command::LabCommand;
 use crate::sim::explore::orbit::COLUMNS;
 use crate::sim::explore::sweep::Target;
 use crate::sim::model::params::ParamId;

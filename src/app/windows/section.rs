@@ -3,7 +3,6 @@
 //! sleigh's crossings (the twin's in orange) as it runs. It reads the app and
 //! returns actions.
 
-use crate::lab::command::LabCommand;
 use eframe::egui;
 use egui_plot::{Legend, Plot, Points};
 
@@ -11,6 +10,7 @@ use crate::app::SleighApp;
 use crate::app::actions::{Action, UiAction};
 use crate::app::panel::run_column_menu;
 use crate::app::scene::overlays::TWIN_COLOUR;
+use crate::lab::command::LabCommand;
 use crate::lab::live_section::SectionSpec;
 use crate::sim::explore::section::Crossing;
 

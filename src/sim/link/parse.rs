@@ -3,7 +3,7 @@
 
 use super::codec::{decode, number, shorten};
 use super::window_keys::Views;
-use super::{CENTER_LIMIT, Link, MAX_LESSON, MAX_QUERY, SPEED_RANGE, PageMode, View, ZOOM_RANGE, keys};
+use super::{CENTER_LIMIT, Link, MAX_LESSON, MAX_QUERY, PageMode, SPEED_RANGE, View, ZOOM_RANGE, keys};
 use crate::sim::FieldError;
 use crate::sim::explore::ensemble::EnsembleSpec;
 use crate::sim::model::actuator::Schedule;
