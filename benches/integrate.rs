@@ -267,7 +267,7 @@ fn map() {
 }
 
 /// The panel method: its convergence on a 4:1 ellipse against the closed form
-/// (the README's table), and the time to find a body's numbers at the default
+/// (docs/BENCHMARKS.md's table), and the time to find a body's numbers at the default
 /// resolution (a NACA foil; each repetition a new chord, so nothing is reused).
 fn shapes() {
     use chaplygin_sleigh::sim::model::panel_method::{self, PANELS, tensor_of_panels};

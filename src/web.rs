@@ -52,7 +52,7 @@ pub fn start() {
     });
 }
 
-/// The app's state as JSON, for the browser tests (see `app::hook`).
+/// The app's state as JSON, for the browser tests (see `app::platform::test_hook`).
 #[wasm_bindgen]
 pub fn test_state() -> String {
     crate::app::platform::test_hook::state()

@@ -233,9 +233,9 @@ fn presets_can_explain_themselves() {
 }
 
 /// `sleigh params` prints the parameter table the app, links and checks are
-/// built from; the README shows the same table.
+/// built from; docs/CLI.md shows the same table.
 #[test]
-fn params_lists_the_table_and_the_readme_shows_it() {
+fn params_lists_the_table_and_the_cli_doc_shows_it() {
     let out = sleigh(&["params"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
@@ -244,8 +244,8 @@ fn params_lists_the_table_and_the_readme_shows_it() {
     }
     assert!(text.contains("| `params.A` | in [1e-6, 1e6] |"), "{text}");
     assert!(text.contains("| `mode.driven.wn` |"), "{text}");
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    assert!(readme.contains(&text), "README.md shows `sleigh params` as it prints it now");
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLI.md")).unwrap();
+    assert!(doc.contains(&text), "docs/CLI.md shows `sleigh params` as it prints it now");
 }
 
 /// The review's corrections, as the command line shows them.

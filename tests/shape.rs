@@ -47,7 +47,7 @@ fn the_panel_method_gives_the_ellipses_closed_form() {
     }
 }
 
-/// The convergence the README's table shows: second order without
+/// The convergence docs/BENCHMARKS.md's table shows: second order without
 /// extrapolation, and far smaller errors with it.
 #[test]
 fn the_panel_method_converges_at_second_order() {

@@ -210,13 +210,9 @@ impl SleighApp {
     /// The app from stored preferences, without a window (tests and benchmarks).
     pub fn with_prefs(prefs: Prefs) -> Self {
         let prefs = prefs.sanitized();
-        Self {
-            lab: Lab::from_prefs(&prefs.lab),
-            view: prefs.view,
-            ui: UiState::default(),
-            gpu: Gpu::default(),
-            budget: lab::FRAME_BUDGET,
-        }
+        let mut lab = Lab::from_prefs(&prefs.lab);
+        lab.set_trail_spacing(TRAIL_SPACING_PX / prefs.view.camera.zoom);
+        Self { lab, view: prefs.view, ui: UiState::default(), gpu: Gpu::default(), budget: lab::FRAME_BUDGET }
     }
 
     pub fn prefs(&self) -> Prefs {
@@ -228,9 +224,17 @@ impl SleighApp {
         if self.ui.layout == layout::Layout::Narrow { self.ui.narrow_plots } else { self.view.show_plots }
     }
 
-    /// The layout for the screen and the spacing for its input, chosen afresh
-    /// every frame (a phone turns, a window is resized, a finger touches).
-    fn choose_layout(&mut self, ctx: &egui::Context) {
+    /// What the frame writes of its own, besides the actions, in one step after
+    /// the lab's frame: the layout for the screen and the spacing for its input,
+    /// chosen afresh every frame (a phone turns, a window is resized, a finger
+    /// touches); the camera following the sleigh; and the trail's spacing at this
+    /// zoom, for the samples to come. (Where the scene landed is measured by the
+    /// layout itself, in `ui`.)
+    fn frame_writes(&mut self, ctx: &egui::Context) {
+        if self.view.camera.follow {
+            self.view.camera.center = self.lab.observe().position();
+        }
+        self.lab.set_trail_spacing(TRAIL_SPACING_PX / self.view.camera.zoom);
         self.ui.layout = layout::Layout::of_width(ctx.content_rect().width());
         if !self.ui.touch {
             self.ui.touch = ctx.input(|i| i.any_touches()) || share::coarse_pointer();
@@ -261,14 +265,11 @@ impl eframe::App for SleighApp {
             actions.push(Action::Ui(UiAction::Saved(saved)));
         }
         self.apply_all(actions, ctx);
-        self.lab.set_trail_spacing(TRAIL_SPACING_PX / self.view.camera.zoom);
         let dt = ctx.input(|i| i.stable_dt as f64);
         if let Some(e) = self.lab.frame(dt, self.budget).failure {
             self.apply(Action::Ui(UiAction::Notify(e)), ctx);
         }
-        if self.view.camera.follow {
-            self.view.camera.center = self.lab.observe().position();
-        }
+        self.frame_writes(ctx);
         let now = ctx.input(|i| i.time);
         if let Some(sentence) = self.ui.narrator.next(narrate::describe(&self.lab), now) {
             share::announce(&sentence);
@@ -285,7 +286,6 @@ impl eframe::App for SleighApp {
         test_hook::begin_frame();
         lessons::begin_frame();
         let mut actions = Vec::new();
-        self.choose_layout(&ctx);
         use layout::Layout;
         if self.ui.page_mode.embed {
             egui::Panel::top("embed bar").show(ui, |ui| actions.extend(presenter::embed_bar(self, ui)));

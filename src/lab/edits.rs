@@ -68,7 +68,7 @@ impl Lab {
     }
 
     /// Another body for the running sleigh (its numbers computed once, see
-    /// `sim::shape`); another shape's A, B become its half extents (they size the
+    /// `sim::model::shape`); another shape's A, B become its half extents (they size the
     /// drawing). With `keep_place` (an outline edited in the scene) a, b follow the
     /// centroid, so the vertices not moved stay where they are.
     pub fn set_body(&mut self, body: &crate::sim::model::shape::Body, keep_place: bool) -> Result<(), FieldError> {

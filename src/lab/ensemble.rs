@@ -1,4 +1,4 @@
-//! A running ensemble: N [`Run`]s from `sim::ensemble`'s member scenarios,
+//! A running ensemble: N [`Run`]s from `sim::explore::ensemble`'s member scenarios,
 //! advanced in lockstep with the sleigh at its tolerance, reached by live edits
 //! (a member keeps its own value of a spread parameter), summarised per sample as
 //! percentile bands of E, p1, p2 and r and the spread of their positions.

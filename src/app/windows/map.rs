@@ -1,6 +1,6 @@
 //! The parameter map window: choose two of the scenario's numbers, their ranges,
 //! an observable and T; the map fills in coarse to fine within the frame budget
-//! (`sim::map`), coloured with a perceptual colour map (diverging about 0 for
+//! (`sim::explore::map`), coloured with a perceptual colour map (diverging about 0 for
 //! signed values) and a legend; hovering reads a cell, clicking loads its sleigh,
 //! the running sleigh's place is marked. It reads the app and returns actions.
 

@@ -1,5 +1,5 @@
 //! The orbit diagram window: one scenario number across, the values of a
-//! variable at the run's section crossings after a transient up (`sim::orbit`),
+//! variable at the run's section crossings after a transient up (`sim::explore::orbit`),
 //! filled in column by column within the frame budget; a click loads the sleigh of
 //! the column under the pointer. It reads the app and returns actions.
 

@@ -65,7 +65,7 @@ pub struct Link {
     pub twin: Option<Change>,
     /// The windows to open beside the scene: a parameter map
     /// (`view=map&map_x=alpha:-3.14:3.14&…`), an orbit diagram (`view=orbit&orbit_x=…`),
-    /// a section to record (`section=r:0:up`); see `sim::views`.
+    /// a section to record (`section=r:0:up`); see `sim::link::window_keys`.
     pub views: Views,
     /// An ensemble around the scenario (`ensemble=100&spread=p1:0.1`).
     pub ensemble: Option<EnsembleSpec>,

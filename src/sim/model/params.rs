@@ -12,7 +12,7 @@ use crate::sim::model::shape::{Body, BodyRef, Shape};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
 /// The body is the ellipse of `A`, `B` unless `body` says otherwise (a file's
-/// `params.body`, see `sim::shape`).
+/// `params.body`, see `sim::model::shape`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "ParamsFile", into = "ParamsFile")]
 pub struct Params {

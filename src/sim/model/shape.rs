@@ -1,7 +1,7 @@
 //! Bodies of any shape (MODEL.md, "Bodies of any shape"): the outline in the
 //! body's own axes (f1, f2), its area, centroid and moment about the centroid
 //! (shoelace formulas), and the fluid's added-mass tensor from the panel method
-//! (`sim::panel`), or a tensor given outright.
+//! (`sim::model::panel_method`), or a tensor given outright.
 //!
 //! A body's numbers are computed once, when it is first met, and kept in a
 //! process-wide table, so that `Params` stays a small `Copy` value: it carries a

@@ -179,7 +179,7 @@ pub const WN: Field<Driven> = {
 };
 
 /// The tables of [`PARAMS`](crate::sim::model::params::PARAMS), [`INITIAL`] and [`WN`] as one
-/// Markdown table: what `sleigh params` prints and the README shows.
+/// Markdown table: what `sleigh params` prints and docs/CLI.md shows.
 pub fn fields_markdown() -> String {
     let mut out = String::from("| field | allowed | slider | unit | meaning |\n| --- | --- | --- | --- | --- |\n");
     let mut row = |path: String, allowed: Allowed, slider: Option<(f64, f64)>, unit: &str, doc: &str| {
