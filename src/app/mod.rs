@@ -162,13 +162,13 @@ impl Gpu {
         let slot = self.screenshot.clone();
         let repaint = ctx.clone();
         ctx.request_screenshot(move |image| {
-            *slot.lock().unwrap_or_else(|e| e.into_inner()) = Some(image);
+            *crate::sim::locked(&slot) = Some(image);
             repaint.request_repaint();
         });
     }
 
     fn take_screenshot(&self) -> Option<Arc<egui::ColorImage>> {
-        self.screenshot.lock().unwrap_or_else(|e| e.into_inner()).take()
+        crate::sim::locked(&self.screenshot).take()
     }
 }
 

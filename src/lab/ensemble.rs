@@ -125,7 +125,7 @@ impl Ensemble {
     /// relative to `origin` (the sleigh's trail's, so both draw in one frame).
     pub fn record_trail(&mut self, origin: DVec2, min_distance: f64) {
         let (lo, hi) = self.value_range();
-        let mut trail = self.trail.lock().unwrap_or_else(|e| e.into_inner());
+        let mut trail = crate::sim::locked(&self.trail);
         if trail.origin != origin {
             trail.clear();
             trail.origin = origin;
@@ -142,7 +142,7 @@ impl Ensemble {
     }
 
     pub fn clear_trail(&mut self) {
-        self.trail.lock().unwrap_or_else(|e| e.into_inner()).clear();
+        crate::sim::locked(&self.trail).clear();
         self.last.iter_mut().for_each(|l| *l = None);
     }
 

@@ -67,7 +67,7 @@ impl Run {
 
     /// The trail, locked (a poisoned lock is taken over: the data stays usable).
     pub fn trail(&self) -> std::sync::MutexGuard<'_, Trail> {
-        self.trail.lock().unwrap_or_else(|e| e.into_inner())
+        crate::sim::locked(&self.trail)
     }
 
     /// A handle the renderer's prepare step reads new points from.

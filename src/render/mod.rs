@@ -287,7 +287,7 @@ impl SceneRenderer {
         self.background_count = frame.background.len() as u32;
         self.shape_count = frame.shapes.len() as u32;
 
-        let trail = frame.trail.lock().unwrap_or_else(|e| e.into_inner());
+        let trail = crate::sim::locked(&frame.trail);
         if trail.written() < self.uploaded {
             self.uploaded = 0; // a new trail: start over
         }
@@ -312,7 +312,7 @@ impl SceneRenderer {
             self.dots_count = 0;
             return;
         };
-        let dots = dots.lock().unwrap_or_else(|e| e.into_inner());
+        let dots = crate::sim::locked(&dots);
         let slots = dots.capacity() as u64 + 1;
         if self.dots.as_ref().is_none_or(|(_, n)| *n != slots) {
             let buffer = device.create_buffer(&wgpu::BufferDescriptor {

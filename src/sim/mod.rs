@@ -36,3 +36,10 @@ impl FieldError {
         Self { field: field.into(), message: message.into() }
     }
 }
+
+/// The data behind a lock, even if a holder panicked: it holds what that holder
+/// last wrote, which every user here (trails, the table of bodies, a screenshot
+/// slot) can go on with.
+pub fn locked<T>(m: &std::sync::Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}

@@ -69,7 +69,7 @@ impl BodyRef {
         if self.id == 0 {
             return None;
         }
-        TABLE.lock().unwrap_or_else(|e| e.into_inner()).get(self.id as usize - 1).cloned()
+        crate::sim::locked(&TABLE).get(self.id as usize - 1).cloned()
     }
 
     /// The body's definition (None for the ellipse of `A`, `B`).
@@ -86,7 +86,7 @@ pub fn intern(body: &Body) -> Result<BodyRef, FieldError> {
         return Ok(BodyRef::default());
     }
     {
-        let table = TABLE.lock().unwrap_or_else(|e| e.into_inner());
+        let table = crate::sim::locked(&TABLE);
         if let Some(k) = table.iter().position(|s| s.body == *body) {
             return Ok(BodyRef { id: k as u32 + 1, shape: table[k].shape });
         }
@@ -94,7 +94,7 @@ pub fn intern(body: &Body) -> Result<BodyRef, FieldError> {
     // Computed without the lock (it takes milliseconds); another thread may have
     // added the same body meanwhile, and then its entry is the one.
     let shaped = compute(body)?;
-    let mut table = TABLE.lock().unwrap_or_else(|e| e.into_inner());
+    let mut table = crate::sim::locked(&TABLE);
     if let Some(k) = table.iter().position(|s| s.body == *body) {
         return Ok(BodyRef { id: k as u32 + 1, shape: table[k].shape });
     }
