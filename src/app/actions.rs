@@ -156,9 +156,8 @@ impl SleighApp {
                 }
             }
             U::SetTrailFade(s) => {
-                let (lo, hi) = super::prefs::TRAIL_FADE_RANGE;
                 if s.is_finite() {
-                    self.view.trail_fade = s.clamp(lo, hi);
+                    self.view.trail_fade = super::prefs::TRAIL_FADE_RANGE.clamp(s);
                 }
             }
             U::ShowPlots(on) => {

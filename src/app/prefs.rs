@@ -2,6 +2,7 @@
 //! every field defaulted when missing and [`Prefs::sanitized`] once when read, so
 //! stored settings from an older version or damaged ones never break the app.
 
+use crate::sim::model::limits::Range;
 use serde::{Deserialize, Serialize};
 
 use super::scene::{Camera, ZOOM_RANGE};
@@ -14,7 +15,7 @@ use crate::sim::{Tolerance, scenario::presets, steer};
 pub const KEY: &str = "chaplygin-sleigh";
 
 /// Range of the trail's fade time, simulated seconds.
-pub const TRAIL_FADE_RANGE: (f64, f64) = (1.0, 5000.0);
+pub const TRAIL_FADE_RANGE: Range = Range::new(1.0, 5000.0);
 
 /// The stored preferences: the lab's and the view's, written flat (one JSON object).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -57,7 +58,7 @@ impl Prefs {
     /// ones replaced by their defaults.
     pub fn sanitized(self) -> Self {
         let (lab0, view0) = (LabPrefs::default(), ViewPrefs::default());
-        let within = |v: f64, (lo, hi): (f64, f64), default: f64| if v.is_finite() { v.clamp(lo, hi) } else { default };
+        let within = |v: f64, range: Range, default: f64| if v.is_finite() { range.clamp(v) } else { default };
         let Prefs { mut lab, mut view } = self;
         lab.speed = within(lab.speed, SPEED_RANGE, lab0.speed);
         if Tolerance::new(lab.rtol, lab.rtol * 1e-2).validate().is_err() {

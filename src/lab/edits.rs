@@ -22,7 +22,7 @@ impl Lab {
 
     pub fn set_speed(&mut self, speed: f64) {
         if speed.is_finite() {
-            self.speed = speed.clamp(SPEED_RANGE.0, SPEED_RANGE.1);
+            self.speed = SPEED_RANGE.clamp(speed);
         }
     }
 

@@ -3,6 +3,7 @@
 //! (a member keeps its own value of a spread parameter), summarised per sample as
 //! percentile bands of E, p1, p2 and r and the spread of their positions.
 
+use crate::sim::model::limits::Range;
 use std::collections::VecDeque;
 
 use glam::DVec2;
@@ -41,7 +42,7 @@ pub struct Ensemble {
     /// Each member's last kept trail point, for thinning member by member.
     last: Vec<Option<DVec2>>,
     /// The lowest and highest colour value (fixed once the members are made).
-    range: (f64, f64),
+    range: Range,
 }
 
 /// Points the members' trails keep between them: a few seconds of 10,000
@@ -78,8 +79,9 @@ impl Ensemble {
         }
         let last = vec![None; members.len()];
         let trail = std::sync::Arc::new(std::sync::Mutex::new(Trail::new(TRAIL_POINTS)));
-        let range =
-            members.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
+        let range = members
+            .iter()
+            .fold(Range::new(f64::INFINITY, f64::NEG_INFINITY), |r, (_, v)| Range::new(r.lo.min(*v), r.hi.max(*v)));
         Ok(Self { spec, members, skipped, bands: VecDeque::new(), trail, last, range })
     }
 
@@ -124,7 +126,7 @@ impl Ensemble {
     /// A trail point for every member that moved `min_distance` since its last,
     /// relative to `origin` (the sleigh's trail's, so both draw in one frame).
     pub fn record_trail(&mut self, origin: DVec2, min_distance: f64) {
-        let (lo, hi) = self.value_range();
+        let Range { lo, hi } = self.value_range();
         let mut trail = crate::sim::locked(&self.trail);
         if trail.origin != origin {
             trail.clear();
@@ -169,7 +171,7 @@ impl Ensemble {
     }
 
     /// The range of the members' colour values.
-    pub fn value_range(&self) -> (f64, f64) {
+    pub fn value_range(&self) -> Range {
         self.range
     }
 }

@@ -2,6 +2,7 @@
 //! (the keys, the r slider, dragging the mass), then by the controller from the
 //! same start; the two times and paths are shown side by side.
 
+use crate::sim::model::limits::Range;
 use glam::DVec2;
 
 use crate::sim::Simulation;
@@ -9,7 +10,7 @@ use crate::sim::Simulation;
 /// Gates in a course.
 pub const GATES: usize = 3;
 /// Each gate lies this far from the one before (the first from the start).
-pub const GATE_DISTANCE: (f64, f64) = (4.0, 7.0);
+pub const GATE_DISTANCE: Range = Range::new(4.0, 7.0);
 /// Points of a leg's path are kept this far apart in time.
 const PATH_DT: f64 = 0.25;
 
@@ -73,7 +74,7 @@ impl Race {
         let mut heading = o.heading().to_angle();
         let gates = (0..GATES)
             .map(|_| {
-                let (lo, hi) = GATE_DISTANCE;
+                let Range { lo, hi } = GATE_DISTANCE;
                 // Mostly ahead, so the course is a course and not a zig-zag.
                 heading += (rng.f64() - 0.5) * std::f64::consts::PI;
                 at += (lo + (hi - lo) * rng.f64()) * DVec2::from_angle(heading);
@@ -135,7 +136,7 @@ mod tests {
         let mut from = sim().observe().position();
         for g in &a.gates {
             let d = g.distance(from);
-            assert!((GATE_DISTANCE.0 - 1e-9..=GATE_DISTANCE.1 + 1e-9).contains(&d), "{d}");
+            assert!((GATE_DISTANCE.lo - 1e-9..=GATE_DISTANCE.hi + 1e-9).contains(&d), "{d}");
             from = *g;
         }
     }

@@ -2,6 +2,7 @@
 //! controller's settings and its state, the challenge's ring and clock, and the
 //! best times. The controller itself is `sim::steer`.
 
+use crate::sim::model::limits::Range;
 use glam::DVec2;
 use web_time::{Duration, Instant};
 
@@ -22,7 +23,7 @@ pub struct Challenge {
 }
 
 /// Challenge goals lie this far from the contact point.
-pub const CHALLENGE_DISTANCE: (f64, f64) = (4.0, 8.0);
+pub const CHALLENGE_DISTANCE: Range = Range::new(4.0, 8.0);
 /// Best challenge times kept.
 pub const BEST_TIMES: usize = 5;
 
@@ -202,7 +203,7 @@ impl Steering {
     pub fn start_challenge(&mut self, from: DVec2, t: f64) {
         self.challenges += 1;
         let mut rng = fastrand::Rng::with_seed(0x5eed ^ self.challenges);
-        let (lo, hi) = CHALLENGE_DISTANCE;
+        let Range { lo, hi } = CHALLENGE_DISTANCE;
         let d = lo + (hi - lo) * rng.f64();
         let a = std::f64::consts::TAU * rng.f64();
         self.set_challenge(from + d * DVec2::from_angle(a), t);

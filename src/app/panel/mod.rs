@@ -11,6 +11,7 @@ pub mod shape;
 pub mod share;
 pub mod steering;
 
+use crate::sim::model::limits::Range;
 use eframe::egui::{self, Slider};
 
 use crate::app::actions::{Action, UiAction};
@@ -25,8 +26,8 @@ use crate::sim::scenario::target::Target;
 use crate::sim::scenario::{Driven, R_SLIDER, WN};
 use crate::sim::{Mode, Scenario, Schedule, scenario::presets};
 
-pub(super) fn slider<'a>(value: &'a mut f64, range: (f64, f64), label: &str) -> Slider<'a> {
-    Slider::new(value, range.0..=range.1).text(label).clamping(egui::SliderClamping::Always)
+pub(super) fn slider<'a>(value: &'a mut f64, range: Range, label: &str) -> Slider<'a> {
+    Slider::new(value, range.lo..=range.hi).text(label).clamping(egui::SliderClamping::Always)
 }
 
 /// Adds a slider under an id of its own label, so its identity (and a drag in
@@ -215,7 +216,9 @@ fn playback(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let mut rtol = lab.tol().rtol;
     if ui
         .add(
-            slider(&mut rtol, (1e-13, 1e-4), "tolerance").logarithmic(true).custom_formatter(|v, _| format!("{v:.0e}")),
+            slider(&mut rtol, Range::new(1e-13, 1e-4), "tolerance")
+                .logarithmic(true)
+                .custom_formatter(|v, _| format!("{v:.0e}")),
         )
         .on_hover_text("Relative error tolerance of the DOP853 integrator (absolute: 1% of it)")
         .changed()

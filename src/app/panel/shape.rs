@@ -3,6 +3,7 @@
 //! editing for a polygon. It reads the app and returns actions; a new body
 //! applies to the running sleigh (velocities kept), as a parameter change does.
 
+use crate::sim::model::limits::Range;
 use eframe::egui;
 
 use crate::app::SleighApp;
@@ -79,10 +80,10 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
             let (mut t, mut c, mut at) = n.numbers().unwrap_or((0.12, 0.0, 0.4));
             let mut changed = false;
             for (v, range, label) in [
-                (&mut n.chord, (0.5, 8.0), "chord"),
-                (&mut t, (0.02, 0.4), "thickness"),
-                (&mut c, (0.0, 0.09), "camber"),
-                (&mut at, (0.1, 0.9), "camber at"),
+                (&mut n.chord, Range::new(0.5, 8.0), "chord"),
+                (&mut t, Range::new(0.02, 0.4), "thickness"),
+                (&mut c, Range::new(0.0, 0.09), "camber"),
+                (&mut at, Range::new(0.1, 0.9), "camber at"),
             ] {
                 let r = add(ui, label, slider(v, range, label));
                 crate::app::platform::test_hook::track(label, r.rect);
@@ -93,23 +94,23 @@ pub fn picker(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) -> bool
             }
         }
         Body::Joukowski { a, thickness, camber } => {
-            add(ui, "size a", slider(a, (0.2, 2.0), "size a")).on_hover_text("Chord about 4a");
-            add(ui, "thickness", slider(thickness, (0.01, 0.4), "thickness"));
-            add(ui, "camber", slider(camber, (0.0, 0.4), "camber"));
+            add(ui, "size a", slider(a, Range::new(0.2, 2.0), "size a")).on_hover_text("Chord about 4a");
+            add(ui, "thickness", slider(thickness, Range::new(0.01, 0.4), "thickness"));
+            add(ui, "camber", slider(camber, Range::new(0.0, 0.4), "camber"));
         }
         Body::Stadium { length, radius } => {
-            add(ui, "length", slider(length, (0.0, 6.0), "length")).on_hover_text("Of the straight sides");
-            add(ui, "radius", slider(radius, (0.1, 2.0), "radius"));
+            add(ui, "length", slider(length, Range::new(0.0, 6.0), "length")).on_hover_text("Of the straight sides");
+            add(ui, "radius", slider(radius, Range::new(0.1, 2.0), "radius"));
         }
         Body::RoundedRectangle { width, height, radius } => {
-            add(ui, "width", slider(width, (0.2, 8.0), "width"));
-            add(ui, "height", slider(height, (0.2, 8.0), "height"));
+            add(ui, "width", slider(width, Range::new(0.2, 8.0), "width"));
+            add(ui, "height", slider(height, Range::new(0.2, 8.0), "height"));
             let most = 0.5 * width.min(*height);
-            add(ui, "corner radius", slider(radius, (0.0, most), "corner radius"));
+            add(ui, "corner radius", slider(radius, Range::new(0.0, most), "corner radius"));
         }
         Body::Fish { length, thickness } => {
-            add(ui, "length", slider(length, (0.5, 8.0), "length"));
-            add(ui, "thickness", slider(thickness, (0.05, 0.5), "thickness"))
+            add(ui, "length", slider(length, Range::new(0.5, 8.0), "length"));
+            add(ui, "thickness", slider(thickness, Range::new(0.05, 0.5), "thickness"))
                 .on_hover_text("Widest, as a fraction of the length");
         }
         Body::Polygon(v) => {

@@ -2,6 +2,7 @@
 //! estimate and the actuator's work, routes, the challenge by hand and the race
 //! against the controller.
 
+use crate::sim::model::limits::Range;
 use eframe::egui;
 
 use crate::app::SleighApp;
@@ -25,9 +26,9 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let r_range = crate::sim::scenario::R_SLIDER;
     add(ui, "r min", slider(&mut lim.r_min, r_range, "r min")).on_hover_text("Lowest target the controller may set");
     add(ui, "r max", slider(&mut lim.r_max, r_range, "r max")).on_hover_text("Highest target the controller may set");
-    add(ui, "rate", slider(&mut lim.rate, (0.05, 5.0), "rate").logarithmic(true))
+    add(ui, "rate", slider(&mut lim.rate, Range::new(0.05, 5.0), "rate").logarithmic(true))
         .on_hover_text("Fastest the controller may move the target, per second");
-    add(ui, "capture", slider(&mut c.capture, (0.05, 3.0), "capture").logarithmic(true))
+    add(ui, "capture", slider(&mut c.capture, Range::new(0.05, 3.0), "capture").logarithmic(true))
         .on_hover_text("The goal counts as reached within this distance of the contact point");
     let mut pump = c.planner == crate::sim::steer::Planner::Pump;
     if ui

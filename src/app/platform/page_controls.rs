@@ -5,6 +5,7 @@
 //! [`state`] is what they show, read back each half second, so the two stay in
 //! step both ways.
 
+use crate::sim::model::limits::Range;
 use std::cell::RefCell;
 
 use glam::DVec2;
@@ -22,7 +23,7 @@ thread_local! {
 
 /// A command from the page's controls as actions, or the field's message.
 pub fn command(name: &str, value: &str) -> Result<Vec<Action>, String> {
-    let number = |field: &str, (lo, hi): (f64, f64)| match value.trim().parse::<f64>() {
+    let number = |field: &str, Range { lo, hi }: Range| match value.trim().parse::<f64>() {
         Ok(v) if (lo..=hi).contains(&v) => Ok(v),
         _ => Err(format!("{field}: a number from {lo} to {hi}, got {value:?}")),
     };

@@ -67,7 +67,7 @@ const FLIP_Y: DVec2 = DVec2::new(1.0, -1.0);
 impl Camera {
     pub fn zoom_by(&mut self, factor: f64) {
         if factor.is_finite() && factor > 0.0 {
-            self.zoom = (self.zoom * factor).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
+            self.zoom = (self.zoom * factor).clamp(ZOOM_RANGE.lo, ZOOM_RANGE.hi);
         }
     }
 
@@ -81,7 +81,7 @@ impl Camera {
     pub fn fit(&mut self, (min, max): (DVec2, DVec2), size: DVec2, margin: f64) {
         let extent = (max - min).max(DVec2::splat(1e-3)) + 2.0 * margin;
         self.center = 0.5 * (min + max);
-        self.zoom = (size / extent).min_element().clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
+        self.zoom = (size / extent).min_element().clamp(ZOOM_RANGE.lo, ZOOM_RANGE.hi);
         self.follow = false;
     }
 

@@ -3,6 +3,7 @@
 //! schedule's switch points, the challenge's ring, the steering goal and the path
 //! the controller predicts, the scale bar and the "can't keep up" warning.
 
+use crate::sim::model::limits::Range;
 use eframe::egui;
 use glam::DVec2;
 
@@ -156,7 +157,7 @@ fn heading(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, at: &dyn 
 /// The ensemble's colour key, at the scene's lower right: what the colour is,
 /// and the viridis bar from its lowest to its highest value.
 fn legend(painter: &egui::Painter, rect: egui::Rect, ens: &crate::lab::ensemble::Ensemble) {
-    let (lo, hi) = ens.value_range();
+    let Range { lo, hi } = ens.value_range();
     let (w, h) = (140.0, 10.0);
     let bar = egui::Rect::from_min_size(rect.right_bottom() + egui::vec2(-w - 16.0, -30.0), egui::vec2(w, h));
     let steps = 28;

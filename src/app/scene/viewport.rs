@@ -2,6 +2,7 @@
 //! mass along the blade, drag empty space to pan, click to steer, wheel or pinch
 //! to zoom), and the frame the GPU draws (also built by the frame benchmark).
 
+use crate::sim::model::limits::Range;
 use eframe::egui;
 use glam::{DVec2, Vec2};
 
@@ -160,7 +161,7 @@ pub fn scene_frame_in(
     if let Some(ens) = lab.ensemble() {
         // Over the sleigh, so a tight cloud still shows: a few members as faint
         // bodies, many as dots, coloured by each member's value (viridis).
-        let (lo, hi) = ens.value_range();
+        let Range { lo, hi } = ens.value_range();
         let dot = glam::Vec2::splat((2.5 / camera.zoom) as f32);
         let bodies = ens.members.len() <= FAINT_BODIES;
         for (run, v) in &ens.members {

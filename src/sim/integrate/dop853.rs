@@ -8,6 +8,7 @@
 //! Hairer's, as in `dop853.f` and SciPy's `DOP853`, so step counts are comparable.
 
 use crate::sim::integrate::tableau::{A, B, C, D, E3, E5, STAGES, STAGES_EXTENDED};
+use crate::sim::model::limits::Range;
 
 /// Relative and absolute error tolerances, applied per component as
 /// `atol + rtol * max(|y_old|, |y_new|)`.
@@ -19,9 +20,9 @@ pub struct Tolerance {
 
 impl Tolerance {
     /// Allowed range of `rtol`: below ~100 machine epsilons the error estimate is noise.
-    pub const RTOL_RANGE: (f64, f64) = (1e-14, 1e-2);
+    pub const RTOL_RANGE: Range = Range::new(1e-14, 1e-2);
     /// Allowed range of `atol`.
-    pub const ATOL_RANGE: (f64, f64) = (1e-16, 1e-2);
+    pub const ATOL_RANGE: Range = Range::new(1e-16, 1e-2);
 
     pub const fn new(rtol: f64, atol: f64) -> Self {
         Self { rtol, atol }
@@ -29,7 +30,7 @@ impl Tolerance {
 
     /// Checks both against their ranges; the error names the option.
     pub fn validate(&self) -> Result<(), crate::sim::FieldError> {
-        let check = |name: &str, v: f64, (lo, hi): (f64, f64)| {
+        let check = |name: &str, v: f64, Range { lo, hi }: Range| {
             if v.is_finite() && (lo..=hi).contains(&v) {
                 Ok(())
             } else {

@@ -12,15 +12,16 @@ mod write;
 
 use crate::sim::explore::ensemble::EnsembleSpec;
 use crate::sim::link::window_keys::Views;
+use crate::sim::model::limits::Range;
 use crate::sim::model::params::PARAMS;
 use crate::sim::scenario::presets;
 use crate::sim::scenario::whatif::Change;
 use crate::sim::scenario::{INITIAL, Scenario, WN};
 
 /// Simulated seconds per real second.
-pub const SPEED_RANGE: (f64, f64) = (0.1, 1000.0);
+pub const SPEED_RANGE: Range = Range::new(0.1, 1000.0);
 /// Points (logical pixels) per world unit.
-pub const ZOOM_RANGE: (f64, f64) = (0.05, 5000.0);
+pub const ZOOM_RANGE: Range = Range::new(0.05, 5000.0);
 /// Largest camera coordinate.
 pub const CENTER_LIMIT: f64 = 1e9;
 /// Largest lesson or step number a link may name (the app has far fewer).

@@ -7,6 +7,7 @@ use super::{CENTER_LIMIT, Link, MAX_LESSON, MAX_QUERY, PageMode, SPEED_RANGE, Vi
 use crate::sim::FieldError;
 use crate::sim::explore::ensemble::EnsembleSpec;
 use crate::sim::model::actuator::Schedule;
+use crate::sim::model::limits::Range;
 use crate::sim::model::params::PARAMS;
 use crate::sim::scenario::presets;
 use crate::sim::scenario::whatif::Change;
@@ -219,11 +220,11 @@ fn link_field(mut e: FieldError) -> FieldError {
 }
 
 fn view_ok(v: &View) -> Result<(), FieldError> {
-    let (lo, hi) = SPEED_RANGE;
+    let Range { lo, hi } = SPEED_RANGE;
     if !(lo..=hi).contains(&v.speed) {
         return Err(FieldError::new("speed", format!("must be in [{lo}, {hi}], got {}", v.speed)));
     }
-    let (lo, hi) = ZOOM_RANGE;
+    let Range { lo, hi } = ZOOM_RANGE;
     if !(lo..=hi).contains(&v.zoom) {
         return Err(FieldError::new("zoom", format!("must be in [{lo}, {hi}], got {}", v.zoom)));
     }

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use super::params::Allowed;
+use super::params::{Allowed, Range};
 
 /// Where a number belongs: its group in the side panel and its tab in the
 /// phone drawer.
@@ -46,7 +46,7 @@ pub struct Meta {
     pub allowed: Allowed,
     /// The slider's range (the number field beside it accepts all of `allowed`);
     /// `None`: no slider (the initial pose).
-    pub slider: Option<(f64, f64)>,
+    pub slider: Option<Range>,
     /// Whether the slider is logarithmic.
     pub log: bool,
     pub unit: &'static str,

@@ -10,6 +10,28 @@ pub const POSITIVE_MIN: f64 = 1e-6;
 /// Largest |alpha| in radians: any angle, kept away from where sin/cos lose digits.
 pub const ANGLE_LIMIT: f64 = 1e3;
 
+/// A closed interval [lo, hi]: a setting's bounds, a slider's span.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Range {
+    pub const fn new(lo: f64, hi: f64) -> Self {
+        Range { lo, hi }
+    }
+
+    pub fn contains(self, v: f64) -> bool {
+        (self.lo..=self.hi).contains(&v)
+    }
+
+    /// `v` brought into the range.
+    pub fn clamp(self, v: f64) -> f64 {
+        v.clamp(self.lo, self.hi)
+    }
+}
+
 /// The values a field accepts; its message names the range.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Allowed {
@@ -25,7 +47,7 @@ pub enum Allowed {
     /// A finite angle in radians in [-ANGLE_LIMIT, ANGLE_LIMIT].
     Angle,
     /// In [lo, hi] (the actuator's rate, the view's speed and zoom).
-    Within(f64, f64),
+    Within(Range),
 }
 
 impl Allowed {
@@ -38,7 +60,7 @@ impl Allowed {
             Allowed::ZeroOrPositive => format!("0 or in [{POSITIVE_MIN:e}, {lim:e}]"),
             Allowed::Signed => format!("in [-{lim:e}, {lim:e}]"),
             Allowed::Angle => format!("a finite angle in radians in [-{ANGLE_LIMIT:e}, {ANGLE_LIMIT:e}]"),
-            Allowed::Within(lo, hi) => format!("in [{lo:e}, {hi:e}]"),
+            Allowed::Within(Range { lo, hi }) => format!("in [{lo:e}, {hi:e}]"),
         }
     }
 
@@ -51,7 +73,7 @@ impl Allowed {
                 Allowed::ZeroOrPositive => v == 0.0 || (POSITIVE_MIN..=lim).contains(&v),
                 Allowed::Signed => v.abs() <= lim,
                 Allowed::Angle => v.abs() <= ANGLE_LIMIT,
-                Allowed::Within(lo, hi) => (lo..=hi).contains(&v),
+                Allowed::Within(r) => r.contains(v),
             }
     }
 

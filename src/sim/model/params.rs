@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 pub(crate) use crate::sim::model::field::field;
 pub use crate::sim::model::field::{Field, FieldId, Group};
-pub use crate::sim::model::limits::{ANGLE_LIMIT, Allowed, PARAM_LIMIT, POSITIVE_MIN};
+pub use crate::sim::model::limits::{ANGLE_LIMIT, Allowed, PARAM_LIMIT, POSITIVE_MIN, Range};
 use crate::sim::model::shape::{Body, BodyRef, Shape};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
@@ -159,7 +159,7 @@ pub const PARAMS: &[Field<Params>] = &[
         Body,
         A,
         Allowed::Positive,
-        Some((0.1, 5.0)),
+        Some(Range::new(0.1, 5.0)),
         "length",
         "Semi-axis of the elliptic plate along its body axis f1 (the ellipse only)"
     ),
@@ -168,7 +168,7 @@ pub const PARAMS: &[Field<Params>] = &[
         Body,
         B,
         Allowed::Positive,
-        Some((0.1, 5.0)),
+        Some(Range::new(0.1, 5.0)),
         "length",
         "Semi-axis of the elliptic plate along f2 (the ellipse only)"
     ),
@@ -177,7 +177,7 @@ pub const PARAMS: &[Field<Params>] = &[
         Body,
         a,
         Allowed::Signed,
-        Some((-3.0, 3.0)),
+        Some(Range::new(-3.0, 3.0)),
         "length",
         "Offset of the body's centroid (the ellipse's centre) from the blade contact point along the body axis f1"
     ),
@@ -186,7 +186,7 @@ pub const PARAMS: &[Field<Params>] = &[
         Body,
         b,
         Allowed::Signed,
-        Some((-3.0, 3.0)),
+        Some(Range::new(-3.0, 3.0)),
         "length",
         "Offset of the body's centroid from the contact point along f2"
     ),
@@ -195,17 +195,17 @@ pub const PARAMS: &[Field<Params>] = &[
         Body,
         alpha,
         Allowed::Angle,
-        Some((-std::f64::consts::PI, std::f64::consts::PI)),
+        Some(Range::new(-std::f64::consts::PI, std::f64::consts::PI)),
         "rad",
         "Angle of the blade from the body axis f1"
     ),
-    field!(Params, Body, M, Allowed::Positive, Some((0.1, 10.0)), "mass", "Mass of the plate"),
+    field!(Params, Body, M, Allowed::Positive, Some(Range::new(0.1, 10.0)), "mass", "Mass of the plate"),
     field!(
         Params,
         Mass,
         m,
         Allowed::ZeroOrPositive,
-        Some((0.0, 5.0)),
+        Some(Range::new(0.0, 5.0)),
         "mass",
         "The point mass sliding along the blade line, at P + r e1"
     ),
@@ -214,7 +214,7 @@ pub const PARAMS: &[Field<Params>] = &[
         Mass,
         k,
         Allowed::NonNegative,
-        Some((0.0, 20.0)),
+        Some(Range::new(0.0, 20.0)),
         "force/length",
         "Spring constant: U(r) = k r² / 2, equilibrium above the contact point"
     ),
@@ -223,7 +223,7 @@ pub const PARAMS: &[Field<Params>] = &[
         Fluid,
         eps,
         Allowed::NonNegative,
-        Some((0.0, 3.0)),
+        Some(Range::new(0.0, 3.0)),
         "ratio",
         "Fluid density as a multiple of the plate's: 0 = vacuum, 1 = the dissertation's ideal fluid"
     ),

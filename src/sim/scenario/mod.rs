@@ -14,7 +14,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 use crate::sim::FieldError;
 use crate::sim::model::actuator::Schedule;
 use crate::sim::model::field::Meta;
-use crate::sim::model::params::{Allowed, Field, FieldId, PARAM_LIMIT, Params, field};
+use crate::sim::model::params::{Allowed, Field, FieldId, PARAM_LIMIT, Params, Range, field};
 
 /// A whole run: parameters, initial conditions, how the mass moves, the time span
 /// and the times at which to report the state.
@@ -117,7 +117,7 @@ pub const TIME_LIMIT: f64 = 1e6;
 /// Most samples one run may ask for (10^7 rows is about 2 GB of CSV).
 pub const MAX_SAMPLES: usize = 10_000_000;
 /// Allowed range of the actuator's response rate.
-pub const WN_RANGE: (f64, f64) = (1e-6, 1e4);
+pub const WN_RANGE: Range = Range::new(1e-6, 1e4);
 
 /// The initial conditions' table (see [`Field`]): their names, ranges and docs.
 /// The pose has no slider: the scene's camera follows the sleigh anyway.
@@ -127,7 +127,7 @@ pub const INITIAL: &[Field<Initial>] = &[
         Initial,
         p1,
         Allowed::Signed,
-        Some((-5.0, 5.0)),
+        Some(Range::new(-5.0, 5.0)),
         "momentum",
         "Angular momentum p1 = ∂T/∂ω at t = 0"
     ),
@@ -136,12 +136,12 @@ pub const INITIAL: &[Field<Initial>] = &[
         Initial,
         p2,
         Allowed::Signed,
-        Some((-5.0, 5.0)),
+        Some(Range::new(-5.0, 5.0)),
         "momentum",
         "Momentum along the blade p2 = ∂T/∂u at t = 0"
     ),
     field!(Initial, Initial, r as "r0", Allowed::Signed, Some(R_SLIDER), "length", "Mass position along the blade at t = 0"),
-    field!(Initial, Initial, r_dot as "r_dot0", Allowed::Signed, Some((-5.0, 5.0)), "length/time", "Mass velocity along the blade at t = 0"),
+    field!(Initial, Initial, r_dot as "r_dot0", Allowed::Signed, Some(Range::new(-5.0, 5.0)), "length/time", "Mass velocity along the blade at t = 0"),
     field!(Initial, Initial, x, Allowed::Signed, None, "length", "Contact point P at t = 0, x"),
     field!(Initial, Initial, y, Allowed::Signed, None, "length", "Contact point P at t = 0, y"),
     field!(Initial, Initial, theta, Allowed::Signed, None, "rad", "Blade heading at t = 0"),
@@ -162,7 +162,7 @@ pub const THETA0: InitialId = FieldId::named(INITIAL, "theta");
 
 /// The range of every slider that places the mass (r0, the live r and its target):
 /// wide enough for every preset, fig-4.4.3's spin point at r = −3√2 included.
-pub const R_SLIDER: (f64, f64) = (-6.0, 6.0);
+pub const R_SLIDER: Range = Range::new(-6.0, 6.0);
 
 /// The actuator's response rate (see [`Field`]).
 pub const WN: Field<Driven> = {
@@ -170,8 +170,8 @@ pub const WN: Field<Driven> = {
         Driven,
         Drive,
         wn,
-        Allowed::Within(WN_RANGE.0, WN_RANGE.1),
-        Some((0.1, 50.0)),
+        Allowed::Within(WN_RANGE),
+        Some(Range::new(0.1, 50.0)),
         "1/time",
         "Actuator response rate: r'' = wn² (r_target − r) − 2 wn r'"
     );
@@ -182,9 +182,9 @@ pub const WN: Field<Driven> = {
 /// Markdown table: what `sleigh params` prints and docs/CLI.md shows.
 pub fn fields_markdown() -> String {
     let mut out = String::from("| field | allowed | slider | unit | meaning |\n| --- | --- | --- | --- | --- |\n");
-    let mut row = |path: String, allowed: Allowed, slider: Option<(f64, f64)>, unit: &str, doc: &str| {
+    let mut row = |path: String, allowed: Allowed, slider: Option<Range>, unit: &str, doc: &str| {
         let short = |v: f64| format!("{v:.3}").trim_end_matches('0').trim_end_matches('.').to_string();
-        let slider = slider.map_or("—".to_string(), |(lo, hi)| format!("{} … {}", short(lo), short(hi)));
+        let slider = slider.map_or("—".to_string(), |Range { lo, hi }| format!("{} … {}", short(lo), short(hi)));
         out.push_str(&format!("| `{path}` | {} | {slider} | {unit} | {doc} |\n", allowed.range()));
     };
     for f in crate::sim::model::params::PARAMS {

@@ -141,8 +141,7 @@ mod tests {
                 values.extend(d.schedule.0.iter().map(|e| e[1]));
             }
             for v in values {
-                let within = |(lo, hi): (f64, f64)| lo <= v && v <= hi;
-                assert!(within(r0) && within(R_SLIDER), "{}: r = {v}", p.name);
+                assert!(r0.contains(v) && R_SLIDER.contains(v), "{}: r = {v}", p.name);
             }
         }
     }

@@ -3,7 +3,7 @@
 //! menus name what they vary with it.
 
 use crate::sim::model::field::Meta;
-use crate::sim::model::params::{Allowed, Group, PARAMS, ParamId};
+use crate::sim::model::params::{Allowed, Group, PARAMS, ParamId, Range};
 use crate::sim::scenario::{INITIAL, InitialId, Mode, Scenario, WN};
 
 /// A number of the scenario, by its table's handle.
@@ -77,7 +77,7 @@ impl Target {
     }
 
     /// Its slider's range, if it has one.
-    pub fn slider(&self) -> Option<(f64, f64)> {
+    pub fn slider(&self) -> Option<Range> {
         self.meta().slider
     }
 

@@ -3,6 +3,7 @@
 
 use super::FieldError;
 use crate::sim::integrate::dop853::Tolerance;
+use crate::sim::model::limits::Range;
 
 /// Where the controller may put the target, and how fast it may move it.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -16,9 +17,9 @@ pub struct Limits {
 /// Bound on |r_min|, |r_max| (the parameters' own bound would allow absurd plans).
 pub const R_LIMIT: f64 = 1e3;
 /// Allowed rate limits, per second.
-pub const RATE_RANGE: (f64, f64) = (1e-3, 1e3);
+pub const RATE_RANGE: Range = Range::new(1e-3, 1e3);
 /// Allowed capture radii.
-pub const CAPTURE_RANGE: (f64, f64) = (1e-3, 1e3);
+pub const CAPTURE_RANGE: Range = Range::new(1e-3, 1e3);
 
 impl Default for Limits {
     fn default() -> Self {
@@ -37,7 +38,7 @@ impl Limits {
         if self.r_min >= self.r_max {
             return Err(FieldError::new(field("r_max"), "must be greater than r_min"));
         }
-        let (lo, hi) = RATE_RANGE;
+        let Range { lo, hi } = RATE_RANGE;
         if !(self.rate.is_finite() && (lo..=hi).contains(&self.rate)) {
             return Err(FieldError::new(field("rate"), format!("must be a number in [{lo}, {hi}] per second")));
         }
@@ -132,7 +133,7 @@ impl Default for Config {
 impl Config {
     pub fn validate(&self) -> Result<(), FieldError> {
         self.limits.validate("")?;
-        let (lo, hi) = CAPTURE_RANGE;
+        let Range { lo, hi } = CAPTURE_RANGE;
         if !(self.capture.is_finite() && (lo..=hi).contains(&self.capture)) {
             return Err(FieldError::new("capture", format!("must be a number in [{lo}, {hi}]")));
         }
