@@ -285,8 +285,8 @@ fn shapes() {
         "panel method on a 4:1 ellipse, largest error of F / largest entry: panels | flat panels | Richardson (N/2, N)"
     );
     for n in [32, 64, 128, 256, 512] {
-        let plain = err(tensor_of_panels(&ellipse(n), [0.0, 0.0]));
-        let rich = err(panel_method::added_mass(ellipse, [0.0, 0.0], n));
+        let plain = err(tensor_of_panels(&ellipse(n), glam::DVec2::ZERO));
+        let rich = err(panel_method::added_mass(ellipse, glam::DVec2::ZERO, n));
         println!("  {n:>4} | {plain:.2e} | {rich:.2e}");
     }
     let mut chord = 3.0;

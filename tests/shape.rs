@@ -5,6 +5,7 @@
 use chaplygin_sleigh::sim::model::panel_method::{self, PANELS, tensor_of_panels};
 use chaplygin_sleigh::sim::model::shape::{self, Body, Naca4, Shape, TensorBody, intern};
 use chaplygin_sleigh::sim::{Params, Scenario, Tolerance, run};
+use glam::DVec2;
 
 const PI: f64 = std::f64::consts::PI;
 /// The bound for the default resolution on ellipses: of the largest entry.
@@ -29,7 +30,7 @@ fn unit_tensor(body: &Body) -> ([[f64; 3]; 3], f64) {
 }
 
 /// The ellipse's outline of `n` panels, as the shape library samples it.
-fn ellipse_polygon(a: f64, b: f64, n: usize) -> Vec<[f64; 2]> {
+fn ellipse_polygon(a: f64, b: f64, n: usize) -> Vec<DVec2> {
     Body::Ellipse { A: a, B: b }.outline(n).unwrap()
 }
 
@@ -38,7 +39,7 @@ fn the_panel_method_gives_the_ellipses_closed_form() {
     for (a, b) in [(1.0, 1.0), (2.0, 1.0), (2.0, 0.5), (5.0, 0.2), (1.0, 0.05)] {
         let exact =
             [[PI * (a * a - b * b) * (a * a - b * b) / 8.0, 0.0, 0.0], [0.0, PI * b * b, 0.0], [0.0, 0.0, PI * a * a]];
-        let f = panel_method::added_mass(|n| ellipse_polygon(a, b, n), [0.0, 0.0], PANELS);
+        let f = panel_method::added_mass(|n| ellipse_polygon(a, b, n), DVec2::ZERO, PANELS);
         let err = (0..3)
             .flat_map(|i| (0..3).map(move |j| (i, j)))
             .map(|(i, j)| (f[i][j] - exact[i][j]).abs())
@@ -53,7 +54,7 @@ fn the_panel_method_gives_the_ellipses_closed_form() {
 fn the_panel_method_converges_at_second_order() {
     let (a, b) = (2.0, 0.5);
     let exact = PI * a * a;
-    let err = |n: usize| (tensor_of_panels(&ellipse_polygon(a, b, n), [0.0, 0.0])[2][2] - exact).abs();
+    let err = |n: usize| (tensor_of_panels(&ellipse_polygon(a, b, n), DVec2::ZERO)[2][2] - exact).abs();
     let (e1, e2, e3) = (err(64), err(128), err(256));
     for (coarse, fine) in [(e1, e2), (e2, e3)] {
         let order = (coarse / fine).log2();
@@ -63,7 +64,7 @@ fn the_panel_method_converges_at_second_order() {
 
 #[test]
 fn a_square_has_the_tabulated_added_mass_and_moment() {
-    let square = Body::Polygon(vec![[1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0]]);
+    let square = Body::polygon(&[[1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0]]);
     let (f, area) = unit_tensor(&square);
     assert_eq!(area, 4.0);
     // Half side 1: 1.513 pi a² for translation (tabulated 1.51), 0.2306 pi a⁴ for rotation.
@@ -86,7 +87,7 @@ fn couplings_vanish_by_the_outlines_symmetries() {
     assert!(sym[0][2].abs() > 1e-4 * max_abs(&sym), "no fore–aft symmetry: F_w2 {sym:?}");
     let (cambered, _) = unit_tensor(&foil("4412"));
     assert!(cambered[0][1].abs() > 1e-4 * max_abs(&cambered), "camber couples: {cambered:?}");
-    let lopsided = Body::Polygon(vec![[0.0, 0.0], [3.0, 0.4], [2.0, 1.5], [0.3, 1.0]]);
+    let lopsided = Body::polygon(&[[0.0, 0.0], [3.0, 0.4], [2.0, 1.5], [0.3, 1.0]]);
     let (f, _) = unit_tensor(&lopsided);
     assert!(f[0][1].abs() > 1e-3 && f[0][2].abs() > 1e-3 && f[1][2].abs() > 1e-3, "{f:?}");
 }
@@ -96,12 +97,12 @@ fn couplings_vanish_by_the_outlines_symmetries() {
 /// (F is about the centroid). The rigid-body rule moves F to another point.
 #[test]
 fn the_tensor_rotates_and_moves_as_a_rigid_body_tensor() {
-    let base = vec![[0.0, 0.0], [3.0, 0.4], [2.0, 1.5], [0.3, 1.0]];
+    let base: Vec<DVec2> = [[0.0, 0.0], [3.0, 0.4], [2.0, 1.5], [0.3, 1.0]].map(DVec2::from).to_vec();
     let (f, _) = unit_tensor(&Body::Polygon(base.clone()));
     let tol = COVARIANCE * max_abs(&f);
     let beta: f64 = 0.7;
     let (s, c) = beta.sin_cos();
-    let turned: Vec<[f64; 2]> = base.iter().map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]]).collect();
+    let turned: Vec<DVec2> = base.iter().map(|p| DVec2::new(c * p[0] - s * p[1], s * p[0] + c * p[1])).collect();
     let (g, _) = unit_tensor(&Body::Polygon(turned));
     // R maps (w, V) in the old axes to the new: w unchanged, V rotated.
     let r = [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]];
@@ -111,7 +112,7 @@ fn the_tensor_rotates_and_moves_as_a_rigid_body_tensor() {
             assert!((g[i][j] - want).abs() < tol, "[{i}][{j}]: {} vs {want}", g[i][j]);
         }
     }
-    let shifted: Vec<[f64; 2]> = base.iter().map(|p| [p[0] + 5.0, p[1] - 2.0]).collect();
+    let shifted: Vec<DVec2> = base.iter().map(|p| DVec2::new(p[0] + 5.0, p[1] - 2.0)).collect();
     let (h, _) = unit_tensor(&Body::Polygon(shifted));
     for i in 0..3 {
         for j in 0..3 {
@@ -122,7 +123,7 @@ fn the_tensor_rotates_and_moves_as_a_rigid_body_tensor() {
     let body = Body::Polygon(base.clone());
     let outline = body.outline(PANELS).unwrap();
     let (_, centroid, _) = shape::mass_properties(&outline);
-    let q = [centroid[0] - 0.8, centroid[1] + 0.3];
+    let q = DVec2::new(centroid[0] - 0.8, centroid[1] + 0.3);
     let at_q = tensor_of_panels(&outline, q);
     let back = shape::moved_to_centroid(at_q, [centroid[0] - q[0], centroid[1] - q[1]]);
     let at_c = tensor_of_panels(&outline, centroid);
@@ -146,7 +147,7 @@ fn every_shape_gives_a_positive_definite_tensor() {
         Body::Stadium { length: 2.0, radius: 0.5 },
         Body::RoundedRectangle { width: 3.0, height: 1.0, radius: 0.2 },
         Body::Fish { length: 3.0, thickness: 0.25 },
-        Body::Polygon(vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 0.4], [0.0, 1.0]]),
+        Body::polygon(&[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 0.4], [0.0, 1.0]]),
     ];
     for b in bodies {
         let (f, area) = unit_tensor(&b);
@@ -162,14 +163,14 @@ fn every_shape_gives_a_positive_definite_tensor() {
 #[test]
 fn bad_bodies_are_named() {
     let field = |b: Body| intern(&b).unwrap_err();
-    let e = field(Body::Polygon(vec![[0.0, 0.0], [1.0, 0.0]]));
+    let e = field(Body::polygon(&[[0.0, 0.0], [1.0, 0.0]]));
     assert_eq!(e.field, "body.polygon");
     assert!(e.message.contains("at least 3"), "{}", e.message);
-    let bowtie = field(Body::Polygon(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]));
+    let bowtie = field(Body::polygon(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]));
     assert!(bowtie.message.contains("crosses itself"), "{}", bowtie.message);
-    let flat = field(Body::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]));
+    let flat = field(Body::polygon(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]));
     assert!(flat.message.contains("zero area"), "{}", flat.message);
-    let nan = field(Body::Polygon(vec![[0.0, 0.0], [f64::NAN, 0.0], [1.0, 1.0]]));
+    let nan = field(Body::polygon(&[[0.0, 0.0], [f64::NAN, 0.0], [1.0, 1.0]]));
     assert_eq!(nan.field, "body.polygon[1]");
     let code = field(Body::Naca4(Naca4 {
         code: Some("24x2".into()),

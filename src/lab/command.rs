@@ -115,10 +115,7 @@ impl Lab {
             C::LoadPreset(name) => self.load_preset(&name),
             C::SetParams(p) => self.set_params(p)?,
             C::SetBody(b) => self.set_body(&b, false).map_err(in_params)?,
-            C::SetOutline(v) => {
-                let points = v.iter().map(|p| p.to_array()).collect();
-                self.set_body(&Body::Polygon(points), true).map_err(in_params)?
-            }
+            C::SetOutline(v) => self.set_body(&Body::Polygon(v), true).map_err(in_params)?,
             C::SetInitial(i) => self.set_initial(i)?,
             C::SetMode(m) => self.set_mode(m)?,
             C::SetWn(wn) => {

@@ -29,7 +29,7 @@ fn starts(a: f64, b: f64) -> [(&'static str, Body); 6] {
         ("Joukowski", Body::Joukowski { a: 1.0, thickness: 0.1, camber: 0.05 }),
         ("stadium", Body::Stadium { length: 2.0, radius: 0.6 }),
         ("fish", Body::Fish { length: 4.0, thickness: 0.22 }),
-        ("polygon", Body::Polygon(HULL.to_vec())),
+        ("polygon", Body::polygon(&HULL)),
     ]
 }
 

@@ -288,7 +288,7 @@ thread_local! {
 }
 
 /// The outline's triangles as vertex indices (earcut; empty if it fails).
-pub fn triangles(id: u32, outline: &[[f64; 2]]) -> std::rc::Rc<Vec<usize>> {
+pub fn triangles(id: u32, outline: &[DVec2]) -> std::rc::Rc<Vec<usize>> {
     TRIANGLES.with(|cache| {
         if let Some((_, t)) = cache.borrow().iter().find(|(k, _)| *k == id) {
             return t.clone();

@@ -30,13 +30,8 @@ impl Editing {
         let shaped = params.body.shaped()?;
         let Body::Polygon(vertices) = &shaped.body else { return None };
         let g = Geometry::new(&params, &lab.observe());
-        let centroid = DVec2::from(shaped.centroid?);
-        Some(Self {
-            vertices: vertices.iter().map(|&v| DVec2::from(v)).collect(),
-            centroid,
-            centre: g.centre,
-            f1: DVec2::from_angle(g.body_angle),
-        })
+        let centroid = shaped.centroid?;
+        Some(Self { vertices: vertices.clone(), centroid, centre: g.centre, f1: DVec2::from_angle(g.body_angle) })
     }
 
     fn world(&self, v: DVec2) -> DVec2 {

@@ -66,7 +66,7 @@ impl Link {
             let body = crate::sim::model::shape::Body::from_link(v)?;
             s.params.body = crate::sim::model::shape::intern(&body).map_err(|e| FieldError::new("body", e.message))?;
             if get("A").is_none() && get("B").is_none() {
-                let extent = s.params.body.shaped().map_or([s.params.A, s.params.B], |b| b.half_extent);
+                let extent = s.params.body.shaped().map_or([s.params.A, s.params.B], |b| b.half_extent.to_array());
                 (s.params.A, s.params.B) = (extent[0], extent[1]);
             }
         }

@@ -2,6 +2,7 @@
 //! a scenario's parameters: it reads both `params` and `shape`, which import
 //! nothing of it.
 
+use glam::DVec2;
 use serde::Serialize;
 
 use crate::sim::model::panel_method;
@@ -18,7 +19,7 @@ pub struct Report {
     pub method: String,
     pub area: f64,
     /// In the body's given coordinates (null for a tensor body).
-    pub centroid: Option<[f64; 2]>,
+    pub centroid: Option<DVec2>,
     pub M: f64,
     pub I_C: f64,
     /// The fluid's Kirchhoff tensor about the centroid, ordered (rotation, f1, f2).
@@ -40,7 +41,7 @@ pub fn report(p: &crate::sim::Params) -> Report {
         [d[1][0], d[1][1] - p.M, d[1][2]],
         [d[2][0], d[2][1], d[2][2] - p.M],
     ];
-    let contact = [-p.a, -p.b];
+    let contact = DVec2::new(-p.a, -p.b);
     match p.body.shaped() {
         None => {
             let area = std::f64::consts::PI * p.A * p.B;
@@ -48,7 +49,7 @@ pub fn report(p: &crate::sim::Params) -> Report {
                 body: "ellipse",
                 method: "closed form (Lamb)".into(),
                 area,
-                centroid: Some([0.0, 0.0]),
+                centroid: Some(DVec2::ZERO),
                 M: p.M,
                 I_C: inertia.I_C,
                 F: f,

@@ -16,6 +16,7 @@
 //! The dense solve is hand-written Gaussian elimination with partial pivoting: at
 //! these sizes (a few hundred unknowns, three right-hand sides) a linear-algebra
 //! crate is no faster and would add to the page's download.
+use glam::DVec2;
 
 /// Panels at the default resolution (Richardson with half as many).
 pub const PANELS: usize = 256;
@@ -26,7 +27,7 @@ type Panel = ([f64; 2], [f64; 2], [f64; 2], f64);
 /// Kirchhoff's tensor for unit fluid density about `centroid`, from the panels
 /// between consecutive points of `outline` (closed, counter-clockwise), ordered
 /// (rotation, f1, f2).
-pub fn tensor_of_panels(outline: &[[f64; 2]], centroid: [f64; 2]) -> [[f64; 3]; 3] {
+pub fn tensor_of_panels(outline: &[DVec2], centroid: DVec2) -> [[f64; 3]; 3] {
     let n = outline.len();
     let seg = |i: usize| (outline[i], outline[(i + 1) % n]);
     // Per panel: midpoint, unit tangent, outward normal (into the fluid), length.
@@ -144,7 +145,7 @@ fn solve(n: usize, a: &mut [f64], mut b: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
 /// (`sample(n)` gives a closed counter-clockwise outline of n panels), for unit
 /// fluid density about `centroid`: Richardson's extrapolation `(4 F(n) − F(n/2)) / 3`
 /// of the second-order panel method.
-pub fn added_mass(sample: impl Fn(usize) -> Vec<[f64; 2]>, centroid: [f64; 2], n: usize) -> [[f64; 3]; 3] {
+pub fn added_mass(sample: impl Fn(usize) -> Vec<DVec2>, centroid: DVec2, n: usize) -> [[f64; 3]; 3] {
     let fine = tensor_of_panels(&sample(n), centroid);
     let coarse = tensor_of_panels(&sample(n / 2), centroid);
     let mut f = [[0.0; 3]; 3];
@@ -159,7 +160,7 @@ pub fn added_mass(sample: impl Fn(usize) -> Vec<[f64; 2]>, centroid: [f64; 2], n
 /// A polygon's outline at about `n` panels in all, each edge cut in proportion to
 /// its length (at least 4 panels) with cosine spacing, so panels shrink towards
 /// the corners.
-pub fn graded(vertices: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
+pub fn graded(vertices: &[DVec2], n: usize) -> Vec<DVec2> {
     let len = |i: usize| {
         let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
         (b[0] - a[0]).hypot(b[1] - a[1])
@@ -171,7 +172,7 @@ pub fn graded(vertices: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
         let k = ((n as f64 * len(i) / total).round() as usize).max(4);
         for q in 0..k {
             let s = 0.5 - 0.5 * (std::f64::consts::PI * q as f64 / k as f64).cos();
-            out.push([a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]);
+            out.push(DVec2::new(a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])));
         }
     }
     out
@@ -181,13 +182,13 @@ pub fn graded(vertices: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
 mod tests {
     use super::*;
 
-    fn ellipse(a: f64, b: f64) -> impl Fn(usize) -> Vec<[f64; 2]> {
+    fn ellipse(a: f64, b: f64) -> impl Fn(usize) -> Vec<DVec2> {
         move |n| crate::sim::model::shape::Body::Ellipse { A: a, B: b }.outline(n).unwrap_or_default()
     }
 
     #[test]
     fn a_circle_has_its_displaced_mass_and_no_added_moment() {
-        let f = added_mass(ellipse(1.0, 1.0), [0.0, 0.0], PANELS);
+        let f = added_mass(ellipse(1.0, 1.0), DVec2::ZERO, PANELS);
         let pi = std::f64::consts::PI;
         assert!((f[1][1] - pi).abs() < 1e-6 && (f[2][2] - pi).abs() < 1e-6, "{f:?}");
         assert!(f[0][0].abs() < 1e-9 && f[1][2].abs() < 1e-9 && f[0][1].abs() < 1e-9, "{f:?}");

@@ -75,7 +75,7 @@ impl TryFrom<ParamsFile> for Params {
             Some(Body::Ellipse { A, B }) => (BodyRef::default(), Some((*A, *B))),
             Some(other) => {
                 let r = crate::sim::model::shape::intern(other).map_err(|e| format!("{}: {}", e.field, e.message))?;
-                let extent = r.shaped().map_or([1.0, 1.0], |s| s.half_extent);
+                let extent = r.shaped().map_or([1.0, 1.0], |s| s.half_extent.to_array());
                 (r, Some((f.A.unwrap_or(extent[0]), f.B.unwrap_or(extent[1]))))
             }
         };

@@ -1,6 +1,7 @@
 //! A body as a scenario file gives it (`params.body`): the kinds of [`Body`],
 //! their numbers, and their checks, with errors that name the key.
 
+use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use super::outline::{crossing, mass_properties};
@@ -16,7 +17,7 @@ pub enum Body {
     #[allow(non_snake_case)]
     Ellipse { A: f64, B: f64 },
     /// Vertices in order (either way round), at least 3, not crossing.
-    Polygon(Vec<[f64; 2]>),
+    Polygon(Vec<DVec2>),
     /// A NACA 4-digit foil along f1: `code` ("2412": 2% camber at 40% chord, 12%
     /// thick) or `thickness`, `camber`, `camber_at` (fractions of the chord).
     Naca4(Naca4),
@@ -35,6 +36,13 @@ pub enum Body {
     /// centroid, ordered (rotation, f1, f2). `eps` does not apply; `A`, `B` only
     /// size the ellipse drawn for it.
     Tensor(TensorBody),
+}
+
+impl Body {
+    /// A polygon body from its vertices written as `[x, y]` pairs.
+    pub fn polygon(vertices: &[[f64; 2]]) -> Body {
+        Body::Polygon(vertices.iter().map(|&v| DVec2::from(v)).collect())
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,5 +1,7 @@
 //! A body as a link value (`body=naca4:2412:4`), written and read.
 
+use glam::DVec2;
+
 use super::{Body, Naca4, TensorBody};
 use crate::sim::FieldError;
 
@@ -57,7 +59,7 @@ impl Body {
             "polygon" => Body::Polygon(
                 rest.split(';')
                     .map(|p| match nums(p, ',')?[..] {
-                        [x, y] => Ok([x, y]),
+                        [x, y] => Ok(DVec2::new(x, y)),
                         _ => Err(bad()),
                     })
                     .collect::<Result<_, _>>()?,

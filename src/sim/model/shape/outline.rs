@@ -4,13 +4,14 @@
 
 use super::Body;
 use crate::sim::model::panel_method;
+use glam::DVec2;
 
 /// Area, centroid and polar moment about the centroid (per unit area) of a
 /// closed polygon; the area is signed (positive counter-clockwise).
-pub fn mass_properties(p: &[[f64; 2]]) -> (f64, [f64; 2], f64) {
+pub fn mass_properties(p: &[DVec2]) -> (f64, DVec2, f64) {
     let (mut a2, mut cx, mut cy, mut ixx, mut iyy) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for i in 0..p.len() {
-        let ([x0, y0], [x1, y1]) = (p[i], p[(i + 1) % p.len()]);
+        let (DVec2 { x: x0, y: y0 }, DVec2 { x: x1, y: y1 }) = (p[i], p[(i + 1) % p.len()]);
         let c = x0 * y1 - x1 * y0;
         a2 += c;
         cx += (x0 + x1) * c;
@@ -19,7 +20,7 @@ pub fn mass_properties(p: &[[f64; 2]]) -> (f64, [f64; 2], f64) {
         iyy += (x0 * x0 + x0 * x1 + x1 * x1) * c;
     }
     let area = 0.5 * a2;
-    let centroid = [cx / (6.0 * area), cy / (6.0 * area)];
+    let centroid = DVec2::new(cx / (6.0 * area), cy / (6.0 * area));
     // Second moments about the origin, moved to the centroid (parallel axes).
     let polar = (ixx + iyy) / 12.0 / area - (centroid[0].powi(2) + centroid[1].powi(2));
     (area, centroid, polar)
@@ -27,9 +28,9 @@ pub fn mass_properties(p: &[[f64; 2]]) -> (f64, [f64; 2], f64) {
 
 /// Whether any two non-neighbouring edges of the closed polygon cross; the
 /// first such pair.
-pub(super) fn crossing(p: &[[f64; 2]]) -> Option<(usize, usize)> {
+pub(super) fn crossing(p: &[DVec2]) -> Option<(usize, usize)> {
     let n = p.len();
-    let orient = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let orient = |a: DVec2, b: DVec2, c: DVec2| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
     for i in 0..n {
         let (a, b) = (p[i], p[(i + 1) % n]);
         for j in i + 1..n {
@@ -49,12 +50,12 @@ pub(super) fn crossing(p: &[[f64; 2]]) -> Option<(usize, usize)> {
 impl Body {
     /// The outline as a closed counter-clockwise polygon of about `n` points, in
     /// the body's coordinates (None for a tensor body).
-    pub fn outline(&self, n: usize) -> Option<Vec<[f64; 2]>> {
+    pub fn outline(&self, n: usize) -> Option<Vec<DVec2>> {
         use std::f64::consts::{PI, TAU};
         let n = n.max(8);
-        let ring = |f: &dyn Fn(f64) -> [f64; 2]| (0..n).map(|k| f(k as f64 / n as f64)).collect::<Vec<_>>();
+        let ring = |f: &dyn Fn(f64) -> DVec2| (0..n).map(|k| f(k as f64 / n as f64)).collect::<Vec<_>>();
         let pts = match self {
-            Body::Ellipse { A, B } => ring(&|s| [A * (TAU * s).cos(), B * (TAU * s).sin()]),
+            Body::Ellipse { A, B } => ring(&|s| DVec2::new(A * (TAU * s).cos(), B * (TAU * s).sin())),
             Body::Polygon(v) => panel_method::graded(&counter_clockwise(v), n),
             Body::Naca4(foil) => {
                 let (t, m, p) = foil.numbers().ok()?;
@@ -77,11 +78,10 @@ impl Body {
                     };
                     let th = slope.atan();
                     let s = if upper { 1.0 } else { -1.0 };
-                    [c * (x - s * yt * th.sin() - 0.5), c * (yc + s * yt * th.cos())]
+                    DVec2::new(c * (x - s * yt * th.sin() - 0.5), c * (yc + s * yt * th.cos()))
                 };
                 // From the trailing edge over the top to the nose, then under it back.
-                let mut v: Vec<[f64; 2]> =
-                    (0..half).map(|k| surface(PI * (1.0 - k as f64 / half as f64), true)).collect();
+                let mut v: Vec<DVec2> = (0..half).map(|k| surface(PI * (1.0 - k as f64 / half as f64), true)).collect();
                 v.extend((0..half).map(|k| surface(PI * k as f64 / half as f64, false)));
                 v
             }
@@ -93,7 +93,7 @@ impl Body {
                     let t = start + TAU * s;
                     let (zx, zy) = (mx + r * t.cos(), my + r * t.sin());
                     let d = zx * zx + zy * zy;
-                    [zx + a * a * zx / d, zy - a * a * zy / d]
+                    DVec2::new(zx + a * a * zx / d, zy - a * a * zy / d)
                 })
             }
             Body::Stadium { length, radius } => rounded_rectangle(length + 2.0 * radius, 2.0 * radius, *radius, n),
@@ -104,10 +104,10 @@ impl Body {
                 let w = |x: f64| x.sqrt() * (1.0 - x).powf(1.5) / (0.25f64.sqrt() * 0.75f64.powf(1.5));
                 let at = |beta: f64, s: f64| {
                     let x = 0.5 * (1.0 - beta.cos());
-                    [length * (0.5 - x), s * 0.5 * thickness * length * w(x)]
+                    DVec2::new(length * (0.5 - x), s * 0.5 * thickness * length * w(x))
                 };
                 // Nose at +f1: from the nose over the top (+f2) to the tail, then back under it.
-                let mut v: Vec<[f64; 2]> = (0..half).map(|k| at(PI * k as f64 / half as f64, -1.0)).collect();
+                let mut v: Vec<DVec2> = (0..half).map(|k| at(PI * k as f64 / half as f64, -1.0)).collect();
                 v.extend((0..half).map(|k| at(PI * (1.0 - k as f64 / half as f64), 1.0)));
                 v
             }
@@ -118,7 +118,7 @@ impl Body {
 }
 
 /// The same polygon, counter-clockwise.
-pub(super) fn counter_clockwise(v: &[[f64; 2]]) -> Vec<[f64; 2]> {
+pub(super) fn counter_clockwise(v: &[DVec2]) -> Vec<DVec2> {
     let mut v = v.to_vec();
     if mass_properties(&v).0 < 0.0 {
         v.reverse();
@@ -127,7 +127,7 @@ pub(super) fn counter_clockwise(v: &[[f64; 2]]) -> Vec<[f64; 2]> {
 }
 
 /// A rounded rectangle centred on the origin, sampled evenly along its perimeter.
-fn rounded_rectangle(w: f64, h: f64, r: f64, n: usize) -> Vec<[f64; 2]> {
+fn rounded_rectangle(w: f64, h: f64, r: f64, n: usize) -> Vec<DVec2> {
     use std::f64::consts::FRAC_PI_2;
     let (hx, hy) = (0.5 * w - r, 0.5 * h - r);
     // Four straight sides and four quarter arcs, counter-clockwise from (w/2, -hy).
@@ -147,22 +147,22 @@ fn rounded_rectangle(w: f64, h: f64, r: f64, n: usize) -> Vec<[f64; 2]> {
                     let f = s / len.max(1e-300);
                     let base = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
                     let out = FRAC_PI_2 * q as f64;
-                    return [base[0] + r * out.cos(), base[1] + r * out.sin()];
+                    return DVec2::new(base[0] + r * out.cos(), base[1] + r * out.sin());
                 }
                 s -= len;
                 if s < arc {
                     let angle = FRAC_PI_2 * q as f64 + s / r.max(1e-300);
-                    return [b[0] + r * angle.cos(), b[1] + r * angle.sin()];
+                    return DVec2::new(b[0] + r * angle.cos(), b[1] + r * angle.sin());
                 }
                 s -= arc;
             }
-            [hx + r, -hy]
+            DVec2::new(hx + r, -hy)
         })
         .collect()
 }
 
 /// Whether `q` lies inside the closed polygon (even–odd rule).
-pub fn inside(poly: &[[f64; 2]], q: [f64; 2]) -> bool {
+pub fn inside(poly: &[DVec2], q: DVec2) -> bool {
     let mut c = false;
     for i in 0..poly.len() {
         let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);

@@ -1,6 +1,7 @@
 //! The process-wide table of bodies met so far: a body's numbers are computed
 //! once ([`intern`]) and `Params` carries a [`BodyRef`] into the table.
 
+use glam::DVec2;
 use std::sync::{Arc, Mutex};
 
 use super::Body;
@@ -36,13 +37,13 @@ pub struct Shaped {
     pub body: Body,
     /// The outline relative to its centroid, counter-clockwise, for drawing
     /// (empty for a tensor body).
-    pub outline: Vec<[f64; 2]>,
+    pub outline: Vec<DVec2>,
     /// The centroid in the body's given coordinates (None for a tensor body).
-    pub centroid: Option<[f64; 2]>,
+    pub centroid: Option<DVec2>,
     pub area: f64,
     pub shape: Shape,
     /// Half the outline's extent along f1 and f2 (a tensor body's A, B).
-    pub half_extent: [f64; 2],
+    pub half_extent: DVec2,
     /// CPU milliseconds its numbers took (NaN where there is no clock).
     pub compute_ms: f64,
 }
@@ -108,7 +109,7 @@ fn compute(body: &Body) -> Result<Shaped, FieldError> {
     body.validate()?;
     if let Body::Tensor(t) = body {
         let f = t.F;
-        let half_extent = [t.A.unwrap_or(1.0), t.B.unwrap_or(1.0)];
+        let half_extent = DVec2::new(t.A.unwrap_or(1.0), t.B.unwrap_or(1.0));
         return Ok(Shaped {
             body: body.clone(),
             outline: Vec::new(),
@@ -126,12 +127,12 @@ fn compute(body: &Body) -> Result<Shaped, FieldError> {
     };
     let sample = |n: usize| body.outline(n).unwrap_or_default();
     let f = panel_method::added_mass(sample, centroid, panel_method::PANELS);
-    let drawn: Vec<[f64; 2]> = match body {
+    let drawn: Vec<DVec2> = match body {
         Body::Polygon(v) => counter_clockwise(v),
         _ => body.outline(DRAWN).unwrap_or_default(),
     };
-    let outline: Vec<[f64; 2]> = drawn.iter().map(|p| [p[0] - centroid[0], p[1] - centroid[1]]).collect();
-    let half_extent = [0, 1].map(|k| outline.iter().fold(0.0f64, |m, p| m.max(p[k].abs())));
+    let outline: Vec<DVec2> = drawn.iter().map(|p| DVec2::new(p[0] - centroid[0], p[1] - centroid[1])).collect();
+    let half_extent = DVec2::from_array([0, 1].map(|k| outline.iter().fold(0.0f64, |m, p| m.max(p[k].abs()))));
     Ok(Shaped {
         body: body.clone(),
         outline,
