@@ -3,6 +3,7 @@
 //! message naming a key, and never panics.
 
 use chaplygin_sleigh::sim::link::{Link, View};
+use chaplygin_sleigh::sim::model::actuator::Knot;
 use chaplygin_sleigh::sim::model::params::PARAMS;
 use chaplygin_sleigh::sim::scenario::INITIAL;
 use chaplygin_sleigh::sim::scenario::whatif::{Change, ParamId};
@@ -54,7 +55,7 @@ fn mode() -> impl Strategy<Value = Mode> {
                 .into_iter()
                 .map(|(dt, r)| {
                     t += dt;
-                    [t, r]
+                    Knot::new(t, r)
                 })
                 .collect();
             Mode::Driven(Driven { wn, schedule: Schedule(schedule) })
@@ -70,8 +71,8 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                 initial.r_dot = 0.0;
                 if let Mode::Driven(d) = &mut mode {
                     for e in &mut d.schedule.0 {
-                        if e[0] < 0.0 {
-                            e[1] = initial.r;
+                        if e.t < 0.0 {
+                            e.level = initial.r;
                         }
                     }
                 }

@@ -1,5 +1,6 @@
 //! Property tests over random valid parameters and initial conditions.
 
+use chaplygin_sleigh::sim::model::actuator::Knot;
 use chaplygin_sleigh::sim::motion::trajectory::{RunOptions, run_with};
 use chaplygin_sleigh::sim::scenario::{Driven, Grid, Samples};
 use chaplygin_sleigh::sim::{Initial, Mode, Params, Scenario, Schedule, Tolerance, run};
@@ -54,7 +55,7 @@ proptest! {
         wn in 0.5f64..8.0,
         targets in proptest::collection::vec(-2.0f64..2.0, 1..5),
     ) {
-        let schedule = Schedule(targets.iter().enumerate().map(|(k, &r)| [k as f64 * 5.0, r]).collect());
+        let schedule = Schedule(targets.iter().enumerate().map(|(k, &r)| Knot::new(k as f64 * 5.0, r)).collect());
         let i = Initial { r_dot: 0.0, ..i };
         let s = Scenario {
             params: p,

@@ -144,9 +144,9 @@ fn schedule_steps(lab: &Lab) -> Option<Vec<[f64; 2]>> {
     let start = h.front().map_or(0.0, |p| p.t);
     let end = lab.t() + 0.25 * crate::lab::HISTORY_SPAN;
     let mut pts = vec![[start, d.schedule.target_at(start)]];
-    for w in e.windows(2).filter(|w| w[1][0] > start && w[1][0] < end) {
-        pts.push([w[1][0], w[0][1]]);
-        pts.push([w[1][0], w[1][1]]);
+    for w in e.windows(2).filter(|w| w[1].t > start && w[1].t < end) {
+        pts.push([w[1].t, w[0].level]);
+        pts.push([w[1].t, w[1].level]);
     }
     pts.push([end, d.schedule.target_at(end)]);
     Some(pts)

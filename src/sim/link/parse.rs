@@ -6,6 +6,7 @@ use super::window_keys::Views;
 use super::{CENTER_LIMIT, Link, MAX_LESSON, MAX_QUERY, PageMode, SPEED_RANGE, View, ZOOM_RANGE, keys};
 use crate::sim::FieldError;
 use crate::sim::explore::ensemble::EnsembleSpec;
+use crate::sim::model::actuator::Knot;
 use crate::sim::model::actuator::Schedule;
 use crate::sim::model::limits::Range;
 use crate::sim::model::params::PARAMS;
@@ -180,7 +181,10 @@ fn mode(s: &Scenario, mode: Option<&str>, wn: Option<&str>, schedule: Option<&st
                 let (t, r) = e.split_once(':').ok_or_else(|| {
                     FieldError::new(format!("schedule[{n}]"), format!("must be t:r, got {:?}", shorten(e)))
                 })?;
-                entries.push([number(&format!("schedule[{n}][0]"), t)?, number(&format!("schedule[{n}][1]"), r)?]);
+                entries.push(Knot::new(
+                    number(&format!("schedule[{n}][0]"), t)?,
+                    number(&format!("schedule[{n}][1]"), r)?,
+                ));
             }
             Schedule(entries)
         }

@@ -26,7 +26,7 @@ impl Link {
             Mode::Driven(d) => {
                 q.push(("mode", "driven".into()));
                 q.push((WN.name, num(d.wn)));
-                q.push(("schedule", pairs(d.schedule.0.iter().copied())));
+                q.push(("schedule", pairs(d.schedule.0.iter().map(|&k| k.into()))));
             }
         }
         q.push(("t_start", num(s.t_start)));

@@ -3,33 +3,72 @@
 
 use serde::{Deserialize, Serialize};
 
+/// One point of a target's schedule or path: from time `t`, the level `level`
+/// (where the mass is sent). Files and links write it `[t, level]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "[f64; 2]", into = "[f64; 2]")]
+pub struct Knot {
+    pub t: f64,
+    pub level: f64,
+}
+
+impl Knot {
+    pub const fn new(t: f64, level: f64) -> Self {
+        Knot { t, level }
+    }
+}
+
+impl From<[f64; 2]> for Knot {
+    fn from([t, level]: [f64; 2]) -> Self {
+        Knot { t, level }
+    }
+}
+
+impl From<Knot> for [f64; 2] {
+    fn from(k: Knot) -> Self {
+        [k.t, k.level]
+    }
+}
+
+/// A knot reads as the `[t, level]` pair it is written as (tests compare them).
+impl PartialEq<[f64; 2]> for Knot {
+    fn eq(&self, other: &[f64; 2]) -> bool {
+        [self.t, self.level] == *other
+    }
+}
+
 /// `[[t0, r0], [t1, r1], ...]` with strictly increasing times (checked by
 /// [`crate::sim::Scenario::validate`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(transparent)]
-pub struct Schedule(pub Vec<[f64; 2]>);
+pub struct Schedule(pub Vec<Knot>);
 
 impl Schedule {
     /// A single target from the start.
     pub fn constant(r: f64) -> Self {
-        Self(vec![[0.0, r]])
+        Self(vec![Knot::new(0.0, r)])
+    }
+
+    /// A schedule from `[t, level]` pairs.
+    pub fn of(pairs: &[[f64; 2]]) -> Self {
+        Self(pairs.iter().map(|&p| Knot::from(p)).collect())
     }
 
     /// The target in effect at `t`: the last entry with `t_i <= t`, else the first.
     pub fn target_at(&self, t: f64) -> f64 {
-        let i = self.0.partition_point(|e| e[0] <= t);
-        self.0[i.saturating_sub(1)][1]
+        let i = self.0.partition_point(|e| e.t <= t);
+        self.0[i.saturating_sub(1)].level
     }
 
     /// The first switch time strictly after `t` (where the target may change).
     pub fn next_switch_after(&self, t: f64) -> Option<f64> {
-        let i = self.0.partition_point(|e| e[0] <= t);
-        self.0.get(i).map(|e| e[0])
+        let i = self.0.partition_point(|e| e.t <= t);
+        self.0.get(i).map(|e| e.t)
     }
 
     /// The switch times, for drawing them on plots and trails.
     pub fn switch_times(&self) -> impl Iterator<Item = f64> + '_ {
-        self.0.iter().map(|e| e[0])
+        self.0.iter().map(|e| e.t)
     }
 }
 
@@ -39,7 +78,7 @@ impl Schedule {
 /// left, like [`Schedule`]). The simulation cuts its steps at every knot, where
 /// the target's slope changes.
 #[derive(Clone, Debug, PartialEq)]
-pub struct TargetPath(Vec<[f64; 2]>);
+pub struct TargetPath(Vec<Knot>);
 
 /// The piece of a [`TargetPath`] in effect at some time: `r0 + slope (t - t0)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,7 +97,7 @@ impl Segment {
 impl TargetPath {
     /// A constant target.
     pub fn constant(r: f64) -> Self {
-        Self(vec![[0.0, r]])
+        Self(vec![Knot::new(0.0, r)])
     }
 
     /// The scenario's instant switches.
@@ -66,7 +105,7 @@ impl TargetPath {
         let mut knots = Vec::with_capacity(2 * s.0.len());
         for (i, e) in s.0.iter().enumerate() {
             if i > 0 {
-                knots.push([e[0], s.0[i - 1][1]]);
+                knots.push(Knot::new(e.t, s.0[i - 1].level));
             }
             knots.push(*e);
         }
@@ -77,7 +116,7 @@ impl TargetPath {
     /// but moving at no more than `rate` per second: each command is chased from
     /// wherever the target is when it arrives. An infinite rate jumps.
     pub fn rate_limited(t0: f64, r0: f64, commands: &[[f64; 2]], rate: f64) -> Self {
-        let mut knots = vec![[t0, r0]];
+        let mut knots = vec![Knot::new(t0, r0)];
         let (mut t, mut r) = (t0, r0);
         for (i, c) in commands.iter().enumerate() {
             let until = commands.get(i + 1).map_or(f64::INFINITY, |n| n[0].max(t));
@@ -87,42 +126,42 @@ impl TargetPath {
                 continue;
             }
             if tc > t {
-                knots.push([tc, r]);
+                knots.push(Knot::new(tc, r));
             }
             let arrive = tc + gap.abs() / rate;
             if arrive == tc {
                 // A gap of rounding size: take the command's value as it is.
                 match knots.last_mut() {
-                    Some(last) if last[0] == tc => last[1] = c[1],
-                    _ => knots.push([tc, c[1]]),
+                    Some(last) if last.t == tc => last.level = c[1],
+                    _ => knots.push(Knot::new(tc, c[1])),
                 }
                 (t, r) = (tc, c[1]);
             } else if arrive <= until {
-                knots.push([arrive, c[1]]);
+                knots.push(Knot::new(arrive, c[1]));
                 (t, r) = (arrive, c[1]);
             } else {
                 r += gap.signum() * rate * (until - tc);
-                knots.push([until, r]);
+                knots.push(Knot::new(until, r));
                 t = until;
             }
         }
         Self(knots)
     }
 
-    pub fn knots(&self) -> &[[f64; 2]] {
+    pub fn knots(&self) -> &[Knot] {
         &self.0
     }
 
     /// The piece in effect at `t`.
     pub fn segment_at(&self, t: f64) -> Segment {
-        let i = self.0.partition_point(|k| k[0] <= t);
+        let i = self.0.partition_point(|k| k.t <= t);
         if i == 0 {
-            return Segment { t0: t, r0: self.0[0][1], slope: 0.0 };
+            return Segment { t0: t, r0: self.0[0].level, slope: 0.0 };
         }
         let a = self.0[i - 1];
         match self.0.get(i) {
-            Some(b) if b[0] > a[0] => Segment { t0: a[0], r0: a[1], slope: (b[1] - a[1]) / (b[0] - a[0]) },
-            _ => Segment { t0: a[0], r0: a[1], slope: 0.0 },
+            Some(b) if b.t > a.t => Segment { t0: a.t, r0: a.level, slope: (b.level - a.level) / (b.t - a.t) },
+            _ => Segment { t0: a.t, r0: a.level, slope: 0.0 },
         }
     }
 
@@ -132,15 +171,15 @@ impl TargetPath {
 
     /// The first knot strictly after `t` (where the slope or the value may change).
     pub fn next_knot_after(&self, t: f64) -> Option<f64> {
-        let i = self.0.partition_point(|k| k[0] <= t);
-        self.0.get(i).map(|k| k[0])
+        let i = self.0.partition_point(|k| k.t <= t);
+        self.0.get(i).map(|k| k.t)
     }
 
     /// The greatest rate of change between knots (infinite at a jump).
     pub fn max_rate(&self) -> f64 {
         self.0
             .windows(2)
-            .map(|w| (w[1][1] - w[0][1]).abs() / (w[1][0] - w[0][0]))
+            .map(|w| (w[1].level - w[0].level).abs() / (w[1].t - w[0].t))
             .filter(|x| !x.is_nan())
             .fold(0.0, f64::max)
     }
@@ -152,7 +191,7 @@ mod tests {
 
     #[test]
     fn closed_on_the_left_first_holds_before() {
-        let s = Schedule(vec![[0.0, 1.0], [10.0, 0.4], [30.0, 2.0]]);
+        let s = Schedule::of(&[[0.0, 1.0], [10.0, 0.4], [30.0, 2.0]]);
         assert_eq!(s.target_at(-5.0), 1.0);
         assert_eq!(s.target_at(0.0), 1.0);
         assert_eq!(s.target_at(9.999), 1.0);
@@ -163,12 +202,12 @@ mod tests {
         assert_eq!(s.next_switch_after(0.0), Some(10.0));
         assert_eq!(s.next_switch_after(10.0), Some(30.0));
         assert_eq!(s.next_switch_after(30.0), None);
-        assert_eq!(Schedule(vec![[5.0, 3.0]]).target_at(0.0), 3.0);
+        assert_eq!(Schedule::of(&[[5.0, 3.0]]).target_at(0.0), 3.0);
     }
 
     #[test]
     fn a_path_from_a_schedule_switches_like_it() {
-        let s = Schedule(vec![[0.0, 1.0], [10.0, 0.4], [30.0, 2.0]]);
+        let s = Schedule::of(&[[0.0, 1.0], [10.0, 0.4], [30.0, 2.0]]);
         let p = TargetPath::from_schedule(&s);
         for t in [-5.0, 0.0, 5.0, 9.999, 10.0, 20.0, 29.999, 30.0, 1e9] {
             assert_eq!(p.target_at(t), s.target_at(t), "t = {t}");

@@ -12,7 +12,7 @@ use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::sim::FieldError;
-use crate::sim::model::actuator::Schedule;
+use crate::sim::model::actuator::{Knot, Schedule};
 use crate::sim::model::field::Meta;
 use crate::sim::model::params::{Allowed, Field, FieldId, PARAM_LIMIT, Params, Range, field};
 
@@ -242,17 +242,17 @@ impl Scenario {
             return Err(FieldError::new("mode.driven.schedule", "must hold at least one [t, r] entry"));
         }
         let backward = self.t_start < 0.0;
-        for (k, &[t, r]) in s.iter().enumerate() {
+        for (k, &Knot { t, level: r }) in s.iter().enumerate() {
             if !t.is_finite() {
                 return Err(FieldError::new(
                     format!("mode.driven.schedule[{k}][0]"),
                     format!("must be a finite time, got {t}"),
                 ));
             }
-            if k > 0 && t <= s[k - 1][0] {
+            if k > 0 && t <= s[k - 1].t {
                 return Err(FieldError::new(
                     format!("mode.driven.schedule[{k}][0]"),
-                    format!("times must increase strictly: {t} follows {}", s[k - 1][0]),
+                    format!("times must increase strictly: {t} follows {}", s[k - 1].t),
                 ));
             }
             if !(r.is_finite() && r.abs() <= PARAM_LIMIT) {

@@ -138,7 +138,7 @@ mod tests {
         for p in all() {
             let mut values = vec![p.scenario.initial.r];
             if let Mode::Driven(d) = &p.scenario.mode {
-                values.extend(d.schedule.0.iter().map(|e| e[1]));
+                values.extend(d.schedule.0.iter().map(|e| e.level));
             }
             for v in values {
                 assert!(r0.contains(v) && R_SLIDER.contains(v), "{}: r = {v}", p.name);

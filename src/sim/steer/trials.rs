@@ -208,7 +208,7 @@ mod tests {
         let mut s = actuated(&presets::find("fig-4.2.1").unwrap().scenario);
         s.mode = crate::sim::Mode::Driven(crate::sim::scenario::Driven {
             wn: presets::PRESET_WN,
-            schedule: crate::sim::Schedule(vec![[0.0, 2.0], [3.0, -2.0], [7.0, 1.5], [12.0, -2.5], [18.0, 2.0]]),
+            schedule: crate::sim::Schedule::of(&[[0.0, 2.0], [3.0, -2.0], [7.0, 1.5], [12.0, -2.5], [18.0, 2.0]]),
         });
         let t_end = 25.0;
         let tol = Tolerance::default();
