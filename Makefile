@@ -70,8 +70,9 @@ bench: setup bench-venv dist bench-steer
 	$(CARGO) build --release --bin sleigh
 	python3 bench/steer_table.py $(TARGET_DIR)/release/sleigh
 
-## The long steering trials (far goals, pumping, routes, seeded goal sets), in
-## release: `make test` runs their short versions.
+## The long steering trials (tests/steer.rs's `#[ignore]`d: far goals, pumping,
+## the rotated blade's near and mid-range goals run to arrival), in release:
+## `make test` runs their short versions.
 bench-steer:
 	$(CARGO) test --release --test steer -- --ignored
 
@@ -108,10 +109,12 @@ dist:
 	cp index.html web/* dist/
 
 ## The page in headless Chromium (needs dist/ from `make web`); the share test
-## compares the page's CSV export with the `sleigh` command line's run.
+## compares the page's CSV export with the `sleigh` command line's run. The
+## binary is the one the Rust tests build (their dev-dependencies' features
+## differ from a plain `cargo build`, which would compile the crate again).
 SLEIGH_BIN := $(TARGET_DIR)/debug/sleigh
 browser:
-	$(CARGO) build --bin sleigh $(FEATURES)
+	$(CARGO) test $(FEATURES) --no-run --test cli
 	SLEIGH_BIN=$(abspath $(SLEIGH_BIN)) node --test --test-concurrency=1 tests/browser/
 
 ## Build (the fast `web` profile) and serve the page at http://127.0.0.1:$(PORT)

@@ -76,7 +76,7 @@ fn teaching_aids() {
     use chaplygin_sleigh::sim::motion::limit::predict_limit;
     for name in ["fig-4.4.1", "fig-4.2.1", "fig-3.4.15"] {
         let sc = &presets::find(name).expect("preset").scenario;
-        let mut sim = Simulation::forward(&sc, TOL);
+        let mut sim = Simulation::forward(sc, TOL);
         sim.advance_to(5.0).expect("runs");
         let r = sim.observe().r;
         let (secs, limit) = best_of(20, || black_box(predict_limit(&sim, r)));

@@ -32,17 +32,23 @@ fn reach_all(s: &Scenario, goals: &[DVec2], config: Config) -> Vec<steer::Outcom
     for &g in goals {
         let o = steer::steer_to(s, g, config, 600.0, Tolerance::default()).unwrap();
         assert!(o.reached.is_some(), "goal {g:?} missed; closest {}", o.closest);
-        let lim = config.limits;
-        let r0 = s.initial.r;
-        let (lo, hi) = (lim.r_min.min(r0), lim.r_max.max(r0));
-        assert!(o.target_range.0 >= lo && o.target_range.1 <= hi, "target {:?} outside [{lo}, {hi}]", o.target_range);
-        assert!(o.r_range.0 >= lo - R_SLACK && o.r_range.1 <= hi + R_SLACK, "r {:?} outside [{lo}, {hi}]", o.r_range);
-        assert!(o.target_rate <= lim.rate * (1.0 + TARGET_RATE_SLACK), "target moved at {}", o.target_rate);
-        assert!(o.r_dot_max <= lim.rate + RATE_SLACK, "r' reached {}", o.r_dot_max);
-        assert!(!o.plan_ms.is_empty());
+        within_limits(s, config, &o);
         outcomes.push(o);
     }
     outcomes
+}
+
+/// The run kept the target and the mass within their bounds and rate limit,
+/// and planned.
+fn within_limits(s: &Scenario, config: Config, o: &steer::Outcome) {
+    let lim = config.limits;
+    let r0 = s.initial.r;
+    let (lo, hi) = (lim.r_min.min(r0), lim.r_max.max(r0));
+    assert!(o.target_range.0 >= lo && o.target_range.1 <= hi, "target {:?} outside [{lo}, {hi}]", o.target_range);
+    assert!(o.r_range.0 >= lo - R_SLACK && o.r_range.1 <= hi + R_SLACK, "r {:?} outside [{lo}, {hi}]", o.r_range);
+    assert!(o.target_rate <= lim.rate * (1.0 + TARGET_RATE_SLACK), "target moved at {}", o.target_rate);
+    assert!(o.r_dot_max <= lim.rate + RATE_SLACK, "r' reached {}", o.r_dot_max);
+    assert!(!o.plan_ms.is_empty());
 }
 
 /// One goal steered to by the default planner and by `--planner steer`: the
@@ -84,8 +90,9 @@ fn reaches_a_goal_with_a_rotated_blade_and_narrow_slow_bounds() {
 /// strokes, within the same bounds and rate) and gets there sooner than
 /// steering at once does (392.8 s), and, with its longer horizon and sooner
 /// two-switch plans once pumped, in under 186 s (179.7 s; 192.7 s without
-/// those plans after the pump).
+/// those plans after the pump). A long trial; `make test` runs the next.
 #[test]
+#[ignore = "long trial: make bench-steer"]
 fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     let s = scenario("fig-4.4.1", |_| {});
     let goal = seeded(&s, 11)[10];
@@ -100,12 +107,29 @@ fn pumps_energy_in_then_reaches_a_far_goal_on_the_rotated_blade_sooner() {
     assert!(a < 186.0, "pumping first: {a} s");
 }
 
+/// The same far goal's first 100 s: the controller pumps (until 80 s
+/// measured), with searched strokes after the swing's first window, then
+/// steers, within the bounds and rate.
+#[test]
+fn pumps_energy_in_with_searched_strokes_for_a_far_goal_on_the_rotated_blade() {
+    let s = scenario("fig-4.4.1", |_| {});
+    let goal = seeded(&s, 11)[10];
+    let config = Config::default();
+    let o = steer::steer_to(&s, goal, config, 100.0, Tolerance::default()).unwrap();
+    within_limits(&s, config, &o);
+    let until = o.pumped_until.expect("it pumps first");
+    assert!(until < 100.0, "then steers: pumped until {until}");
+    assert!(o.stroke_windows > 0, "with searched strokes after the swing's first window");
+}
+
 /// A mid-range goal on the rotated blade (the last of the first 16 seeded, 17.0
 /// away): the walk puts it under 280 s (`PUMP_WALK_MIN` in the controller), so
 /// the swings are not tried and the controller steers at once, arriving in
 /// 135.3 s (with the swings tried for it, it pumped for 60 s and arrived in
-/// 165.2 s; STEERING.md).
+/// 165.2 s; STEERING.md). A long trial; `make test` runs
+/// `the_rotated_blades_near_and_mid_range_goals_are_not_pumped_for`.
 #[test]
+#[ignore = "long trial: make bench-steer"]
 fn a_mid_range_goal_on_the_rotated_blade_is_steered_to_at_once() {
     let t = rotated_goal_steered_at_once(15);
     assert!(t < 150.0, "reached in {t} s");
@@ -124,11 +148,36 @@ fn rotated_goal_steered_at_once(k: usize) -> f64 {
 /// A near goal on the rotated blade (the 14th seeded, 7.3 away, beside the
 /// sleigh): within the widest held circle's diameter, so it is planned for
 /// with the long horizon (`NEAR_GOAL` in the controller), which sees the loop
-/// round to it: 90.8 s measured, 115.0 s with the configured horizon.
+/// round to it: 90.8 s measured, 115.0 s with the configured horizon. A long
+/// trial; `make test` runs the next.
 #[test]
+#[ignore = "long trial: make bench-steer"]
 fn a_near_goal_beside_the_rotated_blade_is_reached_sooner_with_the_long_horizon() {
     let t = rotated_goal_steered_at_once(13);
     assert!(t < 100.0, "reached in {t} s");
+}
+
+/// The two trials above at their first re-plan: neither the near goal (the
+/// 14th seeded) nor the mid-range one (the 16th) is pumped for, while the far
+/// 11th is; the near one is planned farther ahead (the long horizon: 241
+/// points against the configured horizon's 161 measured).
+#[test]
+fn the_rotated_blades_near_and_mid_range_goals_are_not_pumped_for() {
+    use chaplygin_sleigh::sim::motion::simulation::Simulation;
+    let s = steer::actuated(&scenario("fig-4.4.1", |_| {}));
+    let first_plan = |goal: DVec2| {
+        let mut sim = Simulation::forward(&s, Tolerance::default());
+        let mut ctl = steer::Controller::new(goal, Config::default()).unwrap();
+        ctl.update(&mut sim);
+        ctl
+    };
+    let goals = seeded(&s, 16);
+    let (near, mid, far) = (first_plan(goals[13]), first_plan(goals[15]), first_plan(goals[10]));
+    assert_eq!(near.pump_until, None, "the near goal is not pumped for");
+    assert_eq!(mid.pump_until, None, "the mid-range goal is not pumped for");
+    assert!(far.pump_until.is_some(), "the far goal is");
+    let ahead = |c: &steer::Controller| c.prediction.as_ref().expect("a plan").points.len();
+    assert!(ahead(&near) > ahead(&mid), "near {} points ahead, mid-range {}", ahead(&near), ahead(&mid));
 }
 
 /// A near goal on the rotated blade, which does not pay to pump for: the
@@ -155,23 +204,48 @@ fn the_plan_search_reaches_a_straight_blade_goal_sooner() {
 /// re-plan missed (closest 9.1, gross work 331 in 600 s: the mass thrashed,
 /// then the sleigh cruised past, unable to turn); warm-started from the plan
 /// being played it is reached (238 s, gross work 91; held levels alone 148 s).
+/// A long trial; `make test` runs the next.
 #[test]
+#[ignore = "long trial: make bench-steer"]
 fn a_warm_started_search_reaches_a_far_straight_blade_goal() {
     let s = scenario("fig-4.2.1", |s| s.params.eps = 0.0);
     let o = &reach_all(&s, &[DVec2::new(23.076, 19.062)], Config::default())[0];
     assert!(o.work_gross < 200.0, "gross work {}: the mass thrashed", o.work_gross);
 }
 
+/// A nearer straight-blade goal (the first seeded, 21.4 away), re-planned
+/// with the warm-started search all the way: reached (78.0 s measured) with
+/// little work (gross 15.0 measured).
+#[test]
+fn a_warm_started_search_reaches_a_straight_blade_goal_without_thrashing() {
+    let s = scenario("fig-4.2.1", |s| s.params.eps = 0.0);
+    let o = &reach_all(&s, &seeded(&s, 1), Config::default())[0];
+    assert!(o.work_gross < 40.0, "gross work {}: the mass thrashed", o.work_gross);
+}
+
 /// A rotated blade in the fluid with I13 = 0 inside the bounds (alpha = 0.5):
 /// circles of both senses, none wider than 3.2. The far seeded goal is reached
 /// when predictions are scored by the closed form's walk; the osculating score
-/// of `--planner steer` misses it (closest 11.8 in 600 s, STEERING.md).
+/// of `--planner steer` misses it (closest 11.8 in 600 s, STEERING.md). A
+/// long trial; `make test` runs the next.
 #[test]
+#[ignore = "long trial: make bench-steer"]
 fn circles_of_both_senses_walk_to_a_far_goal() {
     let s = scenario("fig-4.2.1", |s| s.params.alpha = 0.5);
     let goal = seeded(&s, 1)[0];
     assert!(goal.length() > 20.0);
     reach_all(&s, &[goal], Config::default());
+}
+
+/// The same blade's near seeded goal (the 8th, 7.6 away): reached in under
+/// half the time `--planner steer` takes (44.3 s against 130.0 s measured).
+#[test]
+fn circles_of_both_senses_reach_a_near_goal_sooner_than_steering_alone() {
+    let s = scenario("fig-4.2.1", |s| s.params.alpha = 0.5);
+    let goal = seeded(&s, 8)[7];
+    assert!(goal.distance(DVec2::new(s.initial.x, s.initial.y)) < 10.0);
+    let (_, a, b) = new_and_old(&s, goal);
+    assert!(a < 0.5 * b, "scored by the walk: {a} s, --planner steer: {b} s");
 }
 
 /// A straight blade gains little from swings in the time its goals take, and

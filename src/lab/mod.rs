@@ -150,7 +150,7 @@ impl Lab {
     }
 
     fn simulation(s: &Scenario, tol: Tolerance) -> Simulation {
-        Simulation::forward(&s, tol)
+        Simulation::forward(s, tol)
     }
 
     pub fn scenario(&self) -> &Scenario {

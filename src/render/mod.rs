@@ -312,7 +312,7 @@ impl SceneRenderer {
             self.dots_count = 0;
             return;
         };
-        let dots = crate::sim::locked(&dots);
+        let dots = crate::sim::locked(dots);
         let slots = dots.capacity() as u64 + 1;
         if self.dots.as_ref().is_none_or(|(_, n)| *n != slots) {
             let buffer = device.create_buffer(&wgpu::BufferDescriptor {
