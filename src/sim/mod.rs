@@ -11,6 +11,7 @@ pub mod integrate;
 pub mod link;
 pub mod model;
 pub mod motion;
+pub mod range;
 pub mod scenario;
 pub mod steer;
 

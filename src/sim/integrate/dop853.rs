@@ -8,7 +8,7 @@
 //! Hairer's, as in `dop853.f` and SciPy's `DOP853`, so step counts are comparable.
 
 use crate::sim::integrate::tableau::{A, B, C, D, E3, E5, STAGES, STAGES_EXTENDED};
-use crate::sim::model::limits::Range;
+use crate::sim::range::Range;
 
 /// Relative and absolute error tolerances, applied per component as
 /// `atol + rtol * max(|y_old|, |y_new|)`.

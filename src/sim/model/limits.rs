@@ -1,6 +1,8 @@
 //! The bounds a scenario's numbers must keep, and [`Allowed`], the values a
 //! field accepts: shared by the parameters' table and the bodies' checks.
 
+pub use crate::sim::range::Range;
+
 /// Bound on every length, mass and stiffness: far beyond any physical use, it keeps
 /// squares and products of parameters finite.
 pub const PARAM_LIMIT: f64 = 1e6;
@@ -9,28 +11,6 @@ pub const PARAM_LIMIT: f64 = 1e6;
 pub const POSITIVE_MIN: f64 = 1e-6;
 /// Largest |alpha| in radians: any angle, kept away from where sin/cos lose digits.
 pub const ANGLE_LIMIT: f64 = 1e3;
-
-/// A closed interval [lo, hi]: a setting's bounds, a slider's span.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Range {
-    pub lo: f64,
-    pub hi: f64,
-}
-
-impl Range {
-    pub const fn new(lo: f64, hi: f64) -> Self {
-        Range { lo, hi }
-    }
-
-    pub fn contains(self, v: f64) -> bool {
-        (self.lo..=self.hi).contains(&v)
-    }
-
-    /// `v` brought into the range.
-    pub fn clamp(self, v: f64) -> f64 {
-        v.clamp(self.lo, self.hi)
-    }
-}
 
 /// The values a field accepts; its message names the range.
 #[derive(Clone, Copy, Debug, PartialEq)]
