@@ -6,6 +6,10 @@
 
 #[cfg(feature = "app")]
 pub mod app;
+// The lab keeps time by the clock (web-time), which in a page is JavaScript's:
+// the bare wasm32 core (the Node benchmark, workers with no JavaScript
+// bindings) is `sim` alone.
+#[cfg(any(not(target_arch = "wasm32"), feature = "app"))]
 pub mod lab;
 #[cfg(feature = "app")]
 pub mod render;
