@@ -118,15 +118,18 @@ impl SleighApp {
     pub fn apply(&mut self, action: impl Into<Action>, ctx: &egui::Context) {
         let result = match action.into() {
             // In route mode a tap on the scene adds a waypoint instead.
-            Action::Lab(LabCommand::SteerTo(goal)) if self.ui.route_mode => {
-                self.lab.apply(LabCommand::AddWaypoint(goal)).map_err(|e| e.to_string())
-            }
-            Action::Lab(cmd) => self.lab.apply(cmd).map_err(|e| e.to_string()),
+            Action::Lab(LabCommand::SteerTo(goal)) if self.ui.route_mode => self.command(LabCommand::AddWaypoint(goal)),
+            Action::Lab(cmd) => self.command(cmd),
             Action::Ui(a) => self.apply_ui(a, ctx),
         };
         if let Err(msg) = result {
             self.ui.notice = Some(msg);
         }
+    }
+
+    /// A lab command, its refusal in words for the notice.
+    fn command(&mut self, cmd: LabCommand) -> Result<(), String> {
+        self.lab.apply(cmd).map_err(|e| e.to_string())
     }
 
     /// A file operation's outcome: what it did goes to the file status.
@@ -136,11 +139,10 @@ impl SleighApp {
 
     fn apply_ui(&mut self, action: UiAction, ctx: &egui::Context) -> Result<(), String> {
         use UiAction as U;
-        let lab = |app: &mut Self, cmd| app.lab.apply(cmd).map_err(|e| e.to_string());
         match action {
             U::OpenPreset(name) => {
                 self.view.show_figure_note = true;
-                return lab(self, LabCommand::LoadPreset(name));
+                return self.command(LabCommand::LoadPreset(name));
             }
             U::OpenLink(query) => return self.open_link(&query, ctx),
             U::OpenFile(file) => return files::open(&mut self.lab, file).and_then(|m| self.filed(Ok(m))),
@@ -188,7 +190,7 @@ impl SleighApp {
                     Some(Topmost::Section) => self.ui.show_section = false,
                     Some(Topmost::Lessons) => self.ui.show_lessons = false,
                     Some(Topmost::FigureNote) => self.view.show_figure_note = false,
-                    None => return lab(self, LabCommand::CancelSteering),
+                    None => return self.command(LabCommand::CancelSteering),
                 }
             }
             U::DismissNotice => self.ui.notice = None,
@@ -214,14 +216,14 @@ impl SleighApp {
             U::ExportMapPng => return self.filed(files::save_map_png(&self.lab)),
             U::ZoomMap(spec) => {
                 let before = self.lab.map().map(|m| m.spec);
-                lab(self, LabCommand::OpenMap(spec))?;
+                self.command(LabCommand::OpenMap(spec))?;
                 self.ui.map_history.extend(before);
                 self.ui.map_form = spec;
             }
             U::MapBack => {
                 if let Some(spec) = self.ui.map_history.pop() {
                     self.ui.map_form = spec;
-                    return lab(self, LabCommand::OpenMap(spec));
+                    return self.command(LabCommand::OpenMap(spec));
                 }
             }
             U::ShowOrbit(on) => self.ui.show_orbit = on,
