@@ -127,7 +127,7 @@ fn steer_plans() {
 
 /// The SciPy peer's time for the run, if it ran.
 fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64, native_evals: u64) -> Option<f64> {
-    let sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, T_END, TOL);
+    let sim = Simulation::of(&s, Direction::Forward, T_END, TOL);
     let y0 = &sim.state()[..7];
     let job = serde_json::json!({"params": s.params, "y0": y0, "t_end": T_END, "rtol": TOL.rtol, "atol": TOL.atol, "reps": 3});
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_dop853.py");

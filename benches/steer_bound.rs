@@ -298,7 +298,7 @@ fn pumping() {
     for preset in ["fig-4.2.1", "fig-4.4.1"] {
         let s = steer::actuated(&presets::find(preset).expect("preset").scenario);
         let sim =
-            Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+            Simulation::of(&s, Direction::Forward, f64::INFINITY, Tolerance::default());
         let t0 = std::time::Instant::now();
         let cells: Vec<String> = [40.0, 80.0, 200.0]
             .iter()
@@ -351,7 +351,7 @@ fn main() {
         s.params.eps = eps;
         let s = steer::actuated(&s);
         let sim =
-            Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+            Simulation::of(&s, Direction::Forward, f64::INFINITY, Tolerance::default());
         let start = sim.observe().position();
         let goals = steer::random_goals(8, 1, start);
         let t0 = std::time::Instant::now();
@@ -424,7 +424,7 @@ fn controlled(sim0: &Simulation, goal: DVec2) -> Option<(f64, Vec<[f64; 2]>)> {
 /// pumping, walking and all.
 fn near_the_controller() {
     let s = steer::actuated(&presets::find("fig-4.4.1").expect("preset").scenario);
-    let sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, Tolerance::default());
+    let sim = Simulation::of(&s, Direction::Forward, f64::INFINITY, Tolerance::default());
     let start = sim.observe().position();
     let goals = steer::random_goals(32, 1, start);
     let t0 = std::time::Instant::now();

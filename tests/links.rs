@@ -43,7 +43,7 @@ fn params() -> impl Strategy<Value = Params> {
 
 fn initial() -> impl Strategy<Value = Initial> {
     [value(1e6), value(1e6), value(1e6), value(1e6), value(1e6), value(1e6), value(1e6)]
-        .prop_map(|[p1, p2, r, r_dot, x, y, theta]| Initial { p1, p2, r, r_dot, x, y, theta })
+        .prop_map(|[p1, p2, r, r_dot, x, y, theta]| Initial { p1, p2, r, r_dot, x, y, theta, ..Initial::REST })
 }
 
 fn mode() -> impl Strategy<Value = Mode> {
@@ -58,7 +58,7 @@ fn mode() -> impl Strategy<Value = Mode> {
                     Knot::new(t, r)
                 })
                 .collect();
-            Mode::Driven(Driven { wn, schedule: Schedule(schedule) })
+            Mode::Driven(Driven::scheduled(wn, Schedule(schedule)))
         }),
     ]
 }
@@ -84,7 +84,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                 2 => Some(Samples::Times(Vec::new())),
                 _ => Some(Samples::Grid(Grid { from: t_start + u * span, to: t_end, every: span.max(1.0) / 7.0 })),
             };
-            Scenario { params, initial, mode, t_start, t_end, samples }
+            Scenario { params, initial, mode, t_start, t_end, samples, rotor_drive: Default::default() }
         },
     )
 }

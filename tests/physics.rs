@@ -45,13 +45,13 @@ fn scenario(
     t_end: f64,
     samples: Option<Samples>,
 ) -> Scenario {
-    let s = Scenario { params, initial, mode, t_start, t_end, samples };
+    let s = Scenario { params, initial, mode, rotor_drive: Default::default(), t_start, t_end, samples };
     s.validate().expect("test scenario is valid");
     s
 }
 
 fn initial(p1: f64, p2: f64, r: f64) -> Initial {
-    Initial { p1, p2, r, r_dot: 0.0, x: 0.0, y: 0.0, theta: 0.0 }
+    Initial { p1, p2, r, ..Initial::REST }
 }
 
 /// A small deterministic generator for random states (xorshift64*).
@@ -75,7 +75,7 @@ impl Rng {
             m: self.uniform(0.1, 2.0),
             k: self.uniform(0.0, 3.0),
             eps: self.uniform(0.0, 2.0),
-            body: Default::default(),
+            ..Params::default()
         }
     }
 }
@@ -131,7 +131,7 @@ fn classical_sleigh_matches_its_closed_form() {
         m: 0.0,
         k: 1.0,
         eps: 0.0,
-        body: Default::default(),
+        ..Params::default()
     };
     let (w0, u0) = (0.8, -0.3);
     let model = Model::new(p);
@@ -248,9 +248,12 @@ fn vacuum_equations_are_the_dissertations_2_2_4() {
             rng.uniform(-2.0, 2.0),
             rng.uniform(-2.0, 2.0),
             0.0,
+            0.0,
+            0.0,
+            0.0,
         ];
-        let d = model.rhs(&y, &Drive::Spring);
-        let o = model.observe(&y, &Drive::Spring);
+        let d = model.rhs(0.0, &y, &Drive::Spring);
+        let o = model.observe(0.0, &y, &Drive::Spring);
         let (big_m, m, r, p1, p2) = (p.M, p.m, y[slot::R], y[slot::P1], y[slot::P2]);
         let i = p.M * (p.A * p.A + p.B * p.B) / 4.0;
         let j = i + m * r * r;
@@ -439,14 +442,14 @@ fn agrees_with_lagrange_dalembert(mut make: impl FnMut(&mut Rng) -> Params) {
         let y = model.state_from_velocities(&Drive::Spring, (0.3, -0.2, theta), r, w, u, rd, 0.0);
         // q'' of the momentum form: the flow's derivative of (omega, u, r'),
         // by central differences along y' = f(y).
-        let f = model.rhs(&y, &Drive::Spring);
+        let f = model.rhs(0.0, &y, &Drive::Spring);
         let dt = 1e-5;
         let at = |s: f64| {
             let mut z = y;
             for i in 0..N {
                 z[i] += s * f[i];
             }
-            model.observe(&z, &Drive::Spring)
+            model.observe(0.0, &z, &Drive::Spring)
         };
         let (a, b) = (at(dt), at(-dt));
         let (wd, ud, rdd) =
@@ -488,7 +491,7 @@ fn driven_energy_changes_by_the_actuator_work() {
 #[test]
 fn a_live_target_is_followed() {
     let p = Params { alpha: 0.5, ..Params::default() };
-    let mode = Mode::Driven(Driven { wn: 3.0, schedule: Schedule::constant(1.0) });
+    let mode = Mode::Driven(Driven::scheduled(3.0, Schedule::constant(1.0)));
     let init = initial(1.0, 1.0, 1.0);
     let mut sim = Simulation::new(p, &init, &mode, Direction::Forward, f64::INFINITY, TIGHT);
     let e0 = sim.observe().energy;
@@ -527,17 +530,18 @@ fn set_params_keeps_velocities() {
 #[test]
 fn free_mode_is_reversible() {
     let s = presets::find("fig-3.4.11").unwrap().scenario;
-    let mut back = Simulation::new(s.params, &s.initial, &s.mode, Direction::Backward, -100.0, TIGHT);
+    let mut back = Simulation::of(&s, Direction::Backward, -100.0, TIGHT);
     back.advance_to(-100.0).unwrap();
     let o = back.observe();
     let model = back.model();
     let y = model.state_from_velocities(back.drive(), (o.x, o.y, o.theta), o.r, o.omega, o.u, o.r_dot, 0.0);
-    let init = Initial { p1: y[slot::P1], p2: y[slot::P2], r: o.r, r_dot: o.r_dot, x: o.x, y: o.y, theta: o.theta };
+    let init = Initial { p1: y[slot::P1], p2: y[slot::P2], r: o.r, r_dot: o.r_dot, x: o.x, y: o.y, theta: o.theta, ..Initial::REST };
     let mut fwd = Simulation::new(s.params, &init, &s.mode, Direction::Forward, 100.0, TIGHT);
     fwd.advance_to(100.0).unwrap();
     let end = fwd.observe();
     let start = Model::new(s.params).observe(
-        &Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, 1.0, TIGHT).state().clone(),
+        0.0,
+        &Simulation::of(&s, Direction::Forward, 1.0, TIGHT).state().clone(),
         &Drive::Spring,
     );
     for (a, b) in [(end.x, start.x), (end.y, start.y), (end.p1, start.p1), (end.p2, start.p2), (end.r, start.r)] {
@@ -588,9 +592,9 @@ fn dense_interpolation_error_on_the_sleigh() {
     for name in ["fig-3.4.11", "fig-3.4.18", "fig-3.4.6"] {
         let s = presets::find(name).unwrap().scenario;
         let model = Model::new(s.params);
-        let sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, 100.0, TIGHT);
+        let sim = Simulation::of(&s, Direction::Forward, 100.0, TIGHT);
         let drive = *sim.drive();
-        let mut f = |_t: f64, y: &Vector| model.rhs(y, &drive);
+        let mut f = |t: f64, y: &Vector| model.rhs(t, y, &drive);
         let tol = Tolerance::new(1e-8, 1e-10);
         let mut st = Dop853::new(0.0, *sim.state(), tol);
         let (mut worst, mut worst_end) = (0.0f64, 0.0f64);

@@ -23,7 +23,7 @@ fn params() -> impl Strategy<Value = Params> {
 
 fn initial() -> impl Strategy<Value = Initial> {
     (-1.5f64..1.5, -1.5f64..1.5, -1.5f64..1.5, -1.0f64..1.0, -3.0f64..3.0)
-        .prop_map(|(p1, p2, r, r_dot, theta)| Initial { p1, p2, r, r_dot, x: 0.0, y: 0.0, theta })
+        .prop_map(|(p1, p2, r, r_dot, theta)| Initial { p1, p2, r, r_dot, theta, ..Initial::REST })
 }
 
 fn samples() -> Option<Samples> {
@@ -35,7 +35,15 @@ proptest! {
 
     #[test]
     fn free_runs_stay_finite_on_the_blade_and_conserve_energy(p in params(), i in initial()) {
-        let s = Scenario { params: p, initial: i, mode: Mode::Free, t_start: -20.0, t_end: 20.0, samples: samples() };
+        let s = Scenario {
+            params: p,
+            initial: i,
+            mode: Mode::Free,
+            rotor_drive: Default::default(),
+            t_start: -20.0,
+            t_end: 20.0,
+            samples: samples(),
+        };
         let traj = run(&s, Tolerance::default()).unwrap();
         let e0 = traj.samples.iter().find(|x| x.t == 0.0).unwrap().obs.energy;
         for x in &traj.samples {
@@ -60,7 +68,8 @@ proptest! {
         let s = Scenario {
             params: p,
             initial: i,
-            mode: Mode::Driven(Driven { wn, schedule }),
+            mode: Mode::Driven(Driven::scheduled(wn, schedule)),
+            rotor_drive: Default::default(),
             t_start: -20.0,
             t_end: 20.0,
             samples: samples(),

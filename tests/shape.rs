@@ -184,7 +184,7 @@ fn bad_bodies_are_named() {
     let asym = t([[1.0, 0.2, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
     assert!(asym.field == "body.tensor.F" && asym.message.contains("symmetric"), "{asym:?}");
     let indefinite = t([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
-    assert!(indefinite.message.contains("positive definite"), "{indefinite:?}");
+    assert!(indefinite.message.contains("positive semidefinite"), "{indefinite:?}");
     // In a scenario file the message keeps its key.
     let text = scenario_json(r#"{"polygon": [[0, 0], [1, 1], [1, 0], [0, 1]]}"#);
     let err = Scenario::from_json(&text).unwrap_err().to_string();

@@ -178,7 +178,7 @@ impl Lab {
     fn actuate_and_play(&mut self) {
         if self.driven().is_none() {
             let r = self.scenario.initial.r;
-            self.scenario.mode = Mode::Driven(Driven { wn: presets::PRESET_WN, schedule: Schedule::constant(r) });
+            self.scenario.mode = Mode::Driven(Driven::scheduled(presets::PRESET_WN, Schedule::constant(r)));
             self.preset = None;
             self.edit(Edit::Actuate(presets::PRESET_WN));
         }

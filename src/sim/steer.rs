@@ -170,7 +170,7 @@ fn test_start(name: &str, edit: impl FnOnce(&mut super::Scenario)) -> Simulation
     let mut s = actuated(&crate::sim::scenario::presets::find(name).unwrap().scenario);
     edit(&mut s);
     let dir = crate::sim::motion::simulation::Direction::Forward;
-    Simulation::new(s.params, &s.initial, &s.mode, dir, f64::INFINITY, Tolerance::default())
+    Simulation::of(&s, dir, f64::INFINITY, Tolerance::default())
 }
 
 #[cfg(test)]

@@ -20,6 +20,6 @@ pub fn params(
         m,
         k,
         eps,
-        body: Default::default(),
+        ..Params::default()
     })
 }

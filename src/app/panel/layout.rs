@@ -72,7 +72,7 @@ impl Tab {
         Some(match control {
             Control::Number(t) => match t.group() {
                 Group::Body => Tab::Body,
-                Group::Mass | Group::Drive => Tab::Mass,
+                Group::Mass | Group::Drive | Group::Rotor => Tab::Mass,
                 Group::Fluid => Tab::Fluid,
                 Group::Initial => Tab::Play,
             },

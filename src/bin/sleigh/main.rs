@@ -4,6 +4,7 @@
 //! (loading a scenario, the tolerance flags, writing output, the exit status);
 //! each subcommand's flags and code live together in its own file.
 
+mod cycle;
 mod params;
 mod presets;
 mod run;
@@ -76,6 +77,7 @@ enum Command {
     /// is stepped onto at its crossing time (to the run's tolerance), with
     /// |NAME − VALUE| <= 1e-9.
     Section(section::SectionArgs),
+    Cycle(cycle::CycleArgs),
     /// The body's numbers as JSON: area, centroid, M, I_C and F.
     ///
     /// F is the fluid's Kirchhoff tensor (the added masses), 3×3, about the
@@ -155,6 +157,7 @@ fn dispatch(command: Command) -> Result<(), Failure> {
         Command::Steer(args) => steer::steer(args),
         Command::Sweep(args) => sweep::sweep(args),
         Command::Section(args) => section::section(args),
+        Command::Cycle(args) => cycle::cycle(args),
     }
 }
 

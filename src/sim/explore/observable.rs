@@ -19,6 +19,10 @@ pub enum Observable {
     MeanSpeed,
     /// The largest finite-time Lyapunov exponent of the reduced state.
     Ftle,
+    /// The mean of u over the last whole gait period before T.
+    MeanU,
+    /// The mean of omega over the same period.
+    MeanOmega,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,6 +59,8 @@ const NAMES: &[(&str, Observable)] = &[
     ("turning", Observable::Turning),
     ("mean_speed", Observable::MeanSpeed),
     ("ftle", Observable::Ftle),
+    ("mean_u", Observable::MeanU),
+    ("mean_omega", Observable::MeanOmega),
 ];
 
 impl Observable {

@@ -147,7 +147,7 @@ pub fn section(
     s.validate()?;
     tol.validate()?;
     crate::sim::explore::sweep::check_t_end(t_end)?;
-    let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, t_end, tol);
+    let mut sim = Simulation::of(s, Direction::Forward, t_end, tol);
     sim.set_max_steps(MAX_STEPS);
     let driven = matches!(s.mode, Mode::Driven(_));
     let mut samples = Vec::new();
@@ -170,7 +170,34 @@ pub fn section(
             samples.push(Sample { t, obs: o, r_target: driven.then(|| r_target.unwrap_or(s.initial.r)) });
         }
     }
-    Ok(Trajectory { samples, driven, stats: sim.stats() })
+    Ok(Trajectory { samples, columns: crate::sim::motion::csv::Columns::of(s), stats: sim.stats() })
+}
+
+/// The stroboscopic section of a periodically driven sleigh: its state once a
+/// gait period, at times `(k + phase / 2 pi) P` after 0 (`--surface phase=0`),
+/// each stepped onto exactly.
+pub fn stroboscopic(s: &Scenario, phase: f64, count: usize, t_end: f64, tol: Tolerance) -> Result<Trajectory, RunError> {
+    s.validate()?;
+    tol.validate()?;
+    crate::sim::explore::sweep::check_t_end(t_end)?;
+    let period = crate::sim::explore::cycle::period(s)?;
+    let mut sim = Simulation::of(s, Direction::Forward, t_end, tol);
+    sim.set_max_steps(MAX_STEPS);
+    let driven = matches!(s.mode, Mode::Driven(_));
+    let offset = phase.rem_euclid(std::f64::consts::TAU) / std::f64::consts::TAU;
+    let mut samples = Vec::new();
+    for k in 0.. {
+        let t = (k as f64 + offset) * period;
+        if samples.len() == count || t > t_end {
+            break;
+        }
+        if t <= 0.0 {
+            continue;
+        }
+        sim.advance_to_exactly(t)?;
+        samples.push(Sample { t, obs: sim.observe(), r_target: driven.then(|| sim.r_target().unwrap_or(s.initial.r)) });
+    }
+    Ok(Trajectory { samples, columns: crate::sim::motion::csv::Columns::of(s), stats: sim.stats() })
 }
 
 /// The state on the surface near `t`: stepped onto from the checkpoint, the time
@@ -249,11 +276,13 @@ pub fn seed(
     set(&mut initial, names[2], at.1);
     let drive = if base.params.m > 0.0 { crate::sim::Drive::Spring } else { crate::sim::Drive::Held };
     let state =
-        |i: &crate::sim::Initial| model.state_from_momenta(&drive, (i.x, i.y, i.theta), i.r, i.r_dot, i.p1, i.p2);
+        |i: &crate::sim::Initial| {
+            model.state_from_momenta(0.0, &drive, (i.x, i.y, i.theta), (i.r, i.r_dot), (i.p1, i.p2), (i.psi, i.psi_dot))
+        };
     let g = |v: f64| {
         let mut i = initial;
         set(&mut i, unknown, v);
-        model.observe(&state(&i), &drive).energy - energy
+        model.observe(0.0, &state(&i), &drive).energy - energy
     };
     // The energy grows without bound in every reduced number: scan outwards.
     let scale = (energy.abs().max(1e-3)).sqrt() * 10.0 + 10.0;
@@ -284,8 +313,8 @@ pub fn seed(
         let mut i = initial;
         set(&mut i, unknown, v);
         let y = state(&i);
-        let d = model.rhs(&y, &drive);
-        let o = model.observe(&y, &drive);
+        let d = model.rhs(0.0, &y, &drive);
+        let o = model.observe(0.0, &y, &drive);
         match names[0] {
             "p1" => d[crate::sim::model::dynamics::slot::P1],
             "p2" => d[crate::sim::model::dynamics::slot::P2],

@@ -86,6 +86,12 @@ impl Sweep {
         if matches!(self.base.mode, Mode::Free) && self.vary.iter().any(|v| matches!(v.target, Target::Wn)) {
             return Err(FieldError::new("vary", "mode.driven.wn: the scenario is in free mode (no actuator)"));
         }
+        if let Some(v) = self.vary.iter().find(|v| !v.target.applies(&self.base)) {
+            return Err(FieldError::new(
+                "vary",
+                format!("{}: the scenario has no such gait (its mass or rotor is not driven that way)", v.target.path()),
+            ));
+        }
         Ok(())
     }
 
@@ -167,6 +173,8 @@ impl Sweep {
         let needs_distance = self.observe.iter().any(|o| matches!(o, Observable::Distance | Observable::MeanSpeed));
         let distance = if needs_distance { Some(self.distance(s)?) } else { None };
         let ftle = if self.observe.contains(&Observable::Ftle) { Some(self.ftle(s)?) } else { None };
+        let gait = self.observe.iter().any(|o| matches!(o, Observable::MeanU | Observable::MeanOmega));
+        let means = if gait { Some(crate::sim::explore::cycle::last_period_means(s, self.t_end, self.tol)?) } else { None };
         Ok(self
             .observe
             .iter()
@@ -182,12 +190,14 @@ impl Sweep {
                 Observable::Distance => distance.unwrap_or(f64::NAN),
                 Observable::MeanSpeed => distance.unwrap_or(f64::NAN) / self.t_end,
                 Observable::Ftle => ftle.unwrap_or(f64::NAN),
+                Observable::MeanU => means.map_or(f64::NAN, |m| m.0),
+                Observable::MeanOmega => means.map_or(f64::NAN, |m| m.1),
             })
             .collect())
     }
 
     fn simulation(&self, s: &Scenario) -> Simulation {
-        let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, self.t_end, self.tol);
+        let mut sim = Simulation::of(&s, Direction::Forward, self.t_end, self.tol);
         sim.set_max_steps(MAX_STEPS);
         sim
     }

@@ -189,7 +189,7 @@ fn mode(s: &Scenario, mode: Option<&str>, wn: Option<&str>, schedule: Option<&st
             Schedule(entries)
         }
     };
-    Ok(Mode::Driven(Driven { wn, schedule }))
+    Ok(Mode::Driven(Driven::scheduled(wn, schedule)))
 }
 
 fn samples(v: &str) -> Result<Option<Samples>, FieldError> {

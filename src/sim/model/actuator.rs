@@ -39,7 +39,7 @@ impl PartialEq<[f64; 2]> for Knot {
 
 /// `[[t0, r0], [t1, r1], ...]` with strictly increasing times (checked by
 /// [`crate::sim::Scenario::validate`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct Schedule(pub Vec<Knot>);
 
@@ -49,15 +49,21 @@ impl Schedule {
         Self(vec![Knot::new(0.0, r)])
     }
 
+    /// No entries: a mass driven by a gait instead.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
     /// A schedule from `[t, level]` pairs.
     pub fn of(pairs: &[[f64; 2]]) -> Self {
         Self(pairs.iter().map(|&p| Knot::from(p)).collect())
     }
 
     /// The target in effect at `t`: the last entry with `t_i <= t`, else the first.
+    /// An empty schedule (a mass driven by a gait) reads 0.
     pub fn target_at(&self, t: f64) -> f64 {
         let i = self.0.partition_point(|e| e.t <= t);
-        self.0[i.saturating_sub(1)].level
+        self.0.get(i.saturating_sub(1)).map_or(0.0, |e| e.level)
     }
 
     /// The first switch time strictly after `t` (where the target may change).
@@ -156,7 +162,7 @@ impl TargetPath {
     pub fn segment_at(&self, t: f64) -> Segment {
         let i = self.0.partition_point(|k| k.t <= t);
         if i == 0 {
-            return Segment { t0: t, r0: self.0[0].level, slope: 0.0 };
+            return Segment { t0: t, r0: self.0.first().map_or(0.0, |k| k.level), slope: 0.0 };
         }
         let a = self.0[i - 1];
         match self.0.get(i) {

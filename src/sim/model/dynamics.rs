@@ -1,17 +1,27 @@
 //! The constrained equations of motion in momentum form (MODEL.md), for the three
-//! ways the internal mass can move: on its spring, held still, or actuated.
+//! ways the internal mass can move (on its spring, held still, or actuated), with
+//! what lies beyond the ideal fluid: the mass on any straight track, a rotor
+//! (free, torque- or rate-driven) and drag.
 //!
-//! The state is one fixed-size vector for all three so the stepper never allocates;
-//! its last-but-one slot means `p_r` on the spring and `r'` otherwise (where `r` is
-//! prescribed the momentum `p_r` is not a free variable), and its last slot
-//! accumulates the actuator's work.
+//! The state is one fixed-size vector for every case so the stepper never
+//! allocates. Its slot [`slot::Z`] means `p_r` on the spring and `r'` otherwise
+//! (where `r` is prescribed the momentum `p_r` is not a free variable), and
+//! [`slot::P_PSI`] holds the rotor's momentum unless its rate is prescribed. The
+//! work and the dissipated energy are integrated alongside, so the energy balance
+//! `E - E0 = work - dissipated` can be checked at every sample.
 
 use glam::DVec2;
 
-use crate::sim::model::params::{Inertia, Locked, Params};
+use crate::sim::model::additions::RotorDrive;
+use crate::sim::model::params::{Inertia, Locked, Params, solve2};
+pub use crate::sim::model::state::{Motion, Observables};
 
 /// Length of the state vector.
-pub const N: usize = 8;
+pub const N: usize = 11;
+/// The slots the ideal-fluid sleigh uses (pose, r, p1, p2, z, work). When nothing
+/// beyond it is switched on, the stepper's error norm counts only these, so every
+/// earlier run takes the same steps, to the bit.
+pub const N_IDEAL: usize = 8;
 pub type Vector = [f64; N];
 
 /// Slots of the state vector.
@@ -20,18 +30,25 @@ pub mod slot {
     pub const Y: usize = 1;
     pub const THETA: usize = 2;
     pub const R: usize = 3;
+    /// MODEL.md's p1, the rotor's `J_r (omega + psi')` included.
     pub const P1: usize = 4;
     pub const P2: usize = 5;
     /// `p_r` in [`crate::sim::Drive::Spring`], `r'` in the other drives.
     pub const Z: usize = 6;
-    /// Work done by the actuator, `W = ∫ F r' dt`.
+    /// Work done by the actuator and the rotor's motor, `∫ (F r' + tau psi') dt`.
     pub const WORK: usize = 7;
+    /// The rotor's angle to the body, unwrapped.
+    pub const PSI: usize = 8;
+    /// The rotor's momentum `p_psi = J_r (omega + psi')` (0 when its rate is driven).
+    pub const P_PSI: usize = 9;
+    /// Energy taken by drag and the dampers, `∫ (-w . f + c r'^2 + c_psi psi'^2) dt`.
+    pub const DISSIPATED: usize = 10;
 }
 
 /// How the internal mass moves.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Drive {
-    /// Free on its spring (the oscillator): `p_r' = m r omega^2 - k r`.
+    /// Free on its spring (the oscillator): `p_r' = dT/dr - k r - c r'`.
     Spring,
     /// Held at its current r with r' = 0: m = 0, or the driven mode for t < 0.
     Held,
@@ -46,91 +63,175 @@ impl Drive {
     }
 }
 
+/// What the rotor's motor does at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum RotorNow {
+    /// No rotor, or a free one.
+    Free,
+    Torque(f64),
+    Rate { psi_dot: f64, psi_ddot: f64 },
+}
+
 /// Parameters with their precomputed inertia: what the right-hand side needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model {
     pub params: Params,
     pub inertia: Inertia,
+    /// How the rotor turns (free unless the scenario drives it).
+    pub rotor_drive: RotorDrive,
+    /// MODEL.md's g for the track.
+    pub(super) g: [f64; 3],
+    /// sin and cos of alpha, for the drag's twist at the centroid.
+    blade: (f64, f64),
+    pub(super) has_rotor: bool,
+    has_drag: bool,
+    /// The ideal fluid on the blade line: the right-hand side is compiled for
+    /// it apart ([`Model::rhs`]), its added terms known to be zero.
+    plain: bool,
 }
 
-/// Everything a user may want to see at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Observables {
-    pub x: f64,
-    pub y: f64,
-    pub theta: f64,
-    pub r: f64,
-    pub r_dot: f64,
-    pub omega: f64,
-    pub u: f64,
-    pub p1: f64,
-    pub p2: f64,
-    /// `p3 = I13 omega + I23 u`, the momentum across the blade.
-    pub p3: f64,
-    pub p_r: f64,
-    /// Total energy `E = T + U`.
-    pub energy: f64,
-    /// Actuator force F (0 when the mass is on its spring or held... see [`Model::force`]).
-    pub force: f64,
-    pub work: f64,
-    /// Blade constraint `-x' sin(theta) + y' cos(theta)`; zero up to rounding.
-    pub constraint: f64,
-}
-
-impl Observables {
-    /// The contact point P.
-    pub fn position(&self) -> DVec2 {
-        DVec2::new(self.x, self.y)
-    }
-
-    /// The blade's direction e1 (the heading).
-    pub fn heading(&self) -> DVec2 {
-        DVec2::from_angle(self.theta)
-    }
-}
-
-/// Velocities (omega, u, r') and the locked inertia at one state.
+/// Velocities (omega, u, r', psi') and the locked inertia at one state.
 #[derive(Clone, Copy, Debug)]
 struct Kinematics {
     i: Locked,
     omega: f64,
     u: f64,
     r_dot: f64,
+    psi_dot: f64,
+    rotor: RotorNow,
+}
+
+/// The rates of (omega, u, r').
+#[derive(Clone, Copy, Debug)]
+struct Rates {
+    omega: f64,
+    u: f64,
+    r: f64,
 }
 
 impl Model {
     pub fn new(params: Params) -> Self {
-        Self { params, inertia: Inertia::new(&params) }
+        Self::with_rotor(params, RotorDrive::Free)
     }
 
-    #[inline]
-    fn kinematics(&self, y: &Vector, drive: &Drive) -> Kinematics {
-        let r = y[slot::R];
-        let i = self.inertia.locked(r);
-        let m = self.params.m;
-        match drive {
-            Drive::Spring if m > 0.0 => {
-                // Rows 1-2 of the 3x3 system with r' eliminated by p_r = m (u + r').
-                let p_r = y[slot::Z];
-                let DVec2 { x: omega, y: u } = i.solve(i.I22 - m, DVec2::new(y[slot::P1], y[slot::P2] - p_r));
-                Kinematics { i, omega, u, r_dot: p_r / m - u }
-            }
-            _ => {
-                let r_dot = if matches!(drive, Drive::Actuated { .. }) { y[slot::Z] } else { 0.0 };
-                let DVec2 { x: omega, y: u } = i.solve(i.I22, DVec2::new(y[slot::P1], y[slot::P2] - m * r_dot));
-                Kinematics { i, omega, u, r_dot }
-            }
+    /// The model with its rotor driven as `rotor_drive` says.
+    pub fn with_rotor(params: Params, rotor_drive: RotorDrive) -> Self {
+        let inertia = Inertia::new(&params);
+        Self {
+            params,
+            inertia,
+            rotor_drive,
+            g: inertia.track_g(),
+            blade: params.alpha.sin_cos(),
+            has_rotor: params.rotor.J > 0.0,
+            has_drag: !params.drag.is_zero(),
+            plain: params.rotor.J == 0.0 && params.drag.is_zero() && params.c == 0.0 && params.track.is_zero(),
         }
     }
 
-    /// The right-hand side `y' = f(y)`; the equations do not depend on t explicitly.
-    #[inline]
-    pub fn rhs(&self, y: &Vector, drive: &Drive) -> Vector {
-        let p = &self.params;
-        let kin = self.kinematics(y, drive);
-        let Kinematics { i, omega, u, r_dot } = kin;
+    /// MODEL.md's g, the blade line's `(0, 1, 0)` where `FULL` is false.
+    #[inline(always)]
+    fn g_of<const FULL: bool>(&self) -> [f64; 3] {
+        if FULL { self.g } else { [0.0, 1.0, 0.0] }
+    }
+
+    #[inline(always)]
+    fn sin_beta<const FULL: bool>(&self) -> f64 {
+        if FULL { self.inertia.track_dir.y } else { 0.0 }
+    }
+
+    /// Whether this is the ideal-fluid sleigh of the dissertation: no rotor, no
+    /// drag, no damper (a track is only geometry).
+    pub fn ideal(&self) -> bool {
+        !self.has_rotor && !self.has_drag && self.params.c == 0.0
+    }
+
+    /// How many slots of the state the stepper's error norm counts.
+    pub fn norm_len(&self) -> usize {
+        if self.ideal() { N_IDEAL } else { N }
+    }
+
+    #[inline(always)]
+    pub(super) fn rotor_now(&self, t: f64) -> RotorNow {
+        match self.rotor_drive {
+            _ if !self.has_rotor => RotorNow::Free,
+            RotorDrive::Free => RotorNow::Free,
+            RotorDrive::Torque(g) => RotorNow::Torque(g.at(t)),
+            RotorDrive::Rate(g) => RotorNow::Rate { psi_dot: g.at(t), psi_ddot: g.rate(t) },
+        }
+    }
+
+    #[inline(always)]
+    fn kinematics<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Kinematics {
         let r = y[slot::R];
-        let p3 = i.I13 * omega + i.I23 * u;
+        let i = self.inertia.locked(r);
+        let m = self.params.m;
+        let [g1, g2, _] = self.g_of::<FULL>();
+        let jr = self.params.rotor.J;
+        let has_rotor = FULL && self.has_rotor;
+        let rotor = if has_rotor { self.rotor_now(t) } else { RotorNow::Free };
+        // MODEL.md's 4x4 system with the rotor's row taken out: a free rotor's
+        // p_psi moves to the right of row 1; a driven rate adds J_r to I11 and
+        // J_r psi' to the right.
+        let (a11, p1) = match rotor {
+            _ if !has_rotor => (i.I11, y[slot::P1]),
+            RotorNow::Rate { psi_dot, .. } => (i.I11 + jr, y[slot::P1] - jr * psi_dot),
+            RotorNow::Free | RotorNow::Torque(_) => (i.I11, y[slot::P1] - y[slot::P_PSI]),
+        };
+        let (omega, u, r_dot) = match drive {
+            Drive::Spring if m > 0.0 => {
+                // Rows 1-2 with r' eliminated by p_r = m (g . xi + r').
+                let p_r = y[slot::Z];
+                let DVec2 { x: omega, y: u } = solve2(
+                    a11 - m * g1 * g1,
+                    i.I12 - m * g1 * g2,
+                    i.I22 - m * g2 * g2,
+                    DVec2::new(p1 - g1 * p_r, y[slot::P2] - g2 * p_r),
+                );
+                (omega, u, p_r / m - g1 * omega - g2 * u)
+            }
+            _ => {
+                let r_dot = if matches!(drive, Drive::Actuated { .. }) { y[slot::Z] } else { 0.0 };
+                let q = DVec2::new(p1 - m * g1 * r_dot, y[slot::P2] - m * g2 * r_dot);
+                let DVec2 { x: omega, y: u } = solve2(a11, i.I12, i.I22, q);
+                (omega, u, r_dot)
+            }
+        };
+        let psi_dot = match rotor {
+            _ if !has_rotor => 0.0,
+            RotorNow::Rate { psi_dot, .. } => psi_dot,
+            RotorNow::Free | RotorNow::Torque(_) => y[slot::P_PSI] / jr - omega,
+        };
+        Kinematics { i, omega, u, r_dot, psi_dot, rotor }
+    }
+
+    /// `q . (cos beta, sin beta)`: with `-u sin beta`, what dT/dr is made of.
+    #[inline(always)]
+    fn reach<const FULL: bool>(&self, i: &Locked) -> f64 {
+        let d = self.inertia.track_dir;
+        if FULL { i.q.x * d.x + i.q.y * d.y } else { i.q.x }
+    }
+
+    /// The right-hand side `y' = f(t, y)`; t enters only through the rotor's gait
+    /// (the mass's target is in `drive`). The ideal-fluid sleigh on the blade
+    /// line runs a copy compiled with the additions known to be zero: the same
+    /// arithmetic, to the bit, without their branches (which cost the steering
+    /// planner two thirds more time per plan when they were taken at run time).
+    #[inline]
+    pub fn rhs(&self, t: f64, y: &Vector, drive: &Drive) -> Vector {
+        if self.plain { self.rhs_of::<false>(t, y, drive) } else { self.rhs_of::<true>(t, y, drive) }
+    }
+
+    #[inline(always)]
+    fn rhs_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Vector {
+        let p = &self.params;
+        let kin = self.kinematics::<FULL>(t, y, drive);
+        let Kinematics { i, omega, u, r_dot, psi_dot, rotor } = kin;
+        let (m, r) = (p.m, y[slot::R]);
+        let mut p3 = i.I13 * omega + i.I23 * u;
+        if FULL && self.g[2] != 0.0 {
+            p3 += m * self.g[2] * r_dot;
+        }
         let (s, c) = y[slot::THETA].sin_cos();
         let mut d = [0.0; N];
         d[slot::X] = u * c;
@@ -139,56 +240,162 @@ impl Model {
         d[slot::R] = r_dot;
         d[slot::P1] = -p3 * u;
         d[slot::P2] = p3 * omega;
+        let mut dissipated = 0.0;
+        if FULL && self.has_drag {
+            // The twist at the centroid w = J xi and its generalized force J^T f.
+            let (sa, ca) = self.blade;
+            let w = [omega, -p.b * omega + ca * u, p.a * omega + sa * u];
+            let f = p.drag.force(w);
+            d[slot::P1] += f[0] - p.b * f[1] + p.a * f[2];
+            d[slot::P2] += ca * f[1] + sa * f[2];
+            dissipated -= w[0] * f[0] + w[1] * f[1] + w[2] * f[2];
+        }
+        let sb = self.sin_beta::<FULL>();
         match *drive {
-            Drive::Spring if p.m > 0.0 => {
-                d[slot::Z] = p.m * r * omega * omega - p.k * r;
+            Drive::Spring if m > 0.0 => {
+                let mut dz = m * self.reach::<FULL>(&i) * omega * omega - p.k * r;
+                if FULL && sb != 0.0 {
+                    dz -= m * omega * u * sb;
+                }
+                if FULL && p.c > 0.0 {
+                    dz -= p.c * r_dot;
+                    dissipated += p.c * r_dot * r_dot;
+                }
+                d[slot::Z] = dz;
             }
             Drive::Spring | Drive::Held => {}
             Drive::Actuated { wn, r_target } => {
-                let r_ddot = wn * wn * (r_target - r) - 2.0 * wn * r_dot;
-                d[slot::Z] = r_ddot;
-                d[slot::WORK] = self.force_with(&kin, r, d[slot::P1], d[slot::P2], r_ddot) * r_dot;
+                d[slot::Z] = wn * wn * (r_target - r) - 2.0 * wn * r_dot;
             }
         }
+        let mut power = 0.0;
+        if FULL && self.has_rotor {
+            d[slot::PSI] = psi_dot;
+            let rc = p.rotor;
+            if let RotorNow::Free | RotorNow::Torque(_) = rotor {
+                let tau = if let RotorNow::Torque(tau) = rotor { tau } else { 0.0 };
+                d[slot::P_PSI] = tau - rc.k * y[slot::PSI] - rc.c * psi_dot;
+                dissipated += rc.c * psi_dot * psi_dot;
+                power += tau * psi_dot;
+            }
+        }
+        let actuated = matches!(drive, Drive::Actuated { .. });
+        if actuated || matches!(rotor, RotorNow::Rate { .. }) {
+            let rates = self.rates::<FULL>(&kin, &d, drive);
+            if actuated {
+                power += self.mass_force::<FULL>(&kin, r, &rates) * r_dot;
+            }
+            if let RotorNow::Rate { psi_ddot, .. } = rotor {
+                power += self.rate_torque(y, &rates, psi_ddot) * psi_dot;
+            }
+        }
+        d[slot::WORK] = power;
+        d[slot::DISSIPATED] = dissipated;
         d
     }
 
-    /// F = d/dt(m (u + r')) - m r omega^2 + dU/dr, from the time derivatives of
-    /// (omega, u): K (omega, u)' = (p1', p2' - m r'') - K' (omega, u).
-    fn force_with(&self, kin: &Kinematics, r: f64, dp1: f64, dp2: f64, r_ddot: f64) -> f64 {
+    /// The rates of (omega, u, r') from the momenta's rates `d`: differentiating
+    /// the momenta, K (omega, u, r', psi')' = p' - K' (omega, u, r', psi'), where
+    /// only I11 (by 2 m q.dir r') and I12 (by -m sin beta r') change.
+    #[inline(always)]
+    fn rates<const FULL: bool>(&self, kin: &Kinematics, d: &Vector, drive: &Drive) -> Rates {
+        let Kinematics { i, omega, u, r_dot, rotor, .. } = *kin;
         let m = self.params.m;
-        let Kinematics { i, omega, r_dot, .. } = *kin;
-        let du = i.solve(i.I22, DVec2::new(dp1 - 2.0 * m * r * r_dot * omega, dp2 - m * r_ddot)).y;
-        m * (du + r_ddot) - m * r * omega * omega + self.params.k * r
+        let [g1, g2, _] = self.g_of::<FULL>();
+        let sb = self.sin_beta::<FULL>();
+        let mut q1 = d[slot::P1] - 2.0 * m * self.reach::<FULL>(&i) * r_dot * omega;
+        let mut q2 = d[slot::P2];
+        if FULL && sb != 0.0 {
+            q1 += m * sb * r_dot * u;
+            q2 += m * sb * r_dot * omega;
+        }
+        let mut a11 = i.I11;
+        match rotor {
+            _ if !(FULL && self.has_rotor) => {}
+            RotorNow::Rate { psi_ddot, .. } => {
+                a11 += self.params.rotor.J;
+                q1 -= self.params.rotor.J * psi_ddot;
+            }
+            RotorNow::Free | RotorNow::Torque(_) => q1 -= d[slot::P_PSI],
+        }
+        match drive {
+            Drive::Spring if m > 0.0 => {
+                let dp_r = d[slot::Z];
+                let DVec2 { x: dw, y: du } = solve2(
+                    a11 - m * g1 * g1,
+                    i.I12 - m * g1 * g2,
+                    i.I22 - m * g2 * g2,
+                    DVec2::new(q1 - g1 * dp_r, q2 - g2 * dp_r),
+                );
+                Rates { omega: dw, u: du, r: dp_r / m - g1 * dw - g2 * du }
+            }
+            _ => {
+                let r_ddot = if matches!(drive, Drive::Actuated { .. }) { d[slot::Z] } else { 0.0 };
+                let q = DVec2::new(q1 - m * g1 * r_ddot, q2 - m * g2 * r_ddot);
+                let DVec2 { x: dw, y: du } = solve2(a11, i.I12, i.I22, q);
+                Rates { omega: dw, u: du, r: r_ddot }
+            }
+        }
+    }
+
+    /// The actuator's force `F = p_r' - dT/dr + dU/dr` (MODEL.md).
+    #[inline(always)]
+    fn mass_force<const FULL: bool>(&self, kin: &Kinematics, r: f64, rates: &Rates) -> f64 {
+        let m = self.params.m;
+        let [g1, g2, _] = self.g_of::<FULL>();
+        let Kinematics { i, omega, u, .. } = *kin;
+        let sb = self.sin_beta::<FULL>();
+        let mut dt_dr = m * self.reach::<FULL>(&i) * omega * omega;
+        if FULL && sb != 0.0 {
+            dt_dr -= m * omega * u * sb;
+        }
+        m * (g1 * rates.omega + g2 * rates.u + rates.r) - dt_dr + self.params.k * r
+    }
+
+    /// The motor's torque when it drives the rate: `tau = p_psi' + k_psi psi`.
+    #[inline(always)]
+    fn rate_torque(&self, y: &Vector, rates: &Rates, psi_ddot: f64) -> f64 {
+        let rc = self.params.rotor;
+        rc.J * (rates.omega + psi_ddot) + rc.k * y[slot::PSI]
     }
 
     /// The force the mass needs to move as it does. On its spring this is 0 (the
     /// spring is part of the model); held, it is the force that keeps r fixed.
-    pub fn force(&self, y: &Vector, drive: &Drive) -> f64 {
+    pub fn force(&self, t: f64, y: &Vector, drive: &Drive) -> f64 {
         if matches!(drive, Drive::Spring) {
             return 0.0;
         }
-        self.force_from(&self.kinematics(y, drive), y, &self.rhs(y, drive), drive)
+        let kin = self.kinematics::<true>(t, y, drive);
+        let d = self.rhs(t, y, drive);
+        self.mass_force::<true>(&kin, y[slot::R], &self.rates::<true>(&kin, &d, drive))
     }
 
-    /// [`Model::force`] from kinematics and a right-hand side already computed.
-    fn force_from(&self, kin: &Kinematics, y: &Vector, d: &Vector, drive: &Drive) -> f64 {
-        match drive {
-            Drive::Spring => 0.0,
-            Drive::Held => self.force_with(kin, y[slot::R], d[slot::P1], d[slot::P2], 0.0),
-            Drive::Actuated { .. } => self.force_with(kin, y[slot::R], d[slot::P1], d[slot::P2], d[slot::Z]),
-        }
-    }
-
-    pub fn observe(&self, y: &Vector, drive: &Drive) -> Observables {
+    pub fn observe(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
         let p = &self.params;
-        let kin = self.kinematics(y, drive);
-        let Kinematics { i, omega, u, r_dot } = kin;
+        let kin = self.kinematics::<true>(t, y, drive);
+        let Kinematics { i, omega, u, r_dot, psi_dot, rotor } = kin;
+        let [g1, g2, g3] = self.g;
         let r = y[slot::R];
         let kinetic = 0.5 * (i.I11 * omega * omega + 2.0 * i.I12 * omega * u + i.I22 * u * u)
-            + p.m * r_dot * u
+            + p.m * r_dot * (g1 * omega + g2 * u)
             + 0.5 * p.m * r_dot * r_dot;
-        let d = self.rhs(y, drive);
+        let mut energy = kinetic + 0.5 * p.k * r * r;
+        if self.has_rotor {
+            let spin = omega + psi_dot;
+            energy += 0.5 * p.rotor.J * spin * spin + 0.5 * p.rotor.k * y[slot::PSI] * y[slot::PSI];
+        }
+        let d = self.rhs(t, y, drive);
+        let needs_rates = !matches!(drive, Drive::Spring) || matches!(rotor, RotorNow::Rate { .. });
+        let rates = needs_rates.then(|| self.rates::<true>(&kin, &d, drive));
+        let force = match (drive, &rates) {
+            (Drive::Held | Drive::Actuated { .. }, Some(rates)) => self.mass_force::<true>(&kin, r, rates),
+            _ => 0.0,
+        };
+        let tau = match (rotor, &rates) {
+            (RotorNow::Torque(tau), _) => tau,
+            (RotorNow::Rate { psi_ddot, .. }, Some(rates)) => self.rate_torque(y, rates, psi_ddot),
+            _ => 0.0,
+        };
         let (s, c) = y[slot::THETA].sin_cos();
         Observables {
             x: y[slot::X],
@@ -200,67 +407,16 @@ impl Model {
             u,
             p1: y[slot::P1],
             p2: y[slot::P2],
-            p3: i.I13 * omega + i.I23 * u,
-            p_r: p.m * (u + r_dot),
-            energy: kinetic + 0.5 * p.k * r * r,
-            force: self.force_from(&kin, y, &d, drive),
+            p3: i.I13 * omega + i.I23 * u + p.m * g3 * r_dot,
+            p_r: p.m * (g1 * omega + g2 * u + r_dot),
+            energy,
+            force,
             work: y[slot::WORK],
+            dissipated: y[slot::DISSIPATED],
+            psi: y[slot::PSI],
+            psi_dot,
+            tau,
             constraint: -d[slot::X] * s + d[slot::Y] * c,
         }
-    }
-
-    /// The state with the given pose, mass position and velocities (omega, u, r'),
-    /// its momenta computed for `drive`: how the app keeps velocities across a
-    /// change of parameters, and how tests set up states.
-    #[allow(clippy::too_many_arguments)]
-    pub fn state_from_velocities(
-        &self,
-        drive: &Drive,
-        (x, y, theta): (f64, f64, f64),
-        r: f64,
-        omega: f64,
-        u: f64,
-        r_dot: f64,
-        work: f64,
-    ) -> Vector {
-        let i = self.inertia.locked(r);
-        let m = self.params.m;
-        let held = matches!(drive, Drive::Held) || (matches!(drive, Drive::Spring) && m == 0.0);
-        let r_dot = if held { 0.0 } else { r_dot };
-        let p1 = i.I11 * omega + i.I12 * u;
-        let p2 = i.I12 * omega + i.I22 * u + m * r_dot;
-        let z = if drive.z_is_momentum() { m * (u + r_dot) } else { r_dot };
-        [x, y, theta, r, p1, p2, z, work]
-    }
-
-    /// The state from the momenta the dissertation's captions give (p1, p2) and the
-    /// mass position and rate.
-    pub fn state_from_momenta(
-        &self,
-        drive: &Drive,
-        (x, y, theta): (f64, f64, f64),
-        r: f64,
-        r_dot: f64,
-        p1: f64,
-        p2: f64,
-    ) -> Vector {
-        let held = matches!(drive, Drive::Held) || (matches!(drive, Drive::Spring) && self.params.m == 0.0);
-        let r_dot = if held { 0.0 } else { r_dot };
-        let mut s = [x, y, theta, r, p1, p2, r_dot, 0.0];
-        if drive.z_is_momentum() {
-            // p_r = m (u + r'), with u from the 3x3 system's first two rows.
-            let m = self.params.m;
-            let i = self.inertia.locked(r);
-            let u = i.solve(i.I22, DVec2::new(p1, p2 - m * r_dot)).y;
-            s[slot::Z] = m * (u + r_dot);
-        }
-        s
-    }
-
-    /// Re-expresses a state for another drive, keeping (omega, u, r') and the pose;
-    /// r' becomes 0 when the new drive holds the mass.
-    pub fn convert(&self, y: &Vector, from: &Drive, to: &Drive) -> Vector {
-        let o = self.observe(y, from);
-        self.state_from_velocities(to, (o.x, o.y, o.theta), o.r, o.omega, o.u, o.r_dot, o.work)
     }
 }

@@ -20,6 +20,8 @@ pub enum Group {
     Initial,
     /// The actuator that drives the mass.
     Drive,
+    /// The internal rotor and its motor.
+    Rotor,
 }
 
 /// One named number of a scenario: its name (as in the scenario file, the link and

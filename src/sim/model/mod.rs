@@ -3,6 +3,7 @@
 //! schedules and the held-mass closed form. Nothing here integrates in time.
 
 pub mod actuator;
+pub mod additions;
 pub mod body_report;
 pub mod dynamics;
 pub mod field;
@@ -11,3 +12,4 @@ pub mod limits;
 pub mod panel_method;
 pub mod params;
 pub mod shape;
+pub mod state;

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 pub(crate) use crate::sim::model::field::field;
 pub use crate::sim::model::field::{Field, FieldId, Group};
 pub use crate::sim::model::limits::{ANGLE_LIMIT, Allowed, PARAM_LIMIT, POSITIVE_MIN, Range};
+pub use crate::sim::model::additions::{Drag, Rotor, Track};
 use crate::sim::model::shape::{Body, BodyRef, Shape};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
@@ -37,6 +38,14 @@ pub struct Params {
     pub eps: f64,
     /// The body when it is not the ellipse of `A`, `B`.
     pub body: BodyRef,
+    /// Damper on the mass's spring, acting on a free mass only (MODEL.md's c).
+    pub c: f64,
+    /// The mass's straight track in the body (the blade line by default).
+    pub track: Track,
+    /// The internal rotor (none when its J is 0).
+    pub rotor: Rotor,
+    /// Drag at the centroid (none by default: the ideal fluid).
+    pub drag: Drag,
 }
 
 /// `Params` as a scenario file holds them: `A`, `B` for the ellipse, or a
@@ -63,6 +72,18 @@ struct ParamsFile {
     eps: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     body: Option<Body>,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    c: f64,
+    #[serde(default, skip_serializing_if = "Track::is_zero")]
+    track: Track,
+    #[serde(default, skip_serializing_if = "Rotor::is_zero")]
+    rotor: Rotor,
+    #[serde(default, skip_serializing_if = "Drag::is_zero")]
+    drag: Drag,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl TryFrom<ParamsFile> for Params {
@@ -83,7 +104,8 @@ impl TryFrom<ParamsFile> for Params {
             Some(ab) => ab,
             None => (f.A.ok_or_else(|| missing("A"))?, f.B.ok_or_else(|| missing("B"))?),
         };
-        Ok(Params { M: f.M, A, B, a: f.a, b: f.b, alpha: f.alpha, m: f.m, k: f.k, eps: f.eps, body })
+        let (c, track, rotor, drag) = (f.c, f.track, f.rotor, f.drag);
+        Ok(Params { M: f.M, A, B, a: f.a, b: f.b, alpha: f.alpha, m: f.m, k: f.k, eps: f.eps, body, c, track, rotor, drag })
     }
 }
 
@@ -92,7 +114,8 @@ impl From<Params> for ParamsFile {
         let body = p.body.body();
         // Another body's A, B only size the drawing: written only for the ellipse.
         let (A, B) = if body.is_none() { (Some(p.A), Some(p.B)) } else { (None, None) };
-        ParamsFile { M: p.M, A, B, a: p.a, b: p.b, alpha: p.alpha, m: p.m, k: p.k, eps: p.eps, body }
+        let (c, track, rotor, drag) = (p.c, p.track, p.rotor, p.drag);
+        ParamsFile { M: p.M, A, B, a: p.a, b: p.b, alpha: p.alpha, m: p.m, k: p.k, eps: p.eps, body, c, track, rotor, drag }
     }
 }
 
@@ -107,7 +130,22 @@ fn default_eps() -> f64 {
 impl Default for Params {
     /// The scenario-file example of the CLI: an elliptic sleigh with a blade offset.
     fn default() -> Self {
-        Self { M: 2.0, A: 2.0, B: 1.0, a: 0.2, b: 0.0, alpha: 0.0, m: 1.0, k: 1.0, eps: 1.0, body: BodyRef::default() }
+        Self {
+            M: 2.0,
+            A: 2.0,
+            B: 1.0,
+            a: 0.2,
+            b: 0.0,
+            alpha: 0.0,
+            m: 1.0,
+            k: 1.0,
+            eps: 1.0,
+            body: BodyRef::default(),
+            c: 0.0,
+            track: Track::default(),
+            rotor: Rotor::default(),
+            drag: Drag::default(),
+        }
     }
 }
 
@@ -254,6 +292,10 @@ pub struct Inertia {
     pub m: f64,
     /// D itself: plate and fluid about the centroid, ordered (rotation, f1, f2).
     pub body_d: [[f64; 3]; 3],
+    /// The track's origin (d1, d2) and direction (cos beta, sin beta) in the
+    /// blade frame: the mass sits at `q = (d1, d2) + r (cos beta, sin beta)`.
+    pub track_origin: DVec2,
+    pub track_dir: DVec2,
 }
 
 /// The locked inertia I(r) restricted to what the constrained equations use.
@@ -265,6 +307,8 @@ pub struct Locked {
     /// I22 including the internal mass m.
     pub I22: f64,
     pub I23: f64,
+    /// Where the mass sits in the blade frame (MODEL.md's q; (r, 0) on the blade line).
+    pub q: DVec2,
 }
 
 impl Inertia {
@@ -290,20 +334,47 @@ impl Inertia {
         let d = plate + DMat3::from_cols_array_2d(&f);
         let (s, c) = p.alpha.sin_cos();
         let j = DMat3::from_cols_array_2d(&[[1.0, 0.0, 0.0], [-p.b, c, -s], [p.a, s, c]]).transpose();
-        Self { I_C, mA, mB, J_F, body: j.transpose() * d * j, m: p.m, body_d: d.transpose().to_cols_array_2d() }
+        let (sb, cb) = p.track.angle.sin_cos();
+        Self {
+            I_C,
+            mA,
+            mB,
+            J_F,
+            body: j.transpose() * d * j,
+            m: p.m,
+            body_d: d.transpose().to_cols_array_2d(),
+            track_origin: DVec2::new(p.track.along, p.track.across),
+            track_dir: DVec2::new(cb, sb),
+        }
     }
 
-    /// I(r) on the constraint v = 0: the internal mass adds m r^2, m r and m.
+    /// Where the mass at `r` sits in the blade frame.
+    #[inline]
+    pub fn place(&self, r: f64) -> DVec2 {
+        DVec2::new(self.track_origin.x + r * self.track_dir.x, self.track_origin.y + r * self.track_dir.y)
+    }
+
+    /// I(r) on the constraint v = 0: the internal mass at q adds m |q|^2, -m q2,
+    /// m q1 and m (on the blade line m r^2, 0, m r and m).
     #[inline]
     pub fn locked(&self, r: f64) -> Locked {
         let (c0, c1, c2) = (self.body.x_axis, self.body.y_axis, self.body.z_axis);
-        Locked { I11: c0.x + self.m * r * r, I12: c1.x, I13: c2.x + self.m * r, I22: c1.y + self.m, I23: c2.y }
+        let (m, q) = (self.m, self.place(r));
+        Locked {
+            I11: c0.x + (m * q.x * q.x + m * q.y * q.y),
+            I12: c1.x - m * q.y,
+            I13: c2.x + m * q.x,
+            I22: c1.y + m,
+            I23: c2.y,
+            q,
+        }
     }
 
     /// The full 3x3 I(r), for tests and for anyone who needs p3 off the constraint.
     pub fn full(&self, r: f64) -> DMat3 {
-        let m = self.m;
-        self.body + DMat3::from_cols_array_2d(&[[m * r * r, 0.0, m * r], [0.0, m, 0.0], [m * r, 0.0, m]])
+        let (m, q) = (self.m, self.place(r));
+        let mass = [[m * q.length_squared(), -m * q.y, m * q.x], [-m * q.y, m, 0.0], [m * q.x, 0.0, m]];
+        self.body + DMat3::from_cols_array_2d(&mass)
     }
 }
 
@@ -314,8 +385,23 @@ impl Locked {
     /// `DMat2::inverse() * q` measured 20% slower per evaluation there.
     #[inline]
     pub fn solve(&self, i22: f64, q: DVec2) -> DVec2 {
-        let det = self.I11 * i22 - self.I12 * self.I12;
-        DVec2::new((i22 * q.x - self.I12 * q.y) / det, (self.I11 * q.y - self.I12 * q.x) / det)
+        solve2(self.I11, self.I12, i22, q)
+    }
+}
+
+/// Solves the symmetric [[a11, a12], [a12, a22]] x = q by Cramer's rule.
+#[inline]
+pub fn solve2(a11: f64, a12: f64, a22: f64, q: DVec2) -> DVec2 {
+    let det = a11 * a22 - a12 * a12;
+    DVec2::new((a22 * q.x - a12 * q.y) / det, (a11 * q.y - a12 * q.x) / det)
+}
+
+impl Inertia {
+    /// `g = (d1 sin beta - d2 cos beta, cos beta, sin beta)` of MODEL.md: how the
+    /// mass's rate along its track enters the momenta ((0, 1, 0) on the blade line).
+    pub fn track_g(&self) -> [f64; 3] {
+        let (o, d) = (self.track_origin, self.track_dir);
+        [o.x * d.y - o.y * d.x, d.x, d.y]
     }
 }
 

@@ -102,7 +102,7 @@ mod tests {
     fn the_predicted_limit_is_where_the_sleigh_ends_up() {
         use crate::sim::motion::simulation::Direction;
         use crate::sim::scenario::{Initial, Mode};
-        let initial = Initial { p1: 0.4, p2: 1.0, r: 0.3, r_dot: 0.2, x: 0.0, y: 0.0, theta: 0.0 };
+        let initial = Initial { p1: 0.4, p2: 1.0, r: 0.3, r_dot: 0.2, ..Initial::REST };
         let tol = Tolerance::new(1e-11, 1e-13);
         for (params, line) in
             [(Params { alpha: 0.5, ..Params::default() }, false), (Params { eps: 0.0, ..Params::default() }, true)]

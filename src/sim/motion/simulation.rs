@@ -9,7 +9,8 @@
 
 use crate::sim::integrate::dop853::{Dop853, Stats, StepError, Tolerance};
 use crate::sim::model::actuator::{Segment, TargetPath};
-use crate::sim::model::dynamics::{Drive, Model, N, Observables, Vector};
+use crate::sim::model::additions::Gait;
+use crate::sim::model::dynamics::{Drive, Model, Motion, N, Observables, Vector};
 use crate::sim::model::params::Params;
 use crate::sim::scenario::{Initial, Mode, Scenario};
 
@@ -39,6 +40,9 @@ pub struct Simulation {
     /// The piece of `path` the stepper is on; the right-hand side reads the target
     /// from it, so a ramping target is exact within each step.
     segment: Option<Segment>,
+    /// The mass's gait (driven mode, forward only), in place of a path: the
+    /// target moves smoothly, so no step is ever cut for it.
+    gait: Option<Gait>,
     /// A knot the stepper has reached but not yet applied: the step before it
     /// stays valid for dense output until the stepper must go past it.
     pending_knot: Option<f64>,
@@ -79,7 +83,13 @@ impl Simulation {
     /// A scenario's sleigh from t = 0 forward, open-ended: the app's running
     /// sleigh, an ensemble's member, a steering run.
     pub fn forward(s: &Scenario, tol: Tolerance) -> Self {
-        Self::new(s.params, &s.initial, &s.mode, Direction::Forward, f64::INFINITY, tol)
+        Self::of(s, Direction::Forward, f64::INFINITY, tol)
+    }
+
+    /// A scenario's sleigh from t = 0, running `direction` up to `horizon`, its
+    /// rotor driven as the scenario says.
+    pub fn of(s: &Scenario, direction: Direction, horizon: f64, tol: Tolerance) -> Self {
+        Self::build(Model::with_rotor(s.params, s.rotor_drive), &s.initial, &s.mode, direction, horizon, tol)
     }
 
     /// A simulation from t = 0 with the scenario's initial conditions, running
@@ -88,6 +98,7 @@ impl Simulation {
     /// Free mode: the spring moves the mass (held when m = 0). Driven mode: the
     /// actuator follows the schedule forward; backward the mass is held at r(0),
     /// since a damped actuator run backward in time would be unstable.
+    /// The rotor, if any, is free (see [`Simulation::of`]).
     pub fn new(
         params: Params,
         initial: &Initial,
@@ -96,31 +107,39 @@ impl Simulation {
         horizon: f64,
         tol: Tolerance,
     ) -> Self {
-        let model = Model::new(params);
-        let (drive, path) = match (mode, direction) {
-            (Mode::Free, _) if params.m > 0.0 => (Drive::Spring, None),
-            (Mode::Free, _) | (Mode::Driven(_), Direction::Backward) => (Drive::Held, None),
-            (Mode::Driven(d), Direction::Forward) => (
-                Drive::Actuated { wn: d.wn, r_target: d.schedule.target_at(0.0) },
-                Some(TargetPath::from_schedule(&d.schedule)),
-            ),
+        Self::build(Model::new(params), initial, mode, direction, horizon, tol)
+    }
+
+    fn build(model: Model, initial: &Initial, mode: &Mode, direction: Direction, horizon: f64, tol: Tolerance) -> Self {
+        let (drive, path, gait) = match (mode, direction) {
+            (Mode::Free, _) if model.params.m > 0.0 => (Drive::Spring, None, None),
+            (Mode::Free, _) | (Mode::Driven(_), Direction::Backward) => (Drive::Held, None, None),
+            (Mode::Driven(d), Direction::Forward) => match d.gait {
+                Some(g) => (Drive::Actuated { wn: d.wn, r_target: g.at(0.0) }, None, Some(g)),
+                None => (
+                    Drive::Actuated { wn: d.wn, r_target: d.schedule.target_at(0.0) },
+                    Some(TargetPath::from_schedule(&d.schedule)),
+                    None,
+                ),
+            },
         };
         let segment = path.as_ref().map(|p| p.segment_at(0.0));
         let y = model.state_from_momenta(
+            0.0,
             &drive,
             (initial.x, initial.y, initial.theta),
-            initial.r,
-            initial.r_dot,
-            initial.p1,
-            initial.p2,
+            (initial.r, initial.r_dot),
+            (initial.p1, initial.p2),
+            (initial.psi, initial.psi_dot),
         );
         Self {
             model,
             drive,
             path,
             segment,
+            gait,
             pending_knot: None,
-            stepper: Dop853::new(0.0, y, tol),
+            stepper: Dop853::new(0.0, y, tol).with_norm_len(model.norm_len()),
             direction,
             free: matches!(mode, Mode::Free),
             horizon,
@@ -157,7 +176,12 @@ impl Simulation {
     }
 
     pub fn observe(&self) -> Observables {
-        self.model.observe(&self.y_now, &self.drive)
+        self.model.observe(self.t_now, &self.y_now, &self.drive)
+    }
+
+    /// The mass's gait, if it follows one.
+    pub fn gait(&self) -> Option<&Gait> {
+        self.gait.as_ref()
     }
 
     /// The actuator's target now, if the mass is actuated.
@@ -181,12 +205,20 @@ impl Simulation {
         }
     }
 
-    /// The drive at time `t` within the current piece of the target path.
-    fn drive_at(drive: &Drive, segment: &Option<Segment>, t: f64) -> Drive {
-        match (drive, segment) {
-            (Drive::Actuated { wn, .. }, Some(s)) => Drive::Actuated { wn: *wn, r_target: s.at(t) },
+    /// The drive at time `t`: the gait's target, or the target within the
+    /// current piece of the path.
+    fn drive_at(drive: &Drive, segment: &Option<Segment>, gait: &Option<Gait>, t: f64) -> Drive {
+        match (drive, segment, gait) {
+            (Drive::Actuated { wn, .. }, _, Some(g)) => Drive::Actuated { wn: *wn, r_target: g.at(t) },
+            (Drive::Actuated { wn, .. }, Some(s), None) => Drive::Actuated { wn: *wn, r_target: s.at(t) },
             _ => *drive,
         }
+    }
+
+    /// The right-hand side at `(t, y)` with the drive the stepper uses there
+    /// (the cycle finder's variational equations evaluate it off the run).
+    pub fn rhs_at(&self, t: f64, y: &Vector) -> Vector {
+        self.model.rhs(t, y, &Self::drive_at(&self.drive, &self.segment, &self.gait, t))
     }
 
     /// Advances to time `t` (not behind the current time) and returns the state there.
@@ -254,15 +286,15 @@ impl Simulation {
             if steps >= self.max_steps {
                 return Err(AdvanceError::TooManySteps { t: self.stepper.t(), steps });
             }
-            let (model, drive, segment) = (&self.model, &self.drive, &self.segment);
-            self.stepper.step(&mut |t: f64, y: &Vector| model.rhs(y, &Self::drive_at(drive, segment, t)), bound)?;
+            let (model, drive, segment, gait) = (&self.model, &self.drive, &self.segment, &self.gait);
+            let mut f = |t: f64, y: &Vector| model.rhs(t, y, &Self::drive_at(drive, segment, gait, t));
+            self.stepper.step(&mut f, bound)?;
             if let (Some(observe), Some((t0, t1))) = (on_step.as_mut(), self.stepper.last_step()) {
                 let stepper = &mut self.stepper;
                 let mut at = |tt: f64| {
-                    let d = Self::drive_at(drive, segment, tt);
-                    let y =
-                        stepper.dense(&mut |t: f64, y: &Vector| model.rhs(y, &Self::drive_at(drive, segment, t)), tt);
-                    model.observe(&y.unwrap_or(*stepper.y()), &d)
+                    let d = Self::drive_at(drive, segment, gait, tt);
+                    let y = stepper.dense(&mut f, tt);
+                    model.observe(tt, &y.unwrap_or(*stepper.y()), &d)
                 };
                 observe(t0, t1, &mut at);
             }
@@ -273,16 +305,20 @@ impl Simulation {
         let y = if t == self.stepper.t() {
             *self.stepper.y()
         } else {
-            let (model, drive, segment) = (&self.model, &self.drive, &self.segment);
+            let (model, drive, segment, gait) = (&self.model, &self.drive, &self.segment, &self.gait);
             self.stepper
-                .dense(&mut |t: f64, y: &Vector| model.rhs(y, &Self::drive_at(drive, segment, t)), t)
+                .dense(&mut |t: f64, y: &Vector| model.rhs(t, y, &Self::drive_at(drive, segment, gait, t)), t)
                 .unwrap_or(*self.stepper.y())
         };
         self.t_now = t;
         self.y_now = y;
-        if let (Drive::Actuated { r_target, .. }, Some(p)) = (&mut self.drive, &self.path) {
+        if let Drive::Actuated { r_target, .. } = &mut self.drive {
             // What observers see: the target now (closed on the left at a knot).
-            *r_target = p.target_at(t);
+            if let Some(g) = &self.gait {
+                *r_target = g.at(t);
+            } else if let Some(p) = &self.path {
+                *r_target = p.target_at(t);
+            }
         }
         Ok(&self.y_now)
     }
@@ -293,6 +329,7 @@ impl Simulation {
         if let Drive::Actuated { r_target, .. } = &mut self.drive {
             *r_target = r;
             self.path = None;
+            self.gait = None;
             self.restart_here();
         }
     }
@@ -305,7 +342,7 @@ impl Simulation {
             return;
         }
         let to = Drive::Actuated { wn, r_target: self.y_now[crate::sim::model::dynamics::slot::R] };
-        self.y_now = self.model.convert(&self.y_now, &self.drive, &to);
+        self.y_now = self.model.convert(self.t_now, &self.y_now, &self.drive, &to);
         self.drive = to;
         self.free = false;
         self.path = None;
@@ -318,6 +355,7 @@ impl Simulation {
         if let Drive::Actuated { r_target, .. } = &mut self.drive {
             *r_target = path.target_at(self.t_now);
             self.path = Some(path);
+            self.gait = None;
             self.restart_here();
         }
     }
@@ -339,9 +377,10 @@ impl Simulation {
             Drive::Spring | Drive::Held if self.free && params.m > 0.0 => Drive::Spring,
             Drive::Spring | Drive::Held => Drive::Held,
         };
-        let model = Model::new(params);
-        self.y_now = model.state_from_velocities(&drive, (o.x, o.y, o.theta), o.r, o.omega, o.u, o.r_dot, o.work);
+        let model = Model::with_rotor(params, self.model.rotor_drive);
+        self.y_now = model.state_of(self.t_now, &drive, &Motion::from(&o));
         self.model = model;
+        self.stepper.set_norm_len(model.norm_len());
         self.drive = drive;
         self.restart_here();
     }
@@ -356,7 +395,7 @@ impl Simulation {
         }
         let o = self.observe();
         let drive = if !hold && self.free && self.model.params.m > 0.0 { Drive::Spring } else { Drive::Held };
-        self.y_now = self.model.state_from_velocities(&drive, (o.x, o.y, o.theta), r, o.omega, o.u, 0.0, o.work);
+        self.y_now = self.model.state_of(self.t_now, &drive, &Motion { r, r_dot: 0.0, ..Motion::from(&o) });
         self.drive = drive;
         self.restart_here();
     }

@@ -4,6 +4,7 @@
 use crate::sim::FieldError;
 use crate::sim::integrate::dop853::{Stats, Tolerance};
 use crate::sim::model::dynamics::Observables;
+use crate::sim::motion::csv::Columns;
 use crate::sim::motion::simulation::{AdvanceError, Direction, Simulation};
 use crate::sim::scenario::{Mode, Scenario};
 
@@ -20,7 +21,8 @@ pub struct Sample {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
     pub samples: Vec<Sample>,
-    pub driven: bool,
+    /// The CSV's optional columns (the mass driven, a rotor, work, dissipation).
+    pub columns: Columns,
     pub stats: Stats,
 }
 
@@ -88,7 +90,7 @@ pub fn run_with(scenario: &Scenario, opts: &RunOptions) -> Result<Trajectory, Ru
         (Direction::Forward, scenario.t_end, &times[split..]),
     ];
     for (direction, horizon, ts) in halves {
-        let mut sim = Simulation::new(scenario.params, &scenario.initial, &scenario.mode, direction, horizon, tol);
+        let mut sim = Simulation::of(&scenario, direction, horizon, tol);
         sim.set_max_steps(max_steps);
         let mut half = Vec::with_capacity(ts.len());
         // Backward samples are taken from 0 down, then put in increasing order.
@@ -113,7 +115,7 @@ pub fn run_with(scenario: &Scenario, opts: &RunOptions) -> Result<Trajectory, Ru
         stats.accepted += s.accepted;
         stats.rejected += s.rejected;
     }
-    Ok(Trajectory { samples, driven, stats })
+    Ok(Trajectory { samples, columns: Columns::of(scenario), stats })
 }
 
 /// Integrates a scenario forward from t = 0 to `t_end` with no samples in between:
@@ -124,7 +126,7 @@ pub fn integrate_forward(
     t_end: f64,
     tol: Tolerance,
 ) -> Result<(crate::sim::model::dynamics::Vector, Stats), AdvanceError> {
-    let mut sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, t_end, tol);
+    let mut sim = Simulation::of(&s, Direction::Forward, t_end, tol);
     let y = *sim.advance_to(t_end)?;
     Ok((y, sim.stats()))
 }
@@ -147,7 +149,7 @@ pub fn past_path(scenario: &Scenario, tol: Tolerance, points: usize) -> Result<V
         return Ok(Vec::new());
     }
     let mut sim =
-        Simulation::new(scenario.params, &scenario.initial, &scenario.mode, Direction::Backward, t_start, tol);
+        Simulation::of(&scenario, Direction::Backward, t_start, tol);
     sim.set_max_steps(MAX_STEPS / 100);
     let mut path = Vec::with_capacity(points);
     for k in 0..points {

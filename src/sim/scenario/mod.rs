@@ -2,7 +2,9 @@
 //! links. Parsing rejects unknown fields; validation names the bad field by its path
 //! and gives the allowed range.
 
+mod checks;
 pub mod explanations;
+pub mod extra;
 pub mod presets;
 pub mod target;
 pub mod texts;
@@ -12,9 +14,10 @@ use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::sim::FieldError;
-use crate::sim::model::actuator::{Knot, Schedule};
+use crate::sim::model::actuator::Schedule;
+use crate::sim::model::additions::{Gait, RotorDrive};
 use crate::sim::model::field::Meta;
-use crate::sim::model::params::{Allowed, Field, FieldId, PARAM_LIMIT, Params, Range, field};
+use crate::sim::model::params::{Allowed, Field, FieldId, Params, Range, field};
 
 /// A whole run: parameters, initial conditions, how the mass moves, the time span
 /// and the times at which to report the state.
@@ -25,6 +28,9 @@ pub struct Scenario {
     pub initial: Initial,
     #[serde(default)]
     pub mode: Mode,
+    /// How the rotor turns (`params.rotor`): free unless driven.
+    #[serde(default, skip_serializing_if = "RotorDrive::is_free")]
+    pub rotor_drive: RotorDrive,
     #[serde(default)]
     pub t_start: f64,
     pub t_end: f64,
@@ -49,6 +55,21 @@ pub struct Initial {
     pub y: f64,
     #[serde(default)]
     pub theta: f64,
+    /// The rotor's angle and rate (a rate-driven rotor starts at its gait's rate).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub psi: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub psi_dot: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl Initial {
+    /// At rest at the origin, the mass at r = 0.
+    pub const REST: Initial =
+        Initial { p1: 0.0, p2: 0.0, r: 0.0, r_dot: 0.0, x: 0.0, y: 0.0, theta: 0.0, psi: 0.0, psi_dot: 0.0 };
 }
 
 /// How the internal mass moves: `"free"` (on its spring) or
@@ -61,12 +82,23 @@ pub enum Mode {
     Driven(Driven),
 }
 
-/// The actuator: response rate `wn > 0` and the target schedule.
+/// The actuator: response rate `wn > 0` and the target, a schedule or a gait
+/// (`{"driven": {"wn": 5, "gait": {"mean": 0, "amplitude": 1, "period": 2}}}`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Driven {
     pub wn: f64,
+    #[serde(default, skip_serializing_if = "Schedule::is_empty")]
     pub schedule: Schedule,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gait: Option<Gait>,
+}
+
+impl Driven {
+    /// The actuator following a schedule.
+    pub fn scheduled(wn: f64, schedule: Schedule) -> Self {
+        Driven { wn, schedule, gait: None }
+    }
 }
 
 /// Sample times: a list, or a regular grid `{"from": 800, "to": 2000, "every": 0.5}`.
@@ -232,106 +264,8 @@ impl Scenario {
         if let Mode::Driven(d) = &self.mode {
             self.validate_driven(d)?;
         }
+        extra::validate(self)?;
         self.validate_samples()
-    }
-
-    fn validate_driven(&self, d: &Driven) -> Result<(), ScenarioError> {
-        WN.validate(d, "mode.driven")?;
-        let s = &d.schedule.0;
-        if s.is_empty() {
-            return Err(FieldError::new("mode.driven.schedule", "must hold at least one [t, r] entry"));
-        }
-        let backward = self.t_start < 0.0;
-        for (k, &Knot { t, level: r }) in s.iter().enumerate() {
-            if !t.is_finite() {
-                return Err(FieldError::new(
-                    format!("mode.driven.schedule[{k}][0]"),
-                    format!("must be a finite time, got {t}"),
-                ));
-            }
-            if k > 0 && t <= s[k - 1].t {
-                return Err(FieldError::new(
-                    format!("mode.driven.schedule[{k}][0]"),
-                    format!("times must increase strictly: {t} follows {}", s[k - 1].t),
-                ));
-            }
-            if !(r.is_finite() && r.abs() <= PARAM_LIMIT) {
-                return Err(FieldError::new(
-                    format!("mode.driven.schedule[{k}][1]"),
-                    format!("must be in [-{PARAM_LIMIT:e}, {PARAM_LIMIT:e}], got {r}"),
-                ));
-            }
-            if backward && t < 0.0 && r != self.initial.r {
-                return Err(FieldError::new(
-                    format!("mode.driven.schedule[{k}][1]"),
-                    format!(
-                        "the actuator cannot run backward in time, so for t < 0 the mass is held at initial.r = {}; \
-                         a target at t = {t} < 0 must equal it, got {r}",
-                        self.initial.r
-                    ),
-                ));
-            }
-        }
-        if backward && self.initial.r_dot != 0.0 {
-            return Err(FieldError::new(
-                "initial.r_dot",
-                format!(
-                    "must be 0 in driven mode when t_start < 0 (the mass is held at r(0) for t < 0), got {}",
-                    self.initial.r_dot
-                ),
-            ));
-        }
-        Ok(())
-    }
-
-    fn validate_samples(&self) -> Result<(), ScenarioError> {
-        let span = format!("[t_start, t_end] = [{}, {}]", self.t_start, self.t_end);
-        let within = |t: f64| t.is_finite() && t >= self.t_start && t <= self.t_end;
-        match &self.samples {
-            None => {
-                if grid_len(self.t_start, self.t_end, DEFAULT_SAMPLE_EVERY) > MAX_SAMPLES {
-                    return Err(FieldError::new(
-                        "samples",
-                        format!("the default grid (every 0.5) would exceed {MAX_SAMPLES} samples"),
-                    ));
-                }
-            }
-            Some(Samples::Times(v)) => {
-                if v.len() > MAX_SAMPLES {
-                    return Err(FieldError::new("samples", format!("at most {MAX_SAMPLES} samples, got {}", v.len())));
-                }
-                if let Some((k, t)) = v.iter().enumerate().find(|(_, t)| !within(**t)) {
-                    return Err(FieldError::new(format!("samples[{k}]"), format!("must be within {span}, got {t}")));
-                }
-            }
-            Some(Samples::Grid(g)) => {
-                for (name, v) in [("from", g.from), ("to", g.to)] {
-                    if !within(v) {
-                        return Err(FieldError::new(
-                            format!("samples.{name}"),
-                            format!("must be within {span}, got {v}"),
-                        ));
-                    }
-                }
-                if g.to < g.from {
-                    return Err(FieldError::new(
-                        "samples.to",
-                        format!("must be >= samples.from = {}, got {}", g.from, g.to),
-                    ));
-                }
-                if !(g.every.is_finite() && g.every > 0.0) {
-                    return Err(FieldError::new("samples.every", format!("must be > 0, got {}", g.every)));
-                }
-                let n = grid_len(g.from, g.to, g.every);
-                if n > MAX_SAMPLES {
-                    return Err(FieldError::new(
-                        "samples.every",
-                        format!("gives {n} samples, at most {MAX_SAMPLES} are allowed"),
-                    ));
-                }
-            }
-        }
-        Ok(())
     }
 
     /// The sample times in increasing order (call after [`Scenario::validate`]).

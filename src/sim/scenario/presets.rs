@@ -35,6 +35,10 @@ pub const PRESET_WN: f64 = 5.0;
 /// The preset the app opens with: a sleigh that visibly moves within a second.
 pub const DEFAULT_PRESET: &str = "fig-3.4.15";
 
+/// Fedonyuk and Tallapragada's rotor sleigh (MODEL.md's published limit
+/// cycle): what `sleigh cycle` runs unless told.
+pub const ROTOR_PRESET: &str = "rotor-sleigh";
+
 const FILE: &str = include_str!("../../../assets/presets.json");
 
 /// Every preset, in figure order (parsed once: the app looks them up every frame).
@@ -60,9 +64,9 @@ mod tests {
     use crate::sim::scenario::Mode;
 
     #[test]
-    fn the_file_parses_into_29_valid_presets_with_unique_names() {
+    fn the_file_parses_into_30_valid_presets_with_unique_names() {
         let parsed: Vec<Preset> = serde_json::from_str(FILE).expect("assets/presets.json parses");
-        assert_eq!(parsed.len(), 29);
+        assert_eq!(parsed.len(), 30, "29 figures and the rotor sleigh");
         let names: std::collections::HashSet<&str> = parsed.iter().map(|p| p.name.as_str()).collect();
         assert_eq!(names.len(), parsed.len(), "preset names are unique");
         for p in &parsed {
@@ -72,7 +76,7 @@ mod tests {
 
     #[test]
     fn every_preset_is_named_by_figure() {
-        for p in all() {
+        for p in all().iter().filter(|p| p.name != ROTOR_PRESET) {
             assert!(p.name.starts_with("fig-"));
             assert!(p.description.starts_with(&format!("Fig {}: ", &p.name[4..])), "{}", p.name);
             assert!(p.description.contains("Not in the caption"));

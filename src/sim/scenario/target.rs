@@ -2,8 +2,10 @@
 //! the actuator's rate. Sweeps, maps, orbit diagrams, ensembles and the app's
 //! menus name what they vary with it.
 
-use crate::sim::model::field::Meta;
+use crate::sim::model::additions::RotorDrive;
+use crate::sim::model::field::{FieldId, Meta};
 use crate::sim::model::params::{Allowed, Group, PARAMS, ParamId, Range};
+use crate::sim::scenario::extra::{self, EXTRA, ExtraId, GAIT, GaitId};
 use crate::sim::scenario::{INITIAL, InitialId, Mode, Scenario, WN};
 
 /// A number of the scenario, by its table's handle.
@@ -12,6 +14,12 @@ pub enum Target {
     Param(ParamId),
     Initial(InitialId),
     Wn,
+    /// Beyond the ideal fluid (`params.rotor.J`, `initial.psi`, …).
+    Extra(ExtraId),
+    /// A number of the mass's gait (`mode.driven.gait.period`).
+    MassGait(GaitId),
+    /// A number of the rotor's gait (`rotor_drive.rate.period`; `rate` false: torque).
+    RotorGait { rate: bool, field: GaitId },
 }
 
 impl std::fmt::Debug for Target {
@@ -24,6 +32,17 @@ impl Target {
     /// A scenario path (`params.alpha`, `initial.r`, `mode.driven.wn`) or its bare
     /// key (`alpha`, `r`, `wn`: the names are unique across the tables).
     pub fn parse(name: &str) -> Option<Target> {
+        if let Some(f) = FieldId::by_name(EXTRA, name) {
+            return Some(Target::Extra(f));
+        }
+        if let Some(key) = name.strip_prefix("mode.driven.gait.") {
+            return FieldId::by_name(GAIT, key).map(Target::MassGait);
+        }
+        for (kind, rate) in [("rotor_drive.torque.", false), ("rotor_drive.rate.", true)] {
+            if let Some(key) = name.strip_prefix(kind) {
+                return FieldId::by_name(GAIT, key).map(|field| Target::RotorGait { rate, field });
+            }
+        }
         let bare = name.strip_prefix("params.").or(name.strip_prefix("initial.")).or(name.strip_prefix("mode.driven."));
         let key = bare.unwrap_or(name);
         let p = ParamId::param(key).map(Target::Param);
@@ -45,6 +64,8 @@ impl Target {
             Target::Param(f) => f.field().meta,
             Target::Initial(f) => f.field().meta,
             Target::Wn => WN.meta,
+            Target::Extra(f) => f.field().meta,
+            Target::MassGait(f) | Target::RotorGait { field: f, .. } => f.field().meta,
         }
     }
 
@@ -63,6 +84,10 @@ impl Target {
             Target::Param(_) => "params",
             Target::Initial(_) => "initial",
             Target::Wn => "mode.driven",
+            Target::Extra(f) => return f.name().to_string(),
+            Target::MassGait(_) => "mode.driven.gait",
+            Target::RotorGait { rate: false, .. } => "rotor_drive.torque",
+            Target::RotorGait { rate: true, .. } => "rotor_drive.rate",
         };
         format!("{table}.{}", self.key())
     }
@@ -90,7 +115,18 @@ impl Target {
                 Mode::Driven(d) => (WN.get)(d),
                 Mode::Free => f64::NAN,
             },
+            Target::Extra(f) => (f.field().get)(s),
+            Target::MassGait(f) => extra::mass_gait(s).map_or(f64::NAN, |g| (f.field().get)(g)),
+            Target::RotorGait { rate, field } => match (s.rotor_drive, rate) {
+                (RotorDrive::Torque(g), false) | (RotorDrive::Rate(g), true) => (field.field().get)(&g),
+                _ => f64::NAN,
+            },
         }
+    }
+
+    /// Whether `s` has this number (a gait's only where that gait drives).
+    pub fn applies(&self, s: &Scenario) -> bool {
+        !self.get(s).is_nan()
     }
 
     pub fn set(&self, s: &mut Scenario, v: f64) {
@@ -102,6 +138,19 @@ impl Target {
                     (WN.set)(d, v);
                 }
             }
+            Target::Extra(f) => (f.field().set)(s, v),
+            Target::MassGait(f) => {
+                if let Some(g) = extra::mass_gait_mut(s) {
+                    (f.field().set)(g, v);
+                }
+            }
+            Target::RotorGait { rate, field } => {
+                if matches!(s.rotor_drive, RotorDrive::Rate(_)) == *rate
+                    && let Some(g) = extra::rotor_gait_mut(s)
+                {
+                    (field.field().set)(g, v);
+                }
+            }
         }
     }
 }
@@ -109,7 +158,13 @@ impl Target {
 /// Every parameter's and initial condition's name, then the rate's: what a
 /// message lists when a name is none of them.
 pub fn names() -> String {
-    let names: Vec<&str> =
-        PARAMS.iter().map(|f| f.name).chain(INITIAL.iter().map(|f| f.name)).chain([WN.name]).collect();
+    let names: Vec<&str> = PARAMS
+        .iter()
+        .map(|f| f.name)
+        .chain(INITIAL.iter().map(|f| f.name))
+        .chain([WN.name])
+        .chain(EXTRA.iter().map(|f| f.name))
+        .chain(["mode.driven.gait.*", "rotor_drive.torque.*", "rotor_drive.rate.*"])
+        .collect();
     names.join(", ")
 }

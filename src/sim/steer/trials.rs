@@ -47,10 +47,10 @@ pub fn actuated(scenario: &Scenario) -> Scenario {
     use crate::sim::scenario::{Driven, Mode};
     let mut s = scenario.clone();
     if matches!(s.mode, Mode::Free) {
-        s.mode = Mode::Driven(Driven {
-            wn: crate::sim::scenario::presets::PRESET_WN,
-            schedule: crate::sim::Schedule::constant(s.initial.r),
-        });
+        s.mode = Mode::Driven(Driven::scheduled(
+            crate::sim::scenario::presets::PRESET_WN,
+            crate::sim::Schedule::constant(s.initial.r),
+        ));
         s.initial.r_dot = 0.0;
     }
     s
@@ -206,13 +206,13 @@ mod tests {
     fn gross_work_sampled_matches_the_dense_integral() {
         use crate::sim::motion::simulation::Direction;
         let mut s = actuated(&presets::find("fig-4.2.1").unwrap().scenario);
-        s.mode = crate::sim::Mode::Driven(crate::sim::scenario::Driven {
-            wn: presets::PRESET_WN,
-            schedule: crate::sim::Schedule::of(&[[0.0, 2.0], [3.0, -2.0], [7.0, 1.5], [12.0, -2.5], [18.0, 2.0]]),
-        });
+        s.mode = crate::sim::Mode::Driven(crate::sim::scenario::Driven::scheduled(
+            presets::PRESET_WN,
+            crate::sim::Schedule::of(&[[0.0, 2.0], [3.0, -2.0], [7.0, 1.5], [12.0, -2.5], [18.0, 2.0]]),
+        ));
         let t_end = 25.0;
         let tol = Tolerance::default();
-        let mut dense = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, t_end, tol);
+        let mut dense = Simulation::of(&s, Direction::Forward, t_end, tol);
         let mut exact = 0.0;
         let mut on_step = |t0: f64, t1: f64, at: &mut dyn FnMut(f64) -> crate::sim::Observables| {
             exact += crate::sim::explore::sweep::integral_of_abs(
@@ -225,7 +225,7 @@ mod tests {
             );
         };
         dense.advance_to_observed(t_end, &mut on_step).unwrap();
-        let mut sampled_sim = Simulation::new(s.params, &s.initial, &s.mode, Direction::Forward, t_end, tol);
+        let mut sampled_sim = Simulation::of(&s, Direction::Forward, t_end, tol);
         let (mut sampled, mut last) = (0.0, 0.0);
         for k in 1..=(t_end / CHECK_DT).round() as usize {
             sampled_sim.advance_to(k as f64 * CHECK_DT).unwrap();

@@ -207,7 +207,11 @@ impl Body {
                 if f.iter().flatten().any(|v| !v.is_finite()) {
                     return Err(bad("tensor.F", "must hold finite numbers"));
                 }
-                let scale = f.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+                let scale = f.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+                if scale == 0.0 {
+                    // No fluid at all (a sleigh in vacuum given by its tensor).
+                    return Ok(());
+                }
                 for i in 0..3 {
                     for j in 0..i {
                         if (f[i][j] - f[j][i]).abs() > 1e-9 * scale {
@@ -229,7 +233,7 @@ impl Body {
                 if !(m1 > 0.0 && m2 > 0.0 && m3 > 0.0) {
                     return Err(bad(
                         "tensor.F",
-                        "must be positive definite (a fluid adds inertia, it never removes it)",
+                        "must be positive semidefinite (a fluid adds inertia, it never removes it)",
                     ));
                 }
                 Ok(())
