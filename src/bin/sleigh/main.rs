@@ -77,6 +77,18 @@ enum Command {
     /// is stepped onto at its crossing time (to the run's tolerance), with
     /// |NAME − VALUE| <= 1e-9.
     Section(section::SectionArgs),
+    /// The periodic steady state of a sleigh driven by a gait, as JSON.
+    ///
+    /// The mass's gait (mode.driven.gait), the rotor's (rotor_drive) or both set the
+    /// period (two gaits: their least common multiple within 1e-9). After the
+    /// transient (default 20 periods, rounded up to whole periods), Newton shooting
+    /// on the reduced state (p1, p2; r, r_dot when integrated; psi with a rotor
+    /// spring; psi_dot for a free or torque-driven rotor) until the relative
+    /// residual is below 1e-10. Prints the period, mean_u, mean_omega, radius
+    /// (null for a line), the omega and u ranges, the state at phase 0, the Floquet
+    /// multipliers (from the variational equations, largest first), the trivial
+    /// ones and why, whether the cycle is stable, and the residual. Exit 2 without a
+    /// periodic drive, 1 if Newton does not converge.
     Cycle(cycle::CycleArgs),
     /// The body's numbers as JSON: area, centroid, M, I_C and F.
     ///

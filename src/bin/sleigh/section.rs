@@ -20,7 +20,8 @@ pub struct SectionArgs {
     #[arg(long)]
     preset: Option<String>,
     /// The surface NAME=VALUE: any run column but t (x, y, theta as it is, not mod
-    /// 2π, r, r_dot, omega, u, p1, p2, energy).
+    /// 2π, r, r_dot, omega, u, p1, p2, energy); or phase=PHI for a periodically
+    /// driven sleigh, the stroboscopic section once a gait period at t = (k + PHI/2π) P.
     #[arg(long, value_name = "NAME=VALUE", default_value = "r=0", allow_hyphen_values = true)]
     surface: String,
     /// Which crossings: up (from below VALUE), down, or both.
@@ -41,6 +42,24 @@ pub struct SectionArgs {
 
 pub fn section(args: SectionArgs) -> Result<(), Failure> {
     let scenario = load_scenario(args.scenario.as_deref(), args.preset.as_deref(), presets::DEFAULT_PRESET)?;
+    if let Some(phase) = args.surface.trim().strip_prefix("phase=") {
+        let phase = phase
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| bad(format!("--surface: phase must be a finite number of radians, got {phase:?}")))?;
+        if args.count == 0 {
+            return Err(bad("--count: must be at least 1"));
+        }
+        let tol = args.tol.tolerance()?;
+        let t_end = args.t_end.unwrap_or(scenario.t_end);
+        let traj = section::stroboscopic(&scenario, phase, args.count, t_end, tol).map_err(|e| match e {
+            RunError::Invalid(e) if e.field == "t-end" => bad(format!("--{e}")),
+            e => run_failure(e),
+        })?;
+        return write_output(args.output.as_deref(), |w| csv::write(w, &traj));
+    }
     let surface = Surface::parse(&args.surface).map_err(|e| bad(format!("--surface: {e}")))?;
     let direction = Crossing::parse(&args.direction)
         .ok_or_else(|| bad(format!("--direction: must be up, down or both, got {:?}", args.direction)))?;

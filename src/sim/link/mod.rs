@@ -5,6 +5,7 @@
 //! default preset), so `?preset=fig-4.2.1&eps=0` is a valid link. Errors name the
 //! key and the allowed range, as the scenario file's do.
 
+mod beyond;
 mod codec;
 mod parse;
 pub mod window_keys;
@@ -104,6 +105,7 @@ pub fn keys() -> Vec<&'static str> {
     k.push("body");
     k.extend(INITIAL.iter().map(|f| f.name));
     k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "ensemble", "spread"]);
+    k.extend(beyond::keys());
     k.extend(crate::sim::link::window_keys::KEYS);
     k.extend(["speed", "cx", "cy", "zoom", "follow", "present", "embed", "lesson", "step"]);
     k

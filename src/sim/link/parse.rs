@@ -108,7 +108,8 @@ impl Link {
             (Some(l), step) => Some([count("lesson", l)?, step.map_or(Ok(1), |k| count("step", k))?]),
         };
         let page_mode = PageMode { present: flag("present")?, embed: flag("embed")?, lesson };
-        s.mode = mode(&s, get("mode"), get(WN.name), get("schedule"))?;
+        s.mode = mode(&s, get("mode"), get(WN.name), get("schedule"), get(super::beyond::GAIT_KEY))?;
+        super::beyond::read(&mut s, &get)?;
         let twin = match get("twin") {
             None => base.twin,
             Some("none") => None,
@@ -151,9 +152,15 @@ impl Link {
 
 /// The mode from `mode`, `wn` and `schedule`: giving either of the latter means
 /// driven; what is left out comes from the base scenario.
-fn mode(s: &Scenario, mode: Option<&str>, wn: Option<&str>, schedule: Option<&str>) -> Result<Mode, FieldError> {
+fn mode(
+    s: &Scenario,
+    mode: Option<&str>,
+    wn: Option<&str>,
+    schedule: Option<&str>,
+    gait: Option<&str>,
+) -> Result<Mode, FieldError> {
     let driven = match mode {
-        None => matches!(s.mode, Mode::Driven(_)) || wn.is_some() || schedule.is_some(),
+        None => matches!(s.mode, Mode::Driven(_)) || wn.is_some() || schedule.is_some() || gait.is_some(),
         Some("free") => false,
         Some("driven") => true,
         Some(other) => {
@@ -161,18 +168,31 @@ fn mode(s: &Scenario, mode: Option<&str>, wn: Option<&str>, schedule: Option<&st
         }
     };
     if !driven {
-        for (k, v) in [(WN.name, wn), ("schedule", schedule)] {
+        for (k, v) in [(WN.name, wn), ("schedule", schedule), (super::beyond::GAIT_KEY, gait)] {
             if v.is_some() {
                 return Err(FieldError::new(k, "only with mode=driven"));
             }
         }
         return Ok(Mode::Free);
     }
-    let (base_wn, base_schedule) = match &s.mode {
-        Mode::Driven(d) => (d.wn, d.schedule.clone()),
-        Mode::Free => (presets::PRESET_WN, Schedule::constant(s.initial.r)),
+    let (base_wn, base_schedule, base_gait) = match &s.mode {
+        Mode::Driven(d) => (d.wn, d.schedule.clone(), d.gait),
+        Mode::Free => (presets::PRESET_WN, Schedule::constant(s.initial.r), None),
     };
     let wn = wn.map(|v| number(WN.name, v)).transpose()?.unwrap_or(base_wn);
+    match (gait, schedule) {
+        (Some(_), Some(_)) => {
+            return Err(FieldError::new(super::beyond::GAIT_KEY, "give a gait or a schedule, not both"));
+        }
+        (Some(g), None) => {
+            let gait = super::beyond::gait(super::beyond::GAIT_KEY, g)?;
+            return Ok(Mode::Driven(Driven { wn, schedule: Schedule::default(), gait: Some(gait) }));
+        }
+        (None, None) if base_gait.is_some() => {
+            return Ok(Mode::Driven(Driven { wn, schedule: Schedule::default(), gait: base_gait }));
+        }
+        _ => {}
+    }
     let schedule = match schedule {
         None => base_schedule,
         Some(v) => {
@@ -215,6 +235,10 @@ fn samples(v: &str) -> Result<Option<Samples>, FieldError> {
 
 /// A scenario field's path (`params.A`, `mode.driven.schedule[1][0]`) as the link's key.
 fn link_field(mut e: FieldError) -> FieldError {
+    // The keys beyond the ideal fluid are their paths (the gait's numbers too).
+    if super::beyond::keys().any(|k| e.field == k || e.field.starts_with(&format!("{k}."))) {
+        return e;
+    }
     for prefix in ["params.", "initial.", "mode.driven."] {
         if let Some(rest) = e.field.strip_prefix(prefix) {
             e.field = rest.to_string();

@@ -26,9 +26,13 @@ impl Link {
             Mode::Driven(d) => {
                 q.push(("mode", "driven".into()));
                 q.push((WN.name, num(d.wn)));
-                q.push(("schedule", pairs(d.schedule.0.iter().map(|&k| k.into()))));
+                match &d.gait {
+                    Some(g) => q.push((super::beyond::GAIT_KEY, super::beyond::gait_text(g, num))),
+                    None => q.push(("schedule", pairs(d.schedule.0.iter().map(|&k| k.into())))),
+                }
             }
         }
+        super::beyond::write(s, &mut q, num);
         q.push(("t_start", num(s.t_start)));
         q.push(("t_end", num(s.t_end)));
         q.push((

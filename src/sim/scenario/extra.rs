@@ -50,7 +50,7 @@ pub const EXTRA: &[Field<Scenario>] = &[
 ];
 
 const fn gait(name: &'static str, doc: &'static str) -> Meta {
-    meta(name, Group::Drive, Allowed::Signed, "", doc)
+    meta(name, Group::Drive, Allowed::Signed, "as driven", doc)
 }
 
 /// A gait's numbers: `mean + amplitude sin(2 pi t / period + phase)`.
@@ -58,11 +58,15 @@ pub const GAIT: &[Field<Gait>] = &[
     Field { meta: gait("mean", "The gait's mean (its bias)"), get: |g| g.mean, set: |g, v| g.mean = v },
     Field { meta: gait("amplitude", "The gait's amplitude"), get: |g| g.amplitude, set: |g, v| g.amplitude = v },
     Field {
-        meta: Meta { allowed: Allowed::Within(crate::sim::model::additions::PERIOD_RANGE), ..gait("period", "The gait's period") },
+        meta: Meta {
+            allowed: Allowed::Within(crate::sim::model::additions::PERIOD_RANGE),
+            unit: "time",
+            ..gait("period", "The gait's period")
+        },
         get: |g| g.period,
         set: |g, v| g.period = v,
     },
-    Field { meta: gait("phase", "The gait's phase at t = 0, in rad"), get: |g| g.phase, set: |g, v| g.phase = v },
+    Field { meta: Meta { unit: "rad", ..gait("phase", "The gait's phase at t = 0") }, get: |g| g.phase, set: |g, v| g.phase = v },
 ];
 
 pub const GAIT_PERIOD: GaitId = FieldId::named(GAIT, "period");

@@ -226,6 +226,14 @@ pub fn fields_markdown() -> String {
         row(format!("initial.{}", f.name), f.allowed, f.slider, f.unit, f.doc);
     }
     row(format!("mode.driven.{}", WN.name), WN.allowed, WN.slider, WN.unit, WN.doc);
+    for f in extra::EXTRA {
+        row(f.name.to_string(), f.allowed, f.slider, f.unit, f.doc);
+    }
+    for prefix in ["mode.driven.gait", "rotor_drive.torque", "rotor_drive.rate"] {
+        for f in extra::GAIT {
+            row(format!("{prefix}.{}", f.name), f.allowed, f.slider, f.unit, f.doc);
+        }
+    }
     out
 }
 
