@@ -39,10 +39,10 @@ fn main() {
 
     let n = 20_000_000u32;
     let (secs, _) = best_of(3, || {
-        let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0];
+        let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.0, 0.0, 0.0];
         let mut sum = 0.0;
         for _ in 0..n {
-            let d = model.rhs(black_box(&y), &Drive::Spring);
+            let d = model.rhs(0.0, black_box(&y), &Drive::Spring);
             sum += d[slot::P1];
             y[slot::THETA] += 1e-9;
         }
@@ -61,7 +61,8 @@ fn main() {
         stats.rejected
     );
 
-    let scipy_secs = scipy(s, &y_end, native_secs, stats.evaluations);
+    let scipy_secs = scipy(s, &y_end, native_secs, stats.evaluations, 3).map(|(best, _)| best);
+    beyond(s, native_rhs);
     sweep(s, scipy_secs);
     map();
     shapes();
@@ -125,11 +126,75 @@ fn steer_plans() {
     }
 }
 
-/// The SciPy peer's time for the run, if it ran.
-fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64, native_evals: u64) -> Option<f64> {
+/// Beyond the ideal fluid: one right-hand side with drag and a rotor against
+/// one without (target <= 1.3x), and a drag case against the SciPy peer, for the
+/// integration alone and for the whole process (interpreter and SciPy's import
+/// against `sleigh run`'s process; target >= 300x).
+fn beyond(s: &chaplygin_sleigh::sim::Scenario, plain_rhs: f64) {
+    use chaplygin_sleigh::sim::model::additions::{Drag, Gait, Rotor, RotorDrive};
+    let mut p = s.params;
+    p.drag = Drag { linear: [0.05, 0.1, 0.1], quadratic: [0.02, 0.05, 0.05] };
+    p.rotor = Rotor { J: 0.1, k: 0.5, c: 0.05 };
+    let gait = Gait { mean: 0.0, amplitude: 0.3, period: 2.0, phase: 0.0 };
+    let n = 20_000_000u32;
+    for (what, drive) in [("torque-driven", RotorDrive::Torque(gait)), ("rate-driven", RotorDrive::Rate(gait))] {
+        let model = Model::with_rotor(p, drive);
+        let (secs, _) = best_of(3, || {
+            let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.2, 0.05, 0.0];
+            let mut sum = 0.0;
+            for _ in 0..n {
+                let d = model.rhs(1.0, black_box(&y), &Drive::Spring);
+                sum += d[slot::P1];
+                y[slot::THETA] += 1e-9;
+            }
+            black_box(sum)
+        });
+        let rate = n as f64 / secs;
+        println!(
+            "beyond: one right-hand side with drag and a {what} rotor {:.1} ns, {:.2}x the ideal fluid's (target <= 1.3x)",
+            1e9 / rate,
+            plain_rhs / rate
+        );
+    }
+    let mut drag = s.clone();
+    drag.params.drag = Drag { linear: [0.05, 0.1, 0.1], quadratic: [0.02, 0.05, 0.05] };
+    let (native_secs, (y_end, stats)) = best_of(20, || integrate_forward(&drag, T_END, TOL).expect("integrates"));
+    println!(
+        "beyond: fig-3.4.14 with linear and quadratic drag over [0, {T_END}]: {:.3} ms, {} evaluations",
+        native_secs * 1e3,
+        stats.evaluations
+    );
+    let Some((_, python_process)) = scipy(&drag, &y_end, native_secs, stats.evaluations, 1) else { return };
+    drag.samples = Some(chaplygin_sleigh::sim::scenario::Samples::Times(vec![0.0, T_END]));
+    drag.t_start = 0.0;
+    drag.t_end = T_END;
+    let file = std::env::temp_dir().join("sleigh-bench-drag.json");
+    std::fs::write(&file, drag.to_json_pretty()).expect("a temporary file");
+    let (sleigh_process, _) = best_of(5, || {
+        Command::new(env!("CARGO_BIN_EXE_sleigh")).arg("run").arg(&file).output().expect("sleigh runs")
+    });
+    println!(
+        "beyond: whole process, the SciPy peer (python, SciPy's import, one run) {:.0} ms against sleigh run \
+         {:.1} ms: {:.0}x (target >= 300x)",
+        python_process * 1e3,
+        sleigh_process * 1e3,
+        python_process / sleigh_process
+    );
+}
+
+/// The SciPy peer's best time for the run over `reps` and its whole process's
+/// wall time, if it ran.
+fn scipy(
+    s: &chaplygin_sleigh::sim::Scenario,
+    y_end: &[f64],
+    native_secs: f64,
+    native_evals: u64,
+    reps: usize,
+) -> Option<(f64, f64)> {
+    let started = Instant::now();
     let sim = Simulation::of(&s, Direction::Forward, T_END, TOL);
     let y0 = &sim.state()[..7];
-    let job = serde_json::json!({"params": s.params, "y0": y0, "t_end": T_END, "rtol": TOL.rtol, "atol": TOL.atol, "reps": 3});
+    let job = serde_json::json!({"params": s.params, "y0": y0, "t_end": T_END, "rtol": TOL.rtol, "atol": TOL.atol, "reps": reps});
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_dop853.py");
     // `make bench` sets up a virtual environment with SciPy and names its python.
     let python = std::env::var("SLEIGH_PYTHON").unwrap_or_else(|_| "python3".to_string());
@@ -170,8 +235,9 @@ fn scipy(s: &chaplygin_sleigh::sim::Scenario, y_end: &[f64; 8], native_secs: f64
         "scipy DOP853 (python RHS): {:.1} ms, {nfev} evaluations (native {native_evals}); final states differ by {diff:.1e}",
         secs * 1e3
     );
+    let process = started.elapsed().as_secs_f64();
     println!("ratio scipy / native: {:.0}x (target >= 100x)", secs / native_secs);
-    Some(secs)
+    Some((secs, process))
 }
 
 /// `sleigh sweep`'s engine on 16 cells of the same run (fig-3.4.14 with alpha

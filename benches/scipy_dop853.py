@@ -1,7 +1,9 @@
 """The benchmark's run under SciPy's DOP853: the same equations (MODEL.md's momentum
 form, free spring mode), written the way a scientist would in plain Python.
 
-Reads JSON from stdin: {"params": {...}, "y0": [x, y, theta, r, p1, p2, p_r], "t_end", "rtol", "atol", "reps"}
+Reads JSON from stdin: {"params": {...}, "y0": [x, y, theta, r, p1, p2, p_r], "t_end", "rtol", "atol", "reps"};
+params may hold "drag": {"linear": [c_w, c_1, c_2], "quadratic": [q_w, q_1, q_2]} (MODEL.md's drag
+at the centroid, f = -(c_lin w + c_quad |w| w), entering p1' and p2' through J^T f).
 Prints JSON: {"seconds": best wall time, "nfev": ..., "y": final state}.
 """
 import json
@@ -25,6 +27,10 @@ def make_rhs(p):
     b13 = d2 * b * s + d3 * a * c
     b22 = d2 * c * c + d3 * s * s
     b23 = (d3 - d2) * s * c
+    drag = p.get("drag", {})
+    cl = drag.get("linear", [0.0, 0.0, 0.0])
+    cq = drag.get("quadratic", [0.0, 0.0, 0.0])
+    has_drag = any(cl) or any(cq)
 
     def rhs(t, y):
         x, yy, th, r, p1, p2, pr = y
@@ -35,7 +41,13 @@ def make_rhs(p):
         w = (b22 * p1 - b12 * q2) / det
         u = (i11 * q2 - b12 * p1) / det
         p3 = i13 * w + b23 * u
-        return [u * math.cos(th), u * math.sin(th), w, pr / m - u, -p3 * u, p3 * w, m * r * w * w - k * r]
+        dp1, dp2 = -p3 * u, p3 * w
+        if has_drag:
+            tw = (w, -b * w + c * u, a * w + s * u)
+            f = [-(cl[i] * tw[i] + cq[i] * abs(tw[i]) * tw[i]) for i in range(3)]
+            dp1 += f[0] - b * f[1] + a * f[2]
+            dp2 += c * f[1] + s * f[2]
+        return [u * math.cos(th), u * math.sin(th), w, pr / m - u, dp1, dp2, m * r * w * w - k * r]
 
     return rhs
 

@@ -256,6 +256,8 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
     };
     let mut on = sim.clone();
     on.set_state(y);
+    // The velocities at phase 0, before sampling moves the copy on.
+    let start = on.observe();
     let means = sample_cycle(&mut on, t0, period)?;
     let mut floquet: Vec<[f64; 2]> = m.complex_eigenvalues().iter().map(|z| [z.re, z.im]).collect();
     floquet.sort_by(|a, b| b[0].hypot(b[1]).total_cmp(&a[0].hypot(a[1])));
@@ -270,7 +272,6 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
         }
     }
     let stable = rest.iter().all(|z| z[0].hypot(z[1]) < 1.0);
-    let start = sim_observe(&on);
     let state = coords
         .iter()
         .map(|&(name, slot_k, _)| {
@@ -305,10 +306,6 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
 
 fn dist1(z: [f64; 2]) -> f64 {
     (z[0] - 1.0).hypot(z[1])
-}
-
-fn sim_observe(sim: &Simulation) -> Observables {
-    sim.observe()
 }
 
 struct Means {
