@@ -170,9 +170,8 @@ fn beyond(s: &chaplygin_sleigh::sim::Scenario, plain_rhs: f64) {
     drag.t_end = T_END;
     let file = std::env::temp_dir().join("sleigh-bench-drag.json");
     std::fs::write(&file, drag.to_json_pretty()).expect("a temporary file");
-    let (sleigh_process, _) = best_of(5, || {
-        Command::new(env!("CARGO_BIN_EXE_sleigh")).arg("run").arg(&file).output().expect("sleigh runs")
-    });
+    let (sleigh_process, _) =
+        best_of(5, || Command::new(env!("CARGO_BIN_EXE_sleigh")).arg("run").arg(&file).output().expect("sleigh runs"));
     println!(
         "beyond: whole process, the SciPy peer (python, SciPy's import, one run) {:.0} ms against sleigh run \
          {:.1} ms: {:.0}x (target >= 300x)",
@@ -192,7 +191,7 @@ fn scipy(
     reps: usize,
 ) -> Option<(f64, f64)> {
     let started = Instant::now();
-    let sim = Simulation::of(&s, Direction::Forward, T_END, TOL);
+    let sim = Simulation::of(s, Direction::Forward, T_END, TOL);
     let y0 = &sim.state()[..7];
     let job = serde_json::json!({"params": s.params, "y0": y0, "t_end": T_END, "rtol": TOL.rtol, "atol": TOL.atol, "reps": reps});
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/scipy_dop853.py");

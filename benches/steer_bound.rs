@@ -297,8 +297,7 @@ fn pumping() {
     println!("Kinetic energy pumped in from the start (over the start's; the mass then held {SETTLE} s):");
     for preset in ["fig-4.2.1", "fig-4.4.1"] {
         let s = steer::actuated(&presets::find(preset).expect("preset").scenario);
-        let sim =
-            Simulation::of(&s, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let sim = Simulation::of(&s, Direction::Forward, f64::INFINITY, Tolerance::default());
         let t0 = std::time::Instant::now();
         let cells: Vec<String> = [40.0, 80.0, 200.0]
             .iter()
@@ -350,8 +349,7 @@ fn main() {
         let mut s: Scenario = presets::find("fig-4.2.1").expect("preset").scenario;
         s.params.eps = eps;
         let s = steer::actuated(&s);
-        let sim =
-            Simulation::of(&s, Direction::Forward, f64::INFINITY, Tolerance::default());
+        let sim = Simulation::of(&s, Direction::Forward, f64::INFINITY, Tolerance::default());
         let start = sim.observe().position();
         let goals = steer::random_goals(8, 1, start);
         let t0 = std::time::Instant::now();

@@ -121,18 +121,8 @@ fn blade_constraint_holds_along_the_trajectory() {
 /// Bloch's classical sleigh: u = V tanh(kappa (t - t0)), omega = w sech(kappa (t - t0)).
 #[test]
 fn classical_sleigh_matches_its_closed_form() {
-    let p = Params {
-        M: 2.0,
-        A: 1.5,
-        B: 1.0,
-        a: 0.3,
-        b: 0.0,
-        alpha: 0.0,
-        m: 0.0,
-        k: 1.0,
-        eps: 0.0,
-        ..Params::default()
-    };
+    let p =
+        Params { M: 2.0, A: 1.5, B: 1.0, a: 0.3, b: 0.0, alpha: 0.0, m: 0.0, k: 1.0, eps: 0.0, ..Params::default() };
     let (w0, u0) = (0.8, -0.3);
     let model = Model::new(p);
     let i_p = p.M * (p.A * p.A + p.B * p.B) / 4.0 + p.M * p.a * p.a;
@@ -535,7 +525,16 @@ fn free_mode_is_reversible() {
     let o = back.observe();
     let model = back.model();
     let y = model.state_from_velocities(back.drive(), (o.x, o.y, o.theta), o.r, o.omega, o.u, o.r_dot, 0.0);
-    let init = Initial { p1: y[slot::P1], p2: y[slot::P2], r: o.r, r_dot: o.r_dot, x: o.x, y: o.y, theta: o.theta, ..Initial::REST };
+    let init = Initial {
+        p1: y[slot::P1],
+        p2: y[slot::P2],
+        r: o.r,
+        r_dot: o.r_dot,
+        x: o.x,
+        y: o.y,
+        theta: o.theta,
+        ..Initial::REST
+    };
     let mut fwd = Simulation::new(s.params, &init, &s.mode, Direction::Forward, 100.0, TIGHT);
     fwd.advance_to(100.0).unwrap();
     let end = fwd.observe();

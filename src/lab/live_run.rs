@@ -23,6 +23,9 @@ pub struct HistoryPoint {
 /// A live change the user makes, applied to every run (the twin adapts it to its
 /// own change first, see `twin::adapt`).
 #[derive(Clone, Copy, Debug, PartialEq)]
+// One edit per user action: the parameters' size (the additions beyond the
+// ideal fluid) costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
 pub enum Edit {
     /// New parameters, velocities kept.
     Params(Params),

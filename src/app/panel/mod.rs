@@ -323,10 +323,10 @@ fn mode_choice(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         let actuated = ui.radio(driven.is_some(), "driven").on_hover_text(WN.doc);
         if actuated.clicked() && driven.is_none() {
             let r = app.lab.scenario().initial.r;
-            out.push(Action::Lab(LabCommand::SetMode(Mode::Driven(Driven {
-                wn: presets::PRESET_WN,
-                schedule: Schedule::constant(r),
-            }))));
+            out.push(Action::Lab(LabCommand::SetMode(Mode::Driven(Driven::scheduled(
+                presets::PRESET_WN,
+                Schedule::constant(r),
+            )))));
         }
     });
     if let Some(d) = driven

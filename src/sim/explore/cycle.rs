@@ -158,7 +158,14 @@ fn coordinates(s: &Scenario, drive: &Drive) -> Vec<(&'static str, usize, Option<
 /// `coords` slots: the end state and the monodromy (row i, column k:
 /// d y_end[coords[i]] / d y[coords[k]]). Directional derivatives of the
 /// right-hand side are central differences.
-fn flow(sim: &Simulation, t0: f64, y: &Vector, period: f64, coords: &[usize], tol: Tolerance) -> Result<(Vector, DMatrix<f64>), CycleError> {
+fn flow(
+    sim: &Simulation,
+    t0: f64,
+    y: &Vector,
+    period: f64,
+    coords: &[usize],
+    tol: Tolerance,
+) -> Result<(Vector, DMatrix<f64>), CycleError> {
     let n = coords.len();
     let mut aug = [0.0; AUG];
     aug[..N].copy_from_slice(y);
@@ -214,7 +221,7 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
     tol.validate()?;
     let period = period(s)?;
     let transient = transient.unwrap_or(DEFAULT_TRANSIENT_PERIODS * period);
-    if !(transient.is_finite() && transient >= 0.0 && transient <= crate::sim::scenario::TIME_LIMIT) {
+    if !(0.0..=crate::sim::scenario::TIME_LIMIT).contains(&transient) {
         return Err(FieldError::new("transient", format!("must be in [0, 1e6], got {transient}")).into());
     }
     let t0 = (transient / period).ceil() * period;
@@ -330,13 +337,7 @@ fn sample_cycle(sim: &mut Simulation, t0: f64, period: f64) -> Result<Means, Cyc
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let sq: Vec<f64> = w.iter().map(|x| x * x).collect();
-    Ok(Means {
-        u: mean(&u),
-        omega: mean(&w),
-        omega_sq: mean(&sq),
-        omega_range: extremes(&w),
-        u_range: extremes(&u),
-    })
+    Ok(Means { u: mean(&u), omega: mean(&w), omega_sq: mean(&sq), omega_range: extremes(&w), u_range: extremes(&u) })
 }
 
 /// The least and largest of a periodic sequence, each refined by a parabola.

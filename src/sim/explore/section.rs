@@ -176,7 +176,13 @@ pub fn section(
 /// The stroboscopic section of a periodically driven sleigh: its state once a
 /// gait period, at times `(k + phase / 2 pi) P` after 0 (`--surface phase=0`),
 /// each stepped onto exactly.
-pub fn stroboscopic(s: &Scenario, phase: f64, count: usize, t_end: f64, tol: Tolerance) -> Result<Trajectory, RunError> {
+pub fn stroboscopic(
+    s: &Scenario,
+    phase: f64,
+    count: usize,
+    t_end: f64,
+    tol: Tolerance,
+) -> Result<Trajectory, RunError> {
     s.validate()?;
     tol.validate()?;
     crate::sim::explore::sweep::check_t_end(t_end)?;
@@ -275,10 +281,9 @@ pub fn seed(
     set(&mut initial, names[1], at.0);
     set(&mut initial, names[2], at.1);
     let drive = if base.params.m > 0.0 { crate::sim::Drive::Spring } else { crate::sim::Drive::Held };
-    let state =
-        |i: &crate::sim::Initial| {
-            model.state_from_momenta(0.0, &drive, (i.x, i.y, i.theta), (i.r, i.r_dot), (i.p1, i.p2), (i.psi, i.psi_dot))
-        };
+    let state = |i: &crate::sim::Initial| {
+        model.state_from_momenta(0.0, &drive, (i.x, i.y, i.theta), (i.r, i.r_dot), (i.p1, i.p2), (i.psi, i.psi_dot))
+    };
     let g = |v: f64| {
         let mut i = initial;
         set(&mut i, unknown, v);

@@ -89,7 +89,10 @@ impl Sweep {
         if let Some(v) = self.vary.iter().find(|v| !v.target.applies(&self.base)) {
             return Err(FieldError::new(
                 "vary",
-                format!("{}: the scenario has no such gait (its mass or rotor is not driven that way)", v.target.path()),
+                format!(
+                    "{}: the scenario has no such gait (its mass or rotor is not driven that way)",
+                    v.target.path()
+                ),
             ));
         }
         Ok(())
@@ -174,7 +177,8 @@ impl Sweep {
         let distance = if needs_distance { Some(self.distance(s)?) } else { None };
         let ftle = if self.observe.contains(&Observable::Ftle) { Some(self.ftle(s)?) } else { None };
         let gait = self.observe.iter().any(|o| matches!(o, Observable::MeanU | Observable::MeanOmega));
-        let means = if gait { Some(crate::sim::explore::cycle::last_period_means(s, self.t_end, self.tol)?) } else { None };
+        let means =
+            if gait { Some(crate::sim::explore::cycle::last_period_means(s, self.t_end, self.tol)?) } else { None };
         Ok(self
             .observe
             .iter()
@@ -197,7 +201,7 @@ impl Sweep {
     }
 
     fn simulation(&self, s: &Scenario) -> Simulation {
-        let mut sim = Simulation::of(&s, Direction::Forward, self.t_end, self.tol);
+        let mut sim = Simulation::of(s, Direction::Forward, self.t_end, self.tol);
         sim.set_max_steps(MAX_STEPS);
         sim
     }

@@ -69,7 +69,10 @@ pub(super) enum RotorNow {
     /// No rotor, or a free one.
     Free,
     Torque(f64),
-    Rate { psi_dot: f64, psi_ddot: f64 },
+    Rate {
+        psi_dot: f64,
+        psi_ddot: f64,
+    },
 }
 
 /// Parameters with their precomputed inertia: what the right-hand side needs.

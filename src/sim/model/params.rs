@@ -5,10 +5,10 @@
 use glam::{DMat3, DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
+pub use crate::sim::model::additions::{Drag, Rotor, Track};
 pub(crate) use crate::sim::model::field::field;
 pub use crate::sim::model::field::{Field, FieldId, Group};
 pub use crate::sim::model::limits::{ANGLE_LIMIT, Allowed, PARAM_LIMIT, POSITIVE_MIN, Range};
-pub use crate::sim::model::additions::{Drag, Rotor, Track};
 use crate::sim::model::shape::{Body, BodyRef, Shape};
 
 /// The body, the internal mass and the fluid. Names and meanings are MODEL.md's.
@@ -105,7 +105,22 @@ impl TryFrom<ParamsFile> for Params {
             None => (f.A.ok_or_else(|| missing("A"))?, f.B.ok_or_else(|| missing("B"))?),
         };
         let (c, track, rotor, drag) = (f.c, f.track, f.rotor, f.drag);
-        Ok(Params { M: f.M, A, B, a: f.a, b: f.b, alpha: f.alpha, m: f.m, k: f.k, eps: f.eps, body, c, track, rotor, drag })
+        Ok(Params {
+            M: f.M,
+            A,
+            B,
+            a: f.a,
+            b: f.b,
+            alpha: f.alpha,
+            m: f.m,
+            k: f.k,
+            eps: f.eps,
+            body,
+            c,
+            track,
+            rotor,
+            drag,
+        })
     }
 }
 
@@ -115,7 +130,22 @@ impl From<Params> for ParamsFile {
         // Another body's A, B only size the drawing: written only for the ellipse.
         let (A, B) = if body.is_none() { (Some(p.A), Some(p.B)) } else { (None, None) };
         let (c, track, rotor, drag) = (p.c, p.track, p.rotor, p.drag);
-        ParamsFile { M: p.M, A, B, a: p.a, b: p.b, alpha: p.alpha, m: p.m, k: p.k, eps: p.eps, body, c, track, rotor, drag }
+        ParamsFile {
+            M: p.M,
+            A,
+            B,
+            a: p.a,
+            b: p.b,
+            alpha: p.alpha,
+            m: p.m,
+            k: p.k,
+            eps: p.eps,
+            body,
+            c,
+            track,
+            rotor,
+            drag,
+        }
     }
 }
 

@@ -90,7 +90,7 @@ pub fn run_with(scenario: &Scenario, opts: &RunOptions) -> Result<Trajectory, Ru
         (Direction::Forward, scenario.t_end, &times[split..]),
     ];
     for (direction, horizon, ts) in halves {
-        let mut sim = Simulation::of(&scenario, direction, horizon, tol);
+        let mut sim = Simulation::of(scenario, direction, horizon, tol);
         sim.set_max_steps(max_steps);
         let mut half = Vec::with_capacity(ts.len());
         // Backward samples are taken from 0 down, then put in increasing order.
@@ -126,7 +126,7 @@ pub fn integrate_forward(
     t_end: f64,
     tol: Tolerance,
 ) -> Result<(crate::sim::model::dynamics::Vector, Stats), AdvanceError> {
-    let mut sim = Simulation::of(&s, Direction::Forward, t_end, tol);
+    let mut sim = Simulation::of(s, Direction::Forward, t_end, tol);
     let y = *sim.advance_to(t_end)?;
     Ok((y, sim.stats()))
 }
@@ -148,8 +148,7 @@ pub fn past_path(scenario: &Scenario, tol: Tolerance, points: usize) -> Result<V
     if t_start >= 0.0 || points < 2 {
         return Ok(Vec::new());
     }
-    let mut sim =
-        Simulation::of(&scenario, Direction::Backward, t_start, tol);
+    let mut sim = Simulation::of(scenario, Direction::Backward, t_start, tol);
     sim.set_max_steps(MAX_STEPS / 100);
     let mut path = Vec::with_capacity(points);
     for k in 0..points {

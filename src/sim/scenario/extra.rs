@@ -32,21 +32,112 @@ macro_rules! entry {
 
 /// The numbers beyond the ideal fluid, by their full paths. All default to 0.
 pub const EXTRA: &[Field<Scenario>] = &[
-    entry!("params.c", Mass, NonNegative, "force·time/length", "Damper on the mass's spring (a free mass only)", params.c),
-    entry!("params.track.along", Mass, Signed, "length", "The mass's track: its origin d1 along the blade", params.track.along),
-    entry!("params.track.across", Mass, Signed, "length", "The track's origin d2 across the blade", params.track.across),
+    entry!(
+        "params.c",
+        Mass,
+        NonNegative,
+        "force·time/length",
+        "Damper on the mass's spring (a free mass only)",
+        params.c
+    ),
+    entry!(
+        "params.track.along",
+        Mass,
+        Signed,
+        "length",
+        "The mass's track: its origin d1 along the blade",
+        params.track.along
+    ),
+    entry!(
+        "params.track.across",
+        Mass,
+        Signed,
+        "length",
+        "The track's origin d2 across the blade",
+        params.track.across
+    ),
     entry!("params.track.angle", Mass, Angle, "rad", "The track's angle beta from the blade", params.track.angle),
-    entry!("params.rotor.J", Rotor, ZeroOrPositive, "mass·length²", "The rotor's moment of inertia J_r (0: no rotor)", params.rotor.J),
-    entry!("params.rotor.k", Rotor, NonNegative, "torque/rad", "The rotor's torsion spring k_psi (acts always)", params.rotor.k),
-    entry!("params.rotor.c", Rotor, NonNegative, "torque·time/rad", "The rotor's bearing damper c_psi (a free or torque-driven rotor)", params.rotor.c),
-    entry!("params.drag.linear[0]", Fluid, NonNegative, "torque·time", "Linear drag on the turning rate at the centroid", params.drag.linear[0]),
-    entry!("params.drag.linear[1]", Fluid, NonNegative, "force·time/length", "Linear drag along the body axis f1", params.drag.linear[1]),
-    entry!("params.drag.linear[2]", Fluid, NonNegative, "force·time/length", "Linear drag along f2", params.drag.linear[2]),
-    entry!("params.drag.quadratic[0]", Fluid, NonNegative, "torque·time²", "Quadratic drag on the turning rate", params.drag.quadratic[0]),
-    entry!("params.drag.quadratic[1]", Fluid, NonNegative, "force·time²/length²", "Quadratic drag along f1", params.drag.quadratic[1]),
-    entry!("params.drag.quadratic[2]", Fluid, NonNegative, "force·time²/length²", "Quadratic drag along f2", params.drag.quadratic[2]),
+    entry!(
+        "params.rotor.J",
+        Rotor,
+        ZeroOrPositive,
+        "mass·length²",
+        "The rotor's moment of inertia J_r (0: no rotor)",
+        params.rotor.J
+    ),
+    entry!(
+        "params.rotor.k",
+        Rotor,
+        NonNegative,
+        "torque/rad",
+        "The rotor's torsion spring k_psi (acts always)",
+        params.rotor.k
+    ),
+    entry!(
+        "params.rotor.c",
+        Rotor,
+        NonNegative,
+        "torque·time/rad",
+        "The rotor's bearing damper c_psi (a free or torque-driven rotor)",
+        params.rotor.c
+    ),
+    entry!(
+        "params.drag.linear[0]",
+        Fluid,
+        NonNegative,
+        "torque·time",
+        "Linear drag on the turning rate at the centroid",
+        params.drag.linear[0]
+    ),
+    entry!(
+        "params.drag.linear[1]",
+        Fluid,
+        NonNegative,
+        "force·time/length",
+        "Linear drag along the body axis f1",
+        params.drag.linear[1]
+    ),
+    entry!(
+        "params.drag.linear[2]",
+        Fluid,
+        NonNegative,
+        "force·time/length",
+        "Linear drag along f2",
+        params.drag.linear[2]
+    ),
+    entry!(
+        "params.drag.quadratic[0]",
+        Fluid,
+        NonNegative,
+        "torque·time²",
+        "Quadratic drag on the turning rate",
+        params.drag.quadratic[0]
+    ),
+    entry!(
+        "params.drag.quadratic[1]",
+        Fluid,
+        NonNegative,
+        "force·time²/length²",
+        "Quadratic drag along f1",
+        params.drag.quadratic[1]
+    ),
+    entry!(
+        "params.drag.quadratic[2]",
+        Fluid,
+        NonNegative,
+        "force·time²/length²",
+        "Quadratic drag along f2",
+        params.drag.quadratic[2]
+    ),
     entry!("initial.psi", Initial, Signed, "rad", "The rotor's angle at t = 0", initial.psi),
-    entry!("initial.psi_dot", Initial, Signed, "rad/time", "The rotor's rate at t = 0 (a rate-driven rotor starts at its gait's)", initial.psi_dot),
+    entry!(
+        "initial.psi_dot",
+        Initial,
+        Signed,
+        "rad/time",
+        "The rotor's rate at t = 0 (a rate-driven rotor starts at its gait's)",
+        initial.psi_dot
+    ),
 ];
 
 const fn gait(name: &'static str, doc: &'static str) -> Meta {
@@ -66,7 +157,11 @@ pub const GAIT: &[Field<Gait>] = &[
         get: |g| g.period,
         set: |g, v| g.period = v,
     },
-    Field { meta: Meta { unit: "rad", ..gait("phase", "The gait's phase at t = 0") }, get: |g| g.phase, set: |g, v| g.phase = v },
+    Field {
+        meta: Meta { unit: "rad", ..gait("phase", "The gait's phase at t = 0") },
+        get: |g| g.phase,
+        set: |g, v| g.phase = v,
+    },
 ];
 
 pub const GAIT_PERIOD: GaitId = FieldId::named(GAIT, "period");
@@ -104,7 +199,7 @@ pub fn validate(s: &Scenario) -> Result<(), FieldError> {
         if s.params.rotor.J == 0.0 {
             return Err(FieldError::new(
                 "rotor_drive",
-                format!("drives a rotor, but there is none: params.rotor.J must be > 0 (got 0) or rotor_drive \"free\""),
+                "drives a rotor, but there is none: params.rotor.J must be > 0 (got 0) or rotor_drive \"free\"",
             ));
         }
         if s.t_start < 0.0 {

@@ -19,7 +19,10 @@ pub enum Target {
     /// A number of the mass's gait (`mode.driven.gait.period`).
     MassGait(GaitId),
     /// A number of the rotor's gait (`rotor_drive.rate.period`; `rate` false: torque).
-    RotorGait { rate: bool, field: GaitId },
+    RotorGait {
+        rate: bool,
+        field: GaitId,
+    },
 }
 
 impl std::fmt::Debug for Target {
