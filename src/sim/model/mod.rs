@@ -8,6 +8,7 @@ pub mod body_report;
 pub mod dynamics;
 pub mod field;
 pub mod held_mass;
+pub mod inertia;
 pub mod limits;
 pub mod panel_method;
 pub mod params;
