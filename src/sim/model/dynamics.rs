@@ -166,46 +166,76 @@ impl Model {
 
     #[inline(always)]
     fn kinematics<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Kinematics {
-        let r = y[slot::R];
-        let i = self.inertia.locked(r);
+        let i = self.inertia.locked(y[slot::R]);
+        let has_rotor = FULL && self.has_rotor;
+        let rotor = if has_rotor { self.rotor_now(t) } else { RotorNow::Free };
+        let psi = match rotor {
+            RotorNow::Rate { psi_dot, .. } => psi_dot,
+            RotorNow::Free | RotorNow::Torque(_) => y[slot::P_PSI],
+        };
+        let z = if self.moves_mass(drive) { y[slot::Z] } else { 0.0 };
+        let (omega, u, r_dot) = self.solve_rows::<FULL>(&i, &rotor, drive, y[slot::P1], y[slot::P2], z, psi);
+        let psi_dot = match rotor {
+            _ if !has_rotor => 0.0,
+            RotorNow::Rate { psi_dot, .. } => psi_dot,
+            RotorNow::Free | RotorNow::Torque(_) => y[slot::P_PSI] / self.params.rotor.J - omega,
+        };
+        Kinematics { i, omega, u, r_dot, psi_dot, rotor }
+    }
+
+    /// Whether the mass moves under `drive` (slot Z holds p_r or r'), not held.
+    #[inline(always)]
+    fn moves_mass(&self, drive: &Drive) -> bool {
+        match drive {
+            Drive::Spring => self.params.m > 0.0,
+            Drive::Held => false,
+            Drive::Actuated { .. } => true,
+        }
+    }
+
+    /// MODEL.md's 4x4 system `K (omega, u, r', psi') = (b1, b2, b_r, b_psi)` for
+    /// (omega, u, r'), with the rotor's row taken out (a free rotor's `b_psi`
+    /// moves to the right of row 1; a driven rate `psi` adds J_r to I11 and
+    /// J_r psi to the right) and, for a free mass, the mass's row (`z` is then
+    /// `b_r`; otherwise it is r' itself). The velocities solve it with the
+    /// momenta, their rates with the momenta's rates (K's own rate moved right).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn solve_rows<const FULL: bool>(
+        &self,
+        i: &Locked,
+        rotor: &RotorNow,
+        drive: &Drive,
+        b1: f64,
+        b2: f64,
+        z: f64,
+        psi: f64,
+    ) -> (f64, f64, f64) {
         let m = self.params.m;
         let [g1, g2, _] = self.g_of::<FULL>();
         let jr = self.params.rotor.J;
-        let has_rotor = FULL && self.has_rotor;
-        let rotor = if has_rotor { self.rotor_now(t) } else { RotorNow::Free };
-        // MODEL.md's 4x4 system with the rotor's row taken out: a free rotor's
-        // p_psi moves to the right of row 1; a driven rate adds J_r to I11 and
-        // J_r psi' to the right.
-        let (a11, p1) = match rotor {
-            _ if !has_rotor => (i.I11, y[slot::P1]),
-            RotorNow::Rate { psi_dot, .. } => (i.I11 + jr, y[slot::P1] - jr * psi_dot),
-            RotorNow::Free | RotorNow::Torque(_) => (i.I11, y[slot::P1] - y[slot::P_PSI]),
+        let (a11, b1) = match rotor {
+            _ if !(FULL && self.has_rotor) => (i.I11, b1),
+            RotorNow::Rate { .. } => (i.I11 + jr, b1 - jr * psi),
+            RotorNow::Free | RotorNow::Torque(_) => (i.I11, b1 - psi),
         };
-        let (omega, u, r_dot) = match drive {
+        match drive {
             Drive::Spring if m > 0.0 => {
-                // Rows 1-2 with r' eliminated by p_r = m (g . xi + r').
-                let p_r = y[slot::Z];
+                // Rows 1-2 with r' eliminated by b_r = m (g . xi + r').
                 let DVec2 { x: omega, y: u } = solve2(
                     a11 - m * g1 * g1,
                     i.I12 - m * g1 * g2,
                     i.I22 - m * g2 * g2,
-                    DVec2::new(p1 - g1 * p_r, y[slot::P2] - g2 * p_r),
+                    DVec2::new(b1 - g1 * z, b2 - g2 * z),
                 );
-                (omega, u, p_r / m - g1 * omega - g2 * u)
+                (omega, u, z / m - g1 * omega - g2 * u)
             }
             _ => {
-                let r_dot = if matches!(drive, Drive::Actuated { .. }) { y[slot::Z] } else { 0.0 };
-                let q = DVec2::new(p1 - m * g1 * r_dot, y[slot::P2] - m * g2 * r_dot);
+                let q = DVec2::new(b1 - m * g1 * z, b2 - m * g2 * z);
                 let DVec2 { x: omega, y: u } = solve2(a11, i.I12, i.I22, q);
-                (omega, u, r_dot)
+                (omega, u, z)
             }
-        };
-        let psi_dot = match rotor {
-            _ if !has_rotor => 0.0,
-            RotorNow::Rate { psi_dot, .. } => psi_dot,
-            RotorNow::Free | RotorNow::Torque(_) => y[slot::P_PSI] / jr - omega,
-        };
-        Kinematics { i, omega, u, r_dot, psi_dot, rotor }
+        }
     }
 
     /// `q . (cos beta, sin beta)`: with `-u sin beta`, what dT/dr is made of.
@@ -304,7 +334,6 @@ impl Model {
     fn rates<const FULL: bool>(&self, kin: &Kinematics, d: &Vector, drive: &Drive) -> Rates {
         let Kinematics { i, omega, u, r_dot, rotor, .. } = *kin;
         let m = self.params.m;
-        let [g1, g2, _] = self.g_of::<FULL>();
         let sb = self.sin_beta::<FULL>();
         let mut q1 = d[slot::P1] - 2.0 * m * self.reach::<FULL>(&i) * r_dot * omega;
         let mut q2 = d[slot::P2];
@@ -312,33 +341,13 @@ impl Model {
             q1 += m * sb * r_dot * u;
             q2 += m * sb * r_dot * omega;
         }
-        let mut a11 = i.I11;
-        match rotor {
-            _ if !(FULL && self.has_rotor) => {}
-            RotorNow::Rate { psi_ddot, .. } => {
-                a11 += self.params.rotor.J;
-                q1 -= self.params.rotor.J * psi_ddot;
-            }
-            RotorNow::Free | RotorNow::Torque(_) => q1 -= d[slot::P_PSI],
-        }
-        match drive {
-            Drive::Spring if m > 0.0 => {
-                let dp_r = d[slot::Z];
-                let DVec2 { x: dw, y: du } = solve2(
-                    a11 - m * g1 * g1,
-                    i.I12 - m * g1 * g2,
-                    i.I22 - m * g2 * g2,
-                    DVec2::new(q1 - g1 * dp_r, q2 - g2 * dp_r),
-                );
-                Rates { omega: dw, u: du, r: dp_r / m - g1 * dw - g2 * du }
-            }
-            _ => {
-                let r_ddot = if matches!(drive, Drive::Actuated { .. }) { d[slot::Z] } else { 0.0 };
-                let q = DVec2::new(q1 - m * g1 * r_ddot, q2 - m * g2 * r_ddot);
-                let DVec2 { x: dw, y: du } = solve2(a11, i.I12, i.I22, q);
-                Rates { omega: dw, u: du, r: r_ddot }
-            }
-        }
+        let psi = match rotor {
+            RotorNow::Rate { psi_ddot, .. } => psi_ddot,
+            RotorNow::Free | RotorNow::Torque(_) => d[slot::P_PSI],
+        };
+        let z = if self.moves_mass(drive) { d[slot::Z] } else { 0.0 };
+        let (omega, u, r) = self.solve_rows::<FULL>(&i, &rotor, drive, q1, q2, z, psi);
+        Rates { omega, u, r }
     }
 
     /// The actuator's force `F = p_r' - dT/dr + dU/dr` (MODEL.md).
