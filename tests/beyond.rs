@@ -5,8 +5,9 @@
 //! Every tolerance is named.
 
 use std::f64::consts::{PI, TAU};
-use std::io::Write;
-use std::process::{Command, Output};
+mod common;
+
+use common::cli::{sleigh, stderr, write_temp};
 
 use chaplygin_sleigh::sim::explore::cycle::{self, CYCLE_TOL, Cycle};
 use chaplygin_sleigh::sim::model::additions::{Drag, Gait, Rotor, RotorDrive, Track};
@@ -100,22 +101,6 @@ fn centroid_twist(p: &Params, q: &[f64; Q], qd: &[f64; Q]) -> [f64; 3] {
     [w, vc.0 * f1.0 + vc.1 * f1.1, vc.0 * f2.0 + vc.1 * f2.1]
 }
 
-/// The plate's I_C and the fluid's Kirchhoff tensor, ordered (rotation, f1, f2):
-/// the ellipse's from Lamb's closed form, a tensor body's as given.
-fn plate_and_fluid(p: &Params) -> (f64, [[f64; 3]; 3]) {
-    use chaplygin_sleigh::sim::model::shape::Shape;
-    match p.body.shape {
-        Shape::Tensor { i_c, f } => (i_c, f),
-        _ => {
-            let i_c = p.M * (p.A * p.A + p.B * p.B) / 4.0;
-            let rho_f = p.eps * p.M / (PI * p.A * p.B);
-            let (ma, mb, jf) =
-                (PI * rho_f * p.B * p.B, PI * rho_f * p.A * p.A, PI * rho_f * (p.A * p.A - p.B * p.B).powi(2) / 8.0);
-            (i_c, [[jf, 0.0, 0.0], [0.0, ma, 0.0], [0.0, 0.0, mb]])
-        }
-    }
-}
-
 /// World-frame kinetic energy: plate, fluid (Kirchhoff), the internal mass at
 /// `P + (d1 + r cos beta) e1 + (d2 + r sin beta) e2`, and the rotor
 /// `1/2 J_r (theta' + psi')^2`. No inertia tensor of the crate is used.
@@ -132,7 +117,7 @@ fn world_kinetic(p: &Params, q: &[f64; Q], qd: &[f64; Q]) -> f64 {
         qd[0] + qd[3] * (cb * e1.0 + sb * e2.0) + w * (q1 * e2.0 - q2 * e1.0),
         qd[1] + qd[3] * (cb * e1.1 + sb * e2.1) + w * (q1 * e2.1 - q2 * e1.1),
     );
-    let (i_c, f) = plate_and_fluid(p);
+    let (i_c, f) = common::world::plate_and_fluid(p);
     let fluid: f64 = (0..3).map(|i| (0..3).map(|j| xi[i] * f[i][j] * xi[j]).sum::<f64>()).sum();
     let spin = w + qd[4];
     0.5 * p.M * (xi[1] * xi[1] + xi[2] * xi[2])
@@ -140,48 +125,6 @@ fn world_kinetic(p: &Params, q: &[f64; Q], qd: &[f64; Q]) -> f64 {
         + 0.5 * fluid
         + 0.5 * p.m * (vm.0 * vm.0 + vm.1 * vm.1)
         + 0.5 * p.rotor.J * spin * spin
-}
-
-/// Mass matrix of T(q, .) by polarization (T is quadratic in q').
-fn mass_matrix(p: &Params, q: &[f64; Q]) -> [[f64; Q]; Q] {
-    let e = |i: usize| {
-        let mut v = [0.0; Q];
-        v[i] = 1.0;
-        v
-    };
-    let mut m = [[0.0; Q]; Q];
-    for i in 0..Q {
-        for j in 0..Q {
-            let mut s = e(i);
-            s[j] += 1.0;
-            m[i][j] = if i == j {
-                2.0 * world_kinetic(p, q, &e(i))
-            } else {
-                world_kinetic(p, q, &s) - world_kinetic(p, q, &e(i)) - world_kinetic(p, q, &e(j))
-            };
-        }
-    }
-    m
-}
-
-fn solve<const K: usize>(mut a: [[f64; K]; K], mut b: [f64; K]) -> [f64; K] {
-    for c in 0..K {
-        let piv = (c..K).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap();
-        a.swap(c, piv);
-        b.swap(c, piv);
-        for r in c + 1..K {
-            let f = a[r][c] / a[c][c];
-            for k in c..K {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; K];
-    for c in (0..K).rev() {
-        x[c] = (b[c] - (c + 1..K).map(|k| a[c][k] * x[k]).sum::<f64>()) / a[c][c];
-    }
-    x
 }
 
 /// How the world-frame equations treat r and psi.
@@ -220,10 +163,13 @@ fn lagrange_dalembert(p: &Params, q: &[f64; Q], qd: &[f64; Q], d: &WorldDrive) -
         v[k] += s;
         v
     };
-    let mm = mass_matrix(p, q);
+    let mm = common::world::mass_matrix(|v| world_kinetic(p, q, v));
     let mut rhs = [0.0; Q];
     for k in 0..Q {
-        let (a, b) = (mass_matrix(p, &shifted(k, h)), mass_matrix(p, &shifted(k, -h)));
+        let (a, b) = (
+            common::world::mass_matrix(|v| world_kinetic(p, &shifted(k, h), v)),
+            common::world::mass_matrix(|v| world_kinetic(p, &shifted(k, -h), v)),
+        );
         let dt_dqk = (world_kinetic(p, &shifted(k, h), qd) - world_kinetic(p, &shifted(k, -h), qd)) / (2.0 * h);
         rhs[k] += dt_dqk;
         for i in 0..Q {
@@ -266,7 +212,7 @@ fn lagrange_dalembert(p: &Params, q: &[f64; Q], qd: &[f64; Q], d: &WorldDrive) -
             b[i] = v;
         }
     }
-    let x = solve(big, b);
+    let x = common::world::solve(big, b);
     let qdd: [f64; Q] = std::array::from_fn(|i| x[i]);
     // The actuators' forces: what the prescribed rows need beyond the rest.
     let need = |i: usize| (0..Q).map(|j| mm[i][j] * qdd[j]).sum::<f64>() - rhs[i];
@@ -995,22 +941,6 @@ fn scenarios_with_the_new_keys_round_trip() {
 // The command line.
 // ---------------------------------------------------------------------------
 
-fn sleigh(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh")).args(args).output().expect("sleigh runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("sleigh-beyond-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::File::create(&path).unwrap().write_all(text.as_bytes()).unwrap();
-    path
-}
-
 /// `sleigh cycle` finds the rotor sleigh's cycle (exit 0, JSON with the published
 /// mean speed) and refuses a scenario with no periodic drive (exit 2, naming
 /// `mode`).
@@ -1057,7 +987,7 @@ fn cli_bad_new_values_exit_2_naming_the_field() {
     for (k, (field, edit)) in cases.iter().enumerate() {
         let mut v = base.clone();
         edit(&mut v);
-        let path = write_temp(&format!("bad-{k}.json"), &v.to_string());
+        let path = write_temp("beyond", &format!("bad-{k}.json"), &v.to_string());
         let o = sleigh(&["run", path.to_str().unwrap()]);
         let msg = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{field}: {msg}");

@@ -1,15 +1,8 @@
 //! The `sleigh` command line as a user runs it: exit codes, messages, output.
 
-use std::io::Write;
-use std::process::{Command, Output};
+mod common;
 
-fn sleigh(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh")).args(args).output().expect("sleigh runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::cli::{sleigh, stderr, write_temp};
 
 const GOOD: &str = r#"{ "params":  {"M": 2, "A": 2, "B": 1, "a": 0.2, "b": 0, "alpha": 0, "m": 1, "k": 1, "eps": 1},
   "initial": {"p1": 1, "p2": 1, "r": 1, "r_dot": 0, "x": 0, "y": 0, "theta": 0},
@@ -17,17 +10,9 @@ const GOOD: &str = r#"{ "params":  {"M": 2, "A": 2, "B": 1, "a": 0.2, "b": 0, "a
   "t_start": -200, "t_end": 200,
   "samples": [-200, -199.5, 0, 0.5] }"#;
 
-fn write_temp(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("sleigh-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::File::create(&path).unwrap().write_all(text.as_bytes()).unwrap();
-    path
-}
-
 #[test]
 fn runs_the_issue_example() {
-    let path = write_temp("good.json", GOOD);
+    let path = write_temp("cli", "good.json", GOOD);
     let o = sleigh(&["run", path.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8(o.stdout).unwrap();
@@ -60,7 +45,7 @@ fn presets_are_listed_shown_and_run_identically_from_their_json() {
     }
     let shown = sleigh(&["show", "--preset", "fig-3.4.13"]);
     assert!(shown.status.success());
-    let path = write_temp("shown.json", &String::from_utf8(shown.stdout).unwrap());
+    let path = write_temp("cli", "shown.json", &String::from_utf8(shown.stdout).unwrap());
     let a = sleigh(&["run", path.to_str().unwrap()]);
     let b = sleigh(&["run", "--preset", "fig-3.4.13"]);
     assert!(a.status.success() && b.status.success());
@@ -95,7 +80,7 @@ fn bad_files_exit_2_naming_the_field() {
     ];
     for (from, to, field) in cases {
         assert!(GOOD.contains(from), "{from}");
-        let path = write_temp("bad.json", &GOOD.replacen(from, to, 1));
+        let path = write_temp("cli", "bad.json", &GOOD.replacen(from, to, 1));
         let o = sleigh(&["run", path.to_str().unwrap()]);
         let msg = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{field}: {msg}");
@@ -107,7 +92,7 @@ fn bad_files_exit_2_naming_the_field() {
 
 #[test]
 fn other_bad_input_exits_2() {
-    let garbage = write_temp("garbage.json", "\u{0}\u{1}not json at all");
+    let garbage = write_temp("cli", "garbage.json", "\u{0}\u{1}not json at all");
     for args in [
         vec!["run", garbage.to_str().unwrap()],
         vec!["run", "/nonexistent/scenario.json"],
@@ -142,7 +127,7 @@ fn help_explains_the_commands() {
 
 #[test]
 fn steer_prints_one_line_per_goal_and_the_summary_last() {
-    let goals = write_temp("goals.json", "[[1.017, -5.142], [3.375, -3.866]]");
+    let goals = write_temp("cli", "goals.json", "[[1.017, -5.142], [3.375, -3.866]]");
     let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--eps", "0", "--goals", goals.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8(o.stdout).unwrap();
@@ -172,7 +157,7 @@ fn steer_prints_one_line_per_goal_and_the_summary_last() {
 /// increasing); --max-work holds the mass once the gross work reaches it.
 #[test]
 fn steer_follows_a_route_and_keeps_a_work_budget() {
-    let route = write_temp("route.json", "[[4, 2], [6, -2], [2, -5]]");
+    let route = write_temp("cli", "route.json", "[[4, 2], [6, -2], [2, -5]]");
     let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--route", route.to_str().unwrap(), "--t-max", "900"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8(o.stdout).unwrap();
@@ -198,7 +183,7 @@ fn steer_refuses_bad_bounds_and_goal_files_by_name() {
     let o = sleigh(&["steer", "--preset", "fig-4.2.1", "--r-min", "2", "--r-max", "1", "--random", "1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--r-max"), "{}", stderr(&o));
-    let goals = write_temp("bad-goals.json", "[[1, 2], [3]]");
+    let goals = write_temp("cli", "bad-goals.json", "[[1, 2], [3]]");
     let o = sleigh(&["steer", "--goals", goals.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--goals") && stderr(&o).contains("[[x, y], ...]"), "{}", stderr(&o));
@@ -213,7 +198,7 @@ fn steer_refuses_bad_bounds_and_goal_files_by_name() {
 fn the_apps_csv_export_equals_sleigh_run() {
     let mut lab = chaplygin_sleigh::lab::Lab::from_preset("fig-4.2.6");
     lab.set_span(20.0, 60.0).unwrap();
-    let path = write_temp("exported.json", &lab.scenario().to_json_pretty());
+    let path = write_temp("cli", "exported.json", &lab.scenario().to_json_pretty());
     let out = sleigh(&["run", path.to_str().unwrap()]);
     assert!(out.status.success(), "{}", stderr(&out));
     let app = lab.run_csv().unwrap();
@@ -262,7 +247,7 @@ fn show_gives_the_corrected_windows() {
 fn shape_prints_a_foils_numbers_and_run_takes_any_body() {
     let foil = r#"{"params": {"M": 2, "a": 0.3, "m": 1, "k": 1, "eps": 1, "body": {"naca4": {"code": "0012", "chord": 4}}},
         "initial": {"p1": 0.2, "p2": 1.0, "r": 0.5}, "t_end": 20}"#;
-    let path = write_temp("foil.json", foil);
+    let path = write_temp("cli", "foil.json", foil);
     let o = sleigh(&["shape", path.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -281,7 +266,7 @@ fn shape_prints_a_foils_numbers_and_run_takes_any_body() {
     assert!(String::from_utf8_lossy(&run.stdout).lines().count() > 10);
     let sweep = sleigh(&["sweep", path.to_str().unwrap(), "--vary", "alpha=0:1:2", "--observe", "net"]);
     assert!(sweep.status.success(), "{}", stderr(&sweep));
-    let bad = write_temp("bad.json", &foil.replace(r#""code": "0012""#, r#""code": "12""#));
+    let bad = write_temp("cli", "bad.json", &foil.replace(r#""code": "0012""#, r#""code": "12""#));
     let o = sleigh(&["shape", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("body.naca4.code"), "{}", stderr(&o));

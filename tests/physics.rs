@@ -1,6 +1,8 @@
 //! The simulation core against closed forms, invariants, the dissertation's own
 //! equations and an independent derivation. Every tolerance is named.
 
+mod common;
+
 use chaplygin_sleigh::sim::model::dynamics::{N, Vector, slot};
 use chaplygin_sleigh::sim::model::held_mass::{Heading, HeldMotion, heading};
 use chaplygin_sleigh::sim::motion::simulation::Direction;
@@ -280,69 +282,10 @@ fn world_kinetic(p: &Params, q: &[f64; 4], qd: &[f64; 4]) -> f64 {
     let e1 = (theta.cos(), theta.sin());
     let e2 = (-theta.sin(), theta.cos());
     let vm = (qd[0] + qd[3] * e1.0 + r * w * e2.0, qd[1] + qd[3] * e1.1 + r * w * e2.1);
-    let (i_c, f) = plate_and_fluid(p);
+    let (i_c, f) = common::world::plate_and_fluid(p);
     let xi = [w, v1, v2];
     let fluid: f64 = (0..3).map(|i| (0..3).map(|j| xi[i] * f[i][j] * xi[j]).sum::<f64>()).sum();
     0.5 * p.M * (vc.0 * vc.0 + vc.1 * vc.1) + 0.5 * i_c * w * w + 0.5 * fluid + 0.5 * p.m * (vm.0 * vm.0 + vm.1 * vm.1)
-}
-
-/// The plate's I_C and the fluid's Kirchhoff tensor, ordered (rotation, f1, f2):
-/// the ellipse's from Lamb's closed form, a tensor body's as given.
-fn plate_and_fluid(p: &Params) -> (f64, [[f64; 3]; 3]) {
-    use chaplygin_sleigh::sim::model::shape::Shape;
-    match p.body.shape {
-        Shape::Tensor { i_c, f } => (i_c, f),
-        _ => {
-            let i_c = p.M * (p.A * p.A + p.B * p.B) / 4.0;
-            let rho_f = p.eps * p.M / (std::f64::consts::PI * p.A * p.B);
-            let pi = std::f64::consts::PI;
-            let (ma, mb, jf) =
-                (pi * rho_f * p.B * p.B, pi * rho_f * p.A * p.A, pi * rho_f * (p.A * p.A - p.B * p.B).powi(2) / 8.0);
-            (i_c, [[jf, 0.0, 0.0], [0.0, ma, 0.0], [0.0, 0.0, mb]])
-        }
-    }
-}
-
-/// Mass matrix of T(q, .) by polarization (T is quadratic in q').
-fn mass_matrix(p: &Params, q: &[f64; 4]) -> [[f64; 4]; 4] {
-    let e = |i: usize| {
-        let mut v = [0.0; 4];
-        v[i] = 1.0;
-        v
-    };
-    let mut m = [[0.0; 4]; 4];
-    for i in 0..4 {
-        for j in 0..4 {
-            let mut s = e(i);
-            s[j] += 1.0;
-            m[i][j] = if i == j {
-                2.0 * world_kinetic(p, q, &e(i))
-            } else {
-                world_kinetic(p, q, &s) - world_kinetic(p, q, &e(i)) - world_kinetic(p, q, &e(j))
-            };
-        }
-    }
-    m
-}
-
-fn solve<const K: usize>(mut a: [[f64; K]; K], mut b: [f64; K]) -> [f64; K] {
-    for c in 0..K {
-        let piv = (c..K).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap();
-        a.swap(c, piv);
-        b.swap(c, piv);
-        for r in c + 1..K {
-            let f = a[r][c] / a[c][c];
-            for k in c..K {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; K];
-    for c in (0..K).rev() {
-        x[c] = (b[c] - (c + 1..K).map(|k| a[c][k] * x[k]).sum::<f64>()) / a[c][c];
-    }
-    x
 }
 
 /// The Lagrange–d'Alembert equations in world coordinates with a multiplier for the
@@ -355,11 +298,14 @@ fn lagrange_dalembert(p: &Params, q: &[f64; 4], qd: &[f64; 4]) -> [f64; 4] {
         v[k] += s;
         v
     };
-    let mm = mass_matrix(p, q);
+    let mm = common::world::mass_matrix(|v| world_kinetic(p, q, v));
     let mut rhs = [0.0; 4];
     for k in 0..4 {
         let dm = {
-            let (a, b) = (mass_matrix(p, &shifted(k, h)), mass_matrix(p, &shifted(k, -h)));
+            let (a, b) = (
+                common::world::mass_matrix(|v| world_kinetic(p, &shifted(k, h), v)),
+                common::world::mass_matrix(|v| world_kinetic(p, &shifted(k, -h), v)),
+            );
             let mut d = [[0.0; 4]; 4];
             for i in 0..4 {
                 for j in 0..4 {
@@ -389,7 +335,7 @@ fn lagrange_dalembert(p: &Params, q: &[f64; 4], qd: &[f64; 4]) -> [f64; 4] {
         b[i] = rhs[i];
     }
     b[4] = -a_dot_qd;
-    let x = solve(big, b);
+    let x = common::world::solve(big, b);
     [x[0], x[1], x[2], x[3]]
 }
 

@@ -1,5 +1,10 @@
-//! Strategies the property tests share: a sleigh's parameters from strategies
-//! for its groups of numbers, so each test file says only the ranges it needs.
+//! What several test files share: strategies for a sleigh's parameters (so each
+//! test file says only the ranges it needs), the world-frame check's pieces
+//! (`world`) and running the command line (`cli`). Each file uses some of it.
+#![allow(dead_code)]
+
+pub mod cli;
+pub mod world;
 
 use chaplygin_sleigh::sim::Params;
 use proptest::prelude::*;

@@ -135,6 +135,17 @@ pub fn crossings_in_step(
     found
 }
 
+/// `s`'s sleigh from t = 0 forward up to `t_end`, once the scenario, the
+/// tolerance and the end time are checked.
+fn forward_to(s: &Scenario, t_end: f64, tol: Tolerance) -> Result<Simulation, RunError> {
+    s.validate()?;
+    tol.validate()?;
+    crate::sim::explore::sweep::check_t_end(t_end)?;
+    let mut sim = Simulation::of(s, Direction::Forward, t_end, tol);
+    sim.set_max_steps(MAX_STEPS);
+    Ok(sim)
+}
+
 /// The first `count` crossings of `surface` forward from t = 0 up to `t_end`.
 pub fn section(
     s: &Scenario,
@@ -144,12 +155,7 @@ pub fn section(
     t_end: f64,
     tol: Tolerance,
 ) -> Result<Trajectory, RunError> {
-    s.validate()?;
-    tol.validate()?;
-    crate::sim::explore::sweep::check_t_end(t_end)?;
-    let mut sim = Simulation::of(s, Direction::Forward, t_end, tol);
-    sim.set_max_steps(MAX_STEPS);
-    let driven = matches!(s.mode, Mode::Driven(_));
+    let mut sim = forward_to(s, t_end, tol)?;
     let mut samples = Vec::new();
     while sim.t() < t_end && samples.len() < count {
         let checkpoint = sim.clone();
@@ -167,7 +173,7 @@ pub fn section(
                 break;
             }
             let (t, o, r_target) = settle(&checkpoint, surface, t)?;
-            samples.push(Sample { t, obs: o, r_target: driven.then(|| r_target.unwrap_or(s.initial.r)) });
+            samples.push(Sample::of(s, t, o, r_target));
         }
     }
     Ok(Trajectory { samples, columns: crate::sim::motion::csv::Columns::of(s), stats: sim.stats() })
@@ -183,13 +189,8 @@ pub fn stroboscopic(
     t_end: f64,
     tol: Tolerance,
 ) -> Result<Trajectory, RunError> {
-    s.validate()?;
-    tol.validate()?;
-    crate::sim::explore::sweep::check_t_end(t_end)?;
+    let mut sim = forward_to(s, t_end, tol)?;
     let period = crate::sim::explore::cycle::period(s)?;
-    let mut sim = Simulation::of(s, Direction::Forward, t_end, tol);
-    sim.set_max_steps(MAX_STEPS);
-    let driven = matches!(s.mode, Mode::Driven(_));
     let offset = phase.rem_euclid(std::f64::consts::TAU) / std::f64::consts::TAU;
     let mut samples = Vec::new();
     for k in 0.. {
@@ -201,7 +202,7 @@ pub fn stroboscopic(
             continue;
         }
         sim.advance_to_exactly(t)?;
-        samples.push(Sample { t, obs: sim.observe(), r_target: driven.then(|| sim.r_target().unwrap_or(s.initial.r)) });
+        samples.push(Sample::of(s, t, sim.observe(), sim.r_target()));
     }
     Ok(Trajectory { samples, columns: crate::sim::motion::csv::Columns::of(s), stats: sim.stats() })
 }

@@ -17,6 +17,15 @@ pub struct Sample {
     pub r_target: Option<f64>,
 }
 
+impl Sample {
+    /// A sample of `s`'s run: in driven mode the actuator's target `r_target`,
+    /// or the held r(0) where there is none (t < 0).
+    pub fn of(s: &Scenario, t: f64, obs: Observables, r_target: Option<f64>) -> Self {
+        let driven = matches!(s.mode, Mode::Driven(_));
+        Sample { t, obs, r_target: driven.then(|| r_target.unwrap_or(s.initial.r)) }
+    }
+}
+
 /// A run's samples in increasing time, with the stepper's counters (both halves).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
@@ -82,7 +91,6 @@ pub fn run_with(scenario: &Scenario, opts: &RunOptions) -> Result<Trajectory, Ru
     tol.validate()?;
     let times = scenario.sample_times();
     let split = times.partition_point(|&t| t < 0.0);
-    let driven = matches!(scenario.mode, Mode::Driven(_));
     let mut samples = Vec::with_capacity(times.len());
     let mut stats = Stats::default();
     let halves = [
@@ -103,8 +111,7 @@ pub fn run_with(scenario: &Scenario, opts: &RunOptions) -> Result<Trajectory, Ru
                 Sampling::Dense => sim.advance_to(t)?,
                 Sampling::StopAtSamples => sim.advance_to_exactly(t)?,
             };
-            let r_target = driven.then(|| sim.r_target().unwrap_or(scenario.initial.r));
-            half.push(Sample { t, obs: sim.observe(), r_target });
+            half.push(Sample::of(scenario, t, sim.observe(), sim.r_target()));
         }
         if direction == Direction::Backward {
             half.reverse();
