@@ -37,18 +37,7 @@ fn main() {
     let s = &preset.scenario;
     let model = Model::new(s.params);
 
-    let n = 20_000_000u32;
-    let (secs, _) = best_of(3, || {
-        let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.0, 0.0, 0.0];
-        let mut sum = 0.0;
-        for _ in 0..n {
-            let d = model.rhs(0.0, black_box(&y), &Drive::Spring);
-            sum += d[slot::P1];
-            y[slot::THETA] += 1e-9;
-        }
-        black_box(sum)
-    });
-    let native_rhs = n as f64 / secs;
+    let native_rhs = rhs_rate(&model, 0.0, [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.0, 0.0, 0.0]);
     println!("native: {:.1} M right-hand-side evaluations/s ({:.1} ns each)", native_rhs / 1e6, 1e9 / native_rhs);
 
     let (native_secs, (y_end, stats)) = best_of(20, || integrate_forward(s, T_END, TOL).expect("integrates"));
@@ -69,6 +58,22 @@ fn main() {
     wasm(native_secs, native_rhs);
     steer_plans();
     teaching_aids();
+}
+
+/// Right-hand-side evaluations per second of `model` (the mass on its spring)
+/// at time `t` from `y`, its heading nudged each time so nothing is hoisted.
+fn rhs_rate(model: &Model, t: f64, mut y: chaplygin_sleigh::sim::model::dynamics::Vector) -> f64 {
+    let n = 20_000_000u32;
+    let (secs, _) = best_of(3, || {
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let d = model.rhs(t, black_box(&y), &Drive::Spring);
+            sum += d[slot::P1];
+            y[slot::THETA] += 1e-9;
+        }
+        black_box(sum)
+    });
+    n as f64 / secs
 }
 
 /// What the app computes beside the running sleigh: the held-mass heading
@@ -136,20 +141,9 @@ fn beyond(s: &chaplygin_sleigh::sim::Scenario, plain_rhs: f64) {
     p.drag = Drag { linear: [0.05, 0.1, 0.1], quadratic: [0.02, 0.05, 0.05] };
     p.rotor = Rotor { J: 0.1, k: 0.5, c: 0.05 };
     let gait = Gait { mean: 0.0, amplitude: 0.3, period: 2.0, phase: 0.0 };
-    let n = 20_000_000u32;
     for (what, drive) in [("torque-driven", RotorDrive::Torque(gait)), ("rate-driven", RotorDrive::Rate(gait))] {
         let model = Model::with_rotor(p, drive);
-        let (secs, _) = best_of(3, || {
-            let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.2, 0.05, 0.0];
-            let mut sum = 0.0;
-            for _ in 0..n {
-                let d = model.rhs(1.0, black_box(&y), &Drive::Spring);
-                sum += d[slot::P1];
-                y[slot::THETA] += 1e-9;
-            }
-            black_box(sum)
-        });
-        let rate = n as f64 / secs;
+        let rate = rhs_rate(&model, 1.0, [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.2, 0.05, 0.0]);
         println!(
             "beyond: one right-hand side with drag and a {what} rotor {:.1} ns, {:.2}x the ideal fluid's (target <= 1.3x)",
             1e9 / rate,
