@@ -95,9 +95,6 @@ pub struct Dop853<const N: usize> {
     tol: Tolerance,
     last: Option<LastStep<N>>,
     stats: Stats,
-    /// How many components the error norms average over (N unless told): the
-    /// trailing ones a model leaves at zero then change no step.
-    norm_len: usize,
 }
 
 fn axpy<const N: usize>(y: &[f64; N], h: f64, k: &[[f64; N]], a: &[f64]) -> [f64; N] {
@@ -112,26 +109,14 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, k: &[[f64; N]], a: &[f64]) -> [f64
     out
 }
 
-fn rms_norm<const N: usize>(v: &[f64; N], scale: &[f64; N], len: usize) -> f64 {
+fn rms_norm<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
     let s: f64 = v.iter().zip(scale).map(|(x, s)| (x / s).powi(2)).sum();
-    (s / len as f64).sqrt()
+    (s / N as f64).sqrt()
 }
 
 impl<const N: usize> Dop853<N> {
     pub fn new(t: f64, y: [f64; N], tol: Tolerance) -> Self {
-        Self { t, y, f: None, h_abs: 0.0, tol, last: None, stats: Stats::default(), norm_len: N }
-    }
-
-    /// Averages the error norms over `len` components (at most N) instead of
-    /// all N: a model whose last components stay zero steps as if it had only
-    /// `len`.
-    pub fn with_norm_len(mut self, len: usize) -> Self {
-        self.set_norm_len(len);
-        self
-    }
-
-    pub fn set_norm_len(&mut self, len: usize) {
-        self.norm_len = len.clamp(1, N);
+        Self { t, y, f: None, h_abs: 0.0, tol, last: None, stats: Stats::default() }
     }
 
     pub fn t(&self) -> f64 {
@@ -184,8 +169,8 @@ impl<const N: usize> Dop853<N> {
         span: f64,
     ) -> f64 {
         let scale = self.y.map(|y| self.tol.atol + y.abs() * self.tol.rtol);
-        let d0 = rms_norm(&self.y, &scale, self.norm_len);
-        let d1 = rms_norm(f0, &scale, self.norm_len);
+        let d0 = rms_norm(&self.y, &scale);
+        let d1 = rms_norm(f0, &scale);
         let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         let h0 = h0.min(span);
         let mut y1 = self.y;
@@ -197,7 +182,7 @@ impl<const N: usize> Dop853<N> {
         for i in 0..N {
             diff[i] = f1[i] - f0[i];
         }
-        let d2 = rms_norm(&diff, &scale, self.norm_len) / h0;
+        let d2 = rms_norm(&diff, &scale) / h0;
         let h1 = if d1 <= 1e-15 && d2 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(1.0 / 8.0) };
         (100.0 * h0).min(h1).min(span)
     }
@@ -291,7 +276,7 @@ impl<const N: usize> Dop853<N> {
         if e5 == 0.0 && e3 == 0.0 {
             return 0.0;
         }
-        h * e5 / ((e5 + 0.01 * e3) * self.norm_len as f64).sqrt()
+        h * e5 / ((e5 + 0.01 * e3) * N as f64).sqrt()
     }
 
     /// The solution at any `t` inside the last accepted step, from the 7th-order

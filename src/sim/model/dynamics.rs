@@ -149,11 +149,6 @@ impl Model {
         !self.has_rotor && !self.has_drag && self.params.c == 0.0
     }
 
-    /// How many slots of the state the stepper's error norm counts.
-    pub fn norm_len(&self) -> usize {
-        if self.ideal() { N_IDEAL } else { N }
-    }
-
     #[inline(always)]
     pub(super) fn rotor_now(&self, t: f64) -> RotorNow {
         match self.rotor_drive {

@@ -5,4 +5,5 @@
 pub mod csv;
 pub mod limit;
 pub mod simulation;
+mod stepper;
 pub mod trajectory;

@@ -7,11 +7,12 @@
 //! right-hand side changes (a switch of the actuator target), so the step size
 //! survives from frame to frame and sample to sample.
 
-use crate::sim::integrate::dop853::{Dop853, Stats, StepError, Tolerance};
+use crate::sim::integrate::dop853::{Stats, StepError, Tolerance};
 use crate::sim::model::actuator::{Segment, TargetPath};
 use crate::sim::model::additions::Gait;
-use crate::sim::model::dynamics::{Drive, Model, Motion, N, Observables, Vector};
+use crate::sim::model::dynamics::{Drive, Model, Motion, Observables, Vector};
 use crate::sim::model::params::Params;
+use crate::sim::motion::stepper::Stepper;
 use crate::sim::scenario::{Initial, Mode, Scenario};
 
 /// Which way time runs for this simulation.
@@ -46,7 +47,7 @@ pub struct Simulation {
     /// A knot the stepper has reached but not yet applied: the step before it
     /// stays valid for dense output until the stepper must go past it.
     pending_knot: Option<f64>,
-    stepper: Dop853<N>,
+    stepper: Stepper,
     direction: Direction,
     /// Free mode (the spring moves the mass whenever m > 0).
     free: bool,
@@ -139,7 +140,7 @@ impl Simulation {
             segment,
             gait,
             pending_knot: None,
-            stepper: Dop853::new(0.0, y, tol).with_norm_len(model.norm_len()),
+            stepper: Stepper::new(model.ideal(), 0.0, y, tol),
             direction,
             free: matches!(mode, Mode::Free),
             horizon,
@@ -273,7 +274,7 @@ impl Simulation {
                 // the state is continuous, its derivative is not, so the stepper
                 // restarts.
                 self.segment = self.path.as_ref().map(|p| p.segment_at(knot));
-                let y = *self.stepper.y();
+                let y = self.stepper.y();
                 self.stepper.reset(knot, y);
             }
             let switch = self.next_switch().filter(|s| (s - self.horizon) * dir < 0.0);
@@ -294,7 +295,8 @@ impl Simulation {
                 let mut at = |tt: f64| {
                     let d = Self::drive_at(drive, segment, gait, tt);
                     let y = stepper.dense(&mut f, tt);
-                    model.observe(tt, &y.unwrap_or(*stepper.y()), &d)
+                    let y = y.unwrap_or_else(|| stepper.y());
+                    model.observe(tt, &y, &d)
                 };
                 observe(t0, t1, &mut at);
             }
@@ -303,12 +305,12 @@ impl Simulation {
             }
         }
         let y = if t == self.stepper.t() {
-            *self.stepper.y()
+            self.stepper.y()
         } else {
             let (model, drive, segment, gait) = (&self.model, &self.drive, &self.segment, &self.gait);
             self.stepper
                 .dense(&mut |t: f64, y: &Vector| model.rhs(t, y, &Self::drive_at(drive, segment, gait, t)), t)
-                .unwrap_or(*self.stepper.y())
+                .unwrap_or_else(|| self.stepper.y())
         };
         self.t_now = t;
         self.y_now = y;
@@ -380,7 +382,10 @@ impl Simulation {
         let model = Model::with_rotor(params, self.model.rotor_drive);
         self.y_now = model.state_of(self.t_now, &drive, &Motion::from(&o));
         self.model = model;
-        self.stepper.set_norm_len(model.norm_len());
+        if self.stepper.is_ideal() != model.ideal() {
+            // Drag, a damper or a rotor came or went: step the slots it needs.
+            self.stepper = Stepper::new(model.ideal(), self.t_now, self.y_now, self.stepper.tolerance());
+        }
         self.drive = drive;
         self.restart_here();
     }
