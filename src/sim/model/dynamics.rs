@@ -161,7 +161,7 @@ impl Model {
 
     #[inline(always)]
     fn kinematics<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Kinematics {
-        let i = self.inertia.locked(y[slot::R]);
+        let i = self.inertia.locked_on::<FULL>(y[slot::R]);
         let has_rotor = FULL && self.has_rotor;
         let rotor = if has_rotor { self.rotor_now(t) } else { RotorNow::Free };
         let psi = match rotor {
@@ -214,7 +214,13 @@ impl Model {
             RotorNow::Rate { .. } => (i.I11 + jr, b1 - jr * psi),
             RotorNow::Free | RotorNow::Torque(_) => (i.I11, b1 - psi),
         };
+        // On the blade line (FULL false) g = (0, 1, 0): the same numbers
+        // without its zero terms.
         match drive {
+            Drive::Spring if m > 0.0 && !FULL => {
+                let DVec2 { x: omega, y: u } = solve2(a11, i.I12, i.I22 - m, DVec2::new(b1, b2 - z));
+                (omega, u, z / m - u)
+            }
             Drive::Spring if m > 0.0 => {
                 // Rows 1-2 with r' eliminated by b_r = m (g . xi + r').
                 let DVec2 { x: omega, y: u } = solve2(
@@ -226,7 +232,7 @@ impl Model {
                 (omega, u, z / m - g1 * omega - g2 * u)
             }
             _ => {
-                let q = DVec2::new(b1 - m * g1 * z, b2 - m * g2 * z);
+                let q = if FULL { DVec2::new(b1 - m * g1 * z, b2 - m * g2 * z) } else { DVec2::new(b1, b2 - m * z) };
                 let DVec2 { x: omega, y: u } = solve2(a11, i.I12, i.I22, q);
                 (omega, u, z)
             }
@@ -356,7 +362,8 @@ impl Model {
         if FULL && sb != 0.0 {
             dt_dr -= m * omega * u * sb;
         }
-        m * (g1 * rates.omega + g2 * rates.u + rates.r) - dt_dr + self.params.k * r
+        let along = if FULL { g1 * rates.omega + g2 * rates.u } else { rates.u };
+        m * (along + rates.r) - dt_dr + self.params.k * r
     }
 
     /// The motor's torque when it drives the rate: `tau = p_psi' + k_psi psi`.

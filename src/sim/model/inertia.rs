@@ -91,8 +91,21 @@ impl Inertia {
     /// m q1 and m (on the blade line m r^2, 0, m r and m).
     #[inline]
     pub fn locked(&self, r: f64) -> Locked {
+        self.locked_on::<true>(r)
+    }
+
+    /// [`Inertia::locked`], or with `TRACK` false for the blade line itself
+    /// (q = (r, 0)): the same numbers without the track's zero terms, for the
+    /// right-hand side of the ideal fluid.
+    #[inline(always)]
+    pub fn locked_on<const TRACK: bool>(&self, r: f64) -> Locked {
         let (c0, c1, c2) = (self.body.x_axis, self.body.y_axis, self.body.z_axis);
-        let (m, q) = (self.m, self.place(r));
+        let m = self.m;
+        if !TRACK {
+            let q = DVec2::new(r, 0.0);
+            return Locked { I11: c0.x + m * r * r, I12: c1.x, I13: c2.x + m * r, I22: c1.y + m, I23: c2.y, q };
+        }
+        let q = self.place(r);
         Locked {
             I11: c0.x + (m * q.x * q.x + m * q.y * q.y),
             I12: c1.x - m * q.y,
