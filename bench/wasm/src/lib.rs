@@ -20,10 +20,10 @@ pub extern "C" fn run_fig_3_4_14() -> f64 {
 pub extern "C" fn rhs_loop(n: u32) -> f64 {
     let Some(p) = presets::find("fig-3.4.14") else { return -1.0 };
     let model = Model::new(p.scenario.params);
-    let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0];
+    let mut y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.0, 0.0, 0.0];
     let mut sum = 0.0;
     for _ in 0..n {
-        let d = model.rhs(black_box(&y), &Drive::Spring);
+        let d = model.rhs(0.0, black_box(&y), &Drive::Spring);
         sum += d[4];
         y[2] += 1e-9;
     }

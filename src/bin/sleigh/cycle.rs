@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use chaplygin_sleigh::sim::Tolerance;
-use chaplygin_sleigh::sim::explore::cycle::{self, CYCLE_TOL, Cycle, CycleError};
+use chaplygin_sleigh::sim::explore::cycle::{self, Cycle, CycleError};
 use chaplygin_sleigh::sim::scenario::presets;
 use clap::Args;
 use serde::ser::{Serialize, SerializeMap, Serializer};
@@ -24,9 +24,12 @@ pub struct CycleArgs {
     /// rounded up to whole periods, so the cycle's state is given at phase 0.
     #[arg(long, value_name = "T")]
     transient: Option<f64>,
-    #[arg(long, default_value_t = CYCLE_TOL.rtol)]
+    /// The integrator's relative tolerance: tighter than a run's, so the
+    /// residual can reach 1e-10 above the integration's own error (CYCLE_TOL).
+    #[arg(long, default_value = "1e-12")]
     rtol: f64,
-    #[arg(long, default_value_t = CYCLE_TOL.atol)]
+    /// The integrator's absolute tolerance.
+    #[arg(long, default_value = "1e-14")]
     atol: f64,
     /// Write the JSON here instead of standard output.
     #[arg(short, long, value_name = "OUT.json")]
