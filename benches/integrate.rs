@@ -61,17 +61,19 @@ fn main() {
 }
 
 /// Right-hand-side evaluations per second of `model` (the mass on its spring)
-/// at time `t` from `y`, its heading nudged each time so nothing is hoisted.
-fn rhs_rate(model: &Model, t: f64, mut y: chaplygin_sleigh::sim::model::dynamics::Vector) -> f64 {
-    let n = 20_000_000u32;
-    let (secs, _) = best_of(3, || {
-        let mut sum = 0.0;
+/// from `y` at `t`, its heading and time nudged each time so nothing is hoisted.
+/// The whole vector is observed: summing one slot let the compiler drop the
+/// rest (the heading's sine and cosine among it), which made the ideal fluid's
+/// right-hand side read 3.6 ns, four times too fast.
+fn rhs_rate(model: &Model, t: f64, y: chaplygin_sleigh::sim::model::dynamics::Vector) -> f64 {
+    let n = 10_000_000u32;
+    let (secs, _) = best_of(5, || {
+        let (mut y, mut t) = (y, t);
         for _ in 0..n {
-            let d = model.rhs(t, black_box(&y), &Drive::Spring);
-            sum += d[slot::P1];
+            black_box(&model.rhs(t, black_box(&y), &Drive::Spring));
             y[slot::THETA] += 1e-9;
+            t += 1e-9;
         }
-        black_box(sum)
     });
     n as f64 / secs
 }
@@ -140,12 +142,20 @@ fn beyond(s: &chaplygin_sleigh::sim::Scenario, plain_rhs: f64) {
     let mut p = s.params;
     p.drag = Drag { linear: [0.05, 0.1, 0.1], quadratic: [0.02, 0.05, 0.05] };
     p.rotor = Rotor { J: 0.1, k: 0.5, c: 0.05 };
+    let y = [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.2, 0.05, 0.0];
     let gait = Gait { mean: 0.0, amplitude: 0.3, period: 2.0, phase: 0.0 };
-    for (what, drive) in [("torque-driven", RotorDrive::Torque(gait)), ("rate-driven", RotorDrive::Rate(gait))] {
-        let model = Model::with_rotor(p, drive);
-        let rate = rhs_rate(&model, 1.0, [0.1, 0.2, 0.3, 1.0, 0.5, 0.5, 0.1, 0.0, 0.2, 0.05, 0.0]);
+    let mut drag_only = p;
+    drag_only.rotor = Rotor::default();
+    let cases = [
+        ("drag alone", Model::new(drag_only)),
+        ("drag and a free elastic rotor", Model::new(p)),
+        ("drag and a torque-driven rotor", Model::with_rotor(p, RotorDrive::Torque(gait))),
+        ("drag and a rate-driven rotor", Model::with_rotor(p, RotorDrive::Rate(gait))),
+    ];
+    for (what, model) in cases {
+        let rate = rhs_rate(&model, 1.0, y);
         println!(
-            "beyond: one right-hand side with drag and a {what} rotor {:.1} ns, {:.2}x the ideal fluid's (target <= 1.3x)",
+            "beyond: one right-hand side with {what} {:.1} ns, {:.2}x the ideal fluid's (target <= 1.3x)",
             1e9 / rate,
             plain_rhs / rate
         );

@@ -15,7 +15,8 @@ pub extern "C" fn run_fig_3_4_14() -> f64 {
     }
 }
 
-/// `n` right-hand-side evaluations on a fig-3.4.14 state; returns a checksum.
+/// `n` right-hand-side evaluations on a fig-3.4.14 state, each whole vector
+/// observed (as natively); returns a checksum.
 #[unsafe(no_mangle)]
 pub extern "C" fn rhs_loop(n: u32) -> f64 {
     let Some(p) = presets::find("fig-3.4.14") else { return -1.0 };
@@ -24,7 +25,7 @@ pub extern "C" fn rhs_loop(n: u32) -> f64 {
     let mut sum = 0.0;
     for _ in 0..n {
         let d = model.rhs(0.0, black_box(&y), &Drive::Spring);
-        sum += d[4];
+        sum += black_box(d).iter().sum::<f64>();
         y[2] += 1e-9;
     }
     sum

@@ -88,6 +88,11 @@ pub struct Model {
     blade: (f64, f64),
     pub(super) has_rotor: bool,
     has_drag: bool,
+    /// 1 / m and 1 / J_r (0 where they are 0), so the general path multiplies.
+    inv_m: f64,
+    inv_jr: f64,
+    /// The rotor's gait's angular frequency `2 pi / period` (0 for a free rotor).
+    rotor_w: f64,
     /// The ideal fluid on the blade line: the right-hand side is compiled for
     /// it apart ([`Model::rhs`]), its added terms known to be zero.
     plain: bool,
@@ -97,11 +102,21 @@ pub struct Model {
 #[derive(Clone, Copy, Debug)]
 struct Kinematics {
     i: Locked,
+    k: Reduced,
     omega: f64,
     u: f64,
     r_dot: f64,
     psi_dot: f64,
     rotor: RotorNow,
+}
+
+/// The reduced matrix `[[a11, a12], [a12, a22]]` and `1 / det` (general path only).
+#[derive(Clone, Copy, Debug)]
+struct Reduced {
+    a11: f64,
+    a12: f64,
+    a22: f64,
+    inv_det: f64,
 }
 
 /// The rates of (omega, u, r').
@@ -128,6 +143,12 @@ impl Model {
             blade: params.alpha.sin_cos(),
             has_rotor: params.rotor.J > 0.0,
             has_drag: !params.drag.is_zero(),
+            inv_m: if params.m > 0.0 { 1.0 / params.m } else { 0.0 },
+            rotor_w: match rotor_drive {
+                RotorDrive::Free => 0.0,
+                RotorDrive::Torque(g) | RotorDrive::Rate(g) => std::f64::consts::TAU / g.period,
+            },
+            inv_jr: if params.rotor.J > 0.0 { 1.0 / params.rotor.J } else { 0.0 },
             plain: params.rotor.J == 0.0 && params.drag.is_zero() && params.c == 0.0 && params.track.is_zero(),
         }
     }
@@ -154,8 +175,13 @@ impl Model {
         match self.rotor_drive {
             _ if !self.has_rotor => RotorNow::Free,
             RotorDrive::Free => RotorNow::Free,
-            RotorDrive::Torque(g) => RotorNow::Torque(g.at(t)),
-            RotorDrive::Rate(g) => RotorNow::Rate { psi_dot: g.at(t), psi_ddot: g.rate(t) },
+            // 2 pi / period is precomputed: one multiplication, not a division,
+            // and the rate's sine and cosine come from one sin_cos.
+            RotorDrive::Torque(g) => RotorNow::Torque(g.mean + g.amplitude * (self.rotor_w * t + g.phase).sin()),
+            RotorDrive::Rate(g) => {
+                let (s, c) = (self.rotor_w * t + g.phase).sin_cos();
+                RotorNow::Rate { psi_dot: g.mean + g.amplitude * s, psi_ddot: g.amplitude * self.rotor_w * c }
+            }
         }
     }
 
@@ -169,13 +195,14 @@ impl Model {
             RotorNow::Free | RotorNow::Torque(_) => y[slot::P_PSI],
         };
         let z = if self.moves_mass(drive) { y[slot::Z] } else { 0.0 };
-        let (omega, u, r_dot) = self.solve_rows::<FULL>(&i, &rotor, drive, y[slot::P1], y[slot::P2], z, psi);
+        let k = self.reduced::<FULL>(&i, &rotor, drive);
+        let (omega, u, r_dot) = self.solve_rows::<FULL>(&i, &k, &rotor, drive, y[slot::P1], y[slot::P2], z, psi);
         let psi_dot = match rotor {
             _ if !has_rotor => 0.0,
             RotorNow::Rate { psi_dot, .. } => psi_dot,
-            RotorNow::Free | RotorNow::Torque(_) => y[slot::P_PSI] / self.params.rotor.J - omega,
+            RotorNow::Free | RotorNow::Torque(_) => y[slot::P_PSI] * self.inv_jr - omega,
         };
-        Kinematics { i, omega, u, r_dot, psi_dot, rotor }
+        Kinematics { i, k, omega, u, r_dot, psi_dot, rotor }
     }
 
     /// Whether the mass moves under `drive` (slot Z holds p_r or r'), not held.
@@ -193,12 +220,14 @@ impl Model {
     /// moves to the right of row 1; a driven rate `psi` adds J_r to I11 and
     /// J_r psi to the right) and, for a free mass, the mass's row (`z` is then
     /// `b_r`; otherwise it is r' itself). The velocities solve it with the
-    /// momenta, their rates with the momenta's rates (K's own rate moved right).
+    /// momenta, their rates with the momenta's rates (K's own rate moved right):
+    /// both with the same [`Reduced`] matrix.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn solve_rows<const FULL: bool>(
         &self,
         i: &Locked,
+        k: &Reduced,
         rotor: &RotorNow,
         drive: &Drive,
         b1: f64,
@@ -207,36 +236,56 @@ impl Model {
         psi: f64,
     ) -> (f64, f64, f64) {
         let m = self.params.m;
-        let [g1, g2, _] = self.g_of::<FULL>();
-        let jr = self.params.rotor.J;
-        let (a11, b1) = match rotor {
-            _ if !(FULL && self.has_rotor) => (i.I11, b1),
-            RotorNow::Rate { .. } => (i.I11 + jr, b1 - jr * psi),
-            RotorNow::Free | RotorNow::Torque(_) => (i.I11, b1 - psi),
-        };
-        // On the blade line (FULL false) g = (0, 1, 0): the same numbers
-        // without its zero terms.
-        match drive {
-            Drive::Spring if m > 0.0 && !FULL => {
-                let DVec2 { x: omega, y: u } = solve2(a11, i.I12, i.I22 - m, DVec2::new(b1, b2 - z));
-                (omega, u, z / m - u)
-            }
-            Drive::Spring if m > 0.0 => {
-                // Rows 1-2 with r' eliminated by b_r = m (g . xi + r').
-                let DVec2 { x: omega, y: u } = solve2(
-                    a11 - m * g1 * g1,
-                    i.I12 - m * g1 * g2,
-                    i.I22 - m * g2 * g2,
-                    DVec2::new(b1 - g1 * z, b2 - g2 * z),
-                );
-                (omega, u, z / m - g1 * omega - g2 * u)
-            }
-            _ => {
-                let q = if FULL { DVec2::new(b1 - m * g1 * z, b2 - m * g2 * z) } else { DVec2::new(b1, b2 - m * z) };
-                let DVec2 { x: omega, y: u } = solve2(a11, i.I12, i.I22, q);
-                (omega, u, z)
-            }
+        if !FULL {
+            // The ideal fluid on the blade line, g = (0, 1, 0): Cramer's rule as
+            // it always was, so every earlier run keeps its bits.
+            return match drive {
+                Drive::Spring if m > 0.0 => {
+                    let DVec2 { x: omega, y: u } = solve2(i.I11, i.I12, i.I22 - m, DVec2::new(b1, b2 - z));
+                    (omega, u, z / m - u)
+                }
+                _ => {
+                    let DVec2 { x: omega, y: u } = solve2(i.I11, i.I12, i.I22, DVec2::new(b1, b2 - m * z));
+                    (omega, u, z)
+                }
+            };
         }
+        let [g1, g2, _] = self.g;
+        let jr = self.params.rotor.J;
+        let b1 = match rotor {
+            _ if !self.has_rotor => b1,
+            RotorNow::Rate { .. } => b1 - jr * psi,
+            RotorNow::Free | RotorNow::Torque(_) => b1 - psi,
+        };
+        let free_mass = matches!(drive, Drive::Spring) && m > 0.0;
+        // A free mass: rows 1-2 with r' eliminated by b_r = m (g . xi + r').
+        let (q1, q2) = if free_mass { (b1 - g1 * z, b2 - g2 * z) } else { (b1 - m * g1 * z, b2 - m * g2 * z) };
+        let omega = (k.a22 * q1 - k.a12 * q2) * k.inv_det;
+        let u = (k.a11 * q2 - k.a12 * q1) * k.inv_det;
+        let r = if free_mass { z * self.inv_m - g1 * omega - g2 * u } else { z };
+        (omega, u, r)
+    }
+
+    /// The reduced 2x2 matrix of [`Model::solve_rows`] on the general path, with
+    /// its determinant's reciprocal: formed once per evaluation and used for the
+    /// velocities and their rates.
+    #[inline(always)]
+    fn reduced<const FULL: bool>(&self, i: &Locked, rotor: &RotorNow, drive: &Drive) -> Reduced {
+        if !FULL {
+            return Reduced { a11: 0.0, a12: 0.0, a22: 0.0, inv_det: 0.0 };
+        }
+        let m = self.params.m;
+        let [g1, g2, _] = self.g;
+        let a11 = match rotor {
+            RotorNow::Rate { .. } if self.has_rotor => i.I11 + self.params.rotor.J,
+            _ => i.I11,
+        };
+        let (a11, a12, a22) = if matches!(drive, Drive::Spring) && m > 0.0 {
+            (a11 - m * g1 * g1, i.I12 - m * g1 * g2, i.I22 - m * g2 * g2)
+        } else {
+            (a11, i.I12, i.I22)
+        };
+        Reduced { a11, a12, a22, inv_det: 1.0 / (a11 * a22 - a12 * a12) }
     }
 
     /// `q . (cos beta, sin beta)`: with `-u sin beta`, what dT/dr is made of.
@@ -260,7 +309,7 @@ impl Model {
     fn rhs_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Vector {
         let p = &self.params;
         let kin = self.kinematics::<FULL>(t, y, drive);
-        let Kinematics { i, omega, u, r_dot, psi_dot, rotor } = kin;
+        let Kinematics { i, omega, u, r_dot, psi_dot, rotor, .. } = kin;
         let (m, r) = (p.m, y[slot::R]);
         let mut p3 = i.I13 * omega + i.I23 * u;
         if FULL && self.g[2] != 0.0 {
@@ -333,7 +382,7 @@ impl Model {
     /// only I11 (by 2 m q.dir r') and I12 (by -m sin beta r') change.
     #[inline(always)]
     fn rates<const FULL: bool>(&self, kin: &Kinematics, d: &Vector, drive: &Drive) -> Rates {
-        let Kinematics { i, omega, u, r_dot, rotor, .. } = *kin;
+        let Kinematics { i, k, omega, u, r_dot, rotor, .. } = *kin;
         let m = self.params.m;
         let sb = self.sin_beta::<FULL>();
         let mut q1 = d[slot::P1] - 2.0 * m * self.reach::<FULL>(&i) * r_dot * omega;
@@ -347,7 +396,7 @@ impl Model {
             RotorNow::Free | RotorNow::Torque(_) => d[slot::P_PSI],
         };
         let z = if self.moves_mass(drive) { d[slot::Z] } else { 0.0 };
-        let (omega, u, r) = self.solve_rows::<FULL>(&i, &rotor, drive, q1, q2, z, psi);
+        let (omega, u, r) = self.solve_rows::<FULL>(&i, &k, &rotor, drive, q1, q2, z, psi);
         Rates { omega, u, r }
     }
 
@@ -379,15 +428,25 @@ impl Model {
         if matches!(drive, Drive::Spring) {
             return 0.0;
         }
-        let kin = self.kinematics::<true>(t, y, drive);
-        let d = self.rhs(t, y, drive);
-        self.mass_force::<true>(&kin, y[slot::R], &self.rates::<true>(&kin, &d, drive))
+        if self.plain { self.force_of::<false>(t, y, drive) } else { self.force_of::<true>(t, y, drive) }
     }
 
+    fn force_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> f64 {
+        let kin = self.kinematics::<FULL>(t, y, drive);
+        let d = self.rhs_of::<FULL>(t, y, drive);
+        self.mass_force::<FULL>(&kin, y[slot::R], &self.rates::<FULL>(&kin, &d, drive))
+    }
+
+    /// What a sample shows at this state. The ideal fluid's copy keeps its
+    /// arithmetic (Cramer's rule by division), so its CSVs keep their bytes.
     pub fn observe(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
+        if self.plain { self.observe_of::<false>(t, y, drive) } else { self.observe_of::<true>(t, y, drive) }
+    }
+
+    fn observe_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
         let p = &self.params;
-        let kin = self.kinematics::<true>(t, y, drive);
-        let Kinematics { i, omega, u, r_dot, psi_dot, rotor } = kin;
+        let kin = self.kinematics::<FULL>(t, y, drive);
+        let Kinematics { i, omega, u, r_dot, psi_dot, rotor, .. } = kin;
         let [g1, g2, g3] = self.g;
         let r = y[slot::R];
         let kinetic = 0.5 * (i.I11 * omega * omega + 2.0 * i.I12 * omega * u + i.I22 * u * u)
@@ -398,11 +457,11 @@ impl Model {
             let spin = omega + psi_dot;
             energy += 0.5 * p.rotor.J * spin * spin + 0.5 * p.rotor.k * y[slot::PSI] * y[slot::PSI];
         }
-        let d = self.rhs(t, y, drive);
+        let d = self.rhs_of::<FULL>(t, y, drive);
         let needs_rates = !matches!(drive, Drive::Spring) || matches!(rotor, RotorNow::Rate { .. });
-        let rates = needs_rates.then(|| self.rates::<true>(&kin, &d, drive));
+        let rates = needs_rates.then(|| self.rates::<FULL>(&kin, &d, drive));
         let force = match (drive, &rates) {
-            (Drive::Held | Drive::Actuated { .. }, Some(rates)) => self.mass_force::<true>(&kin, r, rates),
+            (Drive::Held | Drive::Actuated { .. }, Some(rates)) => self.mass_force::<FULL>(&kin, r, rates),
             _ => 0.0,
         };
         let tau = match (rotor, &rates) {
