@@ -16,7 +16,7 @@ WASM_DIST := $(TARGET_DIR)/$(WASM_TARGET)/release/chaplygin_sleigh.wasm
 # tests and the frame benchmark need it; one set of artifacts serves them all.
 FEATURES := --features test-hook
 
-.PHONY: test setup lint unit wasm-smoke bench bench-venv bench-steer presets web dist serve browser
+.PHONY: test setup lint unit wasm-smoke bench bench-venv bench-steer presets web dist serve browser py-venv python
 
 # UI snapshots render on the CPU through Mesa's lavapipe (Vulkan).
 LAVAPIPE := /usr/share/vulkan/icd.d/lvp_icd.x86_64.json
@@ -25,9 +25,10 @@ export VK_ICD_FILENAMES ?= $(if $(wildcard $(LAVAPIPE)),$(LAVAPIPE),)
 export XDG_RUNTIME_DIR ?= /tmp/xdg-runtime-$(shell id -u)
 
 ## Everything: set-up, formatting, clippy (native and wasm32), all Rust tests (physics,
-## CLI, UI through egui_kittest), the core as wasm32 under Node, and the built page
-## in headless Chromium on WebGPU and on WebGL2.
-test: setup lint unit wasm-smoke web browser
+## CLI, UI through egui_kittest), the core as wasm32 under Node, the built page
+## in headless Chromium on WebGPU and on WebGL2, and the Python package (pytest,
+## Dask on a LocalCluster, the example notebook).
+test: setup lint unit wasm-smoke web browser python
 
 ## Idempotent set-up (scripts/setup.sh): wasm32 target, wasm-bindgen CLI, Debian
 ## packages (lavapipe, Chromium, binaryen), the browser tests' npm packages.
@@ -125,3 +126,18 @@ serve: web
 
 presets:
 	$(CARGO) run --release --bin sleigh -- presets
+
+## The Python package's virtual environment: the test and notebook tools once,
+## then `pip install ./python` (maturin builds the core as `sleigh._core`; no
+## build isolation, so maturin and cargo's build directory are reused).
+PY_VENV := $(TARGET_DIR)/py-venv
+PY := $(PY_VENV)/bin/python
+PY_TOOLS := maturin numpy pandas tqdm pytest 'dask[distributed]' nbclient ipykernel matplotlib
+py-venv:
+	@$(PY) -c 'import maturin, numpy, pandas, tqdm, pytest, distributed, nbclient, ipykernel, matplotlib' 2>/dev/null || { python3 -m venv $(PY_VENV) && $(PY) -m pip install -q --upgrade pip && $(PY) -m pip install -q $(PY_TOOLS); }
+	PATH=$(abspath $(PY_VENV))/bin:$$PATH CARGO_TARGET_DIR=$(abspath $(TARGET_DIR))/python $(PY) -m pip install -q --no-build-isolation ./python
+
+## The Python package's tests, against the CLI the Rust tests built.
+python: py-venv
+	$(CARGO) test $(FEATURES) --no-run --test cli
+	cd python/tests && SLEIGH_BIN=$(abspath $(SLEIGH_BIN)) MPLBACKEND=Agg $(abspath $(PY)) -m pytest -q .

@@ -7,7 +7,6 @@ use chaplygin_sleigh::sim::Tolerance;
 use chaplygin_sleigh::sim::explore::cycle::{self, Cycle, CycleError};
 use chaplygin_sleigh::sim::scenario::presets;
 use clap::Args;
-use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::{Failure, bad, load_scenario, write_output};
 
@@ -36,36 +35,6 @@ pub struct CycleArgs {
     output: Option<PathBuf>,
 }
 
-/// The reduced state as a JSON object, in the cycle's order.
-struct State<'a>(&'a [(&'static str, f64)]);
-
-impl Serialize for State<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(self.0.len()))?;
-        for (k, v) in self.0 {
-            m.serialize_entry(k, v)?;
-        }
-        m.end()
-    }
-}
-
-#[derive(serde::Serialize)]
-struct Output<'a> {
-    period: f64,
-    transient: f64,
-    mean_u: f64,
-    mean_omega: f64,
-    radius: Option<f64>,
-    omega_range: [f64; 2],
-    u_range: [f64; 2],
-    state: State<'a>,
-    floquet: &'a [[f64; 2]],
-    trivial: &'a [cycle::Trivial],
-    stable: bool,
-    residual: f64,
-    iterations: usize,
-}
-
 pub fn cycle(args: CycleArgs) -> Result<(), Failure> {
     let scenario = load_scenario(args.scenario.as_deref(), args.preset.as_deref(), presets::ROTOR_PRESET)?;
     let tol = Tolerance::new(args.rtol, args.atol);
@@ -75,21 +44,6 @@ pub fn cycle(args: CycleArgs) -> Result<(), Failure> {
         CycleError::Invalid(e) => bad(e.to_string()),
         e => Failure(1, e.to_string()),
     })?;
-    let out = Output {
-        period: c.period,
-        transient: c.t0,
-        mean_u: c.mean_u,
-        mean_omega: c.mean_omega,
-        radius: c.radius,
-        omega_range: c.omega_range,
-        u_range: c.u_range,
-        state: State(&c.state),
-        floquet: &c.floquet,
-        trivial: &c.trivial,
-        stable: c.stable,
-        residual: c.residual,
-        iterations: c.iterations,
-    };
-    let text = serde_json::to_string_pretty(&out).map_err(|e| Failure(1, e.to_string()))?;
+    let text = c.to_json_pretty();
     write_output(args.output.as_deref(), |w| writeln!(w, "{text}"))
 }
