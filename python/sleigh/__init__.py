@@ -32,6 +32,7 @@ __all__ = [
     "Table",
     "Trajectory",
     "cycle",
+    "held_mass",
     "presets",
     "run",
     "scenario",
@@ -76,6 +77,14 @@ def _json(s: ScenarioLike, default: str = "run") -> str:
     raise SleighError(f"scenario: expected a dict, JSON text or a preset name, got {type(s).__name__}")
 
 
+def _has_path(d: Any, path: str) -> bool:
+    for k in path.split("."):
+        if not (isinstance(d, dict) and k in d):
+            return False
+        d = d[k]
+    return True
+
+
 def _set_path(d: dict, path: str, value: Any) -> None:
     keys = path.split(".")
     for k in keys[:-1]:
@@ -99,12 +108,18 @@ def scenario(preset: Optional[str] = None, **values: Any) -> dict:
         if isinstance(value, (int, float)) and not isinstance(value, bool):
             if isinstance(value, float) and not math.isfinite(value):
                 raise SleighError(f"{key}: must be a finite number, got {value}")
-            text = _core.set_number(text, key, float(value))
-        else:
-            d = json.loads(text)
-            _finite(value, key)
-            _set_path(d, key, value)
-            text = _core.check(json.dumps(d, allow_nan=False))
+            try:
+                text = _core.set_number(text, key, float(value))
+                continue
+            except SleighError as e:
+                # t_start, t_end and other numbers outside the parameter tables
+                # are set at their path, where the scenario has one.
+                if not (str(e).startswith(f"{key}: not a scenario number") and _has_path(json.loads(text), key)):
+                    raise
+        d = json.loads(text)
+        _finite(value, key)
+        _set_path(d, key, value)
+        text = _core.check(json.dumps(d, allow_nan=False))
     return json.loads(_core.check(text))
 
 
@@ -248,6 +263,22 @@ def cycle(
     multipliers, stable, residual. Defaults: the rotor sleigh; 20 periods of
     transient; rtol 1e-12, atol 1e-14."""
     return json.loads(_core.cycle(_json(scenario, "cycle"), transient, rtol, atol))
+
+
+def held_mass(
+    scenario: ScenarioLike = None,
+    t: float = 0.0,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+) -> Optional[dict]:
+    """The held-mass circle the app draws: run the scenario to `t`, hold the
+    mass at its r from then on, and see where the sleigh settles.
+
+    ``{"circle": {"center": [x, y], "radius": R}}`` (R signed: positive turns
+    counter-clockwise), ``{"line": {"point": [x, y], "direction": [dx, dy]}}``,
+    or None when it is at rest or has not settled within 600 time units.
+    """
+    return json.loads(_core.held_mass(_json(scenario), t, rtol, atol))
 
 
 def steer(

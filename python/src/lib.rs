@@ -454,6 +454,37 @@ fn steer(
     Ok(out.to_string())
 }
 
+/// The held-mass limit the app draws: where the sleigh, run to `t`, settles
+/// if the mass is held at its r from then on, as JSON (`{"circle": {"center",
+/// "radius"}}` with a signed radius, `{"line": {"point", "direction"}}`, or
+/// null when it is at rest or has not settled).
+#[pyfunction]
+#[pyo3(signature = (json, t=0.0, rtol=None, atol=None))]
+fn held_mass(py: Python<'_>, json: &str, t: f64, rtol: Option<f64>, atol: Option<f64>) -> PyResult<String> {
+    use chaplygin_sleigh::sim::motion::limit::{Limit, predict_limit};
+    let s = load(json)?;
+    if !(t.is_finite() && (0.0..=s.t_end).contains(&t)) {
+        return Err(bad(format!("t: must be in [0, t_end = {}], got {t}", s.t_end)));
+    }
+    let tol = tolerance(rtol, atol, Tolerance::default())?;
+    let limit = interruptible(py, 1, None, move |_| {
+        let mut sim = sim::Simulation::forward(&s, tol);
+        sim.advance_to(t).map_err(|e| e.to_string())?;
+        Ok::<_, String>(predict_limit(&sim, sim.observe().r))
+    })?
+    .map_err(|e| IntegrationError::new_err(e))?;
+    let out = match limit {
+        Some(Limit::Circle { center, radius }) => {
+            serde_json::json!({"circle": {"center": [center.x, center.y], "radius": radius}})
+        }
+        Some(Limit::Line { point, direction }) => {
+            serde_json::json!({"line": {"point": [point.x, point.y], "direction": [direction.x, direction.y]}})
+        }
+        None => serde_json::Value::Null,
+    };
+    Ok(out.to_string())
+}
+
 /// A CSV of the CLI's as (names, columns): NumPy float64 arrays, and a list of
 /// strings for the `error` column.
 #[pyfunction]
@@ -514,6 +545,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shape, m)?)?;
     m.add_function(wrap_pyfunction!(cycle, m)?)?;
     m.add_function(wrap_pyfunction!(steer, m)?)?;
+    m.add_function(wrap_pyfunction!(held_mass, m)?)?;
     m.add_function(wrap_pyfunction!(table, m)?)?;
     Ok(())
 }

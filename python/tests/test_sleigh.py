@@ -266,7 +266,9 @@ def test_dask_on_a_local_cluster_equals_the_local_sweep():
     assert np.array_equal(remote["net"], local["net"])
 
 
-def test_the_example_notebook_runs():
+def test_the_example_notebook_runs(monkeypatch):
+    # The kernel's own inline backend draws the figures (Agg would only save them).
+    monkeypatch.delenv("MPLBACKEND", raising=False)
     import nbformat
     from nbclient import NotebookClient
 
@@ -275,3 +277,23 @@ def test_the_example_notebook_runs():
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]
     assert sum(1 for o in outputs if "image/png" in o.get("data", {})) >= 3
+
+
+def test_held_mass_circle_has_the_closed_form_radius():
+    s = sleigh.scenario("fig-4.4.1", t_end=20.0)
+    limit = sleigh.held_mass(s, t=20.0)
+    r20 = sleigh.run(s).r[-1]
+    closed = sleigh.sweep(s, vary={"r": (r20, r20, 1)}, observe=["R_limit"])["R_limit"][0]
+    # The prediction runs ahead until the osculating circle moves less than 1e-5.
+    assert abs(limit["circle"]["radius"] - closed) <= 1e-4 * abs(closed)
+    with pytest.raises(sleigh.SleighError, match="^t: "):
+        sleigh.held_mass(s, t=-1.0)
+
+
+def test_the_notebook_is_explore_py():
+    sys.path.insert(0, str(ROOT / "examples"))
+    import nbformat
+    from make_notebook import notebook
+
+    on_disk = nbformat.read(ROOT / "examples" / "explore.ipynb", as_version=4)
+    assert [c.source for c in on_disk.cells] == [c.source for c in notebook().cells]
