@@ -63,8 +63,9 @@ wasm-smoke:
 ## puts in (benches/steer_bound.rs, about twelve minutes), and the old
 ## controller against the new on seeded goal sets (bench/steer_table.py, about
 ## 30 minutes on two cores).
-bench: setup bench-venv dist bench-steer
+bench: setup bench-venv py-venv dist bench-steer
 	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
+	$(PY) bench/python.py $(TARGET_DIR)/release/sleigh
 	$(CARGO) bench --bench frame $(FEATURES)
 	node bench/page.mjs
 	$(CARGO) bench --bench steer_bound
@@ -139,5 +140,7 @@ py-venv:
 
 ## The Python package's tests, against the CLI the Rust tests built.
 python: py-venv
+	$(CARGO) fmt --manifest-path python/Cargo.toml --check
+	$(CARGO) clippy --manifest-path python/Cargo.toml --target-dir $(TARGET_DIR)/python -- -D warnings
 	$(CARGO) test $(FEATURES) --no-run --test cli
 	cd python/tests && SLEIGH_BIN=$(abspath $(SLEIGH_BIN)) MPLBACKEND=Agg $(abspath $(PY)) -m pytest -q .

@@ -119,7 +119,8 @@ def scenario(preset: Optional[str] = None, **values: Any) -> dict:
         d = json.loads(text)
         _finite(value, key)
         _set_path(d, key, value)
-        text = _core.check(json.dumps(d, allow_nan=False))
+        text = json.dumps(d, allow_nan=False)
+    # Checked once every value is in: one may only make sense with the next.
     return json.loads(_core.check(text))
 
 

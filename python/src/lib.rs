@@ -162,16 +162,17 @@ fn check(json: &str) -> PyResult<String> {
     Ok(load(json)?.to_json_pretty())
 }
 
-/// The scenario with one number set by its path or bare key, checked.
+/// The scenario with one number set by its path or bare key: the number is
+/// checked against its range here, the whole scenario by [`check`] once every
+/// value is in (one value may only make sense with the next, as t_end and samples).
 #[pyfunction]
 fn set_number(json: &str, key: &str, value: f64) -> PyResult<String> {
-    let mut s = load(json)?;
+    let mut s: Scenario = serde_json::from_str(json).map_err(|e| bad(format!("scenario: {e}")))?;
     let t = Target::parse(key).ok_or_else(|| {
         bad(format!("{key}: not a scenario number; one of {} (or its path, e.g. params.alpha)", target::names()))
     })?;
     t.allowed().check(value).map_err(|e| bad(format!("{}: {e}", t.path())))?;
     t.set(&mut s, value);
-    s.validate().map_err(field)?;
     Ok(s.to_json_pretty())
 }
 
@@ -472,7 +473,7 @@ fn held_mass(py: Python<'_>, json: &str, t: f64, rtol: Option<f64>, atol: Option
         sim.advance_to(t).map_err(|e| e.to_string())?;
         Ok::<_, String>(predict_limit(&sim, sim.observe().r))
     })?
-    .map_err(|e| IntegrationError::new_err(e))?;
+    .map_err(IntegrationError::new_err)?;
     let out = match limit {
         Some(Limit::Circle { center, radius }) => {
             serde_json::json!({"circle": {"center": [center.x, center.y], "radius": radius}})
