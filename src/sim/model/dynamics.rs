@@ -95,19 +95,19 @@ pub struct Model {
     rotor_w: f64,
     /// The ideal fluid on the blade line: the right-hand side is compiled for
     /// it apart ([`Model::rhs`]), its added terms known to be zero.
-    plain: bool,
+    pub(super) plain: bool,
 }
 
 /// Velocities (omega, u, r', psi') and the locked inertia at one state.
 #[derive(Clone, Copy, Debug)]
-struct Kinematics {
-    i: Locked,
+pub(super) struct Kinematics {
+    pub(super) i: Locked,
     k: Reduced,
-    omega: f64,
-    u: f64,
-    r_dot: f64,
-    psi_dot: f64,
-    rotor: RotorNow,
+    pub(super) omega: f64,
+    pub(super) u: f64,
+    pub(super) r_dot: f64,
+    pub(super) psi_dot: f64,
+    pub(super) rotor: RotorNow,
 }
 
 /// The reduced matrix `[[a11, a12], [a12, a22]]` and `1 / det` (general path only).
@@ -121,7 +121,7 @@ struct Reduced {
 
 /// The rates of (omega, u, r').
 #[derive(Clone, Copy, Debug)]
-struct Rates {
+pub(super) struct Rates {
     omega: f64,
     u: f64,
     r: f64,
@@ -186,7 +186,7 @@ impl Model {
     }
 
     #[inline(always)]
-    fn kinematics<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Kinematics {
+    pub(super) fn kinematics<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Kinematics {
         let i = self.inertia.locked_on::<FULL>(y[slot::R]);
         let has_rotor = FULL && self.has_rotor;
         let rotor = if has_rotor { self.rotor_now(t) } else { RotorNow::Free };
@@ -306,7 +306,7 @@ impl Model {
     }
 
     #[inline(always)]
-    fn rhs_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Vector {
+    pub(super) fn rhs_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Vector {
         let p = &self.params;
         let kin = self.kinematics::<FULL>(t, y, drive);
         let Kinematics { i, omega, u, r_dot, psi_dot, rotor, .. } = kin;
@@ -381,7 +381,7 @@ impl Model {
     /// the momenta, K (omega, u, r', psi')' = p' - K' (omega, u, r', psi'), where
     /// only I11 (by 2 m q.dir r') and I12 (by -m sin beta r') change.
     #[inline(always)]
-    fn rates<const FULL: bool>(&self, kin: &Kinematics, d: &Vector, drive: &Drive) -> Rates {
+    pub(super) fn rates<const FULL: bool>(&self, kin: &Kinematics, d: &Vector, drive: &Drive) -> Rates {
         let Kinematics { i, k, omega, u, r_dot, rotor, .. } = *kin;
         let m = self.params.m;
         let sb = self.sin_beta::<FULL>();
@@ -402,7 +402,7 @@ impl Model {
 
     /// The actuator's force `F = p_r' - dT/dr + dU/dr` (MODEL.md).
     #[inline(always)]
-    fn mass_force<const FULL: bool>(&self, kin: &Kinematics, r: f64, rates: &Rates) -> f64 {
+    pub(super) fn mass_force<const FULL: bool>(&self, kin: &Kinematics, r: f64, rates: &Rates) -> f64 {
         let m = self.params.m;
         let [g1, g2, _] = self.g_of::<FULL>();
         let Kinematics { i, omega, u, .. } = *kin;
@@ -417,79 +417,8 @@ impl Model {
 
     /// The motor's torque when it drives the rate: `tau = p_psi' + k_psi psi`.
     #[inline(always)]
-    fn rate_torque(&self, y: &Vector, rates: &Rates, psi_ddot: f64) -> f64 {
+    pub(super) fn rate_torque(&self, y: &Vector, rates: &Rates, psi_ddot: f64) -> f64 {
         let rc = self.params.rotor;
         rc.J * (rates.omega + psi_ddot) + rc.k * y[slot::PSI]
-    }
-
-    /// The force the mass needs to move as it does. On its spring this is 0 (the
-    /// spring is part of the model); held, it is the force that keeps r fixed.
-    pub fn force(&self, t: f64, y: &Vector, drive: &Drive) -> f64 {
-        if matches!(drive, Drive::Spring) {
-            return 0.0;
-        }
-        if self.plain { self.force_of::<false>(t, y, drive) } else { self.force_of::<true>(t, y, drive) }
-    }
-
-    fn force_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> f64 {
-        let kin = self.kinematics::<FULL>(t, y, drive);
-        let d = self.rhs_of::<FULL>(t, y, drive);
-        self.mass_force::<FULL>(&kin, y[slot::R], &self.rates::<FULL>(&kin, &d, drive))
-    }
-
-    /// What a sample shows at this state. The ideal fluid's copy keeps its
-    /// arithmetic (Cramer's rule by division), so its CSVs keep their bytes.
-    pub fn observe(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
-        if self.plain { self.observe_of::<false>(t, y, drive) } else { self.observe_of::<true>(t, y, drive) }
-    }
-
-    fn observe_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
-        let p = &self.params;
-        let kin = self.kinematics::<FULL>(t, y, drive);
-        let Kinematics { i, omega, u, r_dot, psi_dot, rotor, .. } = kin;
-        let [g1, g2, g3] = self.g;
-        let r = y[slot::R];
-        let kinetic = 0.5 * (i.I11 * omega * omega + 2.0 * i.I12 * omega * u + i.I22 * u * u)
-            + p.m * r_dot * (g1 * omega + g2 * u)
-            + 0.5 * p.m * r_dot * r_dot;
-        let mut energy = kinetic + 0.5 * p.k * r * r;
-        if self.has_rotor {
-            let spin = omega + psi_dot;
-            energy += 0.5 * p.rotor.J * spin * spin + 0.5 * p.rotor.k * y[slot::PSI] * y[slot::PSI];
-        }
-        let d = self.rhs_of::<FULL>(t, y, drive);
-        let needs_rates = !matches!(drive, Drive::Spring) || matches!(rotor, RotorNow::Rate { .. });
-        let rates = needs_rates.then(|| self.rates::<FULL>(&kin, &d, drive));
-        let force = match (drive, &rates) {
-            (Drive::Held | Drive::Actuated { .. }, Some(rates)) => self.mass_force::<FULL>(&kin, r, rates),
-            _ => 0.0,
-        };
-        let tau = match (rotor, &rates) {
-            (RotorNow::Torque(tau), _) => tau,
-            (RotorNow::Rate { psi_ddot, .. }, Some(rates)) => self.rate_torque(y, rates, psi_ddot),
-            _ => 0.0,
-        };
-        let (s, c) = y[slot::THETA].sin_cos();
-        Observables {
-            x: y[slot::X],
-            y: y[slot::Y],
-            theta: y[slot::THETA],
-            r,
-            r_dot,
-            omega,
-            u,
-            p1: y[slot::P1],
-            p2: y[slot::P2],
-            p3: i.I13 * omega + i.I23 * u + p.m * g3 * r_dot,
-            p_r: p.m * (g1 * omega + g2 * u + r_dot),
-            energy,
-            force,
-            work: y[slot::WORK],
-            dissipated: y[slot::DISSIPATED],
-            psi: y[slot::PSI],
-            psi_dot,
-            tau,
-            constraint: -d[slot::X] * s + d[slot::Y] * c,
-        }
     }
 }

@@ -10,6 +10,7 @@ pub mod field;
 pub mod held_mass;
 pub mod inertia;
 pub mod limits;
+pub mod observe;
 pub mod panel_method;
 pub mod params;
 pub mod shape;
