@@ -915,3 +915,88 @@ fn route_mode_turns_taps_into_waypoints() {
     act(&mut h, Action::Lab(LabCommand::SteerTo(glam::DVec2::new(1.0, 1.0))));
     assert!(h.state().lab.steering().route.is_empty(), "a single goal ends the route");
 }
+
+/// Issue 27's controls: every number beyond the ideal fluid has a slider in its
+/// group, and moving it changes the running sleigh's parameters (or, for the
+/// rotor's initial state, the scenario).
+#[test]
+fn the_controls_beyond_the_ideal_fluid_change_the_scenario() {
+    let mut h = harness_of_height(2400.0);
+    h.state_mut().lab.load_preset("rotor-sleigh");
+    h.run_steps(3);
+    assert!(h.query_by_label_contains("Linear drag resists").is_some(), "the drag says what it means");
+    assert!(h.query_by_label_contains("Quadratic drag grows").is_some());
+    for (label, value) in [("drag ω", 0.7), ("drag² f1", 0.3), ("rotor k", 0.25), ("rotor c", 0.05)] {
+        h.get_by_role_and_label(Role::Slider, label).set_value_accesskit(value);
+        h.run_steps(2);
+    }
+    let p = h.state().lab.sim().model().params;
+    assert_eq!((p.drag.linear[0], p.drag.quadratic[1], p.rotor.k, p.rotor.c), (0.7, 0.3, 0.25, 0.05));
+    h.get_by_role_and_label(Role::Slider, "ψ'0").set_value_accesskit(2.0);
+    h.run_steps(2);
+    assert_eq!(h.state().lab.scenario().initial.psi_dot, 2.0, "the rotor's initial rate is an initial condition");
+    // The track is the mass's: on a sleigh with a mass it moves where the mass sits.
+    h.state_mut().lab.load_preset("fig-3.4.15");
+    h.run_steps(3);
+    assert!(h.query_by_label("ψ0").is_none(), "no rotor, no rotor state to set");
+    assert!(h.query_by_label("track β").is_none(), "the track's section is folded on the blade line");
+    h.get_by_label("Track and damper").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "track β").set_value_accesskit(1.0);
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "damper c").set_value_accesskit(0.4);
+    h.run_steps(2);
+    let p = h.state().lab.sim().model().params;
+    assert_eq!((p.track.angle, p.c), (1.0, 0.4));
+}
+
+/// The rotor's wheel: its spoke turns with psi, and the track is drawn.
+#[test]
+fn the_rotors_spoke_turns_and_the_track_is_a_rail() {
+    use chaplygin_sleigh::app::scene::{DARK, sleigh_shapes};
+    let s = chaplygin_sleigh::sim::scenario::presets::find("rotor-sleigh").unwrap().scenario;
+    let mut h = harness();
+    h.state_mut().lab.load_preset("rotor-sleigh");
+    let o0 = h.state().lab.observe();
+    let pal = DARK;
+    let shapes = |o| sleigh_shapes(&s.params, &o, false, glam::DVec2::ZERO, 100.0, &pal);
+    let turned = chaplygin_sleigh::sim::Observables { psi: o0.psi + 1.0, ..o0 };
+    let (a, b) = (shapes(o0), shapes(turned));
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(&b).filter(|(x, y)| x != y).count() == 1, "only the spoke moves with psi");
+    // Played, the rotor turns in the page too: psi moves.
+    h.state_mut().lab.playing = true;
+    for _ in 0..5 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    assert!((h.state().lab.observe().psi - o0.psi).abs() > 0.1, "the rotor turned");
+    let mut p = s.params;
+    p.m = 0.5;
+    let plain = sleigh_shapes(&p, &o0, false, glam::DVec2::ZERO, 100.0, &pal).len();
+    p.track.angle = 1.0;
+    assert_eq!(sleigh_shapes(&p, &o0, false, glam::DVec2::ZERO, 100.0, &pal).len(), plain + 1, "a rail");
+}
+
+/// The held-mass circle is MODEL.md's closed form for the ideal fluid: with
+/// drag or a rotor the panel says why it is hidden, and none is predicted.
+#[test]
+fn the_held_mass_circle_is_hidden_where_it_does_not_apply() {
+    let mut h = harness();
+    h.state_mut().lab.load_preset("ellipse-swimmer");
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("The held-mass circle is hidden: with drag").is_some());
+    h.state_mut().lab.load_preset("fig-4.4.1");
+    let mut p = h.state().lab.sim().model().params;
+    p.rotor.J = 0.1;
+    act(&mut h, Action::Lab(LabCommand::SetParams(p)));
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("The held-mass circle is hidden: a rotor").is_some());
+    h.state_mut().lab.load_preset("elastic-rotor");
+    h.state_mut().lab.playing = true;
+    for _ in 0..5 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    assert!(h.state().lab.hints().heading().is_none());
+    let last = h.state().lab.main().history.back().copied().unwrap();
+    assert!(last.work != 0.0 && last.dissipated > 0.0, "the energy plot has work and dissipated to draw");
+}

@@ -1,4 +1,5 @@
-//! The bottom panel: live E(t), p1(t), p2(t), r(t) (and r_target when driven) over
+//! The bottom panel: live E(t) (with the work and the dissipated energy where
+//! they are not zero), p1(t), p2(t), r(t) (and r_target when driven) over
 //! the recent window, and the p1–p2 phase plane; a "what if" twin's curves in
 //! its own colour. It reads the lab only.
 
@@ -80,6 +81,14 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
         }
         energy.show(ui, |plot| {
             plot.line(Line::new("E", series(h, |p| p.energy)));
+            // Beyond the ideal fluid the energy balance E - E0 = work - dissipated
+            // shows: what the actuator and the motor put in, what drag took.
+            if h.iter().any(|p| p.work != 0.0) {
+                plot.line(Line::new("work", series(h, |p| p.work)));
+            }
+            if h.iter().any(|p| p.dissipated != 0.0) {
+                plot.line(Line::new("dissipated", series(h, |p| p.dissipated)));
+            }
             if let (Some(note), Some(last)) = (note, h.back()) {
                 // The axis' floor in words, as a legend entry (an empty text at the
                 // last point, which leaves the bounds alone).
@@ -160,7 +169,16 @@ mod tests {
         energies
             .iter()
             .enumerate()
-            .map(|(k, &energy)| HistoryPoint { t: k as f64, energy, p1: 0.0, p2: 0.0, r: 0.0, r_target: None })
+            .map(|(k, &energy)| HistoryPoint {
+                t: k as f64,
+                energy,
+                p1: 0.0,
+                p2: 0.0,
+                r: 0.0,
+                r_target: None,
+                work: 0.0,
+                dissipated: 0.0,
+            })
             .collect()
     }
 

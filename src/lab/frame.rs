@@ -79,7 +79,7 @@ impl Lab {
         } else {
             FrameReport::default()
         };
-        let held = self.held_r();
+        let held = self.held_r().filter(|_| self.held_mass_hidden().is_none());
         self.hints.update(&self.scenario, self.main.sim(), held, now);
         if self.background_work() {
             // What the sleigh left of the budget, or half the frame's interval where

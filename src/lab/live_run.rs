@@ -18,6 +18,9 @@ pub struct HistoryPoint {
     pub p2: f64,
     pub r: f64,
     pub r_target: Option<f64>,
+    /// The work done on the sleigh and the energy drag and dampers took, since t = 0.
+    pub work: f64,
+    pub dissipated: f64,
 }
 
 /// A live change the user makes, applied to every run (the twin adapts it to its
@@ -116,6 +119,8 @@ impl Run {
             p2: o.p2,
             r: o.r,
             r_target: self.sim.r_target(),
+            work: o.work,
+            dissipated: o.dissipated,
         });
         // A ring: dropping the oldest sample costs nothing (a Vec would shift the
         // whole window for every sample at high speed).

@@ -311,6 +311,19 @@ impl Lab {
 
     /// Where the mass is held still, if it is: grabbed, or on a target it has
     /// reached (not while click-to-go moves it).
+    /// Why the held-mass circle does not apply to this sleigh, if it does not:
+    /// it is MODEL.md's closed form for the ideal fluid with no rotor.
+    pub fn held_mass_hidden(&self) -> Option<&'static str> {
+        let p = self.sim().model().params;
+        if !p.drag.is_zero() {
+            Some("with drag a held mass lets the sleigh slow to rest, on no circle")
+        } else if p.rotor.J > 0.0 {
+            Some("a rotor's spin turns the body, so where the mass is held no longer sets the path")
+        } else {
+            None
+        }
+    }
+
     pub fn held_r(&self) -> Option<f64> {
         if self.steering.active() {
             return None;

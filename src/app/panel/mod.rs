@@ -4,6 +4,7 @@
 //! (`sim::model::params::PARAMS`, `sim::scenario::INITIAL`, `WN`) by group. The panel reads the app
 //! and returns actions; body, mass and fluid changes apply to the running sleigh.
 
+pub mod beyond;
 pub mod explore;
 pub mod layout;
 pub mod presenter;
@@ -60,7 +61,7 @@ fn number_slider(ui: &mut egui::Ui, t: Target, mut v: f64) -> Option<f64> {
 /// The sliders of the table's numbers in `group` that `shown` keeps, over the
 /// running sleigh's parameters and the scenario's initial conditions; a change
 /// is one `SetParams` (live) or one `SetInitial` (a reset).
-fn number_sliders(
+pub(super) fn number_sliders(
     app: &SleighApp,
     ui: &mut egui::Ui,
     group: Group,
@@ -264,16 +265,19 @@ pub fn body(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 /// held mass takes the sleigh.
 pub fn mass(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Internal mass").strong());
-    number_sliders(app, ui, Group::Mass, |_| true, out);
+    number_sliders(app, ui, Group::Mass, |t| !matches!(t, Target::Extra(_)), out);
+    beyond::track(app, ui, out);
     mass_position(app, ui, out);
     mode_choice(app, ui, out);
     heading_line(app, ui);
+    beyond::rotor(app, ui, out);
 }
 
-/// The fluid (eps), and the model's explanation beside it.
+/// The fluid (eps) and the drag.
 pub fn fluid(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Fluid").strong());
-    number_sliders(app, ui, Group::Fluid, |_| true, out);
+    number_sliders(app, ui, Group::Fluid, |t| !matches!(t, Target::Extra(_)), out);
+    beyond::drag(app, ui, out);
 }
 
 /// The phone drawer's Play tab: the preset, playback, the initial conditions and
@@ -338,7 +342,8 @@ fn mode_choice(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 
 fn initial_conditions(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     ui.label(egui::RichText::new("Initial conditions (reset)").strong());
-    number_sliders(app, ui, Group::Initial, |_| true, out);
+    let has_rotor = app.lab.sim().model().params.rotor.J > 0.0;
+    number_sliders(app, ui, Group::Initial, |t| has_rotor || !matches!(t, Target::Extra(_)), out);
 }
 
 fn readouts(app: &SleighApp, ui: &mut egui::Ui) {
@@ -361,6 +366,16 @@ fn readouts(app: &SleighApp, ui: &mut egui::Ui) {
         if let Some(rt) = lab.sim().r_target() {
             row("r target", format!("{rt:+.6}"));
         }
+        if lab.sim().model().params.rotor.J > 0.0 {
+            row("psi", format!("{:+.6}", o.psi));
+            row("psi'", format!("{:+.6}", o.psi_dot));
+        }
+        if o.work != 0.0 {
+            row("work", format!("{:+.6}", o.work));
+        }
+        if o.dissipated != 0.0 {
+            row("dissipated", format!("{:.6}", o.dissipated));
+        }
         row("constraint", format!("{:.1e}", o.constraint));
         row("backend", app.gpu.backend().to_string());
     });
@@ -371,6 +386,10 @@ fn readouts(app: &SleighApp, ui: &mut egui::Ui) {
 pub fn heading_line(app: &SleighApp, ui: &mut egui::Ui) {
     use crate::sim::model::held_mass::{Heading, heading};
     let lab = &app.lab;
+    if let Some(why) = lab.held_mass_hidden() {
+        ui.label(egui::RichText::new(format!("The held-mass circle is hidden: {why}.")).small().color(HEADING_COLOUR));
+        return;
+    }
     let drawn = if lab.hints().heading().is_some() { "dashed green" } else { "none found within 600 s ahead" };
     let text = match lab.held_r() {
         Some(r) => match heading(lab.sim().model(), r) {

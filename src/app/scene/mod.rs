@@ -183,23 +183,33 @@ pub struct Geometry {
     pub mass: DVec2,
     /// Centre of mass of plate and internal mass.
     pub com: DVec2,
+    /// The mass's track: where r = 0 lies and which way r grows (the blade line
+    /// itself, P and e1, unless the scenario gives a track).
+    pub track_start: DVec2,
+    pub track_dir: DVec2,
 }
 
 impl Geometry {
-    /// MODEL.md's geometry: C = P + a f1 + b f2, the mass at P + r e1.
+    /// MODEL.md's geometry: C = P + a f1 + b f2, the mass at
+    /// P + (d1 + r cos beta) e1 + (d2 + r sin beta) e2 (P + r e1 on the blade line).
     pub fn new(params: &Params, o: &Observables) -> Self {
         let phi = o.theta - params.alpha;
         let f1 = DVec2::from_angle(phi);
         let (p, e1) = (o.position(), o.heading());
+        let e2 = e1.perp();
         let centre = p + params.a * f1 + params.b * f1.perp();
-        let mass = p + o.r * e1;
+        let t = params.track;
+        let (sb, cb) = t.angle.sin_cos();
+        let track_dir = cb * e1 + sb * e2;
+        let track_start = p + t.along * e1 + t.across * e2;
+        let mass = track_start + o.r * track_dir;
         let com = (params.M * centre + params.m * mass) / (params.M + params.m);
-        Self { p, e1, centre, body_angle: phi, mass, com }
+        Self { p, e1, centre, body_angle: phi, mass, com, track_start, track_dir }
     }
 
-    /// Where the mass would be at `w` projected on the blade line: its r.
+    /// Where the mass would be at `w` projected on its track: its r.
     pub fn r_at(&self, w: DVec2) -> f64 {
-        (w - self.p).dot(self.e1)
+        (w - self.track_start).dot(self.track_dir)
     }
 }
 
@@ -229,12 +239,26 @@ pub fn sleigh_shapes(
         let back = tip - head * g.e1 + 0.6 * head * side * n;
         v.push(ShapeInstance::capsule(rel(tip), rel(back), 3.0, pal.blade));
     }
+    if params.m > 0.0 && !params.track.is_zero() {
+        // The track, a rail in the body, its length the body's size.
+        let half = params.A.max(params.B);
+        v.push(ShapeInstance::capsule(
+            rel(g.track_start - half * g.track_dir),
+            rel(g.track_start + half * g.track_dir),
+            2.0,
+            pal.axes,
+        ));
+    }
+    if params.rotor.J > 0.0 {
+        rotor_shapes(params, o, &g, &rel, pal, &mut v);
+    }
     if params.m > 0.0 {
         if free && o.r.abs() > 1e-9 {
-            // A zigzag spring from P to the mass.
+            // A zigzag spring from the track's origin to the mass.
             let turns = 8;
             let amp = 0.08 * params.B.min(params.A);
-            let mut prev = g.p;
+            let across = g.track_dir.perp();
+            let mut prev = g.track_start;
             for k in 1..=2 * turns {
                 let s = o.r * k as f64 / (2 * turns) as f64;
                 let off = if k == 2 * turns {
@@ -244,7 +268,7 @@ pub fn sleigh_shapes(
                 } else {
                     amp
                 };
-                let q = g.p + s * g.e1 + off * n;
+                let q = g.track_start + s * g.track_dir + off * across;
                 v.push(ShapeInstance::capsule(rel(prev), rel(q), 1.5, pal.spring));
                 prev = q;
             }
@@ -256,6 +280,26 @@ pub fn sleigh_shapes(
     let c = (3.0 / zoom) as f32;
     v.push(ShapeInstance::ellipse(rel(g.com), Vec2::splat(c), 0.0, pal.com));
     v
+}
+
+/// The rotor: a wheel at the body's centre whose spoke turns with psi (the
+/// rotor's angle to the body), so its spin reads at a glance.
+fn rotor_shapes(
+    params: &Params,
+    o: &Observables,
+    g: &Geometry,
+    rel: &dyn Fn(DVec2) -> Vec2,
+    pal: &Palette,
+    v: &mut Vec<ShapeInstance>,
+) {
+    let radius = 0.35 * params.A.min(params.B).max(0.05);
+    let segments = 20;
+    let at = |k: usize| g.centre + radius * DVec2::from_angle(std::f64::consts::TAU * k as f64 / segments as f64);
+    for k in 0..segments {
+        v.push(ShapeInstance::capsule(rel(at(k)), rel(at(k + 1)), 1.5, pal.spring));
+    }
+    let spoke = DVec2::from_angle(g.body_angle + o.psi);
+    v.push(ShapeInstance::capsule(rel(g.centre - radius * spoke), rel(g.centre + radius * spoke), 2.5, pal.mass));
 }
 
 /// The plate: the ellipse (filled and outlined on the GPU), or another body's

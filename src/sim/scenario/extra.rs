@@ -6,7 +6,7 @@
 use crate::sim::FieldError;
 use crate::sim::model::additions::{Gait, RotorDrive};
 use crate::sim::model::field::{Field, FieldId, Group, Meta};
-use crate::sim::model::limits::Allowed;
+use crate::sim::model::limits::{Allowed, Range};
 use crate::sim::scenario::{Mode, Scenario};
 
 /// A number of [`EXTRA`] by its place.
@@ -19,11 +19,18 @@ const fn meta(name: &'static str, group: Group, allowed: Allowed, unit: &'static
     Meta { name, label: name, group, allowed, slider: None, log: false, unit, doc }
 }
 
-/// One entry: `entry!("params.c", Mass, NonNegative, "…", "…", params.c)`.
+/// One entry: `entry!("params.c", "damper c", (0.0, 2.0, false), Mass, NonNegative,
+/// "…", "…", params.c)`: its path, its slider's label, range and whether the
+/// slider is logarithmic, its group, what it accepts, unit, doc and place.
 macro_rules! entry {
-    ($name:expr, $group:ident, $allowed:ident, $unit:expr, $doc:expr, $($path:tt)+) => {
+    ($name:expr, $label:expr, ($lo:expr, $hi:expr, $log:expr), $group:ident, $allowed:ident, $unit:expr, $doc:expr, $($path:tt)+) => {
         Field::<Scenario> {
-            meta: meta($name, Group::$group, Allowed::$allowed, $unit, $doc),
+            meta: Meta {
+                label: $label,
+                slider: Some(Range::new($lo, $hi)),
+                log: $log,
+                ..meta($name, Group::$group, Allowed::$allowed, $unit, $doc)
+            },
             get: |s| s.$($path)+,
             set: |s, v| s.$($path)+ = v,
         }
@@ -34,6 +41,8 @@ macro_rules! entry {
 pub const EXTRA: &[Field<Scenario>] = &[
     entry!(
         "params.c",
+        "damper c",
+        (0.0, 2.0, false),
         Mass,
         NonNegative,
         "force·time/length",
@@ -42,6 +51,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.track.along",
+        "track d1",
+        (-3.0, 3.0, false),
         Mass,
         Signed,
         "length",
@@ -50,15 +61,28 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.track.across",
+        "track d2",
+        (-3.0, 3.0, false),
         Mass,
         Signed,
         "length",
         "The track's origin d2 across the blade",
         params.track.across
     ),
-    entry!("params.track.angle", Mass, Angle, "rad", "The track's angle beta from the blade", params.track.angle),
+    entry!(
+        "params.track.angle",
+        "track β",
+        (-std::f64::consts::PI, std::f64::consts::PI, false),
+        Mass,
+        Angle,
+        "rad",
+        "The track's angle beta from the blade",
+        params.track.angle
+    ),
     entry!(
         "params.rotor.J",
+        "rotor J",
+        (0.0, 1.0, true),
         Rotor,
         ZeroOrPositive,
         "mass·length²",
@@ -67,6 +91,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.rotor.k",
+        "rotor k",
+        (0.0, 10.0, true),
         Rotor,
         NonNegative,
         "torque/rad",
@@ -75,6 +101,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.rotor.c",
+        "rotor c",
+        (0.0, 1.0, true),
         Rotor,
         NonNegative,
         "torque·time/rad",
@@ -83,6 +111,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.drag.linear[0]",
+        "drag ω",
+        (0.0, 2.0, false),
         Fluid,
         NonNegative,
         "torque·time",
@@ -91,6 +121,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.drag.linear[1]",
+        "drag f1",
+        (0.0, 2.0, false),
         Fluid,
         NonNegative,
         "force·time/length",
@@ -99,6 +131,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.drag.linear[2]",
+        "drag f2",
+        (0.0, 2.0, false),
         Fluid,
         NonNegative,
         "force·time/length",
@@ -107,6 +141,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.drag.quadratic[0]",
+        "drag² ω",
+        (0.0, 2.0, false),
         Fluid,
         NonNegative,
         "torque·time²",
@@ -115,6 +151,8 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.drag.quadratic[1]",
+        "drag² f1",
+        (0.0, 2.0, false),
         Fluid,
         NonNegative,
         "force·time²/length²",
@@ -123,15 +161,28 @@ pub const EXTRA: &[Field<Scenario>] = &[
     ),
     entry!(
         "params.drag.quadratic[2]",
+        "drag² f2",
+        (0.0, 2.0, false),
         Fluid,
         NonNegative,
         "force·time²/length²",
         "Quadratic drag along f2",
         params.drag.quadratic[2]
     ),
-    entry!("initial.psi", Initial, Signed, "rad", "The rotor's angle at t = 0", initial.psi),
+    entry!(
+        "initial.psi",
+        "ψ0",
+        (-std::f64::consts::PI, std::f64::consts::PI, false),
+        Initial,
+        Signed,
+        "rad",
+        "The rotor's angle at t = 0",
+        initial.psi
+    ),
     entry!(
         "initial.psi_dot",
+        "ψ'0",
+        (-10.0, 10.0, false),
         Initial,
         Signed,
         "rad/time",

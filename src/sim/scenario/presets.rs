@@ -64,9 +64,9 @@ mod tests {
     use crate::sim::scenario::Mode;
 
     #[test]
-    fn the_file_parses_into_30_valid_presets_with_unique_names() {
+    fn the_file_parses_into_34_valid_presets_with_unique_names() {
         let parsed: Vec<Preset> = serde_json::from_str(FILE).expect("assets/presets.json parses");
-        assert_eq!(parsed.len(), 30, "29 figures and the rotor sleigh");
+        assert_eq!(parsed.len(), 34, "29 figures and five swimmers");
         let names: std::collections::HashSet<&str> = parsed.iter().map(|p| p.name.as_str()).collect();
         assert_eq!(names.len(), parsed.len(), "preset names are unique");
         for p in &parsed {
@@ -76,8 +76,10 @@ mod tests {
 
     #[test]
     fn every_preset_is_named_by_figure() {
-        for p in all().iter().filter(|p| p.name != ROTOR_PRESET) {
-            assert!(p.name.starts_with("fig-"));
+        for p in all().iter().filter(|p| !p.name.starts_with("fig-")) {
+            assert!(p.description.contains("Not a figure of the dissertation"), "{}", p.name);
+        }
+        for p in all().iter().filter(|p| p.name.starts_with("fig-")) {
             assert!(p.description.starts_with(&format!("Fig {}: ", &p.name[4..])), "{}", p.name);
             assert!(p.description.contains("Not in the caption"));
             assert_eq!(find(&p.name).as_ref(), Some(p));
@@ -95,7 +97,9 @@ mod tests {
         assert_eq!(d.schedule.0, [[0.0, -3.0 * SQRT_2]]);
         for p in all() {
             assert_eq!(Scenario::from_json(&p.scenario.to_json_pretty()).as_ref(), Ok(&p.scenario), "{}", p.name);
-            if let Mode::Driven(d) = &p.scenario.mode {
+            if let Mode::Driven(d) = &p.scenario.mode
+                && p.name.starts_with("fig-")
+            {
                 assert_eq!(d.wn, PRESET_WN, "{}", p.name);
             }
         }

@@ -56,9 +56,15 @@ impl Target {
         (bare.is_none() || found.path() == name).then_some(found)
     }
 
-    /// Every number: the parameters, the initial conditions, the rate.
+    /// Every number: the parameters, the initial conditions, the rate, and those
+    /// beyond the ideal fluid (the gaits' numbers are not listed: they exist only
+    /// where a gait drives).
     pub fn all() -> impl Iterator<Item = Target> {
-        ParamId::all().map(Target::Param).chain(InitialId::every(INITIAL).map(Target::Initial)).chain([Target::Wn])
+        ParamId::all()
+            .map(Target::Param)
+            .chain(InitialId::every(INITIAL).map(Target::Initial))
+            .chain([Target::Wn])
+            .chain(ExtraId::every(EXTRA).map(Target::Extra))
     }
 
     /// Its table entry's description: name, label, group, range, slider, doc.
