@@ -970,6 +970,8 @@ fn the_rotors_spoke_turns_and_the_track_is_a_rail() {
         h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
     }
     assert!((h.state().lab.observe().psi - o0.psi).abs() > 0.1, "the rotor turned");
+    h.run_steps(2);
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/rotor.png")).unwrap();
     let mut p = s.params;
     p.m = 0.5;
     let plain = sleigh_shapes(&p, &o0, false, glam::DVec2::ZERO, 100.0, &pal).len();
@@ -999,4 +1001,61 @@ fn the_held_mass_circle_is_hidden_where_it_does_not_apply() {
     assert!(h.state().lab.hints().heading().is_none());
     let last = h.state().lab.main().history.back().copied().unwrap();
     assert!(last.work != 0.0 && last.dissipated > 0.0, "the energy plot has work and dissipated to draw");
+}
+
+/// Swimming by hand: with the mass on a gait, holding → raises its mean (the
+/// bias) and ↑ its amplitude, live; the panel's gait sliders set it too.
+#[test]
+fn swimming_by_hand_moves_the_gaits_bias_and_amplitude() {
+    let mut h = harness_of_height(1400.0);
+    h.state_mut().lab.load_preset("ellipse-swimmer");
+    h.run_steps(2);
+    let g0 = *h.state().lab.sim().gait().expect("the swimmer follows a gait");
+    for key in [egui::Key::ArrowRight, egui::Key::ArrowUp] {
+        h.key_down(key);
+        h.run_steps(10);
+        h.key_up(key);
+        h.run_steps(1);
+    }
+    let g1 = *h.state().lab.sim().gait().expect("still a gait");
+    assert!(g1.mean > g0.mean + 0.05, "→ raised the bias: {} -> {}", g0.mean, g1.mean);
+    assert!(g1.amplitude > g0.amplitude + 0.05, "↑ raised the amplitude: {} -> {}", g0.amplitude, g1.amplitude);
+    assert_eq!((g1.period, g1.phase), (g0.period, g0.phase));
+    let Some(saved) = chaplygin_sleigh::sim::scenario::extra::mass_gait(h.state().lab.scenario()).copied() else {
+        panic!("the scenario keeps the gait")
+    };
+    assert_eq!(saved, g1, "a link or a reset keeps what the hand set");
+    h.get_by_role_and_label(Role::Slider, "gait period").set_value_accesskit(5.0);
+    h.run_steps(2);
+    assert_eq!(h.state().lab.sim().gait().unwrap().period, 5.0);
+    // A scheduled sleigh starts a gait from the checkbox.
+    h.state_mut().lab.load_preset("fig-4.2.1");
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("A gait runs from t = 0").is_some(), "a sleigh with a past says why not");
+    h.state_mut().lab.load_preset("fig-4.2.6");
+    h.run_steps(2);
+    assert!(h.state().lab.sim().gait().is_none());
+    assert!(h.query_by_role_and_label(Role::Slider, "gait mean").is_none());
+    h.get_by_label("swim by a gait").click();
+    h.run_steps(2);
+    assert!(h.state().lab.sim().gait().is_some());
+    assert!(h.query_by_role_and_label(Role::Slider, "gait mean").is_some());
+    h.get_by_label("swim by a gait").click();
+    h.run_steps(2);
+    assert!(h.state().lab.sim().gait().is_none(), "and stops it");
+}
+
+/// The phone drawer's Mass tab has the gait's controls.
+#[test]
+fn the_phone_drawer_shows_the_gait_controls() {
+    let mut h = harness_of_size(390.0, 844.0);
+    h.state_mut().ui.touch = true;
+    h.state_mut().lab.load_preset("ellipse-swimmer");
+    h.run_steps(3);
+    h.get_by_label("Mass").click();
+    h.run_steps(3);
+    for label in ["gait mean", "gait amplitude", "gait period", "gait phase"] {
+        assert!(h.query_by_role_and_label(Role::Slider, label).is_some(), "{label} in the drawer");
+    }
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/phone-gait.png")).unwrap();
 }

@@ -1,6 +1,7 @@
 //! Keyboard shortcuts as actions. None fire while a text or number field has
 //! the keyboard. Holding ← / → moves the mass (its target when driven); letting go
-//! hands a grabbed mass back to its spring.
+//! hands a grabbed mass back to its spring. A mass swimming by a gait takes ← / →
+//! as its mean and ↑ / ↓ as its amplitude.
 
 use crate::lab::command::LabCommand;
 use eframe::egui::{self, Key};
@@ -12,7 +13,8 @@ use super::actions::{Action, UiAction};
 pub const KEYS: &[(&str, &str)] = &[
     ("Space", "play / pause"),
     ("R", "reset to the initial conditions"),
-    ("← / →", "move the mass (its target when driven)"),
+    ("← / →", "move the mass (its target when driven; a gait's mean, its bias)"),
+    ("↑ / ↓", "a gait's amplitude: swimming by hand"),
     ("click / tap", "steer the sleigh there (click-to-go)"),
     ("shift-click", "add a waypoint to the route (visited in order)"),
     ("W", "route mode: taps add waypoints (for touch screens)"),
@@ -68,6 +70,21 @@ pub fn read(ctx: &egui::Context, app: &SleighApp) -> Vec<Action> {
     // Whether the arrows held the mass last frame: the keys' own state, in egui's memory.
     let id = egui::Id::unique("arrow keys move the mass");
     let was_moving = ctx.data(|d| d.get_temp::<bool>(id)).unwrap_or(false);
+    let (up, down) = ctx.input(|i| (i.key_down(Key::ArrowUp), i.key_down(Key::ArrowDown)));
+    if let Some(g) = lab.sim().gait().copied() {
+        // Swimming by hand: the arrows steer the gait, not the mass itself.
+        let step = |plus: bool, minus: bool| (plus as i32 - minus as i32) as f64 * dt;
+        if left || right || up || down {
+            let mean = g.mean + step(right, left);
+            let amplitude = (g.amplitude + step(up, down)).max(0.0);
+            out.push(Action::Lab(LabCommand::SetGait(Some(crate::sim::model::additions::Gait {
+                mean,
+                amplitude,
+                ..g
+            }))));
+        }
+        return out;
+    }
     if left || right {
         let current = lab.sim().r_target().unwrap_or(lab.observe().r);
         let step = if right { 1.0 } else { -1.0 } * dt;

@@ -40,6 +40,9 @@ pub enum LabCommand {
     SetMode(Mode),
     /// The actuator's rate, the current target kept.
     SetWn(f64),
+    /// The mass's gait, live (driven mode): its four numbers, swimming by hand;
+    /// `None` stops it, the mass held at its target.
+    SetGait(Option<crate::sim::model::additions::Gait>),
     /// `past` seconds before 0 and `t_end`: the past trail's and the CSV's span.
     SetSpan {
         past: f64,
@@ -128,6 +131,7 @@ impl Lab {
                     self.move_mass(t, false);
                 }
             }
+            C::SetGait(g) => self.set_gait(g)?,
             C::SetSpan { past, t_end } => self.set_span(past, t_end)?,
             C::MoveMass { r, hold } => self.move_mass(r, hold),
             C::ReleaseMass => self.release_mass(),

@@ -9,6 +9,7 @@ use crate::lab::live_run::Edit;
 use crate::lab::twin::Twin;
 use crate::lab::{HISTORY_SPAN, Lab};
 use crate::sim::link::SPEED_RANGE;
+use crate::sim::model::additions::Gait;
 use crate::sim::scenario::Driven;
 use crate::sim::scenario::whatif::Change;
 use crate::sim::steer;
@@ -126,6 +127,31 @@ impl Lab {
         if self.driven().is_none() {
             self.mark_change();
         }
+    }
+
+    /// The mass's gait, live, in the scenario too (so a link or a reset keeps
+    /// it): swimming by hand moves its bias and amplitude.
+    pub fn set_gait(&mut self, gait: Option<Gait>) -> Result<(), FieldError> {
+        let Some(gait) = gait else {
+            if let Mode::Driven(d) = &mut self.scenario.mode {
+                d.gait = None;
+            }
+            let r = self.sim().r_target().unwrap_or(self.observe().r);
+            self.move_mass(r, false);
+            return Ok(());
+        };
+        gait.validate("mode.driven.gait")?;
+        let Mode::Driven(d) = &mut self.scenario.mode else {
+            return Err(FieldError::new("mode.driven.gait", "only in driven mode"));
+        };
+        if self.scenario.t_start != 0.0 {
+            return Err(FieldError::new("mode.driven.gait", "needs t_start = 0 (a gait runs forward from 0)"));
+        }
+        d.gait = Some(gait);
+        d.schedule = Default::default();
+        self.steering.cancel(self.main.sim_mut());
+        self.edit(Edit::Gait(gait));
+        Ok(())
     }
 
     pub fn release_mass(&mut self) {

@@ -42,6 +42,8 @@ pub enum Edit {
     Tolerance(Tolerance),
     /// The mass gets an actuator of this rate (free mode becomes driven).
     Actuate(f64),
+    /// The mass's gait from now on (swimming by hand).
+    Gait(crate::sim::model::additions::Gait),
 }
 
 pub struct Run {
@@ -136,6 +138,7 @@ impl Run {
             Edit::Release => self.sim.release_mass(),
             Edit::Tolerance(t) => self.sim.set_tolerance(t),
             Edit::Actuate(wn) => self.sim.actuate(wn),
+            Edit::Gait(g) => self.sim.set_gait(g),
         }
     }
 }

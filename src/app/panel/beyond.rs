@@ -44,14 +44,20 @@ fn rotor_controls(app: &SleighApp, ui: &mut egui::Ui, has_rotor: bool, out: &mut
             "no rotor (J = 0): a flywheel inside the body, turned by a motor, swims the sleigh".to_string()
         }
         RotorDrive::Free => "free: it spins on its own (on its spring, if any)".to_string(),
-        RotorDrive::Torque(g) => {
-            format!("a motor torque {} + {} sin(2π t / {} + {})", g.mean, g.amplitude, g.period, g.phase)
-        }
-        RotorDrive::Rate(g) => {
-            format!("driven at the rate {} + {} sin(2π t / {} + {})", g.mean, g.amplitude, g.period, g.phase)
-        }
+        RotorDrive::Torque(g) => format!("a motor torque {}", gait_text(&g)),
+        RotorDrive::Rate(g) => format!("driven at the rate {}", gait_text(&g)),
     };
     ui.label(egui::RichText::new(format!("Rotor drive: {drive}")).small());
+}
+
+/// `mean + amplitude sin(2π t / period + phase)` in four significant digits.
+fn gait_text(g: &crate::sim::model::additions::Gait) -> String {
+    let n = |v: f64| {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    let phase = if g.phase < 0.0 { format!(" − {}", n(-g.phase)) } else { format!(" + {}", n(g.phase)) };
+    format!("{} + {} sin(2π t / {}{phase})", n(g.mean), n(g.amplitude), n(g.period))
 }
 
 /// A section beyond the ideal fluid, folded unless the sleigh uses it (`open`),
@@ -63,6 +69,53 @@ fn beyond(ui: &mut egui::Ui, title: &str, open: bool, body: impl FnOnce(&mut egu
         .id_salt((title, open))
         .default_open(open)
         .show(ui, body);
+}
+
+/// The gait's numbers' sliders: label, range, whether logarithmic.
+const GAIT_SLIDERS: [(&str, f64, f64, bool); 4] = [
+    ("gait mean", -3.0, 3.0, false),
+    ("gait amplitude", 0.0, 3.0, false),
+    ("gait period", 0.2, 20.0, true),
+    ("gait phase", -std::f64::consts::PI, std::f64::consts::PI, false),
+];
+
+/// Swimming by a gait (driven mode): the mass's target `mean + amplitude
+/// sin(2π t / period + phase)`, in place of the schedule, changed live (the
+/// keys ← / → move its mean, ↑ / ↓ its amplitude).
+pub fn gait(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+    use crate::lab::command::LabCommand;
+    use crate::sim::model::additions::Gait;
+    if app.lab.driven().is_none() {
+        return;
+    }
+    let current = app.lab.sim().gait().copied();
+    let mut on = current.is_some();
+    // A gait runs forward from t = 0: a scenario with a past cannot take one.
+    let from_zero = app.lab.scenario().t_start == 0.0;
+    let r = ui.add_enabled(from_zero, egui::Checkbox::new(&mut on, "swim by a gait")).on_hover_text(
+        "The mass's target swings as mean + amplitude sin(2π t / period + phase): ← / → move the mean (its bias), \
+         ↑ / ↓ the amplitude",
+    );
+    crate::app::platform::test_hook::track("swim by a gait", r.rect);
+    if !from_zero {
+        ui.label(egui::RichText::new("A gait runs from t = 0: set the past to 0 to swim by one.").small());
+    }
+    if r.changed() {
+        let r0 = app.lab.sim().r_target().unwrap_or(app.lab.observe().r);
+        let start = Gait { mean: r0, amplitude: 1.0, period: 3.0, phase: 0.0 };
+        out.push(Action::Lab(LabCommand::SetGait(on.then_some(start))));
+    }
+    let Some(g) = current else { return };
+    let mut v = [g.mean, g.amplitude, g.period, g.phase];
+    for (k, &(label, lo, hi, log)) in GAIT_SLIDERS.iter().enumerate() {
+        let range = crate::sim::model::limits::Range::new(lo, hi);
+        let r = crate::app::panel::add(ui, label, crate::app::panel::slider(&mut v[k], range, label).logarithmic(log));
+        crate::app::platform::test_hook::track(label, r.rect);
+        if r.changed() {
+            let [mean, amplitude, period, phase] = v;
+            out.push(Action::Lab(LabCommand::SetGait(Some(Gait { mean, amplitude, period, phase }))));
+        }
+    }
 }
 
 /// The drag.

@@ -269,6 +269,7 @@ pub fn mass(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     beyond::track(app, ui, out);
     mass_position(app, ui, out);
     mode_choice(app, ui, out);
+    beyond::gait(app, ui, out);
     heading_line(app, ui);
     beyond::rotor(app, ui, out);
 }

@@ -336,6 +336,21 @@ impl Simulation {
         }
     }
 
+    /// Replaces the mass's target ahead by `gait` from now on (swimming by hand:
+    /// its bias and amplitude change live; the actuator smooths the jump);
+    /// ignored unless the mass is actuated and the run goes forward.
+    pub fn set_gait(&mut self, gait: Gait) {
+        if self.direction == Direction::Backward {
+            return;
+        }
+        if let Drive::Actuated { r_target, .. } = &mut self.drive {
+            *r_target = gait.at(self.t_now);
+            self.path = None;
+            self.gait = Some(gait);
+            self.restart_here();
+        }
+    }
+
     /// Hands the mass to an actuator of rate `wn` holding it where it is (its
     /// velocity kept), if it is not actuated yet: how steering takes over a
     /// sleigh in free mode without resetting it.
