@@ -1059,3 +1059,31 @@ fn the_phone_drawer_shows_the_gait_controls() {
     }
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/phone-gait.png")).unwrap();
 }
+
+/// The swim readout: a dissipative swimmer's limit cycle, as `sleigh cycle`
+/// finds it, and the running sleigh's mean speed over its last gait period,
+/// which settles onto it.
+#[test]
+fn the_swim_readout_settles_on_the_cycles_mean_speed() {
+    let mut h = harness_of_height(1400.0);
+    h.state_mut().lab.load_preset("ellipse-swimmer");
+    act(&mut h, Action::Lab(LabCommand::SetSpeed(50.0)));
+    h.state_mut().lab.playing = true;
+    // 0.1 s of real time at 50x is 5 s of the sleigh's: 300 s in all.
+    for _ in 0..60 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    let Some(Ok(swim)) = h.state().lab.hints().swim().cloned() else { panic!("a cycle for the swimmer") };
+    // sleigh cycle --preset ellipse-swimmer (rtol 1e-12): mean_u 0.5064255777643863.
+    assert!((swim.mean_u - 0.5064255777643863).abs() < 1e-6, "{}", swim.mean_u);
+    assert_eq!(swim.radius, None, "it swims straight");
+    let live = chaplygin_sleigh::app::panel::beyond::last_period_mean_u(&h.state().lab, swim.period).unwrap();
+    assert!((live - swim.mean_u).abs() < 0.01 * swim.mean_u, "the running mean {live} settles on {}", swim.mean_u);
+    assert!(h.query_by_label("swim: mean u (cycle)").is_some() && h.query_by_label("mean u, last period").is_some());
+    // A sleigh that does not dissipate has no readout (nothing attracts).
+    h.state_mut().lab.load_preset("fermi");
+    h.run_steps(2);
+    assert!(h.state().lab.hints().swim().is_none());
+}

@@ -178,6 +178,8 @@ mod tests {
                 r_target: None,
                 work: 0.0,
                 dissipated: 0.0,
+                u: 0.0,
+                omega: 0.0,
             })
             .collect()
     }

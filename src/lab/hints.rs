@@ -53,6 +53,21 @@ impl<K: PartialEq + Clone, V> Derived<K, V> {
     }
 }
 
+/// A gait-driven sleigh's periodic steady state, as `sleigh cycle` finds it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Swim {
+    pub period: f64,
+    pub mean_u: f64,
+    pub mean_omega: f64,
+    /// mean_u / mean_omega; None when it swims straight.
+    pub radius: Option<f64>,
+}
+
+/// What the swim readout depends on: the scenario with the live parameters
+/// and the live gait.
+#[derive(Clone, Debug, PartialEq)]
+struct SwimKey(Scenario);
+
 /// What the past trail depends on.
 #[derive(Clone, Debug, PartialEq)]
 struct PastKey {
@@ -66,6 +81,9 @@ struct PastKey {
 pub struct Hints {
     past: Derived<PastKey, Vec<PathPoint>>,
     heading: Derived<(Params, f64), Option<Limit>>,
+    /// Only for a sleigh that dissipates and is driven periodically: without
+    /// dissipation nothing attracts, and the search can only fail, slowly.
+    swim: Derived<SwimKey, Option<Result<Swim, String>>>,
     /// Whether the mass is held now (else no heading is shown).
     held: bool,
     /// The contact point at each switch of the scenario's schedule so far.
@@ -87,6 +105,12 @@ impl Hints {
             // The picture only: a looser tolerance than the run's keeps edits fluid.
             crate::sim::motion::trajectory::past_path(scenario, Tolerance::new(1e-9, 1e-11), points).unwrap_or_default()
         });
+        let mut live = scenario.clone();
+        live.params = sim.model().params;
+        if let (Mode::Driven(d), Some(g)) = (&mut live.mode, sim.gait()) {
+            d.gait = Some(*g);
+        }
+        self.swim.update(SwimKey(live), now, |SwimKey(s)| swim(s));
         self.held = held_r.is_some();
         if let Some(r) = held_r {
             self.heading.update((sim.model().params, r), now, |&(_, r)| predict_limit(sim, r));
@@ -124,6 +148,12 @@ impl Hints {
         if self.held { self.heading.value().copied().flatten() } else { None }
     }
 
+    /// The limit cycle the sleigh swims on: None if it is not a dissipative
+    /// sleigh driven periodically, else the cycle or why none was found.
+    pub fn swim(&self) -> Option<&Result<Swim, String>> {
+        self.swim.value().and_then(Option::as_ref)
+    }
+
     pub fn switch_marks(&self) -> &[PathPoint] {
         &self.switch_marks
     }
@@ -132,6 +162,22 @@ impl Hints {
     pub fn heading_predictions(&self) -> u64 {
         self.heading.computed
     }
+}
+
+/// The swim readout's cycle, at the run's default tolerance (the cycle
+/// finder's own 1e-12 costs ten to thirty times more and changes the fifth digit).
+fn swim(s: &Scenario) -> Option<Result<Swim, String>> {
+    use crate::sim::explore::cycle;
+    let p = &s.params;
+    let dissipates = !p.drag.is_zero() || p.c > 0.0 || (p.rotor.J > 0.0 && p.rotor.c > 0.0);
+    if !dissipates || s.t_start != 0.0 || cycle::period(s).is_err() {
+        return None;
+    }
+    Some(
+        cycle::find(s, None, Tolerance::default())
+            .map(|c| Swim { period: c.period, mean_u: c.mean_u, mean_omega: c.mean_omega, radius: c.radius })
+            .map_err(|e| e.to_string()),
+    )
 }
 
 #[cfg(test)]

@@ -21,6 +21,9 @@ pub struct HistoryPoint {
     /// The work done on the sleigh and the energy drag and dampers took, since t = 0.
     pub work: f64,
     pub dissipated: f64,
+    /// The body's speeds, for the swim readout's mean over a gait period.
+    pub u: f64,
+    pub omega: f64,
 }
 
 /// A live change the user makes, applied to every run (the twin adapts it to its
@@ -123,6 +126,8 @@ impl Run {
             r_target: self.sim.r_target(),
             work: o.work,
             dissipated: o.dissipated,
+            u: o.u,
+            omega: o.omega,
         });
         // A ring: dropping the oldest sample costs nothing (a Vec would shift the
         // whole window for every sample at high speed).

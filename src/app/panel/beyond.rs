@@ -118,6 +118,21 @@ pub fn gait(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     }
 }
 
+/// The mean of u over the last gait period of the running sleigh (from its
+/// plot history), once a whole period has run: what settles onto the cycle's.
+pub fn last_period_mean_u(lab: &crate::lab::Lab, period: f64) -> Option<f64> {
+    let h = &lab.main().history;
+    let t = h.back()?.t;
+    if h.front()?.t > t - period || t < period {
+        return None;
+    }
+    // The trapezoid rule over the samples in the period (they need not be even).
+    let w: Vec<_> = h.iter().filter(|p| p.t >= t - period).collect();
+    let area: f64 = w.windows(2).map(|s| 0.5 * (s[0].u + s[1].u) * (s[1].t - s[0].t)).sum();
+    let span = w.last()?.t - w.first()?.t;
+    (span > 0.5 * period).then(|| area / span)
+}
+
 /// The drag.
 pub fn drag(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let drag = !app.lab.scenario().params.drag.is_zero();

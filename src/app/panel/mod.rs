@@ -377,6 +377,18 @@ fn readouts(app: &SleighApp, ui: &mut egui::Ui) {
         if o.dissipated != 0.0 {
             row("dissipated", format!("{:.6}", o.dissipated));
         }
+        if let Some(swim) = lab.hints().swim() {
+            match swim {
+                Ok(c) => {
+                    row("swim: mean u (cycle)", format!("{:+.6}", c.mean_u));
+                    row("swim: turning radius", c.radius.map_or("straight".to_string(), |r| format!("{r:+.4}")));
+                    if let Some(u) = beyond::last_period_mean_u(lab, c.period) {
+                        row("mean u, last period", format!("{u:+.6}"));
+                    }
+                }
+                Err(e) => row("swim", format!("no cycle found: {e}")),
+            }
+        }
         row("constraint", format!("{:.1e}", o.constraint));
         row("backend", app.gpu.backend().to_string());
     });

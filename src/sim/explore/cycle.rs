@@ -8,7 +8,6 @@
 //! period map is well defined on it and its fixed point is the steady state.
 
 use nalgebra::DMatrix;
-use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::sim::FieldError;
 use crate::sim::integrate::dop853::{Dop853, Tolerance};
@@ -25,6 +24,11 @@ pub const DEFAULT_TRANSIENT_PERIODS: f64 = 20.0;
 /// can reach [`RESIDUAL_TOL`] above the integration's own error.
 pub const CYCLE_TOL: Tolerance = Tolerance::new(1e-12, 1e-14);
 const MAX_NEWTON: usize = 30;
+/// Most steps one period's variational flow may take. A periodic orbit takes
+/// hundreds; a Newton step that flung the state where the motion is violent
+/// (a sleigh that accelerates without bound, with nothing to dissipate) would
+/// otherwise grind through the run's whole step budget, for minutes.
+pub const FLOW_MAX_STEPS: u64 = 200_000;
 /// Points per period at which the averages are taken (the trapezoid rule on a
 /// smooth periodic function converges faster than any power).
 const SAMPLES: usize = 4096;
@@ -204,7 +208,7 @@ fn flow(
     while stepper.t() < t1 {
         stepper.step(&mut f, t1).map_err(AdvanceError::from)?;
         steps += 1;
-        if steps > crate::sim::motion::trajectory::MAX_STEPS {
+        if steps > FLOW_MAX_STEPS {
             return Err(AdvanceError::TooManySteps { t: stepper.t(), steps }.into());
         }
     }
@@ -234,8 +238,16 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
     let free: Vec<usize> = (0..coords.len()).filter(|&i| coords[i].2.is_none()).collect();
     let mut y = *sim.state();
     let mut last = None;
+    let mut previous = f64::NAN;
     for iteration in 1..=MAX_NEWTON {
-        let (end, m) = flow(&sim, t0, &y, period, &slots, tol)?;
+        let (end, m) = match flow(&sim, t0, &y, period, &slots, tol) {
+            Ok(v) => v,
+            // Newton's last step took the state where a period cannot be integrated.
+            Err(CycleError::Advance(AdvanceError::TooManySteps { .. })) if iteration > 1 => {
+                return Err(CycleError::NotConverged { residual: previous, iterations: iteration - 1 });
+            }
+            Err(e) => return Err(e),
+        };
         let res: Vec<f64> = slots.iter().map(|&c| end[c] - y[c]).collect();
         let size = slots.iter().fold(1.0f64, |a, &c| a.max(y[c].abs()));
         let residual = res.iter().fold(0.0f64, |a, r| a.max(r.abs())) / size;
@@ -246,6 +258,7 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
             last = Some((m, residual, iteration));
             break;
         }
+        previous = residual;
         // Newton on the coordinates that are not trivially neutral.
         let k = free.len();
         let a = DMatrix::from_fn(k, k, |i, j| m[(free[i], free[j])] - if i == j { 1.0 } else { 0.0 });
@@ -388,57 +401,3 @@ const GAUSS5: [(f64, f64); 5] = [
     (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
     (0.906_179_845_938_664, 0.236_926_885_056_189_1),
 ];
-
-/// The reduced state as a JSON object, in the cycle's order.
-struct State<'a>(&'a [(&'static str, f64)]);
-
-impl Serialize for State<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(self.0.len()))?;
-        for (k, v) in self.0 {
-            m.serialize_entry(k, v)?;
-        }
-        m.end()
-    }
-}
-
-/// What `sleigh cycle` prints, in its order.
-#[derive(serde::Serialize)]
-struct Output<'a> {
-    period: f64,
-    transient: f64,
-    mean_u: f64,
-    mean_omega: f64,
-    radius: Option<f64>,
-    omega_range: [f64; 2],
-    u_range: [f64; 2],
-    state: State<'a>,
-    floquet: &'a [[f64; 2]],
-    trivial: &'a [Trivial],
-    stable: bool,
-    residual: f64,
-    iterations: usize,
-}
-
-impl Cycle {
-    /// The cycle as `sleigh cycle` prints it (and `sleigh.cycle` returns it).
-    pub fn to_json_pretty(&self) -> String {
-        let out = Output {
-            period: self.period,
-            transient: self.t0,
-            mean_u: self.mean_u,
-            mean_omega: self.mean_omega,
-            radius: self.radius,
-            omega_range: self.omega_range,
-            u_range: self.u_range,
-            state: State(&self.state),
-            floquet: &self.floquet,
-            trivial: &self.trivial,
-            stable: self.stable,
-            residual: self.residual,
-            iterations: self.iterations,
-        };
-        // Numbers, strings and booleans: serializing cannot fail.
-        serde_json::to_string_pretty(&out).unwrap_or_default()
-    }
-}

@@ -2,6 +2,7 @@
 //! orbit diagrams, Poincaré sections, ensembles and a driven sleigh's limit cycles.
 
 pub mod cycle;
+pub mod cycle_report;
 pub mod ensemble;
 pub mod map;
 pub mod observable;
