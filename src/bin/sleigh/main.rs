@@ -99,7 +99,7 @@ enum Command {
     /// Also: rho_F = eps M / area, and whether the blade's contact point lies
     /// inside the outline (outside is allowed: a blade on a strut).
     Shape(shape::ShapeArgs),
-    /// List the presets: one per figure of the dissertation, and the rotor sleigh, each with its caption.
+    /// List the presets: one per figure of the dissertation and five swimmers beyond the ideal fluid, each with its caption.
     Presets(presets::PresetsArgs),
     /// List the scenario's numbers: each parameter and initial condition with its
     /// allowed range, the app's slider range, its unit and what it means (the
