@@ -1082,6 +1082,8 @@ fn the_swim_readout_settles_on_the_cycles_mean_speed() {
     let live = chaplygin_sleigh::app::panel::beyond::last_period_mean_u(&h.state().lab, swim.period).unwrap();
     assert!((live - swim.mean_u).abs() < 0.01 * swim.mean_u, "the running mean {live} settles on {}", swim.mean_u);
     assert!(h.query_by_label("swim: mean u (cycle)").is_some() && h.query_by_label("mean u, last period").is_some());
+    assert!(swim.orbit.len() > 10, "the cycle's loop for the (u, ω) plot");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/swimmer.png")).unwrap();
     // A sleigh that does not dissipate has no readout (nothing attracts).
     h.state_mut().lab.load_preset("fermi");
     h.run_steps(2);

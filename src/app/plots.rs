@@ -1,7 +1,8 @@
 //! The bottom panel: live E(t) (with the work and the dissipated energy where
 //! they are not zero), p1(t), p2(t), r(t) (and r_target when driven) over
-//! the recent window, and the p1–p2 phase plane; a "what if" twin's curves in
-//! its own colour. It reads the lab only.
+//! the recent window, and the p1–p2 phase plane (for a swimmer, the (u, omega)
+//! plane with its limit cycle dashed); a "what if" twin's curves in its own
+//! colour. It reads the lab only.
 
 use std::collections::VecDeque;
 
@@ -129,7 +130,24 @@ pub fn panel(lab: &Lab, ui: &mut egui::Ui) {
                 }
             }
         });
+        let swim = match lab.hints().swim() {
+            Some(Ok(s)) => Some(s),
+            _ => None,
+        };
         Plot::new("phase").legend(Legend::default()).data_aspect(1.0).height(height).show(ui, |plot| {
+            // A swimmer's plane is (u, omega), where its limit cycle is a loop.
+            if let Some(s) = swim {
+                let running: PlotPoints<'static> = h.iter().map(|p| [p.u, p.omega]).collect::<Vec<_>>().into();
+                plot.line(Line::new("u–ω", running));
+                let mut loop_: Vec<[f64; 2]> = s.orbit.clone();
+                loop_.extend(s.orbit.first().copied());
+                plot.line(
+                    Line::new("limit cycle", PlotPoints::from(loop_))
+                        .style(egui_plot::LineStyle::dashed_loose())
+                        .width(2.0),
+                );
+                return;
+            }
             plot.line(Line::new("p1–p2", phase(h)));
             if let Some(th) = twin {
                 plot.line(twin_line("p1–p2", phase(th)));

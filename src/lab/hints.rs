@@ -54,13 +54,15 @@ impl<K: PartialEq + Clone, V> Derived<K, V> {
 }
 
 /// A gait-driven sleigh's periodic steady state, as `sleigh cycle` finds it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Swim {
     pub period: f64,
     pub mean_u: f64,
     pub mean_omega: f64,
     /// mean_u / mean_omega; None when it swims straight.
     pub radius: Option<f64>,
+    /// The cycle in the (u, omega) plane, over one period.
+    pub orbit: Vec<[f64; 2]>,
 }
 
 /// What the swim readout depends on: the scenario with the live parameters
@@ -175,7 +177,13 @@ fn swim(s: &Scenario) -> Option<Result<Swim, String>> {
     }
     Some(
         cycle::find(s, None, Tolerance::default())
-            .map(|c| Swim { period: c.period, mean_u: c.mean_u, mean_omega: c.mean_omega, radius: c.radius })
+            .map(|c| Swim {
+                period: c.period,
+                mean_u: c.mean_u,
+                mean_omega: c.mean_omega,
+                radius: c.radius,
+                orbit: c.orbit,
+            })
             .map_err(|e| e.to_string()),
     )
 }

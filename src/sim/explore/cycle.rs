@@ -82,6 +82,9 @@ pub struct Cycle {
     pub mean_omega_sq: f64,
     #[serde(skip)]
     pub monodromy: Vec<Vec<f64>>,
+    /// (u, omega) at the period's sample points: the cycle in the (u, omega) plane.
+    #[serde(skip)]
+    pub orbit: Vec<[f64; 2]>,
 }
 
 /// The scenario's gaits by path: the mass's and the rotor's.
@@ -322,6 +325,7 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
         iterations,
         mean_omega_sq: means.omega_sq,
         monodromy: (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect(),
+        orbit: means.orbit,
     })
 }
 
@@ -330,6 +334,7 @@ fn dist1(z: [f64; 2]) -> f64 {
 }
 
 struct Means {
+    orbit: Vec<[f64; 2]>,
     u: f64,
     omega: f64,
     omega_sq: f64,
@@ -351,7 +356,14 @@ fn sample_cycle(sim: &mut Simulation, t0: f64, period: f64) -> Result<Means, Cyc
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let sq: Vec<f64> = w.iter().map(|x| x * x).collect();
-    Ok(Means { u: mean(&u), omega: mean(&w), omega_sq: mean(&sq), omega_range: extremes(&w), u_range: extremes(&u) })
+    Ok(Means {
+        orbit: u.iter().zip(&w).map(|(&u, &w)| [u, w]).collect(),
+        u: mean(&u),
+        omega: mean(&w),
+        omega_sq: mean(&sq),
+        omega_range: extremes(&w),
+        u_range: extremes(&u),
+    })
 }
 
 /// The least and largest of a periodic sequence, each refined by a parabola.
