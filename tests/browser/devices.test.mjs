@@ -4,6 +4,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
 import { writeFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { SHOTS, state, withPage } from './common.mjs';
@@ -260,3 +261,43 @@ test('a route of three waypoints, shift-clicked, is visited in order', { timeout
     assert.equal(s.route.reached, 3, `three waypoints reached within t = 1200 (at t = ${s.t.toFixed(0)}: ${JSON.stringify(s.route)})`);
     assert.equal(s.route.left, 0);
   }));
+
+test('a swimmer by link: the rotor turns, the speed settles on sleigh cycle\'s', { timeout: 480_000 }, () =>
+  withPage(async (page, base) => {
+    const SLEIGH = process.env.SLEIGH_BIN || join(process.env.CARGO_TARGET_DIR || 'target', 'debug', 'sleigh');
+    // The rotor sleigh: its spoke turns with psi.
+    await page.goto(`${base}?preset=rotor-sleigh`);
+    await ready(page);
+    const s0 = await state(page);
+    let s = await until(page, (s) => Math.abs(s.psi - s0.psi) > 0.5, 'the rotor turns', 120_000);
+    console.log(`swim: the rotor turned from psi ${s0.psi.toFixed(3)} to ${s.psi.toFixed(3)} by t = ${s.t.toFixed(2)}`);
+
+    // The swimmer: the readout's cycle is sleigh cycle's, and the running mean settles on it.
+    const cycle = JSON.parse(execFileSync(SLEIGH, ['cycle', '--preset', 'ellipse-swimmer']).toString());
+    await page.goto(`${base}?preset=ellipse-swimmer&speed=50`);
+    await ready(page);
+    s = await until(page, (s) => s.swim && s.swim.mean_u !== undefined, 'the swim readout', 120_000);
+    assert.ok(Math.abs(s.swim.mean_u - cycle.mean_u) <= 1e-6 * cycle.mean_u, `the readout's cycle ${s.swim.mean_u} is sleigh cycle's ${cycle.mean_u}`);
+    s = await until(page, (s) => s.t > 200 && s.swim.live_mean_u !== null, 'the sleigh swims 200 s', 300_000);
+    const live = s.swim.live_mean_u;
+    console.log(`swim: at t = ${s.t.toFixed(0)} the mean u over the last period is ${live.toFixed(6)}; sleigh cycle's ${cycle.mean_u.toFixed(6)}`);
+    assert.ok(Math.abs(live - cycle.mean_u) <= 0.01 * cycle.mean_u, `within 1%: ${live} against ${cycle.mean_u}`);
+    await writeFile(join(SHOTS, 'swimmer.png'), await page.screenshot());
+  }));
+
+test('a swimmer on a phone: the Mass tab has the gait controls', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
+    let s;
+    const phone = await page.context().browser().newContext(PHONE);
+    const p = await phone.newPage();
+    const errors = [];
+    p.on('pageerror', (e) => errors.push(String(e)));
+    await p.goto(`${base}?preset=ellipse-swimmer`);
+    await ready(p);
+    s = await state(p);
+    s = await tapUntil(p, centre(s.rects['tab Mass']), (s) => s.drawer === 'Mass' && s.rects['swim by a gait'], 'the Mass tab opens the drawer');
+    for (const c of ['gait mean', 'gait amplitude', 'gait period', 'gait phase']) assert.ok(s.rects[c], `${c} in the drawer`);
+    await writeFile(join(SHOTS, 'phone-gait.png'), await p.screenshot());
+    assert.deepEqual(errors, []);
+    await phone.close();
+  }, { args: PHONE_DPR }));

@@ -123,6 +123,17 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     // The newer keys apart: one json! call this long exceeds the macro's recursion limit.
     let extra = serde_json::json!({
         "advance_ms": lab.spent().as_secs_f64() * 1e3,
+        "psi": o.psi,
+        "gait": lab.sim().gait().map(|g| [g.mean, g.amplitude, g.period, g.phase]),
+        "swim": lab.hints().swim().map(|s| match s {
+            Ok(c) => serde_json::json!({
+                "mean_u": c.mean_u,
+                "radius": c.radius,
+                "period": c.period,
+                "live_mean_u": crate::app::panel::beyond::last_period_mean_u(lab, c.period),
+            }),
+            Err(e) => serde_json::json!({ "error": e }),
+        }),
         "lagging": lab.lagging(),
         "ensemble": lab.ensemble().map_or(0, |e| e.members.len()),
         "present": app.ui.page_mode.present,
