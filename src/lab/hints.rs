@@ -17,6 +17,10 @@ pub const RECOMPUTE_EVERY: Duration = Duration::from_millis(60);
 /// Past trail: points per simulated second (at most [`PAST_POINTS`]).
 pub const PAST_DENSITY: f64 = 20.0;
 pub const PAST_POINTS: usize = 4000;
+/// The swim readout's step budgets (the transient, one period's flow): where
+/// `sleigh cycle` would grind for seconds, the page says no cycle was found.
+pub const SWIM_RUN_STEPS: u64 = 100_000;
+pub const SWIM_FLOW_STEPS: u64 = 10_000;
 
 /// A value derived from a key (what it depends on), recomputed under the throttle.
 #[derive(Clone, Debug)]
@@ -176,7 +180,9 @@ fn swim(s: &Scenario) -> Option<Result<Swim, String>> {
         return None;
     }
     Some(
-        cycle::find(s, None, Tolerance::default())
+        // A frame's worth: the swimmers take a few hundred steps a period and
+        // a few thousand for the transient.
+        cycle::find_within(s, None, Tolerance::default(), SWIM_RUN_STEPS, SWIM_FLOW_STEPS)
             .map(|c| Swim {
                 period: c.period,
                 mean_u: c.mean_u,
@@ -191,6 +197,20 @@ fn swim(s: &Scenario) -> Option<Result<Swim, String>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The readout: the swimmer's cycle; none for a sleigh that does not
+    /// dissipate; and, where dissipation is too weak for a cycle to be found
+    /// within its budgets, an answer all the same (not seconds of search).
+    #[test]
+    fn the_swim_readout_finds_the_cycle_or_gives_up_within_its_budget() {
+        let find = |name: &str| crate::sim::scenario::presets::find(name).unwrap().scenario;
+        let Some(Ok(c)) = swim(&find("ellipse-swimmer")) else { panic!("a cycle") };
+        assert!((c.mean_u - 0.5064255777643863).abs() < 1e-6);
+        assert_eq!(swim(&find("fermi")), None, "nothing dissipates");
+        let mut weak = find("fermi");
+        weak.params.drag.linear = [1e-6; 3];
+        assert!(swim(&weak).is_some(), "an answer: a cycle or why none was found");
+    }
 
     #[test]
     fn a_dragged_key_is_recomputed_at_most_once_per_period_and_at_once_when_it_stops() {

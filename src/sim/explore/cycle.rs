@@ -173,6 +173,7 @@ fn flow(
     period: f64,
     coords: &[usize],
     tol: Tolerance,
+    max_steps: u64,
 ) -> Result<(Vector, DMatrix<f64>), CycleError> {
     let n = coords.len();
     let mut aug = [0.0; AUG];
@@ -211,7 +212,7 @@ fn flow(
     while stepper.t() < t1 {
         stepper.step(&mut f, t1).map_err(AdvanceError::from)?;
         steps += 1;
-        if steps > FLOW_MAX_STEPS {
+        if steps > max_steps {
             return Err(AdvanceError::TooManySteps { t: stepper.t(), steps }.into());
         }
     }
@@ -225,6 +226,19 @@ fn flow(
 /// Finds the periodic steady state after `transient` (default
 /// [`DEFAULT_TRANSIENT_PERIODS`] periods, rounded up to whole periods).
 pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycle, CycleError> {
+    find_within(s, transient, tol, crate::sim::motion::trajectory::MAX_STEPS, FLOW_MAX_STEPS)
+}
+
+/// [`find`] with at most `run_steps` steps for the transient and `flow_steps`
+/// for each period's variational flow: the page's swim readout runs in a frame
+/// and gives up early where `sleigh cycle` may take seconds.
+pub fn find_within(
+    s: &Scenario,
+    transient: Option<f64>,
+    tol: Tolerance,
+    run_steps: u64,
+    flow_steps: u64,
+) -> Result<Cycle, CycleError> {
     s.validate()?;
     tol.validate()?;
     let period = period(s)?;
@@ -234,7 +248,7 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
     }
     let t0 = (transient / period).ceil() * period;
     let mut sim = Simulation::of(s, Direction::Forward, f64::INFINITY, tol);
-    sim.set_max_steps(crate::sim::motion::trajectory::MAX_STEPS);
+    sim.set_max_steps(run_steps);
     sim.advance_to_exactly(t0)?;
     let coords = coordinates(s, sim.drive());
     let slots: Vec<usize> = coords.iter().map(|c| c.1).collect();
@@ -243,7 +257,7 @@ pub fn find(s: &Scenario, transient: Option<f64>, tol: Tolerance) -> Result<Cycl
     let mut last = None;
     let mut previous = f64::NAN;
     for iteration in 1..=MAX_NEWTON {
-        let (end, m) = match flow(&sim, t0, &y, period, &slots, tol) {
+        let (end, m) = match flow(&sim, t0, &y, period, &slots, tol, flow_steps) {
             Ok(v) => v,
             // Newton's last step took the state where a period cannot be integrated.
             Err(CycleError::Advance(AdvanceError::TooManySteps { .. })) if iteration > 1 => {
