@@ -1089,3 +1089,36 @@ fn the_swim_readout_settles_on_the_cycles_mean_speed() {
     h.run_steps(2);
     assert!(h.state().lab.hints().swim().is_none());
 }
+
+/// A map over the swimmer's gait: its mean speed over the gait's amplitude
+/// and period, the gait's numbers named by path in the window.
+#[test]
+fn a_map_of_the_mean_speed_over_the_gaits_amplitude_and_period() {
+    use chaplygin_sleigh::sim::explore::map::{Axis, MapSpec};
+    use chaplygin_sleigh::sim::explore::sweep::{Observable, Target};
+    use chaplygin_sleigh::sim::scenario::extra::{GAIT, GaitId};
+    let mut h = harness_of_height(1400.0);
+    h.state_mut().lab.load_preset("ellipse-swimmer");
+    h.run_steps(1);
+    let gait = |name| Target::MassGait(GaitId::named(GAIT, name));
+    let spec = MapSpec {
+        x: Axis { target: gait("amplitude"), from: 0.2, to: 1.2 },
+        y: Axis { target: gait("period"), from: 1.5, to: 5.0 },
+        observe: Observable::parse_list("mean_u").unwrap()[0],
+        t_end: 60.0,
+    };
+    act(&mut h, Action::Lab(LabCommand::OpenMap(spec)));
+    act(&mut h, Action::Ui(UiAction::ShowMap(true)));
+    for _ in 0..400 {
+        h.run_steps(1);
+        if h.state().lab.map().and_then(|m| m.shown()).is_some_and(|g| g.n >= 16) {
+            break;
+        }
+    }
+    let g = h.state().lab.map().and_then(|m| m.shown()).expect("a level is shown").clone();
+    let finite: Vec<f64> = g.values.iter().copied().filter(|v| v.is_finite()).collect();
+    assert_eq!(finite.len(), g.values.len(), "every cell swims");
+    let (lo, hi) = finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    assert!(lo > 0.0 && hi > 2.0 * lo, "the mean speed grows with the stroke: {lo} .. {hi}");
+    assert!(h.query_by_label_contains("mean_u over mode.driven.gait.amplitude × mode.driven.gait.period").is_some());
+}

@@ -14,13 +14,27 @@ use crate::sim::explore::sweep::{Observable, Target};
 use crate::sim::scenario::{Scenario, WN};
 
 /// The observables a map offers (the sweep's, by name).
-const OBSERVABLES: &[&str] = &["R_limit", "u", "omega", "energy", "net", "turning", "mean_speed", "distance", "ftle"];
+const OBSERVABLES: &[&str] =
+    &["R_limit", "u", "omega", "energy", "net", "turning", "mean_speed", "distance", "ftle", "mean_u", "mean_omega"];
 /// The map's side on screen, points.
 const SIDE: f32 = 320.0;
 
-/// Every number a map can vary (those with a slider), as targets.
-fn targets() -> Vec<Target> {
-    Target::all().filter(|t| t.slider().is_some()).collect()
+/// Every number a map can vary: those with a slider, and the numbers of the
+/// gaits `s` has (a swimmer's mean speed over its gait's amplitude and period).
+fn targets(s: &Scenario) -> Vec<Target> {
+    use crate::sim::scenario::extra::{GAIT, GaitId};
+    let mass = GaitId::every(GAIT).map(Target::MassGait);
+    let rotor = GaitId::every(GAIT).flat_map(|field| [false, true].map(|rate| Target::RotorGait { rate, field }));
+    Target::all().filter(|t| t.slider().is_some()).chain(mass.chain(rotor).filter(|t| t.applies(s))).collect()
+}
+
+/// A number's name in the menu: its bare key, or a gait's path (their keys,
+/// `mean`, `period`, are the mass's and the rotor's alike).
+fn name(t: Target) -> String {
+    match t {
+        Target::MassGait(_) | Target::RotorGait { .. } => t.path(),
+        _ => t.key().to_string(),
+    }
 }
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
@@ -42,8 +56,8 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                 ui.label(format!(
                     "{} over {} × {}: {text}",
                     map.spec.observe.name(),
-                    map.spec.x.target.key(),
-                    map.spec.y.target.key()
+                    name(map.spec.x.target),
+                    name(map.spec.y.target)
                 ));
                 if let Some(g) = map.shown() {
                     picture(app, ui, &map.spec, g, out);
@@ -79,9 +93,9 @@ fn form(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     let mut f = before;
     for (label, axis) in [("across", &mut f.x), ("up", &mut f.y)] {
         ui.horizontal(|ui| {
-            egui::ComboBox::new(label, label).width(70.0).selected_text(axis.target.key()).show_ui(ui, |ui| {
-                for t in targets() {
-                    if ui.selectable_label(t.path() == axis.target.path(), t.key()).clicked() {
+            egui::ComboBox::new(label, label).width(70.0).selected_text(name(axis.target)).show_ui(ui, |ui| {
+                for t in targets(app.lab.scenario()) {
+                    if ui.selectable_label(t.path() == axis.target.path(), name(t)).clicked() {
                         axis.target = t;
                     }
                 }
