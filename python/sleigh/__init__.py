@@ -128,10 +128,12 @@ def _with_samples(text: str, samples: Any) -> str:
     if samples is None:
         return text
     d = json.loads(text)
+    if hasattr(samples, "tolist"):  # a NumPy array of times
+        samples = [float(v) for v in samples.tolist()]
+    elif isinstance(samples, tuple):
+        samples = list(samples)
     _finite(samples, "samples")
-    d["samples"] = list(samples) if isinstance(samples, (list, tuple)) or hasattr(samples, "tolist") else samples
-    if hasattr(samples, "tolist"):
-        d["samples"] = [float(v) for v in samples.tolist()]
+    d["samples"] = samples
     return json.dumps(d, allow_nan=False)
 
 

@@ -60,6 +60,7 @@ def test_run_of_a_dict_with_samples_and_tolerance():
     s2 = dict(s, samples=[0.0, 1.5, 20.0])
     assert tr.to_csv() == cli_file(["run", "--rtol", "1e-9"], s2)
     assert list(tr.t) == [0.0, 1.5, 20.0]
+    assert sleigh.run(s, rtol=1e-9, samples=np.array([0.0, 1.5, 20.0])).to_csv() == tr.to_csv(), "NumPy times too"
 
 
 def test_sweep_is_the_cli_byte_for_byte():
