@@ -7,7 +7,7 @@
 use std::f64::consts::{PI, TAU};
 mod common;
 
-use common::cli::{sleigh, stderr, write_temp};
+use common::cli::{refuses_naming, sleigh, stderr, write_temp};
 
 use chaplygin_sleigh::sim::explore::cycle::{self, CYCLE_TOL, Cycle};
 use chaplygin_sleigh::sim::model::additions::{Drag, Gait, Rotor, RotorDrive, Track};
@@ -45,43 +45,22 @@ const FIXED_POINT: f64 = 1e-7;
 /// The published values of `sleigh cycle` for the preset, relative.
 const CLI_MEAN_U: f64 = 1e-5;
 
-/// A small deterministic generator for random states (xorshift64*).
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * x
-    }
+use common::Rng;
 
-    /// An ellipse in the fluid with every addition: a track at an angle, a rotor
-    /// with its spring and damper, linear and quadratic drag, the mass's damper.
-    fn params(&mut self) -> Params {
-        Params {
-            M: self.uniform(0.5, 4.0),
-            A: self.uniform(0.4, 2.5),
-            B: self.uniform(0.4, 2.5),
-            a: self.uniform(-1.0, 1.0),
-            b: self.uniform(-1.0, 1.0),
-            alpha: self.uniform(-3.0, 3.0),
-            m: self.uniform(0.1, 2.0),
-            k: self.uniform(0.0, 3.0),
-            eps: self.uniform(0.0, 2.0),
-            c: self.uniform(0.0, 1.0),
-            track: Track {
-                along: self.uniform(-1.0, 1.0),
-                across: self.uniform(-1.0, 1.0),
-                angle: self.uniform(-3.0, 3.0),
-            },
-            rotor: Rotor { J: self.uniform(0.05, 1.5), k: self.uniform(0.0, 2.0), c: self.uniform(0.0, 1.0) },
-            drag: Drag {
-                linear: [self.uniform(0.0, 1.0), self.uniform(0.0, 1.0), self.uniform(0.0, 1.0)],
-                quadratic: [self.uniform(0.0, 1.0), self.uniform(0.0, 1.0), self.uniform(0.0, 1.0)],
-            },
-            ..Params::default()
-        }
+/// An ellipse in the fluid with every addition: a track at an angle, a rotor
+/// with its spring and damper, linear and quadratic drag, the mass's damper
+/// (drawn after the ideal fluid's nine numbers, in that order).
+fn every_addition(rng: &mut Rng) -> Params {
+    let ideal = rng.params();
+    Params {
+        c: rng.uniform(0.0, 1.0),
+        track: Track { along: rng.uniform(-1.0, 1.0), across: rng.uniform(-1.0, 1.0), angle: rng.uniform(-3.0, 3.0) },
+        rotor: Rotor { J: rng.uniform(0.05, 1.5), k: rng.uniform(0.0, 2.0), c: rng.uniform(0.0, 1.0) },
+        drag: Drag {
+            linear: [rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)],
+            quadratic: [rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0)],
+        },
+        ..ideal
     }
 }
 
@@ -273,7 +252,7 @@ fn assert_close(what: &str, ours: f64, theirs: f64, tol: f64) {
 fn world_frame_lagrange_dalembert_with_track_rotor_and_drag() {
     let mut rng = Rng(0xbe70_4d11);
     for case in 0..30 {
-        let p = rng.params();
+        let p = every_addition(&mut rng);
         let pose = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-3.0, 3.0));
         let r = rng.uniform(-1.5, 1.5);
         let (w, u, rd) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
@@ -314,7 +293,7 @@ fn world_frame_lagrange_dalembert_with_track_rotor_and_drag() {
 fn world_frame_forces_of_a_driven_mass_and_a_rate_driven_rotor() {
     let mut rng = Rng(0xf00d_cafe);
     for case in 0..20 {
-        let p = rng.params();
+        let p = every_addition(&mut rng);
         let pose = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-3.0, 3.0));
         let r = rng.uniform(-1.5, 1.5);
         let (w, u, rd) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
@@ -999,12 +978,7 @@ fn cli_bad_new_values_exit_2_naming_the_field() {
         let mut v = base.clone();
         edit(&mut v);
         let path = write_temp("beyond", &format!("bad-{k}.json"), &v.to_string());
-        let o = sleigh(&["run", path.to_str().unwrap()]);
-        let msg = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{field}: {msg}");
-        assert!(msg.contains(&format!("{field}:")), "message names {field}: {msg}");
-        assert_eq!(msg.trim_end().lines().count(), 1, "one line: {msg}");
-        assert!(!msg.contains("panicked"));
+        refuses_naming(&path, field);
     }
 }
 

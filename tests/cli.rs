@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::cli::{sleigh, stderr, write_temp};
+use common::cli::{refuses_naming, sleigh, stderr, write_temp};
 
 const GOOD: &str = r#"{ "params":  {"M": 2, "A": 2, "B": 1, "a": 0.2, "b": 0, "alpha": 0, "m": 1, "k": 1, "eps": 1},
   "initial": {"p1": 1, "p2": 1, "r": 1, "r_dot": 0, "x": 0, "y": 0, "theta": 0},
@@ -81,12 +81,7 @@ fn bad_files_exit_2_naming_the_field() {
     for (from, to, field) in cases {
         assert!(GOOD.contains(from), "{from}");
         let path = write_temp("cli", "bad.json", &GOOD.replacen(from, to, 1));
-        let o = sleigh(&["run", path.to_str().unwrap()]);
-        let msg = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{field}: {msg}");
-        assert!(msg.contains(&format!("{field}:")), "message names {field}: {msg}");
-        assert_eq!(msg.trim_end().lines().count(), 1, "one line: {msg}");
-        assert!(!msg.contains("panicked"));
+        refuses_naming(&path, field);
     }
 }
 

@@ -56,31 +56,7 @@ fn initial(p1: f64, p2: f64, r: f64) -> Initial {
     Initial { p1, p2, r, ..Initial::REST }
 }
 
-/// A small deterministic generator for random states (xorshift64*).
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * x
-    }
-    fn params(&mut self) -> Params {
-        Params {
-            M: self.uniform(0.5, 4.0),
-            A: self.uniform(0.4, 2.5),
-            B: self.uniform(0.4, 2.5),
-            a: self.uniform(-1.0, 1.0),
-            b: self.uniform(-1.0, 1.0),
-            alpha: self.uniform(-3.0, 3.0),
-            m: self.uniform(0.1, 2.0),
-            k: self.uniform(0.0, 3.0),
-            eps: self.uniform(0.0, 2.0),
-            ..Params::default()
-        }
-    }
-}
+use common::Rng;
 
 #[test]
 fn free_mode_conserves_energy_over_2000() {

@@ -11,6 +11,17 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// `sleigh run FILE` refuses the file as bad input: exit 2, one line that names
+/// `field`, no panic.
+pub fn refuses_naming(path: &std::path::Path, field: &str) {
+    let o = sleigh(&["run", path.to_str().unwrap()]);
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{field}: {msg}");
+    assert!(msg.contains(&format!("{field}:")), "message names {field}: {msg}");
+    assert_eq!(msg.trim_end().lines().count(), 1, "one line: {msg}");
+    assert!(!msg.contains("panicked"));
+}
+
 /// Writes `text` to a file `name` in a directory of this test process's own
 /// (`tag` tells the test files apart).
 pub fn write_temp(tag: &str, name: &str, text: &str) -> std::path::PathBuf {
