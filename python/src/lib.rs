@@ -12,7 +12,7 @@ use std::sync::{Arc, mpsc};
 use std::time::Duration;
 
 use chaplygin_sleigh::sim::explore::cycle::{self as cycles, CycleError};
-use chaplygin_sleigh::sim::explore::section::{self as sections, Crossing, Surface};
+use chaplygin_sleigh::sim::explore::section::SectionOn;
 use chaplygin_sleigh::sim::explore::sweep::{DEFAULT_OBSERVE, Observable, Sweep, Target, Vary};
 use chaplygin_sleigh::sim::model::body_report;
 use chaplygin_sleigh::sim::scenario::{presets as preset_list, target};
@@ -317,21 +317,8 @@ fn section(
         RunError::Invalid(e) if e.field == "t-end" => bad(format!("t_end: {}", e.message)),
         e => run_error(e),
     };
-    let traj = if let Some(phase) = surface.trim().strip_prefix("phase=") {
-        let phase = phase
-            .trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| bad(format!("surface: phase must be a finite number of radians, got {phase:?}")))?;
-        interruptible(py, 1, None, move |_| sections::stroboscopic(&s, phase, count, t_end, tol))?.map_err(named)?
-    } else {
-        let surface = Surface::parse(surface).map_err(|e| bad(format!("surface: {e}")))?;
-        let direction = Crossing::parse(direction)
-            .ok_or_else(|| bad(format!("direction: must be up, down or both, got {direction:?}")))?;
-        interruptible(py, 1, None, move |_| sections::section(&s, surface, direction, count, t_end, tol))?
-            .map_err(named)?
-    };
+    let on = SectionOn::parse(surface, direction).map_err(field)?;
+    let traj = interruptible(py, 1, None, move |_| on.run(&s, count, t_end, tol))?.map_err(named)?;
     csv_text(|w| csv::write(w, &traj))
 }
 

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use chaplygin_sleigh::sim::explore::section::{self, Crossing, Surface};
+use chaplygin_sleigh::sim::explore::section::SectionOn;
 use chaplygin_sleigh::sim::{RunError, motion::csv, scenario::presets};
 use clap::Args;
 
@@ -42,33 +42,13 @@ pub struct SectionArgs {
 
 pub fn section(args: SectionArgs) -> Result<(), Failure> {
     let scenario = load_scenario(args.scenario.as_deref(), args.preset.as_deref(), presets::DEFAULT_PRESET)?;
-    if let Some(phase) = args.surface.trim().strip_prefix("phase=") {
-        let phase = phase
-            .trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| bad(format!("--surface: phase must be a finite number of radians, got {phase:?}")))?;
-        if args.count == 0 {
-            return Err(bad("--count: must be at least 1"));
-        }
-        let tol = args.tol.tolerance()?;
-        let t_end = args.t_end.unwrap_or(scenario.t_end);
-        let traj = section::stroboscopic(&scenario, phase, args.count, t_end, tol).map_err(|e| match e {
-            RunError::Invalid(e) if e.field == "t-end" => bad(format!("--{e}")),
-            e => run_failure(e),
-        })?;
-        return write_output(args.output.as_deref(), |w| csv::write(w, &traj));
-    }
-    let surface = Surface::parse(&args.surface).map_err(|e| bad(format!("--surface: {e}")))?;
-    let direction = Crossing::parse(&args.direction)
-        .ok_or_else(|| bad(format!("--direction: must be up, down or both, got {:?}", args.direction)))?;
+    let on = SectionOn::parse(&args.surface, &args.direction).map_err(|e| bad(format!("--{e}")))?;
     if args.count == 0 {
         return Err(bad("--count: must be at least 1"));
     }
     let tol = args.tol.tolerance()?;
     let t_end = args.t_end.unwrap_or(scenario.t_end);
-    let traj = section::section(&scenario, surface, direction, args.count, t_end, tol).map_err(|e| match e {
+    let traj = on.run(&scenario, args.count, t_end, tol).map_err(|e| match e {
         // The end time is this subcommand's flag, not a field of the file.
         RunError::Invalid(e) if e.field == "t-end" => bad(format!("--{e}")),
         e => run_failure(e),

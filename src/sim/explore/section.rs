@@ -146,6 +146,40 @@ fn forward_to(s: &Scenario, t_end: f64, tol: Tolerance) -> Result<Simulation, Ru
     Ok(sim)
 }
 
+/// What `sleigh section --surface TEXT --direction DIR` (and `sleigh.section`)
+/// takes the crossings on: a surface crossed in a direction, or `phase=PHI`, the
+/// stroboscopic section once a gait period (the direction then does not apply).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SectionOn {
+    Surface(Surface, Crossing),
+    Phase(f64),
+}
+
+impl SectionOn {
+    /// Parses the two texts; errors name `surface` or `direction`.
+    pub fn parse(surface: &str, direction: &str) -> Result<SectionOn, crate::sim::FieldError> {
+        use crate::sim::FieldError;
+        if let Some(phase) = surface.trim().strip_prefix("phase=") {
+            let phi = phase.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                FieldError::new("surface", format!("phase must be a finite number of radians, got {phase:?}"))
+            })?;
+            return Ok(SectionOn::Phase(phi));
+        }
+        let on = Surface::parse(surface).map_err(|e| FieldError::new("surface", e))?;
+        let way = Crossing::parse(direction)
+            .ok_or_else(|| FieldError::new("direction", format!("must be up, down or both, got {direction:?}")))?;
+        Ok(SectionOn::Surface(on, way))
+    }
+
+    /// The first `count` crossings (or gait periods) forward from 0 up to `t_end`.
+    pub fn run(self, s: &Scenario, count: usize, t_end: f64, tol: Tolerance) -> Result<Trajectory, RunError> {
+        match self {
+            SectionOn::Surface(on, way) => section(s, on, way, count, t_end, tol),
+            SectionOn::Phase(phi) => stroboscopic(s, phi, count, t_end, tol),
+        }
+    }
+}
+
 /// The first `count` crossings of `surface` forward from t = 0 up to `t_end`.
 pub fn section(
     s: &Scenario,
