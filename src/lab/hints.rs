@@ -111,12 +111,17 @@ impl Hints {
             // The picture only: a looser tolerance than the run's keeps edits fluid.
             crate::sim::motion::trajectory::past_path(scenario, Tolerance::new(1e-9, 1e-11), points).unwrap_or_default()
         });
-        let mut live = scenario.clone();
-        live.params = sim.model().params;
-        if let (Mode::Driven(d), Some(g)) = (&mut live.mode, sim.gait()) {
-            d.gait = Some(*g);
+        if dissipates(&sim.model().params) && scenario.t_start == 0.0 {
+            let mut live = scenario.clone();
+            live.params = sim.model().params;
+            if let (Mode::Driven(d), Some(g)) = (&mut live.mode, sim.gait()) {
+                d.gait = Some(*g);
+            }
+            self.swim.update(SwimKey(live), now, |SwimKey(s)| swim(s));
+        } else {
+            // Not a swimmer: no key to build (a scenario's copy) every frame.
+            self.swim = Derived::default();
         }
-        self.swim.update(SwimKey(live), now, |SwimKey(s)| swim(s));
         self.held = held_r.is_some();
         if let Some(r) = held_r {
             self.heading.update((sim.model().params, r), now, |&(_, r)| predict_limit(sim, r));
@@ -170,13 +175,16 @@ impl Hints {
     }
 }
 
+/// Whether anything takes energy out: drag, the mass's damper, the rotor's.
+fn dissipates(p: &Params) -> bool {
+    !p.drag.is_zero() || p.c > 0.0 || (p.rotor.J > 0.0 && p.rotor.c > 0.0)
+}
+
 /// The swim readout's cycle, at the run's default tolerance (the cycle
 /// finder's own 1e-12 costs ten to thirty times more and changes the fifth digit).
 fn swim(s: &Scenario) -> Option<Result<Swim, String>> {
     use crate::sim::explore::cycle;
-    let p = &s.params;
-    let dissipates = !p.drag.is_zero() || p.c > 0.0 || (p.rotor.J > 0.0 && p.rotor.c > 0.0);
-    if !dissipates || s.t_start != 0.0 || cycle::period(s).is_err() {
+    if !dissipates(&s.params) || s.t_start != 0.0 || cycle::period(s).is_err() {
         return None;
     }
     Some(
