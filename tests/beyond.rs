@@ -348,6 +348,49 @@ fn worst_balance(s: &Scenario) -> (f64, f64, f64) {
     (worst, work, lost)
 }
 
+/// A steering plan moves a gait's mean under its swing (the controller's
+/// lever for a swimmer): a rate-driven rotor's mean ramped at 200 rad/s^2
+/// (its slope adds to psi''), a torque-driven rotor's, and a mass gait's. The
+/// energy still balances to [`BALANCE`] over the ramps and holds, the swing
+/// goes on, and the lever reports the mean it plays.
+#[test]
+fn a_steered_gait_mean_keeps_the_energy_balance() {
+    use chaplygin_sleigh::sim::model::actuator::TargetPath;
+    use chaplygin_sleigh::sim::motion::simulation::Lever;
+    let elastic = presets::find("elastic-rotor").unwrap().scenario;
+    for (name, lever, levels, rate) in [
+        ("rotor-sleigh", Lever::RotorMean, [400.0, -300.0], 200.0),
+        ("elastic-rotor", Lever::RotorMean, [0.02, -0.01], 0.01),
+        ("ellipse-rudder", Lever::MassMean, [2.0, -1.5], 1.0),
+    ] {
+        let s = presets::find(name).unwrap().scenario;
+        let mut sim = Simulation::forward(&s, Tolerance::default());
+        assert_eq!(sim.lever(), Some(lever), "{name}");
+        let e0 = sim.observe().energy;
+        sim.advance_to(5.0).unwrap();
+        let now = sim.command().unwrap();
+        sim.set_command_path(TargetPath::rate_limited(5.0, now, &[[5.0, levels[0]], [12.0, levels[1]]], rate));
+        let mut worst = 0.0f64;
+        for k in 1..=300 {
+            sim.advance_to(5.0 + 0.1 * k as f64).unwrap();
+            let o = sim.observe();
+            let scale = o.energy.abs().max(e0.abs()).max(o.work.abs()).max(o.dissipated);
+            worst = worst.max((o.energy - e0 - o.work + o.dissipated).abs() / scale);
+        }
+        assert!(worst <= BALANCE, "{name}: relative balance {worst:e}");
+        // Ramped to the first level, then on towards the second at the rate.
+        let expect =
+            levels[0] + (levels[1] - levels[0]).signum() * (rate * (35.0 - 12.0)).min((levels[1] - levels[0]).abs());
+        assert!((sim.command().unwrap() - expect).abs() <= 1e-9 * expect.abs().max(1.0), "{name}: {:?}", sim.command());
+        if lever == Lever::MassMean {
+            let swing = sim.gait().unwrap().wave(35.0);
+            assert!(swing.abs() > 0.1, "{name}: the swing goes on about the mean ({swing})");
+            assert_eq!(sim.r_target(), Some(expect + swing), "{name}: the target is the mean and the swing");
+        }
+    }
+    assert_eq!(elastic.rotor_drive.kind(), "torque");
+}
+
 fn gait() -> impl Strategy<Value = Gait> {
     (-0.5f64..0.5, 0.0f64..1.0, 1.0f64..5.0, -3.2f64..3.2).prop_map(|(mean, amplitude, period, phase)| Gait {
         mean,

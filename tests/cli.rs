@@ -187,6 +187,39 @@ fn steer_refuses_bad_bounds_and_goal_files_by_name() {
     assert!(stderr(&o).contains("--capture"), "{}", stderr(&o));
 }
 
+/// A swimmer is steered by its gait's mean: rotor-sleigh (no mass, m = 0) by
+/// its rotor's, within the rotor's own limits, which the line reports as
+/// target=[lo, hi]; a sleigh with neither a mass nor a driven rotor is
+/// refused, naming params.m.
+#[test]
+fn steer_steers_a_swimmer_by_its_gaits_mean() {
+    let goals = write_temp("cli", "swim-goals.json", "[[1.017, -5.142]]");
+    let o = sleigh(&["steer", "--preset", "rotor-sleigh", "--goals", goals.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(out.lines().last().unwrap().starts_with("steer: success=1/1 "), "{out}");
+    let range = out.split(" target=[").nth(1).unwrap().split(']').next().unwrap();
+    let (lo, hi) = range.split_once(", ").unwrap();
+    let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
+    assert!(lo >= -1000.0 && hi <= 1000.0 && hi - lo > 100.0, "the rotor's mean moved within its limits: {out}");
+    let path = write_temp(
+        "cli",
+        "no-lever.json",
+        &sleigh_json("rotor-sleigh", |v| v["rotor_drive"] = serde_json::json!("free")),
+    );
+    let o = sleigh(&["steer", path.to_str().unwrap(), "--random", "1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("params.m"), "{}", stderr(&o));
+}
+
+/// A preset's scenario as `sleigh show` prints it, edited.
+fn sleigh_json(preset: &str, edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let o = sleigh(&["show", "--preset", preset]);
+    let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    edit(&mut v);
+    v.to_string()
+}
+
 /// The app's CSV export is `sleigh run` on the scenario it saves as JSON, byte
 /// for byte natively (the page is compared in the browser test).
 #[test]

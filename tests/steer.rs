@@ -286,3 +286,35 @@ fn bad_limits_name_the_field() {
     let c = Config { capture: -1.0, ..Config::default() };
     assert_eq!(c.validate().unwrap_err().field, "capture");
 }
+
+/// A swimmer is steered by its gait's mean, the swing going on underneath:
+/// rotor-sleigh by its rotor's rate mean (within +-1000 rad/s, moved at
+/// 200 rad/s^2: [`steer::default_limits`]), ellipse-rudder by its mass
+/// gait's mean (the mass's -3 to 3 at 1/s). Each reaches a seeded goal, the
+/// mean moves and stays within its limits and rate, and the ellipse's mass
+/// keeps swinging. The eight-goal tables run in `make bench`
+/// (docs/STEERING.md, *Steering a swimmer*).
+#[test]
+fn a_swimmer_is_steered_by_its_gaits_mean() {
+    assert_eq!(
+        steer::default_limits(&scenario("rotor-sleigh", |_| {})),
+        Limits { r_min: -1000.0, r_max: 1000.0, rate: 200.0 }
+    );
+    assert_eq!(steer::default_limits(&scenario("ellipse-rudder", |_| {})), Limits::default());
+    let goals = seeded(&scenario("rotor-sleigh", |_| {}), 8);
+    for (name, goal) in [("rotor-sleigh", goals[2]), ("ellipse-rudder", goals[5])] {
+        let s = scenario(name, |_| {});
+        let config = Config { limits: steer::default_limits(&s), ..Config::default() };
+        let o = steer::steer_to(&s, goal, config, 600.0, Tolerance::default()).unwrap();
+        assert!(o.reached.is_some(), "{name}: goal {goal:?} missed; closest {}", o.closest);
+        let lim = config.limits;
+        let (lo, hi) = o.target_range;
+        assert!(lo >= lim.r_min && hi <= lim.r_max, "{name}: the mean {:?} outside its limits", o.target_range);
+        assert!(hi - lo > 0.1 * (lim.r_max - lim.r_min), "{name}: the mean moved only over {:?}", o.target_range);
+        assert!(o.target_rate <= lim.rate * (1.0 + TARGET_RATE_SLACK), "{name}: the mean moved at {}", o.target_rate);
+        assert!(o.pumped_until.is_none(), "{name}: a swimmer does not pump");
+        if name == "ellipse-rudder" {
+            assert!(o.r_range.1 - o.r_range.0 > 1.6 * 0.8 * 0.9, "the mass kept swinging: r {:?}", o.r_range);
+        }
+    }
+}

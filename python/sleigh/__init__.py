@@ -292,14 +292,19 @@ def steer(
     seed: int = 1,
     capture: float = 0.5,
     t_max: float = 600.0,
-    r_min: float = -3.0,
-    r_max: float = 3.0,
-    rate: float = 1.0,
+    r_min: Optional[float] = None,
+    r_max: Optional[float] = None,
+    rate: Optional[float] = None,
     max_work: Optional[float] = None,
     planner: str = "pump",
     progress: Progress = None,
 ) -> dict:
     """Steers the sleigh to goals by the internal mass alone, as ``sleigh steer``.
+
+    A swimmer (a gait on the mass or the rotor) is steered by its gait's
+    mean. `r_min`, `r_max` and `rate` bound the level the controller sets;
+    left out, they are the CLI's defaults for the scenario (the mass's -3, 3
+    and 1/s; a rotor gait's mean +- 10 amplitudes at 2 amplitudes/s).
 
     Each goal from the start again (or, with ``route=True``, `goals` as
     waypoints of one run); without `goals`, `random` seeded goals. Returns

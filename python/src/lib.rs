@@ -346,7 +346,7 @@ fn cycle(py: Python<'_>, json: &str, transient: Option<f64>, rtol: Option<f64>, 
 /// run), as JSON: one object per goal and the CLI's summary numbers.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (json, goals=None, route=false, random=8, seed=1, capture=0.5, t_max=600.0, r_min=-3.0, r_max=3.0, rate=1.0, max_work=None, planner="pump", progress=None))]
+#[pyo3(signature = (json, goals=None, route=false, random=8, seed=1, capture=0.5, t_max=600.0, r_min=None, r_max=None, rate=None, max_work=None, planner="pump", progress=None))]
 fn steer(
     py: Python<'_>,
     json: &str,
@@ -356,15 +356,15 @@ fn steer(
     seed: u64,
     capture: f64,
     t_max: f64,
-    r_min: f64,
-    r_max: f64,
-    rate: f64,
+    r_min: Option<f64>,
+    r_max: Option<f64>,
+    rate: Option<f64>,
     max_work: Option<f64>,
     planner: &str,
     progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<String> {
     let s = load(json)?;
-    steering::check_steerable(&s.params).map_err(field)?;
+    steering::check_steerable(&s.params, &s.rotor_drive).map_err(field)?;
     if !(t_max.is_finite() && t_max > 0.0 && t_max <= 1e6) {
         return Err(bad(format!("t_max: must be a number in (0, 1e6], got {t_max}")));
     }
@@ -374,7 +374,14 @@ fn steer(
         return Err(bad(format!("max_work: must be a number >= 0, got {w}")));
     }
     let config = Config {
-        limits: Limits { r_min, r_max, rate },
+        limits: {
+            let lever = steering::default_limits(&s);
+            Limits {
+                r_min: r_min.unwrap_or(lever.r_min),
+                r_max: r_max.unwrap_or(lever.r_max),
+                rate: rate.unwrap_or(lever.rate),
+            }
+        },
         capture,
         planner: steering::Planner::parse(planner).map_err(|e| bad(format!("planner: {}", e.message)))?,
         ..Config::default()

@@ -192,8 +192,8 @@ impl Lab {
     /// point to `goal`. A free-mode sleigh gets an actuator holding the mass where
     /// it is (the mode becomes driven); a new goal replaces the old one.
     pub fn steer_to(&mut self, goal: DVec2) -> Result<(), FieldError> {
-        steer::check_steerable(&self.sim().model().params)?;
-        self.steering.start(goal)?;
+        steer::check_steerable(&self.sim().model().params, &self.sim().model().rotor_drive)?;
+        self.steering.start(goal, self.main.sim())?;
         self.actuate_and_play();
         Ok(())
     }
@@ -202,7 +202,7 @@ impl Lab {
     /// actuator holding the mass where it is (the scenario becomes driven,
     /// holding r0), and the sleigh plays unless its run has failed.
     fn actuate_and_play(&mut self) {
-        if self.driven().is_none() {
+        if self.driven().is_none() && !steer::rotor_gait(&self.scenario) {
             let r = self.scenario.initial.r;
             self.scenario.mode = Mode::Driven(Driven::scheduled(presets::PRESET_WN, Schedule::constant(r)));
             self.preset = None;
@@ -216,7 +216,7 @@ impl Lab {
     /// Race mode: a course of gates from here, to pass by hand; then the
     /// controller flies it from the same start (see [`Lab::after_race_sample`]).
     pub fn start_race(&mut self) -> Result<(), FieldError> {
-        steer::check_steerable(&self.sim().model().params)?;
+        steer::check_steerable(&self.sim().model().params, &self.sim().model().rotor_drive)?;
         self.actuate_and_play();
         self.steering.cancel(self.main.sim_mut());
         self.steering.start_race(self.main.sim());

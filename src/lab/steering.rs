@@ -6,6 +6,8 @@ use crate::sim::model::limits::Range;
 use glam::DVec2;
 use web_time::{Duration, Instant};
 
+use crate::sim::model::actuator::TargetPath;
+use crate::sim::motion::simulation::Lever;
 use crate::sim::steer::{self, Controller, Status};
 use crate::sim::{FieldError, Simulation};
 
@@ -147,8 +149,14 @@ impl Steering {
     }
 
     /// A controller for `goal` (the caller has given the mass an actuator).
-    pub fn start(&mut self, goal: DVec2) -> Result<(), FieldError> {
-        let controller = Controller::new(goal, self.config)?;
+    /// A rotor gait's mean is steered within its own limits
+    /// ([`steer::Limits::for_lever`]) while the user's are the mass's defaults.
+    pub fn start(&mut self, goal: DVec2, sim: &Simulation) -> Result<(), FieldError> {
+        let mut config = self.config;
+        if sim.lever() == Some(Lever::RotorMean) && config.limits == steer::Limits::default() {
+            config.limits = steer::Limits::for_lever(sim);
+        }
+        let controller = Controller::new(goal, config)?;
         // A goal of its own ends any route.
         self.route.clear();
         self.waypoints_reached = 0;
@@ -182,10 +190,17 @@ impl Steering {
     /// The controller lets go; the mass stays at its target of the moment.
     pub fn cancel(&mut self, sim: &mut Simulation) {
         self.route.clear();
-        if self.controller.take().is_some()
-            && let Some(r) = sim.r_target()
-        {
-            sim.set_target(r);
+        if self.controller.take().is_none() {
+            return;
+        }
+        match (sim.lever(), sim.command()) {
+            // A swimmer swims on, its gait's mean held where it is.
+            (Some(lever), Some(c)) if lever.swims() => sim.set_command_path(TargetPath::constant(c)),
+            _ => {
+                if let Some(r) = sim.r_target() {
+                    sim.set_target(r);
+                }
+            }
         }
     }
 

@@ -59,6 +59,36 @@ fn steering_needs_the_mass_and_moving_it_by_hand_takes_over() {
     assert_eq!(lab.steer_to(DVec2::new(5.0, 5.0)).unwrap_err().field, "params.m");
 }
 
+/// Click-to-go on a swimmer moves its gait's mean and leaves its drive as
+/// it is: rotor-sleigh (m = 0, free mode) is not given an actuator, and its
+/// rotor's mean is steered within the rotor's limits; ellipse-rudder keeps
+/// its gait. Cancelling holds the mean where it is, and the swing goes on.
+#[test]
+fn click_to_go_steers_a_swimmer_by_its_gaits_mean() {
+    use crate::sim::motion::simulation::Lever;
+    for (name, lever, goal) in [
+        ("rotor-sleigh", Lever::RotorMean, DVec2::new(1.0, -5.1)),
+        ("ellipse-rudder", Lever::MassMean, DVec2::new(3.5, 5.6)),
+    ] {
+        let mut lab = Lab::from_preset(name);
+        lab.steer_to(goal).unwrap();
+        assert_eq!(lab.scenario().mode, Lab::from_preset(name).scenario().mode, "{name}: the drive is kept");
+        assert_eq!(lab.sim().lever(), Some(lever), "{name}");
+        let limits = lab.steering().controller.as_ref().unwrap().config.limits;
+        assert_eq!(limits, steer::default_limits(lab.scenario()), "{name}");
+        for _ in 0..400 {
+            lab.frame(0.05, Duration::from_secs(1));
+        }
+        let mean = lab.sim().command().unwrap();
+        assert!(mean != 0.0 && (limits.r_min..=limits.r_max).contains(&mean), "{name}: the mean {mean} moved");
+        lab.cancel_steering();
+        assert_eq!(lab.sim().command(), Some(mean), "{name}: held where it was");
+        if lever == Lever::MassMean {
+            assert!(lab.sim().gait().is_some(), "{name}: the gait goes on");
+        }
+    }
+}
+
 /// With no planning budget left a frame predicts one candidate of a re-plan, so
 /// a re-plan takes as many frames as it has candidates, and the plan it starts is
 /// the one a whole re-plan at once chooses from the same state; with the default

@@ -19,7 +19,8 @@ use glam::DVec2;
 use super::FieldError;
 #[cfg(test)]
 use crate::sim::integrate::dop853::Tolerance;
-use crate::sim::motion::simulation::Simulation;
+use crate::sim::model::additions::RotorDrive;
+use crate::sim::motion::simulation::{Lever, Simulation};
 
 // The search links argmin, and through its clock (web-time) the page's
 // JavaScript bindings: the bare wasm32 core, which the Node benchmark loads
@@ -47,7 +48,9 @@ pub use config::{CAPTURE_RANGE, Config, Limits, Planner, R_LIMIT, RATE_RANGE};
 use controller::Planning;
 pub use horizon::locked_kinetic_energy;
 use pump::PumpSearch;
-pub use trials::{CHECK_DT, Outcome, actuated, median, median_time, random_goals, steer_route, steer_to};
+pub use trials::{
+    CHECK_DT, Outcome, actuated, default_limits, median, median_time, random_goals, rotor_gait, steer_route, steer_to,
+};
 use walk::Circles;
 
 /// One candidate's predicted outcome.
@@ -130,12 +133,32 @@ pub struct Controller {
 /// Times a re-plan in milliseconds: natively and in the app (whose wasm-bindgen
 /// gives the browser's clock); the bare wasm32 core (the benchmark under Node)
 /// imports nothing from JavaScript, so it has no clock and reports NaN.
-/// Steering needs an internal mass: it is the only control.
-pub fn check_steerable(params: &super::Params) -> Result<(), FieldError> {
-    if params.m > 0.0 {
+/// Steering needs a control: the internal mass, or a rotor driven by a gait
+/// (whose mean the controller then moves).
+pub fn check_steerable(params: &super::Params, rotor_drive: &RotorDrive) -> Result<(), FieldError> {
+    if params.m > 0.0 || (params.rotor.J > 0.0 && rotor_drive.gait().is_some()) {
         Ok(())
     } else {
-        Err(FieldError::new("params.m", "must be > 0 to steer: moving the internal mass is the only control"))
+        Err(FieldError::new(
+            "params.m",
+            "must be > 0 to steer: moving the internal mass is the only control (or drive a rotor, \
+             params.rotor.J > 0, by a torque or rate gait)",
+        ))
+    }
+}
+
+/// Whether the sleigh swims under the controller: it moves a gait's mean
+/// while the gait's swing goes on ([`Lever::swims`]).
+fn swims(sim: &Simulation) -> bool {
+    sim.lever().is_some_and(Lever::swims)
+}
+
+/// The period of the gait a swimmer's lever moves the mean of.
+fn swim_period(sim: &Simulation) -> Option<f64> {
+    match sim.lever()? {
+        Lever::Target => None,
+        Lever::MassMean => sim.gait().map(|g| g.period),
+        Lever::RotorMean => sim.model().rotor_drive.gait().map(|g| g.period),
     }
 }
 
@@ -152,6 +175,12 @@ pub fn zero_i13(sim: &Simulation) -> f64 {
 /// The speed the sleigh has at its energy on a straight line: the scale that
 /// turns distances into times in the score.
 fn speed_scale(s: &Simulation) -> f64 {
+    if swims(s) {
+        // Its energy is mostly the gait's (a rotor spinning at 100 rad/s):
+        // the body's own motion is what covers distance.
+        let i22 = s.model().inertia.locked(s.observe().r).I22;
+        return (2.0 * locked_kinetic_energy(s) / i22).sqrt().max(1e-3);
+    }
     let o = s.observe();
     let i22 = s.model().inertia.locked(o.r).I22;
     (2.0 * o.energy.max(0.0) / i22).sqrt().max(1e-3)

@@ -51,7 +51,10 @@ enum Command {
     /// controller moves the actuator's target within [--r-min, --r-max] at no more
     /// than --rate per second until the contact point is within --capture of the
     /// goal; for a far goal on a rotated blade it may first swing the mass to pump
-    /// energy in (--planner). With --route the goals are waypoints of one run,
+    /// energy in (--planner). A swimmer (a mass driven by a gait, or a rotor
+    /// driven by a torque or rate gait) is steered by its gait's mean instead,
+    /// the swing going on underneath: target= then reports the mean's range.
+    /// With --route the goals are waypoints of one run,
     /// visited in order. One line per goal (its time, the actuator's net work
     /// ∫F r' dt and gross work ∫|F r'| dt since the start, and pumped_until=T
     /// strokes=K if it pumped, K the pump's windows played with searched strokes),
@@ -99,7 +102,7 @@ enum Command {
     /// Also: rho_F = eps M / area, and whether the blade's contact point lies
     /// inside the outline (outside is allowed: a blade on a strut).
     Shape(shape::ShapeArgs),
-    /// List the presets: one per figure of the dissertation and five swimmers beyond the ideal fluid, each with its caption.
+    /// List the presets: one per figure of the dissertation and six swimmers beyond the ideal fluid, each with its caption.
     Presets(presets::PresetsArgs),
     /// List the scenario's numbers: each parameter and initial condition with its
     /// allowed range, the app's slider range, its unit and what it means (the

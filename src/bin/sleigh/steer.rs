@@ -43,15 +43,18 @@ pub struct SteerArgs {
     /// Give up on a goal after this many seconds of simulated time.
     #[arg(long, default_value_t = 600.0)]
     t_max: f64,
-    /// Lowest target the controller may set for the mass position r.
-    #[arg(long, default_value_t = -3.0, allow_hyphen_values = true)]
-    r_min: f64,
-    /// Highest target.
-    #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
-    r_max: f64,
-    /// Fastest change of the target, per second.
-    #[arg(long, default_value_t = 1.0)]
-    rate: f64,
+    /// Lowest level the controller may set: the mass's target r [default: -3];
+    /// for a swimmer, its gait's mean (a mass gait's: -3; a rotor gait's: its
+    /// mean less 10 amplitudes, -1000 rad/s on rotor-sleigh).
+    #[arg(long, allow_hyphen_values = true)]
+    r_min: Option<f64>,
+    /// Highest level [default: 3; a rotor gait's mean plus 10 amplitudes].
+    #[arg(long, allow_hyphen_values = true)]
+    r_max: Option<f64>,
+    /// Fastest change of the level, per second [default: 1; for a rotor
+    /// gait's mean, 2 amplitudes].
+    #[arg(long)]
+    rate: Option<f64>,
     /// Override the fluid density ratio (0: the sleigh in vacuum).
     #[arg(long)]
     eps: Option<f64>,
@@ -122,15 +125,20 @@ pub fn steer(args: SteerArgs) -> Result<(), Failure> {
         scenario.params.eps = eps;
     }
     scenario.validate().map_err(|e| bad(e.to_string()))?;
-    steer::check_steerable(&scenario.params).map_err(|e| bad(e.to_string()))?;
+    steer::check_steerable(&scenario.params, &scenario.rotor_drive).map_err(|e| bad(e.to_string()))?;
     if args.random == Some(0) {
         return Err(bad("--random: must be at least 1"));
     }
     if !(args.t_max.is_finite() && args.t_max > 0.0 && args.t_max <= 1e6) {
         return Err(bad("--t-max: must be a number in (0, 1e6]"));
     }
+    let lever = steer::default_limits(&scenario);
     let config = Config {
-        limits: Limits { r_min: args.r_min, r_max: args.r_max, rate: args.rate },
+        limits: Limits {
+            r_min: args.r_min.unwrap_or(lever.r_min),
+            r_max: args.r_max.unwrap_or(lever.r_max),
+            rate: args.rate.unwrap_or(lever.rate),
+        },
         capture: args.capture,
         planner: steer::Planner::parse(&args.planner).map_err(|e| bad(format!("--planner: {}", e.message)))?,
         ..Config::default()

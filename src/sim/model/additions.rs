@@ -101,7 +101,14 @@ impl Gait {
     /// Its value at `t`.
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
-        self.mean + self.amplitude * self.angle(t).sin()
+        self.mean + self.wave(t)
+    }
+
+    /// Its swing about the mean at `t`: what a steering plan keeps while it
+    /// moves the mean.
+    #[inline]
+    pub fn wave(&self, t: f64) -> f64 {
+        self.amplitude * self.angle(t).sin()
     }
 
     /// Its rate of change at `t`.

@@ -12,6 +12,7 @@
 
 use glam::DVec2;
 
+use crate::sim::model::actuator::Segment;
 use crate::sim::model::additions::RotorDrive;
 use crate::sim::model::params::{Inertia, Locked, Params, solve2};
 pub use crate::sim::model::state::{Motion, Observables};
@@ -93,6 +94,9 @@ pub struct Model {
     inv_jr: f64,
     /// The rotor's gait's angular frequency `2 pi / period` (0 for a free rotor).
     rotor_w: f64,
+    /// The rotor gait's mean as a steering plan moves it (`None`: the gait's
+    /// own): its value and slope now, the slope adding to a rate drive's psi''.
+    pub rotor_mean: Option<Segment>,
     /// The ideal fluid on the blade line: the right-hand side is compiled for
     /// it apart ([`Model::rhs`]), its added terms known to be zero.
     pub(super) plain: bool,
@@ -149,6 +153,7 @@ impl Model {
                 RotorDrive::Torque(g) | RotorDrive::Rate(g) => std::f64::consts::TAU / g.period,
             },
             inv_jr: if params.rotor.J > 0.0 { 1.0 / params.rotor.J } else { 0.0 },
+            rotor_mean: None,
             plain: params.rotor.J == 0.0 && params.drag.is_zero() && params.c == 0.0 && params.track.is_zero(),
         }
     }
@@ -177,10 +182,17 @@ impl Model {
             RotorDrive::Free => RotorNow::Free,
             // 2 pi / period is precomputed: one multiplication, not a division,
             // and the rate's sine and cosine come from one sin_cos.
-            RotorDrive::Torque(g) => RotorNow::Torque(g.mean + g.amplitude * (self.rotor_w * t + g.phase).sin()),
+            RotorDrive::Torque(g) => {
+                let mean = self.rotor_mean.map_or(g.mean, |m| m.at(t));
+                RotorNow::Torque(mean + g.amplitude * (self.rotor_w * t + g.phase).sin())
+            }
             RotorDrive::Rate(g) => {
                 let (s, c) = (self.rotor_w * t + g.phase).sin_cos();
-                RotorNow::Rate { psi_dot: g.mean + g.amplitude * s, psi_ddot: g.amplitude * self.rotor_w * c }
+                let psi_ddot = g.amplitude * self.rotor_w * c;
+                match self.rotor_mean {
+                    None => RotorNow::Rate { psi_dot: g.mean + g.amplitude * s, psi_ddot },
+                    Some(m) => RotorNow::Rate { psi_dot: m.at(t) + g.amplitude * s, psi_ddot: psi_ddot + m.slope },
+                }
             }
         }
     }

@@ -15,6 +15,9 @@ use crate::sim::model::params::Params;
 use crate::sim::motion::stepper::Stepper;
 use crate::sim::scenario::{Initial, Mode, Scenario};
 
+mod lever;
+pub use lever::Lever;
+
 /// Which way time runs for this simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Direction {
@@ -210,7 +213,10 @@ impl Simulation {
     /// current piece of the path.
     fn drive_at(drive: &Drive, segment: &Option<Segment>, gait: &Option<Gait>, t: f64) -> Drive {
         match (drive, segment, gait) {
-            (Drive::Actuated { wn, .. }, _, Some(g)) => Drive::Actuated { wn: *wn, r_target: g.at(t) },
+            (Drive::Actuated { wn, .. }, None, Some(g)) => Drive::Actuated { wn: *wn, r_target: g.at(t) },
+            (Drive::Actuated { wn, .. }, Some(s), Some(g)) => {
+                Drive::Actuated { wn: *wn, r_target: s.at(t) + g.wave(t) }
+            }
             (Drive::Actuated { wn, .. }, Some(s), None) => Drive::Actuated { wn: *wn, r_target: s.at(t) },
             _ => *drive,
         }
@@ -274,6 +280,7 @@ impl Simulation {
                 // the state is continuous, its derivative is not, so the stepper
                 // restarts.
                 self.segment = self.path.as_ref().map(|p| p.segment_at(knot));
+                self.lever_segment();
                 let y = self.stepper.y();
                 self.stepper.reset(knot, y);
             }
@@ -316,7 +323,9 @@ impl Simulation {
         self.y_now = y;
         if let Drive::Actuated { r_target, .. } = &mut self.drive {
             // What observers see: the target now (closed on the left at a knot).
-            if let Some(g) = &self.gait {
+            if let (Some(g), Some(p)) = (&self.gait, &self.path) {
+                *r_target = p.target_at(t) + g.wave(t);
+            } else if let Some(g) = &self.gait {
                 *r_target = g.at(t);
             } else if let Some(p) = &self.path {
                 *r_target = p.target_at(t);
@@ -381,6 +390,7 @@ impl Simulation {
     fn restart_here(&mut self) {
         self.pending_knot = None;
         self.segment = self.path.as_ref().map(|p| p.segment_at(self.t_now));
+        self.lever_segment();
         self.stepper.reset(self.t_now, self.y_now);
     }
 

@@ -66,7 +66,7 @@ mod tests {
     #[test]
     fn the_file_parses_into_34_valid_presets_with_unique_names() {
         let parsed: Vec<Preset> = serde_json::from_str(FILE).expect("assets/presets.json parses");
-        assert_eq!(parsed.len(), 34, "29 figures and five swimmers");
+        assert_eq!(parsed.len(), 35, "29 figures and six swimmers");
         let names: std::collections::HashSet<&str> = parsed.iter().map(|p| p.name.as_str()).collect();
         assert_eq!(names.len(), parsed.len(), "preset names are unique");
         for p in &parsed {

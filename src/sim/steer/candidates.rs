@@ -3,7 +3,9 @@
 //! estimated time still to go at a prediction's end.
 
 use super::walk::Circles;
-use super::{Controller, Prediction, position, speed_scale, zero_i13};
+use glam::DVec2;
+
+use super::{Controller, Prediction, position, speed_scale, swim_period, swims, zero_i13};
 use crate::sim::model::actuator::TargetPath;
 use crate::sim::motion::simulation::Simulation;
 
@@ -40,7 +42,7 @@ impl Controller {
             .map(|i| lim.r_min + (lim.r_max - lim.r_min) * i as f64 / (self.config.levels.max(2) - 1) as f64)
             .collect();
         let flip = zero_i13(sim);
-        if flip > lim.r_min && flip < lim.r_max {
+        if !swims(sim) && flip > lim.r_min && flip < lim.r_max {
             levels.push(flip);
         }
         // Keep the plan being played (its remaining commands) in the running.
@@ -86,8 +88,8 @@ impl Controller {
         let cfg = &self.config;
         let t0 = sim.t();
         let mut s = self.ahead(sim, PREDICTION_STEPS);
-        let now = s.r_target().unwrap_or(0.0);
-        s.set_target_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
+        let now = s.command().unwrap_or(0.0);
+        s.set_command_path(TargetPath::rate_limited(t0, now, &commands, cfg.limits.rate));
         let speed = speed_scale(&s);
         let pace = self.pace(&s);
         let walk_score = self.walks(&s).filter(Circles::both_senses);
@@ -114,9 +116,10 @@ impl Controller {
             Some(th) => th - t0,
             None => {
                 s.t() - t0
-                    + match &walk_score {
-                        Some(c) => self.walk_to_go(c, &s),
-                        None => self.cost_to_go(&s, speed, pace),
+                    + match (&walk_score, swim_period(&s)) {
+                        (Some(c), _) => self.walk_to_go(c, &s),
+                        (None, Some(period)) => self.swim_to_go(&mut s, period, pace),
+                        (None, None) => self.cost_to_go(&s, speed, pace),
                     }
             }
         };
@@ -146,17 +149,38 @@ impl Controller {
     /// [`TURN_TIME`] plus the distance left at [`DISTANCE_WEIGHT`] times the
     /// straight-line speed. A sleigh heading away pays up to a second turn.
     pub(super) fn cost_to_go(&self, s: &Simulation, speed: f64, pace: f64) -> f64 {
-        let cfg = &self.config;
         let o = s.observe();
+        self.cost_along(o.position(), o.heading(), o.u, o.omega, speed, pace)
+    }
+
+    /// A swimmer's [`Controller::cost_to_go`]: its motion averaged over one
+    /// more gait period played ahead (the swing makes omega / u at an
+    /// instant meaningless), as a circle or line through where that period
+    /// ends, with the period's mean speed as the scale.
+    fn swim_to_go(&self, s: &mut Simulation, period: f64, pace: f64) -> f64 {
+        let (a, theta_a) = (position(s), s.state()[crate::sim::model::dynamics::slot::THETA]);
+        if s.advance_to(s.t() + period).is_err() {
+            return self.miss(self.distance(s), 1e-3, pace) + TURN_TIME * pace;
+        }
+        let (b, theta_b) = (position(s), s.state()[crate::sim::model::dynamics::slot::THETA]);
+        let chord = b - a;
+        let speed = chord.length() / period;
+        let dir = chord.try_normalize().unwrap_or(DVec2::from_angle(theta_b));
+        self.cost_along(b, dir, speed, (theta_b - theta_a) / period, speed.max(1e-3), pace) + period
+    }
+
+    /// [`Controller::cost_to_go`] for a sleigh at `p` with heading `e1`,
+    /// speed `u` along it and turning rate `omega`.
+    fn cost_along(&self, p: DVec2, e1: DVec2, u: f64, omega: f64, speed: f64, pace: f64) -> f64 {
+        let cfg = &self.config;
         let miss = |d: f64| self.miss(d, speed, pace);
-        let g = self.goal - o.position();
+        let g = self.goal - p;
         let d = g.length();
-        if o.u.abs() <= 1e-9 || o.u.is_nan() {
+        if u.abs() <= 1e-9 || u.is_nan() {
             return miss(d) + TURN_TIME * pace;
         }
-        let e1 = o.heading();
-        let dir = e1 * o.u.signum();
-        let curvature = o.omega / o.u;
+        let dir = e1 * u.signum();
+        let curvature = omega / u;
         let (near, time) = if curvature.abs() * d < 1e-3 {
             let along = g.dot(dir);
             let across = g.perp_dot(dir).abs();
@@ -165,16 +189,16 @@ impl Controller {
                 let beyond = across.atan2(along) / std::f64::consts::FRAC_PI_2 - 1.0;
                 return miss(d) + TURN_TIME * pace * beyond;
             }
-            (across, along / o.u.abs())
+            (across, along / u.abs())
         } else {
             // The centre of curvature is P + (u / omega) e2; P turns about it at omega.
-            let radius = o.u / o.omega;
-            let centre = o.position() + radius * e1.perp();
+            let radius = u / omega;
+            let centre = p + radius * e1.perp();
             let dc = self.goal.distance(centre);
-            let a_now = (o.position() - centre).to_angle();
+            let a_now = (p - centre).to_angle();
             let a_goal = (self.goal - centre).to_angle();
-            let swept = ((a_goal - a_now) * o.omega.signum()).rem_euclid(std::f64::consts::TAU);
-            ((dc - radius.abs()).abs(), swept / o.omega.abs())
+            let swept = ((a_goal - a_now) * omega.signum()).rem_euclid(std::f64::consts::TAU);
+            ((dc - radius.abs()).abs(), swept / omega.abs())
         };
         if near <= cfg.capture { time } else { time + miss(near) }
     }

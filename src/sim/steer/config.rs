@@ -4,6 +4,7 @@
 use super::FieldError;
 use crate::sim::integrate::dop853::Tolerance;
 use crate::sim::model::limits::Range;
+use crate::sim::motion::simulation::{Lever, Simulation};
 
 /// Where the controller may put the target, and how fast it may move it.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -48,7 +49,34 @@ impl Limits {
     pub fn clamp(&self, r: f64) -> f64 {
         r.clamp(self.r_min, self.r_max)
     }
+
+    /// The default limits for what `sim`'s plans move ([`Lever`]): the
+    /// mass's ([`Limits::default`]) for its target or its gait's mean; for a
+    /// rotor gait's mean, [`ROTOR_SPAN`] amplitudes either side of the
+    /// scenario's mean, moved at [`ROTOR_RATE`] amplitudes per second (on
+    /// rotor-sleigh +-1000 rad/s at 200 rad/s^2: each change of the mean
+    /// turns the body, about 0.2 degrees per rad/s, while its drag takes the
+    /// angular momentum the rotor gives up).
+    pub fn for_lever(sim: &Simulation) -> Limits {
+        match (sim.lever(), sim.model().rotor_drive.gait()) {
+            (Some(Lever::RotorMean), Some(g)) if g.amplitude != 0.0 => {
+                let a = g.amplitude.abs();
+                let span = ROTOR_SPAN * a;
+                Limits {
+                    r_min: (g.mean - span).max(-R_LIMIT),
+                    r_max: (g.mean + span).min(R_LIMIT),
+                    rate: (ROTOR_RATE * a).clamp(RATE_RANGE.lo, RATE_RANGE.hi),
+                }
+            }
+            _ => Limits::default(),
+        }
+    }
 }
+
+/// A rotor gait's mean is steered within this many amplitudes of its own.
+pub const ROTOR_SPAN: f64 = 10.0;
+/// And moved at most this many amplitudes per second.
+pub const ROTOR_RATE: f64 = 2.0;
 
 /// How the controller plans. The defaults are what `sleigh steer` and the app use.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -10,7 +10,6 @@ use super::strokes::{STROKE_WINDOW, STROKE_WINDOW_MIN};
 use super::{Config, Controller, Event, FieldError, Planner, Prediction, SAMPLE_DT, Status, position, zero_i13};
 use crate::sim::clock::stopwatch;
 use crate::sim::model::actuator::TargetPath;
-use crate::sim::model::dynamics::Drive;
 use crate::sim::motion::simulation::Simulation;
 
 /// A re-plan under way: the candidates still to predict from a snapshot of the
@@ -77,15 +76,17 @@ impl Controller {
     /// due, and the plan starts when the last is done; with `more` always true
     /// this is one whole re-plan in one call.
     pub fn update_within(&mut self, sim: &mut Simulation, more: &mut dyn FnMut() -> bool) -> Event {
-        if self.status != Status::Steering || !matches!(sim.drive(), Drive::Actuated { .. }) {
+        let Some(lever) = sim.lever() else { return Event::Nothing };
+        if self.status != Status::Steering {
             return Event::Nothing;
         }
         let t = sim.t();
         if self.distance(sim) <= self.config.capture {
             self.status = Status::Reached { t };
-            let stop = self.config.limits.clamp(zero_i13(sim));
-            let now = sim.r_target().unwrap_or(stop);
-            sim.set_target_path(TargetPath::rate_limited(t, now, &[[t, stop]], self.config.limits.rate));
+            // A swimmer holds its gait's mean where it is and swims on.
+            let now = sim.command().unwrap_or(0.0);
+            let stop = if lever.swims() { now } else { self.config.limits.clamp(zero_i13(sim)) };
+            sim.set_command_path(TargetPath::rate_limited(t, now, &[[t, stop]], self.config.limits.rate));
             self.prediction = None;
             self.planning = None;
             return Event::Reached;
@@ -93,7 +94,7 @@ impl Controller {
         if self.near.is_none() {
             self.near = Some(self.is_near(sim));
         }
-        if !self.pump_chosen && self.config.planner == Planner::Pump {
+        if !self.pump_chosen && self.config.planner == Planner::Pump && !lever.swims() {
             // The choice plays swings ahead (about 2 ms natively in all), a
             // step at a time while the frame has planning time left.
             let elapsed_ms = stopwatch();
@@ -151,8 +152,8 @@ impl Controller {
         let Some(best) = p.best.take() else { return Event::Nothing };
         self.plan_ms.push(p.ms);
         self.plan_frames.push(p.frames);
-        let now = sim.r_target().unwrap_or(0.0);
-        sim.set_target_path(TargetPath::rate_limited(t, now, &best.commands, self.config.limits.rate));
+        let now = sim.command().unwrap_or(0.0);
+        sim.set_command_path(TargetPath::rate_limited(t, now, &best.commands, self.config.limits.rate));
         self.prediction = Some(best);
         self.next_plan = p.from.t() + self.config.replan_every;
         Event::Replanned

@@ -97,7 +97,7 @@ impl Controller {
     /// ([`Controller::cost_to_go`]). `None` for a straight blade and for
     /// [`Planner::Steer`].
     pub(super) fn walks(&self, s: &Simulation) -> Option<Circles> {
-        if self.config.planner != Planner::Pump {
+        if self.config.planner != Planner::Pump || super::swims(s) {
             return None;
         }
         let (model, lim) = (*s.model(), self.config.limits);

@@ -252,7 +252,7 @@ impl Controller {
         let lim = self.config.limits;
         let t0 = from.t();
         let cmds: Vec<[f64; 2]> = best.commands.iter().copied().filter(|c| c[0] >= t0 - 1e-9).collect();
-        let last = cmds.last().map_or(lim.clamp(from.r_target().unwrap_or(0.0)), |c| c[1]);
+        let last = cmds.last().map_or(lim.clamp(from.command().unwrap_or(0.0)), |c| c[1]);
         let mut x0 = Vec::with_capacity(2 * SEARCH_SEGMENTS - 1);
         for i in 0..SEARCH_SEGMENTS {
             x0.push(cmds.get(i).map_or(last, |c| c[1]));

@@ -6,7 +6,7 @@ use glam::DVec2;
 
 use crate::sim::integrate::dop853::Tolerance;
 use crate::sim::motion::simulation::Simulation;
-use crate::sim::steer::{Config, Controller, Event, check_steerable};
+use crate::sim::steer::{Config, Controller, Event, Limits, check_steerable};
 use crate::sim::{FieldError, Scenario};
 
 /// One goal's run from a scenario's initial state (or one waypoint of a route).
@@ -43,10 +43,11 @@ pub const CHECK_DT: f64 = 0.05;
 
 /// The scenario with its mass actuated: a free-mode scenario gets the presets'
 /// actuator (wn = [`crate::sim::scenario::presets::PRESET_WN`]) holding r at its initial value.
+/// A swimmer is steered by its gait's mean: its drive stays as it is.
 pub fn actuated(scenario: &Scenario) -> Scenario {
     use crate::sim::scenario::{Driven, Mode};
     let mut s = scenario.clone();
-    if matches!(s.mode, Mode::Free) {
+    if matches!(s.mode, Mode::Free) && !rotor_gait(&s) {
         s.mode = Mode::Driven(Driven::scheduled(
             crate::sim::scenario::presets::PRESET_WN,
             crate::sim::Schedule::constant(s.initial.r),
@@ -54,6 +55,18 @@ pub fn actuated(scenario: &Scenario) -> Scenario {
         s.initial.r_dot = 0.0;
     }
     s
+}
+
+/// Whether a rotor driven by a gait is there to steer by (its mean), so a
+/// free mass is left on its spring.
+pub fn rotor_gait(s: &Scenario) -> bool {
+    s.params.rotor.J > 0.0 && s.rotor_drive.gait().is_some()
+}
+
+/// The limits a scenario is steered within unless told otherwise
+/// ([`Limits::for_lever`]: the mass's, or a rotor gait's mean's).
+pub fn default_limits(scenario: &Scenario) -> Limits {
+    Limits::for_lever(&Simulation::forward(&actuated(scenario), Tolerance::default()))
 }
 
 /// Steers the scenario's sleigh (actuated, from its initial state at t = 0) to
@@ -84,7 +97,7 @@ pub fn steer_route(
 ) -> Result<Vec<Outcome>, FieldError> {
     let s = actuated(scenario);
     s.validate().map_err(|e| FieldError::new("scenario", e.to_string()))?;
-    check_steerable(&s.params)?;
+    check_steerable(&s.params, &s.rotor_drive)?;
     if let Some(w) = max_work
         && !(w.is_finite() && w >= 0.0)
     {
@@ -100,7 +113,7 @@ pub fn steer_route(
     let mut running = true;
     for &goal in goals {
         let mut ctl = Controller::new(goal, config)?;
-        let r0 = sim.r_target().unwrap_or(sim.observe().r);
+        let r0 = sim.command().unwrap_or(sim.observe().r);
         let r = sim.observe().r;
         let mut out = Outcome {
             goal,
@@ -151,7 +164,7 @@ pub fn steer_route(
             out.closest = out.closest.min(o.position().distance(goal));
             widen(&mut out.r_range, o.r);
             out.r_dot_max = out.r_dot_max.max(o.r_dot.abs());
-            if let Some(rt) = sim.r_target() {
+            if let Some(rt) = sim.command() {
                 widen(&mut out.target_range, rt);
             }
         }
