@@ -62,7 +62,8 @@ wasm-smoke:
 ## its own the controller is on the rotated blade, and how much energy pumping
 ## puts in (benches/steer_bound.rs, about twelve minutes), and the old
 ## controller against the new on seeded goal sets (bench/steer_table.py, about
-## 30 minutes on two cores).
+## 30 minutes on two cores); steering the swimmers by their gait's mean
+## (bench/steer_swim.py, about 7 minutes).
 bench: setup bench-venv py-venv dist bench-steer
 	SLEIGH_PYTHON=$(abspath $(BENCH_VENV))/bin/python $(CARGO) bench --bench integrate
 	$(PY) bench/python.py $(TARGET_DIR)/release/sleigh
@@ -71,6 +72,7 @@ bench: setup bench-venv py-venv dist bench-steer
 	$(CARGO) bench --bench steer_bound
 	$(CARGO) build --release --bin sleigh
 	python3 bench/steer_table.py $(TARGET_DIR)/release/sleigh
+	python3 bench/steer_swim.py $(TARGET_DIR)/release/sleigh
 
 ## The long steering trials (tests/steer.rs's `#[ignore]`d: far goals, pumping,
 ## the rotated blade's near and mid-range goals run to arrival), in release:

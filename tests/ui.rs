@@ -180,6 +180,35 @@ fn clicking_the_scene_steers_there_and_escape_cancels() {
     assert!(h.state().lab.steering().controller.is_none(), "Escape cancels");
 }
 
+/// A click on a swimmer's scene steers it by its gait's mean: rotor-sleigh
+/// keeps its drive (no actuator for its absent mass), the panel says what
+/// click-to-go moves, and the rotor's mean moves off its start.
+#[test]
+fn clicking_a_swimmers_scene_steers_it_by_its_gaits_mean() {
+    let mut h = harness();
+    h.state_mut().lab.load_preset("rotor-sleigh");
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("This sleigh swims: click-to-go moves its gait's mean, rotor_drive.rate.mean").is_some()
+    );
+    let pos = h.state().ui.scene_rect.center() + egui::vec2(-160.0, -80.0);
+    h.drag_at(pos);
+    h.drop_at(pos);
+    h.run_steps(1);
+    h.state_mut().lab.set_plan_budget(web_time::Duration::from_secs(5));
+    let mut moved = 0.0f64;
+    for _ in 0..100 {
+        h.state_mut().lab.frame(0.1, web_time::Duration::from_secs(5));
+        moved = moved.max(h.state().lab.sim().command().unwrap().abs());
+    }
+    h.run_steps(1);
+    let app = h.state();
+    assert!(app.lab.steering().controller.is_some(), "the click set a goal");
+    assert!(app.lab.driven().is_none(), "no actuator for a mass it does not have");
+    assert!(moved > 100.0, "the rotor's mean moved: at most {moved} rad/s off 0");
+    assert!(h.query_by_label_contains("Steering to").is_some() || h.query_by_label_contains("Reached").is_some());
+}
+
 /// A far goal on the rotated blade: the controller pumps energy in first and the
 /// panel says so; unticking "Pump energy in first" steers at once.
 #[test]
@@ -281,6 +310,33 @@ fn a_link_opens_an_orbit_diagram_and_a_section_and_copies_them_back() {
     assert_eq!((link.views.orbit, link.views.section), (Some(orbit), Some(section)));
     let back = link.to_query();
     assert!(back.contains("view=orbit&orbit_x=k:0.5:2") && back.contains("section=p1:0:down"), "{back}");
+}
+
+/// A swimmer's orbit diagram on the stroboscopic section, by link: across the
+/// gait's amplitude (by its path), once a gait period; the window says so,
+/// its columns fill in, and the link to what is on screen carries it back.
+#[test]
+fn a_swimmers_orbit_diagram_is_taken_once_a_gait_period() {
+    let q = "preset=ellipse-swimmer&view=orbit&orbit_x=mode.driven.gait.amplitude:0.4:1.2&orbit_surface=phase:0\
+             &orbit_y=u&orbit_transient=60&orbit_count=3&orbit_t=80";
+    let mut h = harness_of_height(1400.0);
+    act(&mut h, Action::Ui(UiAction::OpenLink(q.into())));
+    h.run_steps(4);
+    assert!(h.state().ui.notice.is_none(), "{:?}", h.state().ui.notice);
+    let spec = h.state().lab.orbit().expect("the orbit diagram").spec;
+    assert_eq!((spec.phase, spec.x.target.path().as_str()), (Some(0.0), "mode.driven.gait.amplitude"));
+    assert!(h.query_by_label_contains("once a gait period, at phase").is_some());
+    for _ in 0..50 {
+        h.run_steps(1);
+        if h.state().lab.orbit().is_some_and(|o| o.points.len() >= 30) {
+            break;
+        }
+    }
+    let orbit = h.state().lab.orbit().unwrap();
+    assert!(orbit.points.len() >= 30 && orbit.failed.is_none(), "{} points, {:?}", orbit.points.len(), orbit.failed);
+    assert!(orbit.points.iter().all(|p| p[1] > 0.0), "every column swims forward");
+    let back = h.state().current_link().to_query();
+    assert!(back.contains("orbit_surface=phase:0") && back.contains("orbit_x=mode.driven.gait.amplitude:0.4:1.2"), "{back}");
 }
 
 /// "Copy link" gives a link that opens the same scenario, speed and view.

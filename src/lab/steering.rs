@@ -150,10 +150,10 @@ impl Steering {
 
     /// A controller for `goal` (the caller has given the mass an actuator).
     /// A rotor gait's mean is steered within its own limits
-    /// ([`steer::Limits::for_lever`]) while the user's are the mass's defaults.
+    /// ([`steer::Limits::for_lever`]): the user's bounds are the mass's.
     pub fn start(&mut self, goal: DVec2, sim: &Simulation) -> Result<(), FieldError> {
         let mut config = self.config;
-        if sim.lever() == Some(Lever::RotorMean) && config.limits == steer::Limits::default() {
+        if sim.lever() == Some(Lever::RotorMean) {
             config.limits = steer::Limits::for_lever(sim);
         }
         let controller = Controller::new(goal, config)?;

@@ -19,6 +19,7 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         "Click or tap the scene: a controller moves the mass's target (within r min..r max, at most \
          'rate' per second) to bring the contact point to that spot. Esc cancels.",
     );
+    swimmer(app, ui);
     let steering = app.lab.steering();
     let before = steering.config;
     let mut c = before;
@@ -131,6 +132,26 @@ pub fn steering(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
 
 /// Race mode's button and scoreboard: the clock by hand, then the controller's,
 /// then both times side by side.
+/// What click-to-go moves for a swimmer: its gait's mean, the swing going
+/// on (a rotor's within its own limits, not the mass's bounds below).
+fn swimmer(app: &SleighApp, ui: &mut egui::Ui) {
+    use crate::sim::motion::simulation::Lever;
+    let sim = app.lab.sim();
+    let Some(lever) = sim.lever().filter(|l| l.swims()) else { return };
+    let lim = match lever {
+        Lever::RotorMean => crate::sim::steer::Limits::for_lever(sim),
+        _ => app.lab.steering().config.limits,
+    };
+    ui.label(format!(
+        "This sleigh swims: click-to-go moves its gait's mean, {}, within [{}, {}] at most {} per second, \
+         and the swing goes on.",
+        lever.path(sim),
+        lim.r_min,
+        lim.r_max,
+        lim.rate
+    ));
+}
+
 fn race(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
     use crate::lab::race::Phase;
     let race = app.lab.steering().race.as_ref();

@@ -21,7 +21,7 @@ const SIDE: f32 = 320.0;
 
 /// Every number a map can vary: those with a slider, and the numbers of the
 /// gaits `s` has (a swimmer's mean speed over its gait's amplitude and period).
-fn targets(s: &Scenario) -> Vec<Target> {
+pub(super) fn targets(s: &Scenario) -> Vec<Target> {
     use crate::sim::scenario::extra::{GAIT, GaitId};
     let mass = GaitId::every(GAIT).map(Target::MassGait);
     let rotor = GaitId::every(GAIT).flat_map(|field| [false, true].map(|rate| Target::RotorGait { rate, field }));
@@ -30,7 +30,7 @@ fn targets(s: &Scenario) -> Vec<Target> {
 
 /// A number's name in the menu: its bare key, or a gait's path (their keys,
 /// `mean`, `period`, are the mass's and the rotor's alike).
-fn name(t: Target) -> String {
+pub(super) fn name(t: Target) -> String {
     match t {
         Target::MassGait(_) | Target::RotorGait { .. } => t.path(),
         _ => t.key().to_string(),

@@ -20,9 +20,14 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         let before = app.ui.orbit_form;
         let mut f = before;
         ui.horizontal(|ui| {
-            egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(f.x.target.key()).show_ui(ui, |ui| {
-                for t in ParamId::all().map(Target::Param) {
-                    if ui.selectable_label(t == f.x.target, t.key()).clicked() {
+            let name = crate::app::windows::map::name;
+            egui::ComboBox::new("orbit x", "across").width(60.0).selected_text(name(f.x.target)).show_ui(ui, |ui| {
+                let params = ParamId::all().map(Target::Param);
+                let gaits = crate::app::windows::map::targets(app.lab.scenario())
+                    .into_iter()
+                    .filter(|t| matches!(t, Target::MassGait(_) | Target::RotorGait { .. }));
+                for t in params.chain(gaits) {
+                    if ui.selectable_label(t == f.x.target, name(t)).clicked() {
                         f.x.target = t;
                     }
                 }
@@ -33,11 +38,30 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
         ui.horizontal(|ui| {
             ui.label("up:");
             run_column_menu(ui, "orbit y", &mut f.y);
-            ui.label("where");
-            run_column_menu(ui, "orbit surface", &mut f.surface.column);
-            ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
-            ui.label("going up");
+            match &mut f.phase {
+                None => {
+                    ui.label("where");
+                    run_column_menu(ui, "orbit surface", &mut f.surface.column);
+                    ui.add(egui::DragValue::new(&mut f.surface.value).speed(0.01).prefix("= "));
+                    ui.label("going up");
+                }
+                Some(phi) => {
+                    ui.label("once a gait period, at phase");
+                    ui.add(egui::DragValue::new(phi).speed(0.01).suffix(" rad"));
+                }
+            }
         });
+        // A sleigh driven by a gait has a stroboscopic section.
+        if crate::sim::explore::cycle::period(app.lab.scenario()).is_ok() {
+            let mut strobe = f.phase.is_some();
+            if ui
+                .checkbox(&mut strobe, "Once a gait period (stroboscopic)")
+                .on_hover_text("Each column's state once a gait period after the transient: one point on a limit cycle")
+                .changed()
+            {
+                f.phase = strobe.then_some(0.0);
+            }
+        }
         ui.horizontal(|ui| {
             ui.add(egui::DragValue::new(&mut f.transient).range(0.0..=1e4).speed(1.0).prefix("after t = "));
             ui.add(egui::DragValue::new(&mut f.count).range(1..=1000).prefix("keep "));

@@ -5,7 +5,7 @@
 //! in evenly for a caller with a time budget per frame.
 
 use crate::sim::explore::map::Axis;
-use crate::sim::explore::section::{Crossing, Surface, section};
+use crate::sim::explore::section::{Crossing, Surface, section, stroboscopic};
 use crate::sim::explore::sweep::RunColumn;
 use crate::sim::model::params::SPRING_K;
 use crate::sim::scenario::Scenario;
@@ -20,6 +20,11 @@ pub struct OrbitSpec {
     pub x: Axis,
     /// The section the crossings are taken on (e.g. r = 0 going up).
     pub surface: Surface,
+    /// Instead, the stroboscopic section of a sleigh driven by a gait: its
+    /// state once a gait period, at this phase in radians (a swimmer's
+    /// orbit diagram: one point a column on a limit cycle, more once it
+    /// doubles or wanders).
+    pub phase: Option<f64>,
     /// What is plotted at each crossing.
     pub y: RunColumn,
     /// Crossings before this time are the transient, not shown.
@@ -36,6 +41,7 @@ impl Default for OrbitSpec {
         OrbitSpec {
             x: Axis { target: Target::Param(SPRING_K), from: 0.2, to: 3.0 },
             surface: Surface { column: RunColumn::R, value: 0.0 },
+            phase: None,
             y: RunColumn::P1,
             transient: 100.0,
             count: 30,
@@ -61,6 +67,9 @@ impl OrbitSpec {
                 "orbit_t",
                 format!("need 0 <= transient < t_end <= 1e5, got {} and {}", self.transient, self.t_end),
             ));
+        }
+        if self.phase.is_some_and(|p| !p.is_finite()) {
+            return Err(FieldError::new("orbit_surface", "the phase must be a finite number of radians"));
         }
         if !(1..=10_000).contains(&self.count) {
             return Err(FieldError::new("orbit_count", format!("must be in [1, 10000], got {}", self.count)));
@@ -122,7 +131,11 @@ impl Orbit {
             let wanted = self.spec.count;
             let sp = &self.spec;
             // Enough crossings to get past the transient: count them all, keep the late ones.
-            match section(&s, sp.surface, Crossing::Up, usize::MAX, sp.t_end, self.tol) {
+            let crossings = match sp.phase {
+                Some(phi) => stroboscopic(&s, phi, usize::MAX, sp.t_end, self.tol),
+                None => section(&s, sp.surface, Crossing::Up, usize::MAX, sp.t_end, self.tol),
+            };
+            match crossings {
                 Ok(traj) => {
                     let late = traj.samples.iter().filter(|c| c.t >= sp.transient).take(wanted);
                     self.points.extend(late.map(|c| [x, sp.y.of(&c.obs)]));
@@ -155,6 +168,7 @@ mod tests {
         let spec = OrbitSpec {
             x: Axis { target: Target::parse("k").unwrap(), from: 0.5, to: 2.0 },
             surface: Surface::parse("r=0").unwrap(),
+            phase: None,
             y: RunColumn::parse("p1").unwrap(),
             transient: 20.0,
             count: 5,
@@ -178,5 +192,39 @@ mod tests {
         assert_eq!(got, want);
         let bad = OrbitSpec { transient: 70.0, ..spec };
         assert_eq!(bad.validate().unwrap_err().field, "orbit_t");
+    }
+
+    /// On the stroboscopic section a swimmer's column holds its state once a
+    /// gait period after the transient, as `sleigh section --surface phase=0`
+    /// gives it; on ellipse-swimmer's limit cycle the late points of a
+    /// column agree (one point), over the gait's amplitude across.
+    #[test]
+    fn a_swimmers_column_on_the_stroboscopic_section_is_its_cycle() {
+        let base = presets::find("ellipse-swimmer").unwrap().scenario;
+        let spec = OrbitSpec {
+            x: Axis { target: Target::parse("mode.driven.gait.amplitude").unwrap(), from: 0.4, to: 1.2 },
+            phase: Some(0.0),
+            y: RunColumn::parse("u").unwrap(),
+            transient: 250.0,
+            count: 5,
+            t_end: 280.0,
+            ..OrbitSpec::default()
+        };
+        spec.validate().unwrap();
+        let tol = Tolerance::new(1e-8, 1e-10);
+        let mut orbit = Orbit::new(base, spec, tol);
+        orbit.step(&mut || true);
+        let col = orbit.column_scenario(0);
+        let strobe = stroboscopic(&col, 0.0, usize::MAX, 280.0, tol).unwrap();
+        let want: Vec<f64> = strobe.samples.iter().filter(|c| c.t >= 250.0).take(5).map(|c| c.obs.u).collect();
+        let got: Vec<f64> = orbit.points.iter().map(|p| p[1]).collect();
+        assert_eq!(got, want);
+        assert_eq!(got.len(), 5);
+        let spread = got.iter().fold(0.0f64, |m, u| m.max((u - got[0]).abs()));
+        // The weakest gait's column (amplitude 0.40) still creeps onto its
+        // cycle at t = 250.
+        assert!(spread < 1e-4 && got[0] > 0.1, "one point on the cycle: {got:?}");
+        let bad = OrbitSpec { phase: Some(f64::NAN), ..spec };
+        assert_eq!(bad.validate().unwrap_err().field, "orbit_surface");
     }
 }

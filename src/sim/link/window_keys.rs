@@ -67,7 +67,15 @@ fn surface(key: &str, v: &str) -> Result<Surface, FieldError> {
 impl Views {
     /// Appends the keys of what is open to a link's query, numbers written by `num`.
     pub fn write(&self, q: &mut Vec<(&'static str, String)>, num: fn(f64) -> String) {
-        let axis = |a: &Axis| format!("{}:{}:{}", a.target.key(), num(a.from), num(a.to));
+        // A gait's numbers go by their path: their keys (`mean`, `period`) are
+        // the mass's and the rotor's alike.
+        let axis = |a: &Axis| {
+            let key = match a.target {
+                Target::MassGait(_) | Target::RotorGait { .. } => a.target.path(),
+                t => t.key().to_string(),
+            };
+            format!("{key}:{}:{}", num(a.from), num(a.to))
+        };
         let windows: Vec<&str> = [self.map.map(|_| "map"), self.orbit.map(|_| "orbit")].into_iter().flatten().collect();
         if !windows.is_empty() {
             q.push(("view", windows.join(",")));
@@ -81,7 +89,10 @@ impl Views {
         if let Some(o) = &self.orbit {
             q.push(("orbit_x", axis(&o.x)));
             q.push(("orbit_y", o.y.name().into()));
-            q.push(("orbit_surface", format!("{}:{}", o.surface.column.name(), num(o.surface.value))));
+            q.push(match o.phase {
+                Some(phi) => ("orbit_surface", format!("phase:{}", num(phi))),
+                None => ("orbit_surface", format!("{}:{}", o.surface.column.name(), num(o.surface.value))),
+            });
             q.push(("orbit_transient", num(o.transient)));
             q.push(("orbit_count", o.count.to_string()));
             q.push(("orbit_t", num(o.t_end)));
@@ -140,7 +151,7 @@ fn read_map<'a>(s: &Scenario, get: &dyn Fn(&str) -> Option<&'a str>) -> Result<M
 }
 
 /// `orbit_x=NAME:FROM:TO` (needed), `orbit_y` (a run column), `orbit_surface`
-/// (`COLUMN:VALUE`, crossed going up), `orbit_transient`, `orbit_count`,
+/// (`COLUMN:VALUE`, crossed going up, or `phase:PHI`, the stroboscopic section), `orbit_transient`, `orbit_count`,
 /// `orbit_t`; the rest default to the window's defaults.
 fn read_orbit<'a>(get: &dyn Fn(&str) -> Option<&'a str>) -> Result<OrbitSpec, FieldError> {
     let mut o = OrbitSpec::default();
@@ -151,7 +162,10 @@ fn read_orbit<'a>(get: &dyn Fn(&str) -> Option<&'a str>) -> Result<OrbitSpec, Fi
         o.y = column("orbit_y", v)?;
     }
     if let Some(v) = get("orbit_surface") {
-        o.surface = surface("orbit_surface", v)?;
+        match v.strip_prefix("phase:") {
+            Some(phi) => o.phase = Some(number("orbit_surface", phi)?),
+            None => o.surface = surface("orbit_surface", v)?,
+        }
     }
     for (key, slot) in [("orbit_transient", &mut o.transient), ("orbit_t", &mut o.t_end)] {
         if let Some(v) = get(key) {
@@ -232,6 +246,19 @@ mod tests {
         assert_eq!(again, v, "{q:?}");
         assert_eq!(v.section.unwrap().direction, Crossing::Down);
         assert_eq!(v.orbit.unwrap().surface.column, RunColumn::P2);
+        // The stroboscopic section round-trips too.
+        let strobe = read(&[("view", "orbit"), ("orbit_x", "k:0.5:2"), ("orbit_surface", "phase:1.5")]).unwrap();
+        assert_eq!(strobe.orbit.unwrap().phase, Some(1.5));
+        let mut q = Vec::new();
+        strobe.write(&mut q, |x| format!("{x}"));
+        assert!(q.contains(&("orbit_surface", "phase:1.5".to_string())), "{q:?}");
+        // A gait's number across goes by its path, and reads back.
+        let s = presets::find("ellipse-swimmer").unwrap().scenario;
+        let get = |q: &[(&str, &str)]| Views::read(&s, &|k| q.iter().find(|(g, _)| *g == k).map(|(_, v)| *v));
+        let gait = get(&[("view", "orbit"), ("orbit_x", "mode.driven.gait.amplitude:0.4:1.2")]).unwrap();
+        let mut q = Vec::new();
+        gait.write(&mut q, |x| format!("{x}"));
+        assert!(q.contains(&("orbit_x", "mode.driven.gait.amplitude:0.4:1.2".to_string())), "{q:?}");
     }
 
     #[test]
