@@ -348,6 +348,30 @@ fn worst_balance(s: &Scenario) -> (f64, f64, f64) {
     (worst, work, lost)
 }
 
+/// fermi (nothing dissipates): the speed grows without bound, ever more
+/// slowly, and the integrator keeps up: the mean u over a gait period keeps
+/// rising from t = 400 to 4000, and the energy still balances the work.
+#[test]
+fn fermis_speed_grows_without_bound_and_the_integrator_keeps_up() {
+    let s = presets::find("fermi").unwrap().scenario;
+    let mut sim = Simulation::forward(&s, Tolerance::default());
+    let e0 = sim.observe().energy;
+    // The mean of u over one gait period (2 s) from t, by 200 samples.
+    let mean_u = |sim: &mut Simulation, t: f64| {
+        let mut sum = 0.0;
+        for k in 0..200 {
+            sim.advance_to(t + 0.01 * k as f64).unwrap();
+            sum += sim.observe().u;
+        }
+        sum / 200.0
+    };
+    let speeds: Vec<f64> = [400.0, 1000.0, 2000.0, 4000.0].map(|t| mean_u(&mut sim, t)).to_vec();
+    assert!(speeds.windows(2).all(|w| w[1] > w[0] + 1.0), "the speed keeps growing: {speeds:?}");
+    let o = sim.observe();
+    let balance = (o.energy - e0 - o.work).abs() / o.energy.max(o.work.abs());
+    assert!(balance <= BALANCE, "relative balance {balance:e} at t = {}", sim.t());
+}
+
 /// A steering plan moves a gait's mean under its swing (the controller's
 /// lever for a swimmer): a rate-driven rotor's mean ramped at 200 rad/s^2
 /// (its slope adds to psi''), a torque-driven rotor's, and a mass gait's. The

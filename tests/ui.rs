@@ -189,7 +189,8 @@ fn clicking_a_swimmers_scene_steers_it_by_its_gaits_mean() {
     h.state_mut().lab.load_preset("rotor-sleigh");
     h.run_steps(2);
     assert!(
-        h.query_by_label_contains("This sleigh swims: click-to-go moves its gait's mean, rotor_drive.rate.mean").is_some()
+        h.query_by_label_contains("This sleigh swims: click-to-go moves its gait's mean, rotor_drive.rate.mean")
+            .is_some()
     );
     let pos = h.state().ui.scene_rect.center() + egui::vec2(-160.0, -80.0);
     h.drag_at(pos);
@@ -336,7 +337,29 @@ fn a_swimmers_orbit_diagram_is_taken_once_a_gait_period() {
     assert!(orbit.points.len() >= 30 && orbit.failed.is_none(), "{} points, {:?}", orbit.points.len(), orbit.failed);
     assert!(orbit.points.iter().all(|p| p[1] > 0.0), "every column swims forward");
     let back = h.state().current_link().to_query();
-    assert!(back.contains("orbit_surface=phase:0") && back.contains("orbit_x=mode.driven.gait.amplitude:0.4:1.2"), "{back}");
+    assert!(
+        back.contains("orbit_surface=phase:0") && back.contains("orbit_x=mode.driven.gait.amplitude:0.4:1.2"),
+        "{back}"
+    );
+}
+
+/// rotor-sleigh's plate (0.25 by 0.1) opens zoomed in, by preset or by a
+/// link without a zoom, so it is not a speck; a preset drawn large enough,
+/// or a link's own zoom, keeps the zoom.
+#[test]
+fn a_small_body_opens_zoomed_in() {
+    use chaplygin_sleigh::app::scene::MIN_BODY_POINTS;
+    let mut h = harness();
+    act(&mut h, Action::Ui(UiAction::OpenPreset("rotor-sleigh".into())));
+    h.run_steps(3);
+    assert_eq!(h.state().view.camera.zoom, MIN_BODY_POINTS / 0.25);
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/rotor-sleigh.png")).unwrap();
+    act(&mut h, Action::Ui(UiAction::OpenPreset("fig-4.2.1".into())));
+    assert_eq!(h.state().view.camera.zoom, MIN_BODY_POINTS / 0.25, "a large body keeps the zoom");
+    act(&mut h, Action::Ui(UiAction::OpenLink("preset=elastic-rotor".into())));
+    assert_eq!(h.state().view.camera.zoom, MIN_BODY_POINTS / 0.25);
+    act(&mut h, Action::Ui(UiAction::OpenLink("preset=rotor-sleigh&zoom=20".into())));
+    assert_eq!(h.state().view.camera.zoom, 20.0, "the link's own zoom");
 }
 
 /// "Copy link" gives a link that opens the same scenario, speed and view.

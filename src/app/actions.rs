@@ -142,7 +142,9 @@ impl SleighApp {
         match action {
             U::OpenPreset(name) => {
                 self.view.show_figure_note = true;
-                return self.command(LabCommand::LoadPreset(name));
+                let done = self.command(LabCommand::LoadPreset(name));
+                self.view.camera.show_body(super::scene::body_extent(&self.lab.scenario().params));
+                return done;
             }
             U::OpenLink(query) => return self.open_link(&query, ctx),
             U::OpenFile(file) => return files::open(&mut self.lab, file).and_then(|m| self.filed(Ok(m))),
@@ -288,6 +290,9 @@ impl SleighApp {
         self.lab.load_scenario(link.scenario, link.preset, link.twin);
         self.lab.set_speed(link.view.speed);
         self.view.camera = link.view.into();
+        if !query.split('&').any(|kv| kv.trim_start_matches('?').starts_with("zoom=")) {
+            self.view.camera.show_body(super::scene::body_extent(&self.lab.scenario().params));
+        }
         let mut result = Ok(());
         if let Some(spec) = link.ensemble {
             self.ui.ensemble_form = spec;

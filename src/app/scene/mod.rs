@@ -61,6 +61,18 @@ impl Camera {
 
 pub use crate::sim::link::ZOOM_RANGE;
 
+/// The least a body reaches from its centre on screen when a preset opens, points.
+pub const MIN_BODY_POINTS: f64 = 30.0;
+
+/// How far the body reaches from its centre, world units: its outline's
+/// farthest point, or the larger semi-axis of the ellipse that stands for it.
+pub fn body_extent(params: &Params) -> f64 {
+    match params.body.shaped().filter(|s| s.outline.len() >= 3) {
+        Some(s) => s.outline.iter().map(|p| DVec2::new(p[0], p[1]).length()).fold(0.0, f64::max),
+        None => params.A.max(params.B),
+    }
+}
+
 /// Screen y points down, the world's y up.
 const FLIP_Y: DVec2 = DVec2::new(1.0, -1.0);
 
@@ -75,6 +87,15 @@ impl Camera {
     pub fn pan(&mut self, d: DVec2) {
         self.center -= FLIP_Y * d / self.zoom;
         self.follow = false;
+    }
+
+    /// Zooms in on a body drawn smaller than [`MIN_BODY_POINTS`] at this zoom
+    /// (its reach from the centre, in world units, `extent`): rotor-sleigh's
+    /// plate, 0.25 long a side, was a speck at the default zoom.
+    pub fn show_body(&mut self, extent: f64) {
+        if extent > 0.0 && extent * self.zoom < MIN_BODY_POINTS {
+            self.zoom = (MIN_BODY_POINTS / extent).clamp(ZOOM_RANGE.lo, ZOOM_RANGE.hi);
+        }
     }
 
     /// Frames the world box from `min` to `max` in a view of `size` points.
