@@ -207,6 +207,7 @@ fn clicking_a_swimmers_scene_steers_it_by_its_gaits_mean() {
     assert!(app.lab.steering().controller.is_some(), "the click set a goal");
     assert!(app.lab.driven().is_none(), "no actuator for a mass it does not have");
     assert!(moved > 100.0, "the rotor's mean moved: at most {moved} rad/s off 0");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/steer-swimmer.png")).unwrap();
     assert!(h.query_by_label_contains("Steering to").is_some() || h.query_by_label_contains("Reached").is_some());
 }
 

@@ -285,6 +285,42 @@ test('a swimmer by link: the rotor turns, the speed settles on sleigh cycle\'s',
     await writeFile(join(SHOTS, 'swimmer.png'), await page.screenshot());
   }));
 
+test('a swimmer is steered by a click: its gait\'s mean moves, the swing goes on', { timeout: 480_000 }, () =>
+  withPage(async (page, base) => {
+    await page.goto(`${base}?preset=ellipse-rudder&follow=0`);
+    await ready(page);
+    let s = await state(page);
+    const [cx, cy] = s.camera.center;
+    const zoom = s.camera.zoom;
+    const sc = centre(s.scene);
+    const at = ([x, y]) => ({ x: sc.x + (x - cx) * zoom, y: sc.y - (y - cy) * zoom });
+    const goal = [s.x + 3.5, s.y + 5.6];
+    const p = at(goal);
+    // Clicked until the app has the goal (a click in one of SwiftShader's slow
+    // frames may go unseen), then 8x.
+    for (let k = 0; k < 5 && !(s.steering && !s.steering.reached); k++) {
+      await page.mouse.click(p.x, p.y);
+      s = await until(page, (s) => s.steering !== null, 'the click sets a goal', 30_000).catch(() => s);
+    }
+    assert.ok(s.steering, 'the click set a goal');
+    assert.equal(s.steering.lever, 'mode.driven.gait.mean');
+    for (let k = 0; k < 3; k++) await page.keyboard.press('+');
+    // Polled on simulated time: done when reached or t passes 300.
+    let moved = 0;
+    await page.waitForFunction(() => {
+      const s = JSON.parse(window.sleigh.test_state());
+      return (s.steering && s.steering.reached) || s.t > 300;
+    }, null, { timeout: 360_000, polling: 500 }).catch(() => {});
+    s = await state(page);
+    moved = Math.abs(s.steering.command);
+    console.log(`steer a swimmer: reached=${s.steering.reached} at t = ${s.t.toFixed(1)}, the gait's mean at ${s.steering.command}, ${s.steering.replans} re-plans, median ${s.steering.plan_ms_median.toFixed(1)} ms`);
+    assert.ok(s.steering.reached, `the goal is reached by t = 300 (t = ${s.t})`);
+    assert.ok(moved > 0.1 && moved <= 3, `the gait's mean moved within its bounds: ${s.steering.command}`);
+    assert.ok(s.gait && s.gait[1] === 0.8, `the swing goes on: ${JSON.stringify(s.gait)}`);
+    assert.equal(s.notice, null);
+    await writeFile(join(SHOTS, 'steer-swimmer.png'), await page.screenshot());
+  }));
+
 test('a swimmer on a phone: the Mass tab has the gait controls', { timeout: 300_000 }, () =>
   withPage(async (page, base) => {
     let s;

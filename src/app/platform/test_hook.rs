@@ -98,6 +98,9 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "predicted_points": c.prediction.as_ref().map_or(0, |p| p.points.len()),
             "pump_until": c.pump_until,
             "stroke_windows": c.stroke_windows,
+            // What the plan moves and its level now (a swimmer's gait mean).
+            "lever": lab.sim().lever().map(|l| l.path(lab.sim())),
+            "command": lab.sim().command(),
         })),
         "r_target": lab.sim().r_target(),
         "initial": s.initial,
