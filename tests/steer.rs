@@ -293,7 +293,7 @@ fn bad_limits_name_the_field() {
 /// gait's mean (the mass's -3 to 3 at 1/s). Each reaches a seeded goal, the
 /// mean moves and stays within its limits and rate, and the ellipse's mass
 /// keeps swinging. The eight-goal tables run in `make bench`
-/// (docs/STEERING.md, *Steering a swimmer*).
+/// (docs/SWIMMERS.md).
 #[test]
 fn a_swimmer_is_steered_by_its_gaits_mean() {
     assert_eq!(
