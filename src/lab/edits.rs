@@ -272,11 +272,19 @@ impl Lab {
     pub fn open_map(&mut self, spec: crate::sim::explore::map::MapSpec) -> Result<(), FieldError> {
         spec.validate(&self.scenario)?;
         self.map = Some(crate::sim::explore::map::Map::new(self.scenario.clone(), spec, self.tol));
+        self.map_clock = Some(web_time::Instant::now());
+        if let Some(w) = &mut self.map_work {
+            // A new map (a zoom box too) cancels the old one's jobs.
+            w.forget();
+        }
         Ok(())
     }
 
     pub fn close_map(&mut self) {
         self.map = None;
+        if let Some(w) = &mut self.map_work {
+            w.forget();
+        }
     }
 
     /// Loads cell (i, j) of the map's shown grid: its two numbers, the rest as the

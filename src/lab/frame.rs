@@ -81,6 +81,7 @@ impl Lab {
         };
         let held = self.held_r().filter(|_| self.held_mass_hidden().is_none());
         self.hints.update(&self.scenario, self.main.sim(), held, now);
+        let pooled = self.pump_pool();
         if self.background_work() {
             // What the sleigh left of the budget, or half the frame's interval where
             // frames are slow anyway (a software-rendered page), at most 50 ms:
@@ -88,7 +89,7 @@ impl Lab {
             let half_frame = Duration::from_secs_f64((0.5 * real_dt).clamp(0.0, 0.05));
             let deadline = Instant::now() + budget.saturating_sub(report.spent).max(half_frame);
             let mut out_of_time = || Instant::now() >= deadline;
-            if let Some(map) = self.map.as_mut().filter(|m| !m.complete()) {
+            if let Some(map) = self.map.as_mut().filter(|m| m.busy() && !pooled) {
                 map.step(&mut out_of_time);
             } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete()) {
                 orbit.step(&mut out_of_time);

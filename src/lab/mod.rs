@@ -11,6 +11,7 @@ pub mod frame;
 pub mod hints;
 pub mod live_run;
 pub mod live_section;
+pub mod pool;
 pub mod prefs;
 pub mod race;
 pub mod steering;
@@ -74,6 +75,12 @@ pub struct Lab {
     pub(super) map: Option<crate::sim::explore::map::Map>,
     /// An orbit diagram being computed (or done).
     pub(super) orbit: Option<crate::sim::explore::orbit::Orbit>,
+    /// The workers that compute maps off the frame (none: the frame does).
+    pub(super) map_work: Option<pool::MapWork>,
+    /// Why the workers were given up, until the app has said so.
+    pub(super) pool_failure: Option<String>,
+    /// When the map opened and its cells then, for its rate.
+    pub(super) map_clock: Option<web_time::Instant>,
     /// The running sleigh's Poincaré section, while one is recorded.
     pub(super) section: Option<crate::lab::live_section::LiveSection>,
     /// An ensemble running in lockstep with the sleigh.
@@ -104,6 +111,9 @@ impl Lab {
             hints: Hints::default(),
             map: None,
             orbit: None,
+            map_work: None,
+            pool_failure: None,
+            map_clock: None,
             section: None,
             ensemble: None,
         };
@@ -230,7 +240,7 @@ impl Lab {
 
     /// Whether a map or an orbit diagram is still being computed.
     pub fn background_work(&self) -> bool {
-        self.map.as_ref().is_some_and(|m| !m.complete()) || self.orbit.as_ref().is_some_and(|o| !o.complete())
+        self.map.as_ref().is_some_and(|m| m.busy()) || self.orbit.as_ref().is_some_and(|o| !o.complete())
     }
 
     pub fn change_marks(&self) -> &[f64] {

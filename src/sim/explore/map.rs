@@ -113,6 +113,12 @@ impl Axis {
     }
 }
 
+/// Cell `k` of a level's sweep: its observable, or why the run failed. The
+/// frame's loop and the page's workers compute cells by this one function.
+pub fn cell_value(sweep: &Sweep, k: usize) -> Result<f64, String> {
+    sweep.observe_cell(&sweep.scenario(&sweep.values(k))).map(|v| v[0])
+}
+
 /// A grid of values, row `j` (from y's `from` up) after row, `i` across.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
@@ -133,68 +139,127 @@ pub struct Map {
     pub spec: MapSpec,
     base: Scenario,
     tol: Tolerance,
-    /// The finest complete level, shown.
-    shown: Option<Grid>,
-    /// The level being computed: its index in [`LEVELS`], its sweep, and its cells so far.
-    level: usize,
-    sweep: Sweep,
-    partial: Grid,
+    /// Every level's grid, NaN where a cell is not in yet, and which cells are.
+    grids: Vec<Grid>,
+    have: Vec<Vec<bool>>,
+    filled: Vec<usize>,
+    /// The next cell to hand out: its level and index (cells go out in order,
+    /// level after level, to the frame's own loop or to a pool's batches).
+    cursor: (usize, usize),
+    /// Each level's sweep: what its cells are cells of.
+    sweeps: Vec<Sweep>,
+    /// Cancelled: nothing more is handed out.
+    stopped: bool,
+}
+
+/// A range of one level's cells, handed to a worker (or the frame's loop).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Batch {
+    pub level: usize,
+    pub start: usize,
+    pub end: usize,
 }
 
 impl Map {
     pub fn new(base: Scenario, spec: MapSpec, tol: Tolerance) -> Self {
-        let sweep = spec.level_sweep(&base, tol, LEVELS[0]);
-        Self { spec, base, tol, shown: None, level: 0, sweep, partial: Self::empty(LEVELS[0]) }
-    }
-
-    fn empty(n: usize) -> Grid {
-        Grid { n, values: Vec::with_capacity(n * n), failed: None }
+        let sweeps = LEVELS.iter().map(|&n| spec.level_sweep(&base, tol, n)).collect();
+        let grids = LEVELS.iter().map(|&n| Grid { n, values: vec![f64::NAN; n * n], failed: None }).collect();
+        let have = LEVELS.iter().map(|&n| vec![false; n * n]).collect();
+        Self { spec, base, tol, grids, have, filled: vec![0; LEVELS.len()], cursor: (0, 0), sweeps, stopped: false }
     }
 
     /// The picture to show: the finest level done (None before the first is).
     pub fn shown(&self) -> Option<&Grid> {
-        self.shown.as_ref()
+        (0..LEVELS.len()).rev().find(|&l| self.filled[l] == LEVELS[l] * LEVELS[l]).map(|l| &self.grids[l])
     }
 
     /// Whether every level is done.
     pub fn complete(&self) -> bool {
-        self.level >= LEVELS.len()
+        self.filled.iter().zip(LEVELS).all(|(&f, n)| f == n * n)
+    }
+
+    /// Whether cells are still to come: not complete, not cancelled.
+    pub fn busy(&self) -> bool {
+        !self.complete() && !self.stopped
+    }
+
+    /// Cancels the rest: nothing more is handed out (answers still in flight
+    /// are placed; the finest level done stays shown).
+    pub fn stop(&mut self) {
+        self.stopped = true;
+    }
+
+    pub fn stopped(&self) -> bool {
+        self.stopped
+    }
+
+    /// Cells done, and all the levels' cells.
+    pub fn cells(&self) -> (usize, usize) {
+        (self.filled.iter().sum(), LEVELS.iter().map(|n| n * n).sum())
     }
 
     /// How far the map is: cells done of all the levels' cells.
     pub fn progress(&self) -> f64 {
-        let total: usize = LEVELS.iter().map(|n| n * n).sum();
-        let done: usize = LEVELS[..self.level.min(LEVELS.len())].iter().map(|n| n * n).sum::<usize>()
-            + if self.complete() { 0 } else { self.partial.values.len() };
+        let (done, total) = self.cells();
         done as f64 / total as f64
     }
 
-    /// Computes cells until `out_of_time()` says stop (it is asked after each
-    /// cell, so at least one is done per call); returns how many were done.
-    pub fn step(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
-        let mut done = 0;
-        while !self.complete() {
-            let k = self.partial.values.len();
-            let n = self.partial.n;
-            let cell = self.sweep.scenario(&self.sweep.values(k));
-            let v = match self.sweep.observe_cell(&cell) {
-                Ok(v) => v[0],
+    /// The next `max` cells (at most; within one level) in the coarse-to-fine
+    /// order, or None once every cell is handed out.
+    pub fn next_batch(&mut self, max: usize) -> Option<Batch> {
+        if self.stopped {
+            return None;
+        }
+        let (level, k) = self.cursor;
+        let n = *LEVELS.get(level)?;
+        let end = (k + max.max(1)).min(n * n);
+        self.cursor = if end == n * n { (level + 1, 0) } else { (level, end) };
+        Some(Batch { level, start: k, end })
+    }
+
+    /// The sweep of a batch's level: what its cells are cells of.
+    pub fn sweep(&self, level: usize) -> &Sweep {
+        &self.sweeps[level]
+    }
+
+    /// A batch's results, cell by cell from its start (an error is the
+    /// cell's reason): placed where they belong, in whatever order batches
+    /// come back; a cell already in is left as it is.
+    pub fn accept(&mut self, batch: Batch, results: Vec<Result<f64, String>>) {
+        let Some(grid) = self.grids.get_mut(batch.level) else { return };
+        for (k, r) in (batch.start..batch.end).zip(results) {
+            if std::mem::replace(&mut self.have[batch.level][k], true) {
+                continue;
+            }
+            self.filled[batch.level] += 1;
+            grid.values[k] = match r {
+                Ok(v) => v,
                 Err(e) => {
-                    let f = self.partial.failed.get_or_insert((e, 0));
-                    f.1 += 1;
+                    grid.failed.get_or_insert((e, 0)).1 += 1;
                     f64::NAN
                 }
             };
-            self.partial.values.push(v);
+        }
+    }
+
+    /// Hands out again, from the first cell not in, what was handed out but
+    /// never came back (a worker that failed).
+    pub fn rewind(&mut self) {
+        let first = (0..LEVELS.len()).find_map(|l| self.have[l].iter().position(|h| !h).map(|k| (l, k)));
+        if let Some(at) = first {
+            self.cursor = at;
+        }
+    }
+
+    /// Computes cells in the frame until `out_of_time()` says stop (it is
+    /// asked after each cell, so at least one is done per call); returns how
+    /// many were done.
+    pub fn step(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
+        let mut done = 0;
+        while let Some(batch) = self.next_batch(1) {
+            let v = cell_value(&self.sweeps[batch.level], batch.start);
+            self.accept(batch, vec![v]);
             done += 1;
-            if self.partial.values.len() == n * n {
-                self.level += 1;
-                let next = LEVELS.get(self.level).copied().unwrap_or(n);
-                self.shown = Some(std::mem::replace(&mut self.partial, Self::empty(next)));
-                if !self.complete() {
-                    self.sweep = self.spec.level_sweep(&self.base, self.tol, next);
-                }
-            }
             if out_of_time() {
                 break;
             }
@@ -202,9 +267,18 @@ impl Map {
         done
     }
 
+    /// A digest of the finest level shown: FNV-1a over its values' bits, so
+    /// the page's test compares maps computed by workers and in the frame.
+    pub fn digest(&self) -> Option<u64> {
+        let g = self.shown()?;
+        Some(g.values.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, v| {
+            v.to_bits().to_le_bytes().iter().fold(h, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+        }))
+    }
+
     /// The scenario of cell (i, j) of the shown grid: what a click loads.
     pub fn cell_scenario(&self, i: usize, j: usize) -> Option<Scenario> {
-        let g = self.shown.as_ref()?;
+        let g = self.shown()?;
         let (x, y) = (self.spec.x.centres(g.n).value(i), self.spec.y.centres(g.n).value(j));
         // The base's own time span and samples: only the two numbers change.
         let mut s = self.base.clone();
@@ -215,7 +289,7 @@ impl Map {
 
     /// The shown grid as CSV, as `sleigh sweep` would write it for the cell centres.
     pub fn csv(&self) -> Option<String> {
-        let g = self.shown.as_ref()?;
+        let g = self.shown()?;
         let sweep = self.spec.level_sweep(&self.base, self.tol, g.n);
         let mut out = sweep.header();
         out.push('\n');

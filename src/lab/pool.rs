@@ -1,0 +1,268 @@
+//! Maps off the frame: a pool of workers (the page's Web Workers, rayon's
+//! threads natively) computes batches of a map's cells as text jobs
+//! ([`CellJob`]); the lab hands batches out in the coarse-to-fine order and
+//! places the answers as they come, so the frame only draws. Where there is no
+//! pool (`workers=0`), or once a worker fails, the frame computes the cells.
+
+use std::collections::HashMap;
+
+use super::Lab;
+use crate::sim::explore::cells::{CellJob, read_text};
+use crate::sim::explore::map::{Batch, Map};
+
+/// Cells a job holds: small enough that the coarse level spreads over every
+/// worker at once, large enough that messages cost little beside the cells.
+pub const BATCH: usize = 16;
+/// Jobs each worker holds at once: one running and one waiting, so it never idles.
+pub const IN_FLIGHT: usize = 2;
+
+/// Workers that run jobs and answer later.
+pub trait Pool {
+    /// How many run at once.
+    fn workers(&self) -> usize;
+    /// Starts a job; its answer comes back from [`Pool::poll`] under `id`.
+    fn submit(&mut self, id: u64, job: String);
+    /// The answers so far: each job's id and its text, or why its worker failed.
+    fn poll(&mut self) -> Vec<(u64, Result<String, String>)>;
+}
+
+/// The lab's side of a pool: the jobs in flight and the batches they hold.
+pub struct MapWork {
+    pool: Box<dyn Pool>,
+    next_id: u64,
+    in_flight: HashMap<u64, Batch>,
+}
+
+impl MapWork {
+    pub fn new(pool: Box<dyn Pool>) -> Self {
+        Self { pool, next_id: 0, in_flight: HashMap::new() }
+    }
+
+    pub fn workers(&self) -> usize {
+        self.pool.workers()
+    }
+
+    /// A new map: the answers of jobs for the old one are dropped when they come.
+    pub fn forget(&mut self) {
+        self.in_flight.clear();
+    }
+
+    /// Places the answers in and hands out batches until every worker holds
+    /// [`IN_FLIGHT`] jobs. A worker's failure is returned: the caller falls
+    /// back to the frame (the batches it held are handed out again there).
+    pub fn pump(&mut self, map: &mut Map) -> Result<(), String> {
+        for (id, answer) in self.pool.poll() {
+            // A worker that failed fails the pool, whichever job it held.
+            let answer = answer?;
+            let Some(batch) = self.in_flight.remove(&id) else { continue };
+            map.accept(batch, read_text(&answer)?.into_results(batch.start));
+        }
+        while self.in_flight.len() < IN_FLIGHT * self.pool.workers().max(1) {
+            let Some(batch) = map.next_batch(BATCH) else { break };
+            let job = serde_json::to_string(&CellJob::of(map, batch)).map_err(|e| e.to_string())?;
+            self.next_id += 1;
+            self.in_flight.insert(self.next_id, batch);
+            self.pool.submit(self.next_id, job);
+        }
+        Ok(())
+    }
+}
+
+impl Lab {
+    /// Hands maps to `pool` from now on (None: the frame computes them); a
+    /// map under way goes on from its first cell not in.
+    pub fn set_pool(&mut self, pool: Option<Box<dyn Pool>>) {
+        self.map_work = pool.map(MapWork::new);
+        if let Some(m) = &mut self.map {
+            m.rewind();
+        }
+    }
+
+    /// How many workers compute maps (0: the frame does).
+    pub fn map_workers(&self) -> usize {
+        self.map_work.as_ref().map_or(0, MapWork::workers)
+    }
+
+    /// Why the workers were given up, once (the app shows it as a notice).
+    pub fn take_pool_failure(&mut self) -> Option<String> {
+        self.pool_failure.take()
+    }
+
+    /// The map's cells per second since it opened.
+    pub fn map_rate(&self) -> Option<f64> {
+        let (map, opened) = (self.map.as_ref()?, self.map_clock?);
+        let secs = opened.elapsed().as_secs_f64();
+        (secs > 0.0).then(|| map.cells().0 as f64 / secs)
+    }
+
+    /// Stops computing the map: the finest level done stays.
+    pub fn cancel_map(&mut self) {
+        if let Some(m) = &mut self.map {
+            m.stop();
+        }
+        if let Some(w) = &mut self.map_work {
+            w.forget();
+        }
+    }
+
+    /// The frame's part of a pooled map: answers in, batches out. Whether the
+    /// pool has the map; a worker's failure gives the pool up, with a notice,
+    /// and the frame computes the rest.
+    pub(super) fn pump_pool(&mut self) -> bool {
+        let (Some(map), Some(work)) = (self.map.as_mut(), self.map_work.as_mut()) else { return false };
+        if !map.busy() {
+            return true;
+        }
+        let Err(why) = work.pump(map) else { return true };
+        map.rewind();
+        self.map_work = None;
+        self.pool_failure = Some(format!("workers: {why}; the map goes on in the frame"));
+        false
+    }
+}
+
+/// rayon's threads, natively: `n` of them, each job on one.
+#[cfg(not(target_arch = "wasm32"))]
+pub struct Threads {
+    pool: rayon::ThreadPool,
+    n: usize,
+    tx: std::sync::mpsc::Sender<(u64, Result<String, String>)>,
+    rx: std::sync::mpsc::Receiver<(u64, Result<String, String>)>,
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Threads {
+    pub fn new(n: usize) -> Result<Self, String> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build().map_err(|e| e.to_string())?;
+        let (tx, rx) = std::sync::mpsc::channel();
+        Ok(Self { pool, n: n.max(1), tx, rx })
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Pool for Threads {
+    fn workers(&self) -> usize {
+        self.n
+    }
+
+    fn submit(&mut self, id: u64, job: String) {
+        let tx = self.tx.clone();
+        self.pool.spawn(move || {
+            let _ = tx.send((id, Ok(crate::sim::explore::cells::run_text(&job))));
+        });
+    }
+
+    fn poll(&mut self) -> Vec<(u64, Result<String, String>)> {
+        self.rx.try_iter().collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::Tolerance;
+    use crate::sim::explore::map::MapSpec;
+    use crate::sim::scenario::presets;
+
+    /// A pool that answers every job at the next poll, last first.
+    struct Backwards(Vec<(u64, String)>, bool);
+
+    impl Pool for Backwards {
+        fn workers(&self) -> usize {
+            3
+        }
+        fn submit(&mut self, id: u64, job: String) {
+            self.0.push((id, job));
+        }
+        fn poll(&mut self) -> Vec<(u64, Result<String, String>)> {
+            let jobs = std::mem::take(&mut self.0);
+            let fail = !jobs.is_empty() && std::mem::take(&mut self.1);
+            jobs.into_iter()
+                .rev()
+                .map(|(id, job)| {
+                    if fail {
+                        (id, Err("it fell over".into()))
+                    } else {
+                        (id, Ok(crate::sim::explore::cells::run_text(&job)))
+                    }
+                })
+                .collect()
+        }
+    }
+
+    fn frame_map(spec: MapSpec) -> Map {
+        let mut m = Map::new(presets::find("fig-3.4.15").unwrap().scenario, spec, Tolerance::default());
+        while !m.complete() {
+            m.step(&mut || false);
+        }
+        m
+    }
+
+    /// Jobs in flight stay within the workers' share, answers out of order
+    /// fill the map the frame would (the same digest), natively on threads too.
+    #[test]
+    fn a_pool_fills_the_frames_map() {
+        let spec = MapSpec { t_end: 2.0, ..MapSpec::default() };
+        let want = frame_map(spec).digest();
+        let base = presets::find("fig-3.4.15").unwrap().scenario;
+        let mut map = Map::new(base.clone(), spec, Tolerance::default());
+        let mut work = MapWork::new(Box::new(Backwards(Vec::new(), false)));
+        while !map.complete() {
+            work.pump(&mut map).unwrap();
+            assert!(work.in_flight.len() <= IN_FLIGHT * 3);
+        }
+        assert_eq!(map.digest(), want);
+        let mut map = Map::new(base, spec, Tolerance::default());
+        let mut work = MapWork::new(Box::new(Threads::new(2).unwrap()));
+        while !map.complete() {
+            work.pump(&mut map).unwrap();
+            std::thread::yield_now();
+        }
+        assert_eq!(map.digest(), want);
+    }
+
+    /// A worker's failure is told, and the map, rewound, finishes in the frame.
+    #[test]
+    fn a_failed_worker_leaves_the_map_to_the_frame() {
+        let spec = MapSpec { t_end: 2.0, ..MapSpec::default() };
+        let mut map = Map::new(presets::find("fig-3.4.15").unwrap().scenario, spec, Tolerance::default());
+        let mut work = MapWork::new(Box::new(Backwards(Vec::new(), true)));
+        work.pump(&mut map).unwrap();
+        assert_eq!(work.pump(&mut map).unwrap_err(), "it fell over");
+        map.rewind();
+        while !map.complete() {
+            map.step(&mut || false);
+        }
+        assert_eq!(map.digest(), frame_map(spec).digest());
+    }
+
+    /// In the lab: a pooled map is the frame's map bit for bit, and a pool
+    /// that fails is given up with a notice naming the workers, the frame
+    /// finishing the map.
+    #[test]
+    fn the_lab_hands_maps_to_its_pool_and_falls_back_to_the_frame() {
+        let spec = MapSpec { t_end: 2.0, ..MapSpec::default() };
+        let want = frame_map(spec).digest();
+        for (pool, fails) in [
+            (Box::new(Threads::new(2).unwrap()) as Box<dyn Pool>, false),
+            (Box::new(Backwards(Vec::new(), true)), true),
+        ] {
+            let mut lab = Lab::from_preset("fig-3.4.15");
+            lab.set_pool(Some(pool));
+            lab.open_map(spec).unwrap();
+            for _ in 0..100_000 {
+                if lab.map().unwrap().complete() {
+                    break;
+                }
+                lab.frame(0.0, web_time::Duration::from_millis(5));
+            }
+            assert_eq!(lab.map().unwrap().digest(), want);
+            let failure = lab.take_pool_failure();
+            assert_eq!(failure.is_some(), fails, "{failure:?}");
+            assert_eq!(lab.map_workers(), if fails { 0 } else { 2 });
+            if let Some(f) = failure {
+                assert!(f.starts_with("workers: it fell over"), "{f}");
+            }
+        }
+    }
+}

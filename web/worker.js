@@ -1,0 +1,27 @@
+// A map's cells off the main thread: the simulation core alone (sleigh_worker.wasm,
+// no egui, no wgpu) runs the jobs the page posts, { id, job } with job a CellJob as
+// JSON, and posts back { id, answer } (CellResults as JSON) or { id, error }.
+// Loading fails loudly: the first message then answers { id, error }, and the page
+// falls back to computing in the frame.
+const ready = fetch('sleigh_worker.wasm')
+  .then((r) => (r.ok ? r.arrayBuffer() : Promise.reject(new Error(`sleigh_worker.wasm: HTTP ${r.status}`))))
+  .then((b) => WebAssembly.instantiate(b, {}))
+  .then((r) => r.instance.exports);
+const utf8 = new TextEncoder();
+const text = new TextDecoder();
+
+self.onmessage = async (e) => {
+  const { id, job } = e.data;
+  try {
+    const x = await ready;
+    const bytes = utf8.encode(job);
+    const ptr = x.alloc(bytes.length);
+    new Uint8Array(x.memory.buffer, ptr, bytes.length).set(bytes);
+    x.run(ptr, bytes.length);
+    x.dealloc(ptr, bytes.length);
+    const answer = text.decode(new Uint8Array(x.memory.buffer, x.answer_ptr(), x.answer_len()));
+    self.postMessage({ id, answer });
+  } catch (err) {
+    self.postMessage({ id, error: `the worker failed: ${err}` });
+  }
+};
