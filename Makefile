@@ -5,6 +5,11 @@ CARGO ?= cargo
 WASM_TARGET := wasm32-unknown-unknown
 WASM_BENCH := bench/wasm/Cargo.toml
 WASM_BENCH_DIR := $(or $(CARGO_TARGET_DIR),target)/wasm-bench
+# The page's Web Worker: the core alone, like the benchmark's, built into the
+# same directory with the same Cargo.lock (keep the two in step), so the core
+# is compiled once for both.
+WASM_WORKER := worker/Cargo.toml
+WORKER_WASM := $(WASM_BENCH_DIR)/$(WASM_TARGET)/release/sleigh_worker.wasm
 
 PORT ?= 8080
 TARGET_DIR := $(or $(CARGO_TARGET_DIR),target)
@@ -99,7 +104,8 @@ web:
 	$(CARGO) build --lib --profile web --target $(WASM_TARGET) $(FEATURES)
 	rm -rf dist && mkdir -p dist
 	wasm-bindgen --target web --no-typescript --out-dir dist $(WASM_WEB)
-	cp index.html web/* dist/
+	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_WORKER) --target-dir $(WASM_BENCH_DIR)
+	cp index.html web/* $(WORKER_WASM) dist/
 
 ## The deploy bundle in dist/: the release profile, no test hook, optimised
 ## with wasm-opt (npm's binaryen: Debian's version 108 breaks the externref
@@ -110,7 +116,8 @@ dist:
 	rm -rf dist && mkdir -p dist
 	wasm-bindgen --target web --no-typescript --out-dir dist $(WASM_DIST)
 	node_modules/.bin/wasm-opt $(WASM_OPT) --enable-reference-types --enable-multivalue --enable-mutable-globals --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext dist/chaplygin_sleigh_bg.wasm -o dist/chaplygin_sleigh_bg.wasm
-	cp index.html web/* dist/
+	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_WORKER) --target-dir $(WASM_BENCH_DIR)
+	cp index.html web/* $(WORKER_WASM) dist/
 
 ## The page in headless Chromium (needs dist/ from `make web`); the share test
 ## compares the page's CSV export with the `sleigh` command line's run. The

@@ -562,9 +562,35 @@ fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
     assert!((x.from + pi / 2.0).abs() < 0.02 && (x.to - pi / 2.0).abs() < 0.02, "alpha {}..{}", x.from, x.to);
     assert!((y.from + 1.0).abs() < 0.01 && y.to.abs() < 0.01, "a {}..{}", y.from, y.to);
     assert_eq!(h.state().ui.map_form, zoomed, "the form shows the box");
+    // While it computes, a progress bar says how far; Zoom out shows with the
+    // box's first level (waited for: how many cells a frame does is the machine's).
+    assert!(h.query_by_label_contains("cells · ").is_some(), "the progress bar");
+    h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/map-progress.png")).unwrap();
+    for _ in 0..200 {
+        if h.state().lab.map().is_some_and(|m| m.shown().is_some()) {
+            break;
+        }
+        h.run_steps(1);
+    }
+    h.run_steps(1);
     h.get_by_label("Zoom out").click();
     h.run_steps(2);
     assert_eq!(h.state().lab.map().unwrap().spec, whole);
+    // Cancel, once the picture is up (the window grows when it comes).
+    for _ in 0..200 {
+        if h.state().lab.map().is_some_and(|m| m.shown().is_some()) {
+            break;
+        }
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+    if h.state().lab.map().unwrap().busy() {
+        h.get_by_label("Cancel map").click();
+        h.run_steps(2);
+        let m = h.state().lab.map().unwrap();
+        assert!(m.stopped(), "Cancel stops it: busy {} complete {} {:?}", m.busy(), m.complete(), m.cells());
+        assert!(h.query_by_label_contains("stopped at").is_some());
+    }
 }
 
 /// The orbit diagram: column by column over frames; a click loads the sleigh

@@ -7,6 +7,8 @@ const ready = fetch('sleigh_worker.wasm')
   .then((r) => (r.ok ? r.arrayBuffer() : Promise.reject(new Error(`sleigh_worker.wasm: HTTP ${r.status}`))))
   .then((b) => WebAssembly.instantiate(b, {}))
   .then((r) => r.instance.exports);
+// A failed load is answered on each message (below), not left unhandled.
+ready.catch(() => {});
 const utf8 = new TextEncoder();
 const text = new TextDecoder();
 

@@ -287,6 +287,17 @@ impl SleighApp {
     /// default scenario and says which key was wrong and what it allows.
     fn open_link(&mut self, query: &str, ctx: &egui::Context) -> Result<(), String> {
         let (link, problem) = Link::open(query);
+        let workers = match crate::sim::link::workers(query) {
+            Ok(n) => n,
+            Err(e) => {
+                let n = super::pool::default_workers();
+                self.ui.notice = Some(format!("{e}; using {n}"));
+                Some(n)
+            }
+        };
+        if workers.is_some() {
+            self.ui.workers_pending = workers;
+        }
         self.lab.load_scenario(link.scenario, link.preset, link.twin);
         self.lab.set_speed(link.view.speed);
         self.view.camera = link.view.into();

@@ -88,6 +88,9 @@ pub struct UiState {
     /// The lessons window, and the step it is on.
     pub show_lessons: bool,
     pub lesson: Option<lessons::LessonStep>,
+    /// The map workers to start (how many) once the first frame is drawn, so
+    /// the page shows before any worker loads (`workers=N` in a link).
+    pub workers_pending: Option<usize>,
 }
 
 impl Default for UiState {
@@ -121,6 +124,7 @@ impl Default for UiState {
             route_mode: false,
             show_lessons: false,
             lesson: None,
+            workers_pending: None,
         }
     }
 }
@@ -172,6 +176,32 @@ impl Gpu {
     }
 }
 
+/// The map workers: the page's Web Workers, rayon's threads natively.
+mod pool {
+    use crate::lab::pool::Pool;
+
+    /// `n` workers (none for 0).
+    pub fn start(n: usize) -> Result<Option<Box<dyn Pool>>, String> {
+        if n == 0 {
+            return Ok(None);
+        }
+        #[cfg(target_arch = "wasm32")]
+        let p: Box<dyn Pool> = Box::new(crate::app::platform::pool::WebPool::new(n)?);
+        #[cfg(not(target_arch = "wasm32"))]
+        let p: Box<dyn Pool> = Box::new(crate::lab::pool::Threads::new(n)?);
+        Ok(Some(p))
+    }
+
+    /// The count without a link's: `navigator.hardwareConcurrency - 1` (at
+    /// least 1) in the page, rayon's pool's size natively.
+    pub fn default_workers() -> usize {
+        #[cfg(target_arch = "wasm32")]
+        return crate::app::platform::pool::default_workers();
+        #[cfg(not(target_arch = "wasm32"))]
+        rayon::current_num_threads()
+    }
+}
+
 /// Trail points closer than this many screen points are not kept.
 const TRAIL_SPACING_PX: f64 = 0.75;
 
@@ -190,6 +220,7 @@ impl SleighApp {
     /// the stored settings.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         let mut app = Self::restored(cc);
+        app.ui.workers_pending = Some(pool::default_workers());
         if let Some(query) = share::page_query() {
             app.apply(Action::Ui(UiAction::OpenLink(query)), &cc.egui_ctx);
         }
@@ -265,8 +296,21 @@ impl eframe::App for SleighApp {
             actions.push(Action::Ui(UiAction::Saved(saved)));
         }
         self.apply_all(actions, ctx);
+        if ctx.cumulative_frame_nr() > 0
+            && let Some(n) = self.ui.workers_pending.take()
+        {
+            // After the first frame: the page is on screen before workers load.
+            match pool::start(n) {
+                Ok(p) => self.lab.set_pool(p),
+                Err(e) => self
+                    .apply(Action::Ui(UiAction::Notify(format!("workers: {e}; maps are computed in the frame"))), ctx),
+            }
+        }
         let dt = ctx.input(|i| i.stable_dt as f64);
         if let Some(e) = self.lab.frame(dt, self.budget).failure {
+            self.apply(Action::Ui(UiAction::Notify(e)), ctx);
+        }
+        if let Some(e) = self.lab.take_pool_failure() {
             self.apply(Action::Ui(UiAction::Notify(e)), ctx);
         }
         self.frame_writes(ctx);

@@ -69,6 +69,8 @@ pub enum LabCommand {
     /// Compute a parameter map over the current scenario.
     OpenMap(MapSpec),
     CloseMap,
+    /// Stops computing the map; the finest level done stays.
+    CancelMap,
     /// Load the sleigh of the map's cell (i across, j up).
     LoadMapCell {
         i: usize,
@@ -149,6 +151,7 @@ impl Lab {
             C::ClearTrail => self.clear_trail(),
             C::OpenMap(spec) => self.open_map(spec)?,
             C::CloseMap => self.close_map(),
+            C::CancelMap => self.cancel_map(),
             C::LoadMapCell { i, j } => self.load_map_cell(i, j)?,
             C::OpenOrbit(spec) => self.open_orbit(spec)?,
             C::CloseOrbit => self.close_orbit(),

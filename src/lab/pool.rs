@@ -13,8 +13,10 @@ use crate::sim::explore::map::{Batch, Map};
 /// Cells a job holds: small enough that the coarse level spreads over every
 /// worker at once, large enough that messages cost little beside the cells.
 pub const BATCH: usize = 16;
-/// Jobs each worker holds at once: one running and one waiting, so it never idles.
-pub const IN_FLIGHT: usize = 2;
+/// Jobs each worker holds at once: one running and the rest waiting, so it
+/// does not idle between the page's frames, which hand out work (SwiftShader's
+/// frames take 100 ms and more; a job of 16 cells at T = 200 about as long).
+pub const IN_FLIGHT: usize = 6;
 
 /// Workers that run jobs and answer later.
 pub trait Pool {

@@ -11,20 +11,36 @@ import { SHOTS, state, withPage } from './common.mjs';
 
 const MAP = 'view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
 
-test('a parameter map in the page', { timeout: 300_000 }, () =>
+// The map's time from navigation to map.complete, its 16x16 level's from the
+// window opening, and its digest: `workers=N` in the link, or the page's default.
+async function timedMap(page, base, extra = '') {
+  const t0 = Date.now();
+  await page.goto(`${base}?preset=fig-3.4.15&${MAP}${extra}`);
+  await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
+  const opened = Date.now() - t0;
+  await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).shown >= 16, null, { timeout: 120_000 });
+  const coarse = Date.now() - t0;
+  await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
+  const fine = Date.now() - t0;
+  const s = await state(page);
+  return { opened, coarse, fine, s };
+}
+
+test('a parameter map in the page', { timeout: 600_000 }, () =>
   withPage(async (page, base) => {
-    const t0 = Date.now();
-    await page.goto(`${base}?preset=fig-3.4.15&${MAP}`);
-    await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
-    const opened = Date.now() - t0;
-    await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).shown >= 16, null, { timeout: 120_000 });
-    const coarse = Date.now() - t0;
-    await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
-    const fine = Date.now() - t0;
-    console.log(`map of net over alpha x a, T = 200: window after ${opened} ms, 16x16 shown after ${coarse} ms, 64x64 done after ${fine} ms (from navigation)`);
+    // The default pool first, then the frame alone (workers=0), on one page.
+    const pooled = await timedMap(page, base);
+    const { opened, coarse, fine } = pooled;
+    const workers = pooled.s.map.workers;
+    console.log(`map of net over alpha x a, T = 200, ${workers} worker(s): window after ${opened} ms, 16x16 shown after ${coarse} ms (${coarse - opened} ms after the window), 64x64 done after ${fine} ms (from navigation)`);
     // 16² + 32² + 64² cells between the window opening and the last level: the
     // page's map throughput while it also draws (SwiftShader shares the cores).
-    console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing`);
+    console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s)`);
+    const framed = await timedMap(page, base, '&workers=0');
+    assert.equal(framed.s.map.workers, 0, 'workers=0 computes in the frame');
+    console.log(`map with workers=0: 64x64 done after ${framed.fine} ms; with ${workers} worker(s) ${fine} ms: ${(fine / framed.fine).toFixed(2)} of it (target 0.6)`);
+    assert.ok(workers >= 1, `the default page has workers (${workers})`);
+    assert.equal(pooled.s.map.digest, framed.s.map.digest, 'the workers\' map is the frame\'s, bit for bit');
     const s = await state(page);
     assert.equal(s.map.observe, 'net');
     assert.equal(s.map.x, 'params.alpha');
@@ -51,6 +67,29 @@ test('a parameter map in the page', { timeout: 300_000 }, () =>
     assert.ok(Math.abs(zoomed.x_range[0]) < 0.1 && Math.abs(zoomed.x_range[1] - 3.14) < 0.1, JSON.stringify(zoomed));
     assert.ok(Math.abs(zoomed.y_range[0]) < 0.05 && Math.abs(zoomed.y_range[1] - 1) < 0.05, JSON.stringify(zoomed));
     assert.ok(!zoomed.complete, 'the box is being computed');
+  }));
+
+// A worker whose wasm does not load: the map falls back to the frame with a
+// notice naming the workers, and is the frame's map.
+test('a map whose workers fail to load is computed in the frame', { timeout: 300_000 }, () =>
+  withPage(async (page, base) => {
+    const small = 'view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=10';
+    await page.goto(`${base}?preset=fig-3.4.15&${small}&workers=0`);
+    await page.waitForFunction(() => window.sleigh && (JSON.parse(window.sleigh.test_state() || '{}').map || {}).complete, null, { timeout: 240_000, polling: 200 });
+    const want = (await state(page)).map.digest;
+    await page.route('**/sleigh_worker.wasm', (route) => route.abort());
+    await page.goto(`${base}?preset=fig-3.4.15&${small}&workers=2`);
+    await page.waitForFunction(() => window.sleigh && (JSON.parse(window.sleigh.test_state() || '{}').map || {}).complete, null, { timeout: 240_000, polling: 200 });
+    const s = await state(page);
+    console.log(`a failed worker: ${JSON.stringify(s.notice)}`);
+    assert.match(s.notice || '', /^workers: /, 'the notice names the workers');
+    assert.equal(s.map.workers, 0, 'the frame took over');
+    assert.equal(s.map.digest, want, 'the same map');
+    await page.unroute('**/sleigh_worker.wasm');
+    // A bad count is named, with the count used.
+    await page.goto(`${base}?preset=fig-4.2.1&workers=99`);
+    await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').notice, null, { timeout: 120_000 });
+    assert.match((await state(page)).notice, /^workers: must be a whole number from 0 to 16, got "99"; using \d+/);
   }));
 
 // Ensemble links: 100, 1,000 and 10,000 members at 1× and 10× run with the

@@ -6,5 +6,7 @@ pub mod files;
 pub mod fonts;
 pub mod narrate;
 pub mod page_controls;
+#[cfg(target_arch = "wasm32")]
+pub mod pool;
 pub mod share;
 pub mod test_hook;

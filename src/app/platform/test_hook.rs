@@ -148,6 +148,10 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "map": lab.map().map(|m| serde_json::json!({
             "complete": m.complete(),
             "progress": m.progress(),
+            // The finest level shown, hashed (hex: a u64 is too wide for JSON's numbers).
+            "digest": m.digest().map(|d| format!("{d:016x}")),
+            "workers": lab.map_workers(),
+            "stopped": m.stopped(),
             "shown": m.shown().map_or(0, |g| g.n),
             "x": m.spec.x.target.path(), "y": m.spec.y.target.path(), "observe": m.spec.observe.name(),
             "x_range": [m.spec.x.from, m.spec.x.to], "y_range": [m.spec.y.from, m.spec.y.to],

@@ -37,6 +37,26 @@ pub(super) fn name(t: Target) -> String {
     }
 }
 
+/// The map's progress: cells done of all, cells per second, the time left,
+/// who computes them, and Cancel.
+fn progress(app: &SleighApp, ui: &mut egui::Ui, map: &crate::sim::explore::map::Map, out: &mut Vec<Action>) {
+    let (done, total) = map.cells();
+    let rate = app.lab.map_rate().filter(|r| *r > 0.0);
+    let left = rate.map_or(String::new(), |r| format!(" · {:.0} s left", (total - done) as f64 / r));
+    let by = match app.lab.map_workers() {
+        0 => "in the frame".to_string(),
+        1 => "1 worker".to_string(),
+        n => format!("{n} workers"),
+    };
+    let text = format!("{done}/{total} cells · {:.0}/s{left} · {by}", rate.unwrap_or(0.0));
+    ui.horizontal(|ui| {
+        ui.add(egui::ProgressBar::new(map.progress() as f32).text(text).desired_width(SIDE - 70.0));
+        if ui.button("Cancel map").on_hover_text("Stop computing; the finest level done stays").clicked() {
+            out.push(Action::Lab(LabCommand::CancelMap));
+        }
+    });
+}
+
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
     let window =
         crate::app::windows::ToolWindow { title: "Parameter map", slot: 0, width: SIDE + 40.0, resizable: false };
@@ -50,6 +70,8 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
             Some(map) => {
                 let text = if map.complete() {
                     "done (64 × 64)".to_string()
+                } else if map.stopped() {
+                    format!("stopped at {:.0}%", 100.0 * map.progress())
                 } else {
                     format!("computing … {:.0}%", 100.0 * map.progress())
                 };
@@ -82,6 +104,9 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                             out.push(Action::Ui(UiAction::MapBack));
                         }
                     });
+                }
+                if map.busy() {
+                    progress(app, ui, map, out);
                 }
             }
         }

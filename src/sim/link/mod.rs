@@ -107,8 +107,25 @@ pub fn keys() -> Vec<&'static str> {
     k.extend(["mode", WN.name, "schedule", "t_start", "t_end", "samples", "twin", "ensemble", "spread"]);
     k.extend(beyond::keys());
     k.extend(crate::sim::link::window_keys::KEYS);
-    k.extend(["speed", "cx", "cy", "zoom", "follow", "present", "embed", "lesson", "step"]);
+    k.extend(["speed", "cx", "cy", "zoom", "follow", "present", "embed", "lesson", "step", "workers"]);
     k
+}
+
+/// Most page workers a link may ask for.
+pub const MAX_WORKERS: usize = 16;
+
+/// The worker count a link asks the page for (`workers=N`, 0 to
+/// [`MAX_WORKERS`]; 0: maps are computed in the frame). Read apart from the
+/// rest of the link, so a bad count only falls back to the default count.
+pub fn workers(query: &str) -> Result<Option<usize>, crate::sim::FieldError> {
+    let query = query.strip_prefix('?').unwrap_or(query);
+    let Some(v) = query.split('&').find_map(|p| p.strip_prefix("workers=")) else { return Ok(None) };
+    v.parse::<usize>().ok().filter(|n| *n <= MAX_WORKERS).map(Some).ok_or_else(|| {
+        crate::sim::FieldError::new(
+            "workers",
+            format!("must be a whole number from 0 to {MAX_WORKERS}, got {:?}", codec::shorten(v)),
+        )
+    })
 }
 
 #[cfg(test)]
@@ -125,6 +142,19 @@ mod tests {
             assert!(q.starts_with(&format!("preset={}&", p.name)), "{q}");
             assert_eq!(Link::from_query(&q).unwrap(), link, "{q}");
         }
+    }
+
+    /// `workers=N` is read apart: the rest of the link opens whatever it says.
+    #[test]
+    fn a_link_asks_for_a_worker_count() {
+        assert_eq!(workers("preset=fig-4.2.1&workers=3").unwrap(), Some(3));
+        assert_eq!(workers("?workers=0").unwrap(), Some(0));
+        assert_eq!(workers("preset=fig-4.2.1").unwrap(), None);
+        for bad in ["workers=17", "workers=-1", "workers=two"] {
+            let e = workers(bad).unwrap_err();
+            assert!(e.field == "workers" && e.message.contains("0 to 16"), "{bad}: {e}");
+        }
+        assert!(Link::from_query("preset=fig-4.2.1&workers=99").is_ok(), "the link itself opens");
     }
 
     #[test]

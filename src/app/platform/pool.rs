@@ -1,0 +1,93 @@
+//! The page's pool: Web Workers, each running the simulation core alone
+//! (`worker/`, loaded by `web/worker.js`), that compute a map's cells off the
+//! main thread. Messages carry text both ways (no SharedArrayBuffer), so any
+//! static host serves it without COOP/COEP headers.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+use crate::lab::pool::Pool;
+
+type Answers = Rc<RefCell<Vec<(u64, Result<String, String>)>>>;
+
+pub struct WebPool {
+    workers: Vec<web_sys::Worker>,
+    answers: Answers,
+    next: usize,
+    _on_message: Vec<Closure<dyn FnMut(web_sys::MessageEvent)>>,
+    _on_error: Vec<Closure<dyn FnMut(web_sys::Event)>>,
+}
+
+/// The worker's script, beside the page.
+const SCRIPT: &str = "worker.js";
+
+impl WebPool {
+    /// `n` workers, each loading its wasm as it starts.
+    pub fn new(n: usize) -> Result<Self, String> {
+        let answers: Answers = Rc::default();
+        let (mut workers, mut on_message, mut on_error) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..n {
+            let w = web_sys::Worker::new(SCRIPT).map_err(|e| format!("{SCRIPT}: {e:?}"))?;
+            let a = answers.clone();
+            let message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
+                let data = e.data();
+                let get = |k: &str| js_sys::Reflect::get(&data, &JsValue::from_str(k)).ok();
+                let id = get("id").and_then(|v| v.as_f64()).map_or(u64::MAX, |v| v as u64);
+                let answer = match (get("answer").and_then(|v| v.as_string()), get("error").and_then(|v| v.as_string()))
+                {
+                    (Some(text), _) => Ok(text),
+                    (None, Some(why)) => Err(why),
+                    _ => Err("a worker's message had no answer".to_string()),
+                };
+                a.borrow_mut().push((id, answer));
+            });
+            w.set_onmessage(Some(message.as_ref().unchecked_ref()));
+            let a = answers.clone();
+            let error = Closure::<dyn FnMut(web_sys::Event)>::new(move |_: web_sys::Event| {
+                a.borrow_mut().push((u64::MAX, Err(format!("{SCRIPT} failed to load or crashed"))));
+            });
+            w.set_onerror(Some(error.as_ref().unchecked_ref()));
+            workers.push(w);
+            on_message.push(message);
+            on_error.push(error);
+        }
+        Ok(Self { workers, answers, next: 0, _on_message: on_message, _on_error: on_error })
+    }
+}
+
+impl Pool for WebPool {
+    fn workers(&self) -> usize {
+        self.workers.len()
+    }
+
+    fn submit(&mut self, id: u64, job: String) {
+        let Some(w) = self.workers.get(self.next % self.workers.len().max(1)) else { return };
+        self.next += 1;
+        let msg = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&msg, &JsValue::from_str("id"), &JsValue::from_f64(id as f64));
+        let _ = js_sys::Reflect::set(&msg, &JsValue::from_str("job"), &JsValue::from_str(&job));
+        if let Err(e) = w.post_message(&msg) {
+            self.answers.borrow_mut().push((id, Err(format!("posting to a worker: {e:?}"))));
+        }
+    }
+
+    fn poll(&mut self) -> Vec<(u64, Result<String, String>)> {
+        std::mem::take(&mut *self.answers.borrow_mut())
+    }
+}
+
+impl Drop for WebPool {
+    fn drop(&mut self) {
+        for w in &self.workers {
+            w.terminate();
+        }
+    }
+}
+
+/// The page's default: `navigator.hardwareConcurrency - 1` workers, at least 1.
+pub fn default_workers() -> usize {
+    web_sys::window().map_or(1, |w| w.navigator().hardware_concurrency() as usize).saturating_sub(1).max(1)
+}
