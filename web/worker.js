@@ -7,8 +7,12 @@ const ready = fetch('sleigh_worker.wasm')
   .then((r) => (r.ok ? r.arrayBuffer() : Promise.reject(new Error(`sleigh_worker.wasm: HTTP ${r.status}`))))
   .then((b) => WebAssembly.instantiate(b, {}))
   .then((r) => r.instance.exports);
-// A failed load is answered on each message (below), not left unhandled.
-ready.catch(() => {});
+// The page hands out jobs once a worker says it is ready; a failed load is
+// said at once (and answered on any message).
+ready.then(
+  () => self.postMessage({ ready: true }),
+  (err) => self.postMessage({ error: `the worker failed to load: ${err}` }),
+);
 const utf8 = new TextEncoder();
 const text = new TextDecoder();
 

@@ -202,6 +202,9 @@ mod pool {
     }
 }
 
+/// How often a page that waits only on its map workers draws.
+const POOL_POLL: std::time::Duration = std::time::Duration::from_millis(50);
+
 /// Trail points closer than this many screen points are not kept.
 const TRAIL_SPACING_PX: f64 = 0.75;
 
@@ -321,6 +324,10 @@ impl eframe::App for SleighApp {
         }
         if self.lab.playing || self.lab.background_work() {
             ctx.request_repaint();
+        } else if self.lab.waiting_on_pool() {
+            // Only the workers compute: a frame now and then places their
+            // answers and hands out more, and leaves them the cores.
+            ctx.request_repaint_after(POOL_POLL);
         }
     }
 

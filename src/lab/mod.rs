@@ -238,9 +238,11 @@ impl Lab {
         self.ensemble.as_ref()
     }
 
-    /// Whether a map or an orbit diagram is still being computed.
+    /// Whether the frame has a map (one no pool computes) or an orbit
+    /// diagram still to compute.
     pub fn background_work(&self) -> bool {
-        self.map.as_ref().is_some_and(|m| m.busy()) || self.orbit.as_ref().is_some_and(|o| !o.complete())
+        let map = !self.waiting_on_pool() && self.map.as_ref().is_some_and(|m| m.busy());
+        map || self.orbit.as_ref().is_some_and(|o| !o.complete())
     }
 
     pub fn change_marks(&self) -> &[f64] {

@@ -10,9 +10,10 @@ use super::Lab;
 use crate::sim::explore::cells::{CellJob, read_text};
 use crate::sim::explore::map::{Batch, Map};
 
-/// Cells a job holds: small enough that the coarse level spreads over every
-/// worker at once, large enough that messages cost little beside the cells.
-pub const BATCH: usize = 16;
+/// Cells a job holds, by level: few on the coarse level, so it spreads over
+/// every worker at once; more on the finer ones, so a worker holds work for
+/// longer than the page's slowest frames, which hand it out.
+pub const BATCH: [usize; 3] = [16, 32, 64];
 /// Jobs each worker holds at once: one running and the rest waiting, so it
 /// does not idle between the page's frames, which hand out work (SwiftShader's
 /// frames take 100 ms and more; a job of 16 cells at T = 200 about as long).
@@ -22,6 +23,11 @@ pub const IN_FLIGHT: usize = 6;
 pub trait Pool {
     /// How many run at once.
     fn workers(&self) -> usize;
+    /// How many have loaded and take jobs: until one has, the frame computes
+    /// the map, so a map opened with the page does not wait for them.
+    fn ready(&self) -> usize {
+        self.workers()
+    }
     /// Starts a job; its answer comes back from [`Pool::poll`] under `id`.
     fn submit(&mut self, id: u64, job: String);
     /// The answers so far: each job's id and its text, or why its worker failed.
@@ -50,23 +56,27 @@ impl MapWork {
     }
 
     /// Places the answers in and hands out batches until every worker holds
-    /// [`IN_FLIGHT`] jobs. A worker's failure is returned: the caller falls
-    /// back to the frame (the batches it held are handed out again there).
-    pub fn pump(&mut self, map: &mut Map) -> Result<(), String> {
+    /// [`IN_FLIGHT`] jobs; whether the pool has the map (not before a worker
+    /// is ready). A worker's failure is returned: the caller falls back to
+    /// the frame (the batches it held are handed out again there).
+    pub fn pump(&mut self, map: &mut Map) -> Result<bool, String> {
         for (id, answer) in self.pool.poll() {
             // A worker that failed fails the pool, whichever job it held.
             let answer = answer?;
             let Some(batch) = self.in_flight.remove(&id) else { continue };
             map.accept(batch, read_text(&answer)?.into_results(batch.start));
         }
+        if self.pool.ready() == 0 {
+            return Ok(false);
+        }
         while self.in_flight.len() < IN_FLIGHT * self.pool.workers().max(1) {
-            let Some(batch) = map.next_batch(BATCH) else { break };
+            let Some(batch) = map.next_batch(BATCH[map.handing_level().min(BATCH.len() - 1)]) else { break };
             let job = serde_json::to_string(&CellJob::of(map, batch)).map_err(|e| e.to_string())?;
             self.next_id += 1;
             self.in_flight.insert(self.next_id, batch);
             self.pool.submit(self.next_id, job);
         }
-        Ok(())
+        Ok(true)
     }
 }
 
@@ -97,6 +107,12 @@ impl Lab {
         (secs > 0.0).then(|| map.cells().0 as f64 / secs)
     }
 
+    /// Whether a map waits on the pool's answers (the frame has nothing to
+    /// compute for it: the app repaints only to pick them up).
+    pub fn waiting_on_pool(&self) -> bool {
+        self.map_work.as_ref().is_some_and(|w| w.pool.ready() > 0) && self.map.as_ref().is_some_and(|m| m.busy())
+    }
+
     /// Stops computing the map: the finest level done stays.
     pub fn cancel_map(&mut self) {
         if let Some(m) = &mut self.map {
@@ -115,7 +131,10 @@ impl Lab {
         if !map.busy() {
             return true;
         }
-        let Err(why) = work.pump(map) else { return true };
+        let why = match work.pump(map) {
+            Ok(taken) => return taken,
+            Err(why) => why,
+        };
         map.rewind();
         self.map_work = None;
         self.pool_failure = Some(format!("workers: {why}; the map goes on in the frame"));
@@ -252,11 +271,14 @@ mod tests {
             let mut lab = Lab::from_preset("fig-3.4.15");
             lab.set_pool(Some(pool));
             lab.open_map(spec).unwrap();
-            for _ in 0..100_000 {
+            // Waits on the map, not on a count of frames: the threads take
+            // what the machine gives them (a minute at most).
+            for _ in 0..60_000 {
                 if lab.map().unwrap().complete() {
                     break;
                 }
                 lab.frame(0.0, web_time::Duration::from_millis(5));
+                std::thread::sleep(std::time::Duration::from_millis(1));
             }
             assert_eq!(lab.map().unwrap().digest(), want);
             let failure = lab.take_pool_failure();
@@ -266,5 +288,31 @@ mod tests {
                 assert!(f.starts_with("workers: it fell over"), "{f}");
             }
         }
+    }
+
+    /// Until a worker is ready the pool takes nothing: the frame computes.
+    #[test]
+    fn a_pool_not_yet_loaded_leaves_the_map_to_the_frame() {
+        struct Loading;
+        impl Pool for Loading {
+            fn workers(&self) -> usize {
+                2
+            }
+            fn ready(&self) -> usize {
+                0
+            }
+            fn submit(&mut self, _: u64, _: String) {
+                panic!("no job before a worker is ready");
+            }
+            fn poll(&mut self) -> Vec<(u64, Result<String, String>)> {
+                Vec::new()
+            }
+        }
+        let mut lab = Lab::from_preset("fig-3.4.15");
+        lab.set_pool(Some(Box::new(Loading)));
+        lab.open_map(MapSpec { t_end: 2.0, ..MapSpec::default() }).unwrap();
+        assert!(!lab.waiting_on_pool() && lab.background_work(), "the frame has the map");
+        lab.frame(0.0, web_time::Duration::from_millis(5));
+        assert!(lab.map().unwrap().cells().0 > 0, "the frame computed cells");
     }
 }

@@ -38,7 +38,7 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s)`);
     const framed = await timedMap(page, base, '&workers=0');
     assert.equal(framed.s.map.workers, 0, 'workers=0 computes in the frame');
-    console.log(`map with workers=0: 64x64 done after ${framed.fine} ms; with ${workers} worker(s) ${fine} ms: ${(fine / framed.fine).toFixed(2)} of it (target 0.6)`);
+    console.log(`map with workers=0: 16x16 shown ${framed.coarse - framed.opened} ms after the window, 64x64 done after ${framed.fine} ms; with ${workers} worker(s) ${fine} ms: ${(fine / framed.fine).toFixed(2)} of it (target 0.6)`);
     assert.ok(workers >= 1, `the default page has workers (${workers})`);
     assert.equal(pooled.s.map.digest, framed.s.map.digest, 'the workers\' map is the frame\'s, bit for bit');
     const s = await state(page);

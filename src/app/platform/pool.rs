@@ -16,6 +16,8 @@ type Answers = Rc<RefCell<Vec<(u64, Result<String, String>)>>>;
 pub struct WebPool {
     workers: Vec<web_sys::Worker>,
     answers: Answers,
+    /// Workers whose wasm has loaded.
+    ready: Rc<RefCell<usize>>,
     next: usize,
     _on_message: Vec<Closure<dyn FnMut(web_sys::MessageEvent)>>,
     _on_error: Vec<Closure<dyn FnMut(web_sys::Event)>>,
@@ -28,13 +30,18 @@ impl WebPool {
     /// `n` workers, each loading its wasm as it starts.
     pub fn new(n: usize) -> Result<Self, String> {
         let answers: Answers = Rc::default();
+        let ready: Rc<RefCell<usize>> = Rc::default();
         let (mut workers, mut on_message, mut on_error) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..n {
             let w = web_sys::Worker::new(SCRIPT).map_err(|e| format!("{SCRIPT}: {e:?}"))?;
-            let a = answers.clone();
+            let (a, up) = (answers.clone(), ready.clone());
             let message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
                 let data = e.data();
                 let get = |k: &str| js_sys::Reflect::get(&data, &JsValue::from_str(k)).ok();
+                if get("ready").is_some_and(|v| v.is_truthy()) {
+                    *up.borrow_mut() += 1;
+                    return;
+                }
                 let id = get("id").and_then(|v| v.as_f64()).map_or(u64::MAX, |v| v as u64);
                 let answer = match (get("answer").and_then(|v| v.as_string()), get("error").and_then(|v| v.as_string()))
                 {
@@ -54,13 +61,17 @@ impl WebPool {
             on_message.push(message);
             on_error.push(error);
         }
-        Ok(Self { workers, answers, next: 0, _on_message: on_message, _on_error: on_error })
+        Ok(Self { workers, answers, ready, next: 0, _on_message: on_message, _on_error: on_error })
     }
 }
 
 impl Pool for WebPool {
     fn workers(&self) -> usize {
         self.workers.len()
+    }
+
+    fn ready(&self) -> usize {
+        *self.ready.borrow()
     }
 
     fn submit(&mut self, id: u64, job: String) {

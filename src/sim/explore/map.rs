@@ -204,6 +204,11 @@ impl Map {
         done as f64 / total as f64
     }
 
+    /// The level the next batch comes from.
+    pub fn handing_level(&self) -> usize {
+        self.cursor.0
+    }
+
     /// The next `max` cells (at most; within one level) in the coarse-to-fine
     /// order, or None once every cell is handed out.
     pub fn next_batch(&mut self, max: usize) -> Option<Batch> {
