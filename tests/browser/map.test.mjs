@@ -5,7 +5,8 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { writeFile } from 'node:fs/promises';
+import { readFile, writeFile } from 'node:fs/promises';
+import { gzipSync } from 'node:zlib';
 import { join } from 'node:path';
 import { SHOTS, state, withPage } from './common.mjs';
 
@@ -68,6 +69,14 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     assert.ok(Math.abs(zoomed.y_range[0]) < 0.05 && Math.abs(zoomed.y_range[1] - 1) < 0.05, JSON.stringify(zoomed));
     assert.ok(!zoomed.complete, 'the box is being computed');
   }));
+
+// The worker's wasm, the core alone: its size (the goal is 400 kB gzip).
+test('the map worker is small', async () => {
+  const wasm = await readFile(join('dist', 'sleigh_worker.wasm'));
+  const gz = gzipSync(wasm, { level: 9 }).length;
+  console.log(`map worker: sleigh_worker.wasm ${(wasm.length / 1000).toFixed(0)} kB, ${(gz / 1000).toFixed(0)} kB gzip (goal 400 kB gzip)`);
+  assert.ok(gz <= 400_000, `${gz} bytes gzip`);
+});
 
 // A worker whose wasm does not load: the map falls back to the frame with a
 // notice naming the workers, and is the frame's map.
