@@ -301,11 +301,17 @@ impl Lab {
     pub fn open_orbit(&mut self, spec: crate::sim::explore::orbit::OrbitSpec) -> Result<(), FieldError> {
         spec.validate()?;
         self.orbit = Some(crate::sim::explore::orbit::Orbit::new(self.scenario.clone(), spec, self.tol));
+        if let Some(w) = &mut self.map_work {
+            w.forget_orbit();
+        }
         Ok(())
     }
 
     pub fn close_orbit(&mut self) {
         self.orbit = None;
+        if let Some(w) = &mut self.map_work {
+            w.forget_orbit();
+        }
     }
 
     /// Loads the sleigh of column `c` of the orbit diagram.

@@ -91,7 +91,7 @@ impl Lab {
             let mut out_of_time = || Instant::now() >= deadline;
             if let Some(map) = self.map.as_mut().filter(|m| m.busy() && !pooled) {
                 map.step(&mut out_of_time);
-            } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete()) {
+            } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete() && !pooled) {
                 orbit.step(&mut out_of_time);
             }
         }

@@ -241,8 +241,8 @@ impl Lab {
     /// Whether the frame has a map (one no pool computes) or an orbit
     /// diagram still to compute.
     pub fn background_work(&self) -> bool {
-        let map = !self.waiting_on_pool() && self.map.as_ref().is_some_and(|m| m.busy());
-        map || self.orbit.as_ref().is_some_and(|o| !o.complete())
+        let busy = self.map.as_ref().is_some_and(|m| m.busy()) || self.orbit.as_ref().is_some_and(|o| !o.complete());
+        busy && !self.waiting_on_pool()
     }
 
     pub fn change_marks(&self) -> &[f64] {

@@ -7,8 +7,9 @@
 use std::collections::HashMap;
 
 use super::Lab;
-use crate::sim::explore::cells::{CellJob, read_text};
+use crate::sim::explore::cells::{CellJob, ColumnJob, Job, read_column, read_text};
 use crate::sim::explore::map::{Batch, Map};
+use crate::sim::explore::orbit::Orbit;
 
 /// Cells a job holds, by level: few on the coarse level, so it spreads over
 /// every worker at once; more on the finer ones, so a worker holds work for
@@ -34,11 +35,18 @@ pub trait Pool {
     fn poll(&mut self) -> Vec<(u64, Result<String, String>)>;
 }
 
-/// The lab's side of a pool: the jobs in flight and the batches they hold.
+/// What a job in flight holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Held {
+    Cells(Batch),
+    Column(usize),
+}
+
+/// The lab's side of a pool: the jobs in flight and what they hold.
 pub struct MapWork {
     pool: Box<dyn Pool>,
     next_id: u64,
-    in_flight: HashMap<u64, Batch>,
+    in_flight: HashMap<u64, Held>,
 }
 
 impl MapWork {
@@ -52,28 +60,55 @@ impl MapWork {
 
     /// A new map: the answers of jobs for the old one are dropped when they come.
     pub fn forget(&mut self) {
-        self.in_flight.clear();
+        self.in_flight.retain(|_, h| !matches!(h, Held::Cells(_)));
     }
 
-    /// Places the answers in and hands out batches until every worker holds
-    /// [`IN_FLIGHT`] jobs; whether the pool has the map (not before a worker
-    /// is ready). A worker's failure is returned: the caller falls back to
-    /// the frame (the batches it held are handed out again there).
-    pub fn pump(&mut self, map: &mut Map) -> Result<bool, String> {
+    /// A new orbit diagram: the same for the old one's columns.
+    pub fn forget_orbit(&mut self) {
+        self.in_flight.retain(|_, h| !matches!(h, Held::Column(_)));
+    }
+
+    /// Places the answers in and hands out work, the map's cells first, then
+    /// the orbit diagram's columns, until every worker holds [`IN_FLIGHT`]
+    /// jobs; whether the pool has them (not before a worker is ready). A
+    /// worker's failure is returned: the caller falls back to the frame (what
+    /// it held is handed out again there).
+    pub fn pump(&mut self, mut map: Option<&mut Map>, mut orbit: Option<&mut Orbit>) -> Result<bool, String> {
         for (id, answer) in self.pool.poll() {
             // A worker that failed fails the pool, whichever job it held.
             let answer = answer?;
-            let Some(batch) = self.in_flight.remove(&id) else { continue };
-            map.accept(batch, read_text(&answer)?.into_results(batch.start));
+            match self.in_flight.remove(&id) {
+                Some(Held::Cells(b)) => {
+                    if let Some(m) = map.as_deref_mut() {
+                        m.accept(b, read_text(&answer)?.into_results(b.start));
+                    }
+                }
+                Some(Held::Column(c)) => {
+                    if let Some(o) = orbit.as_deref_mut() {
+                        o.accept_column(c, read_column(&answer)?);
+                    }
+                }
+                None => {}
+            }
         }
         if self.pool.ready() == 0 {
             return Ok(false);
         }
         while self.in_flight.len() < IN_FLIGHT * self.pool.workers().max(1) {
-            let Some(batch) = map.next_batch(BATCH[map.handing_level().min(BATCH.len() - 1)]) else { break };
-            let job = serde_json::to_string(&CellJob::of(map, batch)).map_err(|e| e.to_string())?;
+            let (held, job) = match (map.as_deref_mut(), orbit.as_deref_mut()) {
+                (Some(m), _) if m.busy() => {
+                    let Some(b) = m.next_batch(BATCH[m.handing_level().min(BATCH.len() - 1)]) else { break };
+                    (Held::Cells(b), Job::Map(CellJob::of(m, b)))
+                }
+                (_, Some(o)) => {
+                    let Some(c) = o.next_column() else { break };
+                    (Held::Column(c), Job::Orbit(ColumnJob::of(o, c)))
+                }
+                _ => break,
+            };
+            let job = serde_json::to_string(&job).map_err(|e| e.to_string())?;
             self.next_id += 1;
-            self.in_flight.insert(self.next_id, batch);
+            self.in_flight.insert(self.next_id, held);
             self.pool.submit(self.next_id, job);
         }
         Ok(true)
@@ -107,10 +142,12 @@ impl Lab {
         (secs > 0.0).then(|| map.cells().0 as f64 / secs)
     }
 
-    /// Whether a map waits on the pool's answers (the frame has nothing to
-    /// compute for it: the app repaints only to pick them up).
+    /// Whether a map or an orbit diagram waits on the pool's answers (the
+    /// frame has nothing to compute for them: the app repaints only to pick
+    /// them up).
     pub fn waiting_on_pool(&self) -> bool {
-        self.map_work.as_ref().is_some_and(|w| w.pool.ready() > 0) && self.map.as_ref().is_some_and(|m| m.busy())
+        self.map_work.as_ref().is_some_and(|w| w.pool.ready() > 0)
+            && (self.map.as_ref().is_some_and(|m| m.busy()) || self.orbit.as_ref().is_some_and(|o| !o.complete()))
     }
 
     /// Stops computing the map: the finest level done stays.
@@ -123,21 +160,28 @@ impl Lab {
         }
     }
 
-    /// The frame's part of a pooled map: answers in, batches out. Whether the
-    /// pool has the map; a worker's failure gives the pool up, with a notice,
-    /// and the frame computes the rest.
+    /// The frame's part of pooled maps and orbit diagrams: answers in, work
+    /// out. Whether the pool has them; a worker's failure gives the pool up,
+    /// with a notice, and the frame computes the rest.
     pub(super) fn pump_pool(&mut self) -> bool {
-        let (Some(map), Some(work)) = (self.map.as_mut(), self.map_work.as_mut()) else { return false };
-        if !map.busy() {
+        let Some(work) = self.map_work.as_mut() else { return false };
+        let map = self.map.as_mut().filter(|m| m.busy());
+        let orbit = self.orbit.as_mut().filter(|o| !o.complete());
+        if map.is_none() && orbit.is_none() {
             return true;
         }
-        let why = match work.pump(map) {
+        let why = match work.pump(map, orbit) {
             Ok(taken) => return taken,
             Err(why) => why,
         };
-        map.rewind();
+        if let Some(m) = &mut self.map {
+            m.rewind();
+        }
+        if let Some(o) = &mut self.orbit {
+            o.rewind();
+        }
         self.map_work = None;
-        self.pool_failure = Some(format!("workers: {why}; the map goes on in the frame"));
+        self.pool_failure = Some(format!("workers: {why}; maps and orbit diagrams go on in the frame"));
         false
     }
 }
@@ -229,14 +273,14 @@ mod tests {
         let mut map = Map::new(base.clone(), spec, Tolerance::default());
         let mut work = MapWork::new(Box::new(Backwards(Vec::new(), false)));
         while !map.complete() {
-            work.pump(&mut map).unwrap();
+            work.pump(Some(&mut map), None).unwrap();
             assert!(work.in_flight.len() <= IN_FLIGHT * 3);
         }
         assert_eq!(map.digest(), want);
         let mut map = Map::new(base, spec, Tolerance::default());
         let mut work = MapWork::new(Box::new(Threads::new(2).unwrap()));
         while !map.complete() {
-            work.pump(&mut map).unwrap();
+            work.pump(Some(&mut map), None).unwrap();
             std::thread::yield_now();
         }
         assert_eq!(map.digest(), want);
@@ -248,8 +292,8 @@ mod tests {
         let spec = MapSpec { t_end: 2.0, ..MapSpec::default() };
         let mut map = Map::new(presets::find("fig-3.4.15").unwrap().scenario, spec, Tolerance::default());
         let mut work = MapWork::new(Box::new(Backwards(Vec::new(), true)));
-        work.pump(&mut map).unwrap();
-        assert_eq!(work.pump(&mut map).unwrap_err(), "it fell over");
+        work.pump(Some(&mut map), None).unwrap();
+        assert_eq!(work.pump(Some(&mut map), None).unwrap_err(), "it fell over");
         map.rewind();
         while !map.complete() {
             map.step(&mut || false);
@@ -314,5 +358,30 @@ mod tests {
         assert!(!lab.waiting_on_pool() && lab.background_work(), "the frame has the map");
         lab.frame(0.0, web_time::Duration::from_millis(5));
         assert!(lab.map().unwrap().cells().0 > 0, "the frame computed cells");
+    }
+
+    /// An orbit diagram on the pool: its columns, answered backwards, are
+    /// the frame's (the same points, column by column).
+    #[test]
+    fn a_pool_fills_the_frames_orbit_diagram() {
+        use crate::sim::explore::orbit::{COLUMNS, OrbitSpec};
+        let spec = OrbitSpec { transient: 10.0, count: 3, t_end: 30.0, ..OrbitSpec::default() };
+        let base = presets::find("fig-3.4.7").unwrap().scenario;
+        let mut frame = Orbit::new(base.clone(), spec, Tolerance::default());
+        while !frame.complete() {
+            frame.step(&mut || false);
+        }
+        let mut pooled = Orbit::new(base, spec, Tolerance::default());
+        let mut work = MapWork::new(Box::new(Backwards(Vec::new(), false)));
+        while !pooled.complete() {
+            work.pump(None, Some(&mut pooled)).unwrap();
+        }
+        let sorted = |o: &Orbit| {
+            let mut p: Vec<[u64; 2]> = o.points.iter().map(|p| [p[0].to_bits(), p[1].to_bits()]).collect();
+            p.sort();
+            p
+        };
+        assert!(frame.points.len() >= COLUMNS, "{} points", frame.points.len());
+        assert_eq!(sorted(&pooled), sorted(&frame));
     }
 }

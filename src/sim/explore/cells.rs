@@ -1,14 +1,16 @@
-//! A batch of a map's cells as text a worker computes: the page's Web Workers
-//! run the core alone (`worker/`), and the app's native pool the same job on
-//! rayon's threads. The level's sweep and the cells' range go in; the values
-//! come out as their bits, so they are the frame's own (`map::cell_value`)
-//! bit for bit, NaN included.
+//! Work as text a worker computes: a batch of a map's cells, or a column of
+//! an orbit diagram. The page's Web Workers run the core alone (`worker/`),
+//! and the app's native pool the same jobs on rayon's threads. The values come
+//! back as their bits, so they are the frame's own (`map::cell_value`,
+//! `orbit::column_values`) bit for bit, NaN included.
 
 use serde::{Deserialize, Serialize};
 
 use crate::sim::Tolerance;
-use crate::sim::explore::map::{Batch, Map, cell_value};
-use crate::sim::explore::observable::Observable;
+use crate::sim::explore::map::{Axis, Batch, Map, cell_value};
+use crate::sim::explore::observable::{Observable, RunColumn};
+use crate::sim::explore::orbit::{Orbit, OrbitSpec, column_values};
+use crate::sim::explore::section::Surface;
 use crate::sim::explore::sweep::{Sweep, Vary};
 use crate::sim::scenario::Scenario;
 use crate::sim::scenario::target::Target;
@@ -25,6 +27,69 @@ pub struct CellJob {
     pub atol: f64,
     pub start: usize,
     pub end: usize,
+}
+
+/// One column of an orbit diagram: the diagram's scenario and spec, by names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ColumnJob {
+    pub base: Scenario,
+    /// The number across: its path and range.
+    pub x: (String, f64, f64),
+    pub phase: Option<f64>,
+    /// The section's run column and value (when `phase` is None).
+    pub surface: (String, f64),
+    pub y: String,
+    pub transient: f64,
+    pub count: usize,
+    pub t_end: f64,
+    pub rtol: f64,
+    pub atol: f64,
+    pub column: usize,
+}
+
+/// A job as a worker reads it: `{"map": CellJob}` or `{"orbit": ColumnJob}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Job {
+    Map(CellJob),
+    Orbit(ColumnJob),
+}
+
+impl ColumnJob {
+    /// The job for column `c` of `orbit`.
+    pub fn of(orbit: &Orbit, c: usize) -> ColumnJob {
+        let (sp, tol) = (&orbit.spec, orbit.tolerance());
+        ColumnJob {
+            base: orbit.base().clone(),
+            x: (sp.x.target.path(), sp.x.from, sp.x.to),
+            phase: sp.phase,
+            surface: (sp.surface.column.name().to_string(), sp.surface.value),
+            y: sp.y.name().to_string(),
+            transient: sp.transient,
+            count: sp.count,
+            t_end: sp.t_end,
+            rtol: tol.rtol,
+            atol: tol.atol,
+            column: c,
+        }
+    }
+
+    /// Computes its column: the values up, as bits.
+    pub fn run(&self) -> Result<Vec<u64>, String> {
+        let column = |name: &str| RunColumn::parse(name).ok_or_else(|| format!("no run column {name:?}"));
+        let target = Target::parse(&self.x.0).ok_or_else(|| format!("x: no number {:?}", self.x.0))?;
+        let spec = OrbitSpec {
+            x: Axis { target, from: self.x.1, to: self.x.2 },
+            surface: Surface { column: column(&self.surface.0)?, value: self.surface.1 },
+            phase: self.phase,
+            y: column(&self.y)?,
+            transient: self.transient,
+            count: self.count,
+            t_end: self.t_end,
+        };
+        let tol = Tolerance { rtol: self.rtol, atol: self.atol };
+        Ok(column_values(&self.base, &spec, tol, self.column)?.into_iter().map(f64::to_bits).collect())
+    }
 }
 
 /// What comes back: each cell's value from `start`, as `f64::to_bits`, and
@@ -102,14 +167,37 @@ impl CellResults {
     }
 }
 
-/// A worker's whole job, text in and text out: the [`CellResults`] as JSON,
-/// or `{"error": "..."}` for a job it cannot read.
+/// A worker's whole job, text in and text out: a map's [`CellResults`] as
+/// JSON, an orbit column's `{"bits": [...]}` (or its `{"failed": why}`), or
+/// `{"error": "..."}` for a job it cannot read.
 pub fn run_text(job: &str) -> String {
-    let done = serde_json::from_str::<CellJob>(job).map_err(|e| format!("the job: {e}")).and_then(|j| j.run());
-    match done {
-        Ok(r) => serde_json::to_string(&r).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")),
+    let answer = match serde_json::from_str::<Job>(job).map_err(|e| format!("the job: {e}")) {
+        Ok(Job::Map(j)) => j.run().map(|r| serde_json::to_value(r).unwrap_or_default()),
+        Ok(Job::Orbit(j)) => Ok(match j.run() {
+            Ok(bits) => serde_json::json!({ "bits": bits }),
+            Err(why) => serde_json::json!({ "failed": why }),
+        }),
+        Err(e) => Err(e),
+    };
+    match answer {
+        Ok(v) => v.to_string(),
         Err(e) => serde_json::json!({ "error": e }).to_string(),
     }
+}
+
+/// Reads an orbit column's answer back: its values, or why the column failed
+/// (the outer error: the worker could not run the job).
+pub fn read_column(answer: &str) -> Result<Result<Vec<f64>, String>, String> {
+    let v: serde_json::Value = serde_json::from_str(answer).map_err(|e| format!("a worker's answer: {e}"))?;
+    if let Some(e) = v.get("error").and_then(|e| e.as_str()) {
+        return Err(e.to_string());
+    }
+    if let Some(why) = v.get("failed").and_then(|e| e.as_str()) {
+        return Ok(Err(why.to_string()));
+    }
+    let bits: Vec<u64> = serde_json::from_value(v.get("bits").cloned().unwrap_or_default())
+        .map_err(|e| format!("a worker's answer: {e}"))?;
+    Ok(Ok(bits.into_iter().map(f64::from_bits).collect()))
 }
 
 /// Reads a worker's answer back: the results, or its error.
@@ -133,7 +221,7 @@ mod tests {
     use crate::sim::scenario::presets;
 
     /// A map computed from jobs run as text, batches coming back in reverse
-    /// order, equals the frame's own map bit for bit, failures included.
+    /// order, equals the frame's own map bit for bit; a failed cell comes back as its reason.
     #[test]
     fn jobs_as_text_give_the_frames_map_bit_for_bit() {
         let base = presets::find("fig-3.4.15").unwrap().scenario;
@@ -150,7 +238,7 @@ mod tests {
         }
         assert_eq!(batches.len(), LEVELS.iter().map(|n| (n * n).div_ceil(100)).sum::<usize>());
         for b in batches.into_iter().rev() {
-            let answer = run_text(&serde_json::to_string(&CellJob::of(&pooled, b)).unwrap());
+            let answer = run_text(&serde_json::to_string(&Job::Map(CellJob::of(&pooled, b))).unwrap());
             pooled.accept(b, read_text(&answer).unwrap().into_results(b.start));
         }
         assert!(pooled.complete());
@@ -158,5 +246,8 @@ mod tests {
         let (a, b) = (pooled.shown().unwrap(), frame.shown().unwrap());
         assert!(a.values.iter().zip(&b.values).all(|(x, y)| x.to_bits() == y.to_bits()));
         assert_eq!(read_text(&run_text("{}")).unwrap_err().split(':').next(), Some("the job"));
+        // A failed cell comes back as its reason, in its place.
+        let r = CellResults { bits: vec![1.5f64.to_bits(), f64::NAN.to_bits()], errors: vec![(11, "why".into())] };
+        assert_eq!(r.into_results(10), vec![Ok(1.5), Err("why".to_string())]);
     }
 }

@@ -87,8 +87,10 @@ pub struct Orbit {
     pub spec: OrbitSpec,
     base: Scenario,
     tol: Tolerance,
-    /// Columns done so far (in the bit-reversed order).
+    /// Columns handed out so far (in the bit-reversed order), and in.
+    handed: usize,
     done: usize,
+    have: Vec<bool>,
     /// (x, y) points of the columns done.
     pub points: Vec<[f64; 2]>,
     /// How many columns failed, and the first reason.
@@ -100,9 +102,23 @@ fn bit_reversed(k: usize, bits: u32) -> usize {
     k.reverse_bits() >> (usize::BITS - bits)
 }
 
+/// Column `c`'s values up: the crossings after the transient. The frame's
+/// loop and the page's workers compute columns by this one function.
+pub fn column_values(base: &Scenario, spec: &OrbitSpec, tol: Tolerance, c: usize) -> Result<Vec<f64>, String> {
+    let mut s = base.clone();
+    spec.x.target.set(&mut s, spec.x_of(c));
+    // Enough crossings to get past the transient: count them all, keep the late ones.
+    let crossings = match spec.phase {
+        Some(phi) => stroboscopic(&s, phi, usize::MAX, spec.t_end, tol),
+        None => section(&s, spec.surface, Crossing::Up, usize::MAX, spec.t_end, tol),
+    };
+    let traj = crossings.map_err(|e| e.to_string())?;
+    Ok(traj.samples.iter().filter(|x| x.t >= spec.transient).take(spec.count).map(|x| spec.y.of(&x.obs)).collect())
+}
+
 impl Orbit {
     pub fn new(base: Scenario, spec: OrbitSpec, tol: Tolerance) -> Self {
-        Self { spec, base, tol, done: 0, points: Vec::new(), failed: None }
+        Self { spec, base, tol, handed: 0, done: 0, have: vec![false; COLUMNS], points: Vec::new(), failed: None }
     }
 
     pub fn complete(&self) -> bool {
@@ -113,6 +129,15 @@ impl Orbit {
         self.done as f64 / COLUMNS as f64
     }
 
+    /// What its columns are computed from.
+    pub fn base(&self) -> &Scenario {
+        &self.base
+    }
+
+    pub fn tolerance(&self) -> Tolerance {
+        self.tol
+    }
+
     /// The scenario of column `c` (what a click loads).
     pub fn column_scenario(&self, c: usize) -> Scenario {
         let mut s = self.base.clone();
@@ -120,32 +145,43 @@ impl Orbit {
         s
     }
 
+    /// The next column to compute, in the bit-reversed order (the whole range
+    /// early), or None once every column is handed out.
+    pub fn next_column(&mut self) -> Option<usize> {
+        (self.handed < COLUMNS).then(|| {
+            self.handed += 1;
+            bit_reversed(self.handed - 1, COLUMNS.trailing_zeros())
+        })
+    }
+
+    /// Column `c`'s values (or why it failed), in whatever order they come;
+    /// a column already in is left as it is.
+    pub fn accept_column(&mut self, c: usize, values: Result<Vec<f64>, String>) {
+        if c >= COLUMNS || std::mem::replace(&mut self.have[c], true) {
+            return;
+        }
+        self.done += 1;
+        match values {
+            Ok(v) => {
+                let x = self.spec.x_of(c);
+                self.points.extend(v.into_iter().map(|y| [x, y]));
+            }
+            Err(e) => self.failed.get_or_insert((e, 0)).1 += 1,
+        }
+    }
+
+    /// Hands out again the columns handed out but never in (a failed worker).
+    pub fn rewind(&mut self) {
+        let bits = COLUMNS.trailing_zeros();
+        self.handed = (0..COLUMNS).find(|&k| !self.have[bit_reversed(k, bits)]).unwrap_or(COLUMNS);
+    }
+
     /// Computes columns until `out_of_time()` says stop (at least one per call).
     pub fn step(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
-        let bits = COLUMNS.trailing_zeros();
         let mut n = 0;
-        while !self.complete() {
-            let c = bit_reversed(self.done, bits);
-            let x = self.spec.x_of(c);
-            let s = self.column_scenario(c);
-            let wanted = self.spec.count;
-            let sp = &self.spec;
-            // Enough crossings to get past the transient: count them all, keep the late ones.
-            let crossings = match sp.phase {
-                Some(phi) => stroboscopic(&s, phi, usize::MAX, sp.t_end, self.tol),
-                None => section(&s, sp.surface, Crossing::Up, usize::MAX, sp.t_end, self.tol),
-            };
-            match crossings {
-                Ok(traj) => {
-                    let late = traj.samples.iter().filter(|c| c.t >= sp.transient).take(wanted);
-                    self.points.extend(late.map(|c| [x, sp.y.of(&c.obs)]));
-                }
-                Err(e) => {
-                    let f = self.failed.get_or_insert((e.to_string(), 0));
-                    f.1 += 1;
-                }
-            }
-            self.done += 1;
+        while let Some(c) = self.next_column() {
+            let v = column_values(&self.base, &self.spec, self.tol, c);
+            self.accept_column(c, v);
             n += 1;
             if out_of_time() {
                 break;
