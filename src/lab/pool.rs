@@ -161,15 +161,13 @@ impl Lab {
     }
 
     /// The frame's part of pooled maps and orbit diagrams: answers in, work
-    /// out. Whether the pool has them; a worker's failure gives the pool up,
-    /// with a notice, and the frame computes the rest.
+    /// out. Whether the pool has them; a worker's failure (a load that failed
+    /// too, with nothing to compute yet) gives the pool up, with a notice, and
+    /// the frame computes the rest.
     pub(super) fn pump_pool(&mut self) -> bool {
         let Some(work) = self.map_work.as_mut() else { return false };
         let map = self.map.as_mut().filter(|m| m.busy());
         let orbit = self.orbit.as_mut().filter(|o| !o.complete());
-        if map.is_none() && orbit.is_none() {
-            return true;
-        }
         let why = match work.pump(map, orbit) {
             Ok(taken) => return taken,
             Err(why) => why,

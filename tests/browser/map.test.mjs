@@ -88,7 +88,10 @@ test('a map whose workers fail to load is computed in the frame', { timeout: 300
     const want = (await state(page)).map.digest;
     await page.route('**/sleigh_worker.wasm', (route) => route.abort());
     await page.goto(`${base}?preset=fig-3.4.15&${small}&workers=2`);
-    await page.waitForFunction(() => window.sleigh && (JSON.parse(window.sleigh.test_state() || '{}').map || {}).complete, null, { timeout: 240_000, polling: 200 });
+    // Waited on the notice, then on the map: the frame may finish this small
+    // map before the workers' failed load is told.
+    await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').notice, null, { timeout: 120_000, polling: 200 });
+    await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
     const s = await state(page);
     console.log(`a failed worker: ${JSON.stringify(s.notice)}`);
     assert.match(s.notice || '', /^workers: /, 'the notice names the workers');
