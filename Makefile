@@ -62,6 +62,8 @@ wasm-smoke:
 ## (native, SciPy's DOP853 on the same run, wasm32 under Node); the app's frame
 ## time (simulation, UI, GPU upload; the deploy bundle's size) and the deploy
 ## page's first frame and frame rates in headless Chromium (bench/page.mjs); and
+## the page soaked for ten minutes at 1000x with 1,000 members and a map every
+## 30 s (tests/browser/soak.test.mjs; make test runs a minute of it);
 ## steering: the best open-loop plans an offline search finds for the straight
 ## blades' seeded goals (plans that can pump too), how near the best plans around
 ## its own the controller is on the rotated blade, and how much energy pumping
@@ -74,6 +76,8 @@ bench: setup bench-venv py-venv dist bench-steer
 	$(PY) bench/python.py $(TARGET_DIR)/release/sleigh
 	$(CARGO) bench --bench frame $(FEATURES)
 	node bench/page.mjs
+	$(MAKE) web
+	SOAK_S=600 SLEIGH_BIN=$(abspath $(SLEIGH_BIN)) node --test tests/browser/soak.test.mjs
 	$(CARGO) bench --bench steer_bound
 	$(CARGO) build --release --bin sleigh
 	python3 bench/steer_table.py $(TARGET_DIR)/release/sleigh

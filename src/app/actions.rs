@@ -96,6 +96,10 @@ pub enum UiAction {
     ZoomMap(MapSpec),
     /// Back to the map before the last box.
     MapBack,
+    /// The map again over the form's numbers, as Compute does: the page's
+    /// `map` control (`page_command("map", "compute")`, which the soak test
+    /// sends every 30 s).
+    ComputeMap,
     ShowOrbit(bool),
     SetOrbitForm(OrbitSpec),
     ShowSection(bool),
@@ -221,6 +225,11 @@ impl SleighApp {
                 self.command(LabCommand::OpenMap(spec))?;
                 self.ui.map_history.extend(before);
                 self.ui.map_form = spec;
+            }
+            U::ComputeMap => {
+                let spec = self.ui.map_form;
+                self.ui.show_map = true;
+                return self.command(LabCommand::OpenMap(spec));
             }
             U::MapBack => {
                 if let Some(spec) = self.ui.map_history.pop() {

@@ -48,6 +48,8 @@ pub fn command(name: &str, value: &str) -> Result<Vec<Action>, String> {
                 _ => return Err(format!("goal: two numbers x, y within ±1e6, got {value:?}")),
             }
         }
+        "map" if value == "compute" => vec![Action::Ui(UiAction::ComputeMap)],
+        "map" => return Err(format!("map: \"compute\", got {value:?}")),
         _ => return Err(format!("unknown page control {name:?}")),
     })
 }

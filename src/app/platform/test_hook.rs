@@ -138,6 +138,8 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             Err(e) => serde_json::json!({ "error": e }),
         }),
         "lagging": lab.lagging(),
+        // The wasm memory's size, for the soak test (0 natively).
+        "wasm_bytes": wasm_bytes(),
         "ensemble": lab.ensemble().map_or(0, |e| e.members.len()),
         "present": app.ui.page_mode.present,
         "embed": app.ui.page_mode.embed,
@@ -221,4 +223,12 @@ pub fn controls_state() -> String {
 /// The last published state (JSON).
 pub fn state() -> String {
     PROBE.with(|p| p.borrow().json.clone())
+}
+
+/// The wasm memory's size in bytes (0 natively).
+fn wasm_bytes() -> usize {
+    #[cfg(target_arch = "wasm32")]
+    return core::arch::wasm32::memory_size(0) * 65536;
+    #[cfg(not(target_arch = "wasm32"))]
+    0
 }
