@@ -1,8 +1,9 @@
-//! Maps off the frame: a pool of workers (the page's Web Workers, rayon's
-//! threads natively) computes batches of a map's cells as text jobs
-//! ([`CellJob`]); the lab hands batches out in the coarse-to-fine order and
-//! places the answers as they come, so the frame only draws. Where there is no
-//! pool (`workers=0`), or once a worker fails, the frame computes the cells.
+//! Maps and orbit diagrams off the frame: a pool of workers (the page's Web
+//! Workers, rayon's threads natively) computes batches of a map's cells and an
+//! orbit diagram's columns as text jobs ([`CellJob`], [`ColumnJob`]); the lab
+//! hands them out in the coarse-to-fine order and places the answers as they
+//! come, so the frame only draws. Where there is no pool (`workers=0`), before
+//! a worker is ready, or once one fails, the frame computes them.
 
 use std::collections::HashMap;
 
