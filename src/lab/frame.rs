@@ -73,6 +73,13 @@ impl Lab {
 
     /// [`Lab::frame`] with the clock the hints' throttle reads (tests inject one).
     pub fn frame_at(&mut self, real_dt: f64, budget: Duration, now: Instant) -> FrameReport {
+        let start = Instant::now();
+        let report = self.frame_work(real_dt, budget, now);
+        self.frame_cpu = start.elapsed();
+        report
+    }
+
+    fn frame_work(&mut self, real_dt: f64, budget: Duration, now: Instant) -> FrameReport {
         let report = if self.playing && self.main.error.is_none() {
             // A long pause (hidden tab) must not turn into a burst of work.
             self.advance_by(real_dt.clamp(0.0, 0.1) * self.speed, budget)

@@ -63,6 +63,9 @@ pub struct Lab {
     pub(super) lagging: bool,
     /// CPU time the last frame's advance took (the readouts and the page test).
     pub(super) spent: Duration,
+    /// CPU time the whole last frame took: the advance, the hints, and the
+    /// map's and orbit diagram's part (the pool's answers and jobs, or cells).
+    pub(super) frame_cpu: Duration,
     pub(super) next_sample: f64,
     pub(super) steering: Steering,
     /// What a frame may spend on steering's re-plans ([`crate::lab::steering::PLAN_BUDGET`]).
@@ -103,6 +106,7 @@ impl Lab {
             reference: (0.0, 0.0),
             lagging: false,
             spent: Duration::ZERO,
+            frame_cpu: Duration::ZERO,
             next_sample: 0.0,
             steering: Steering::default(),
             plan_budget: crate::lab::steering::PLAN_BUDGET,
@@ -206,6 +210,11 @@ impl Lab {
     /// CPU time the last frame's advance (sleigh, twin, ensemble, steering) took.
     pub fn spent(&self) -> Duration {
         self.spent
+    }
+
+    /// CPU time the whole last frame took ([`Lab::frame`]).
+    pub fn frame_cpu(&self) -> Duration {
+        self.frame_cpu
     }
 
     /// What the frames' planning took so far (the page test prints it).

@@ -21,10 +21,22 @@ async function timedMap(page, base, extra = '') {
   const opened = Date.now() - t0;
   await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).shown >= 16, null, { timeout: 120_000 });
   const coarse = Date.now() - t0;
+  // The lab's CPU time in a frame while the finer levels compute: the
+  // advance, the hints, and placing answers and handing out jobs (or, with
+  // workers=0, the cells themselves), by the frame's own clock.
+  const cpu = [];
+  for (let k = 0; k < 20; k++) {
+    const s = await state(page);
+    if (s.map.complete) break;
+    cpu.push(s.frame_cpu_ms);
+    await page.waitForTimeout(150);
+  }
+  cpu.sort((a, b) => a - b);
+  const cpuMedian = cpu.length ? cpu[Math.floor(cpu.length / 2)] : NaN;
   await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
   const fine = Date.now() - t0;
   const s = await state(page);
-  return { opened, coarse, fine, s };
+  return { opened, coarse, fine, s, cpuMedian, cpuSamples: cpu.length };
 }
 
 test('a parameter map in the page', { timeout: 600_000 }, () =>
@@ -37,7 +49,9 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     // 16² + 32² + 64² cells between the window opening and the last level: the
     // page's map throughput while it also draws (SwiftShader shares the cores).
     console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s)`);
+    console.log(`map, the lab's CPU time a frame while it computes on ${workers} worker(s): median ${pooled.cpuMedian.toFixed(2)} ms of ${pooled.cpuSamples} samples (target 4 ms; the UI and the upload are not in it)`);
     const framed = await timedMap(page, base, '&workers=0');
+    console.log(`map, the same with workers=0: median ${framed.cpuMedian.toFixed(2)} ms`);
     assert.equal(framed.s.map.workers, 0, 'workers=0 computes in the frame');
     console.log(`map with workers=0: 16x16 shown ${framed.coarse - framed.opened} ms after the window, 64x64 done after ${framed.fine} ms; with ${workers} worker(s) ${fine} ms: ${(fine / framed.fine).toFixed(2)} of it (target 0.6)`);
     assert.ok(workers >= 1, `the default page has workers (${workers})`);

@@ -126,6 +126,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     // The newer keys apart: one json! call this long exceeds the macro's recursion limit.
     let extra = serde_json::json!({
         "advance_ms": lab.spent().as_secs_f64() * 1e3,
+        "frame_cpu_ms": lab.frame_cpu().as_secs_f64() * 1e3,
         "psi": o.psi,
         "gait": lab.sim().gait().map(|g| [g.mean, g.amplitude, g.period, g.phase]),
         "swim": lab.hints().swim().map(|s| match s {
