@@ -5,25 +5,17 @@ docs/STEERING.md shows them: goals reached, the median and 90th percentile time 
 counted as t_max), the median gross work and the median re-plan time.
 Usage: steer_swim.py SLEIGH
 """
-import re
 import statistics
 import subprocess
 import sys
 
-T_MAX = 600.0
+from steer_table import T_MAX, outcomes, p90
+
 PRESETS = [
     ("rotor-sleigh", "the rotor's rate mean, +-1000 rad/s at 200 rad/s^2"),
     ("ellipse-rudder", "the mass gait's mean, [-3, 3] at 1/s"),
     ("ellipse-swimmer", "the mass gait's mean, [-3, 3] at 1/s"),
 ]
-
-
-def p90(v):
-    v = sorted(v)
-    k = 0.9 * (len(v) - 1)
-    f = int(k)
-    c = min(f + 1, len(v) - 1)
-    return v[f] + (v[c] - v[f]) * (k - f)
 
 
 def main():
@@ -34,14 +26,7 @@ def main():
         out = subprocess.run(
             [sleigh, "steer", "--preset", name, "--random", "8", "--seed", "1", "--t-max", str(T_MAX)],
             check=True, capture_output=True, text=True).stdout
-        times, works, summary = [], [], None
-        for line in out.splitlines():
-            if line.startswith("goal "):
-                m = re.search(r" reached t=([0-9.]+)", line)
-                times.append(float(m.group(1)) if m else T_MAX)
-                works.append(float(re.search(r" work_gross=([0-9.eE+-]+)", line).group(1)))
-            elif line.startswith("steer: "):
-                summary = dict(f.split("=") for f in line[len("steer: "):].split())
+        times, works, summary = outcomes(out)
         print(f"| {name} | {lever} | {summary['success']} | {statistics.median(times):.1f} s | "
               f"{p90(times):.1f} s | {statistics.median(works):.1f} | {float(summary['plan_ms']):.1f} ms |",
               flush=True)

@@ -26,6 +26,20 @@ def p90(v):
     return v[f] + (v[c] - v[f]) * (k - f)
 
 
+def outcomes(out):
+    """A `sleigh steer` run's goals and summary: each goal's time (a miss counted
+    as T_MAX) and gross work, and the summary line's fields by name."""
+    times, works, summary = [], [], {}
+    for line in out.splitlines():
+        if line.startswith("goal "):
+            m = re.search(r" reached t=([0-9.]+)", line)
+            times.append(float(m.group(1)) if m else T_MAX)
+            works.append(float(re.search(r" work_gross=([0-9.eE+-]+)", line).group(1)))
+        elif line.startswith("steer: "):
+            summary = dict(f.split("=") for f in line[len("steer: "):].split())
+    return times, works, summary
+
+
 def main():
     sleigh = sys.argv[1]
     sizes = [int(n) for n in (sys.argv[2] if len(sys.argv) > 2 else "8,16,32").split(",")]
@@ -56,17 +70,10 @@ def main():
                 out = subprocess.run(
                     [sleigh, "steer", *args, "--random", str(n), "--seed", "1", "--planner", planner],
                     check=True, capture_output=True, text=True).stdout
-                times, works, summary = [], [], ""
-                for line in out.splitlines():
-                    if line.startswith("goal"):
-                        m = re.search(r"reached t=([\d.]+)", line)
-                        times.append(float(m.group(1)) if m else T_MAX)
-                        works.append(float(re.search(r"work_gross=([\d.]+)", line).group(1)))
-                    elif line.startswith("steer:"):
-                        summary = line
+                times, works, summary = outcomes(out)
                 reached = sum(t < T_MAX for t in times)
-                median = float(re.search(r"median_time=([\d.]+)", summary).group(1))
-                plan = float(re.search(r"plan_ms=([\d.]+)", summary).group(1))
+                median = float(summary["median_time"])
+                plan = float(summary["plan_ms"])
                 cells.append(f"{reached}/{n}, {median:.1f} s, {p90(times):.0f} s, {statistics.median(works):.0f}, {plan:.2f} ms")
             print(f"| {name} | {n} | {cells[0]} | {cells[1]} |", flush=True)
 
