@@ -21,6 +21,14 @@ const PROJECTOR = { viewport: { width: 1920, height: 1080 } };
 const ready = (page, frames = 3) =>
   page.waitForFunction((n) => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > n, frames, { timeout: 120_000 });
 const centre = ([x0, y0, x1, y1]) => ({ x: (x0 + x1) / 2, y: (y0 + y1) / 2 });
+// World (x, y) to the page for state `s`: the camera's centre at the scene's
+// centre, y up.
+const worldToPage = (s) => {
+  const [cx, cy] = s.camera.center;
+  const { zoom } = s.camera;
+  const sc = centre(s.scene);
+  return ([x, y]) => ({ x: sc.x + (x - cx) * zoom, y: sc.y - (y - cy) * zoom });
+};
 const area = ([x0, y0, x1, y1]) => Math.max(0, x1 - x0) * Math.max(0, y1 - y0);
 
 /// Touch points through the DevTools protocol: one list of fingers per step.
@@ -227,11 +235,7 @@ test('a route of three waypoints, shift-clicked, is visited in order', { timeout
     await page.goto(`${base}?preset=fig-4.2.1&follow=0`);
     await ready(page);
     let s = await state(page);
-    const [cx, cy] = s.camera.center;
-    const zoom = s.camera.zoom;
-    const sc = centre(s.scene);
-    // World (x, y) to the page: the camera's centre at the scene's centre, y up.
-    const at = ([x, y]) => ({ x: sc.x + (x - cx) * zoom, y: sc.y - (y - cy) * zoom });
+    const at = worldToPage(s);
     const start = [s.x, s.y];
     const route = [[4, 2], [6, -2], [2, -5]].map(([dx, dy]) => [start[0] + dx, start[1] + dy]);
     // One click at a time, each seen by the app before the next (two clicks in
@@ -290,10 +294,7 @@ test('a swimmer is steered by a click: its gait\'s mean moves, the swing goes on
     await page.goto(`${base}?preset=ellipse-rudder&follow=0`);
     await ready(page);
     let s = await state(page);
-    const [cx, cy] = s.camera.center;
-    const zoom = s.camera.zoom;
-    const sc = centre(s.scene);
-    const at = ([x, y]) => ({ x: sc.x + (x - cx) * zoom, y: sc.y - (y - cy) * zoom });
+    const at = worldToPage(s);
     const goal = [s.x + 3.5, s.y + 5.6];
     const p = at(goal);
     // Clicked until the app has the goal (a click in one of SwiftShader's slow
