@@ -310,7 +310,7 @@ impl SleighApp {
         self.lab.load_scenario(link.scenario, link.preset, link.twin);
         self.lab.set_speed(link.view.speed);
         self.view.camera = link.view.into();
-        if !query.split('&').any(|kv| kv.trim_start_matches('?').starts_with("zoom=")) {
+        if crate::sim::link::raw_value(query, "zoom").is_none() {
             self.view.camera.show_body(super::scene::body_extent(&self.lab.scenario().params));
         }
         let mut result = Ok(());

@@ -136,7 +136,7 @@ pub struct Controller {
 /// Steering needs a control: the internal mass, or a rotor driven by a gait
 /// (whose mean the controller then moves).
 pub fn check_steerable(params: &super::Params, rotor_drive: &RotorDrive) -> Result<(), FieldError> {
-    if params.m > 0.0 || (params.rotor.J > 0.0 && rotor_drive.gait().is_some()) {
+    if params.m > 0.0 || rotor_drive.gait_on(&params.rotor).is_some() {
         Ok(())
     } else {
         Err(FieldError::new(

@@ -138,7 +138,6 @@ impl Grid {
 pub struct Map {
     pub spec: MapSpec,
     base: Scenario,
-    tol: Tolerance,
     /// Every level's grid, NaN where a cell is not in yet, and which cells are.
     grids: Vec<Grid>,
     have: Vec<Vec<bool>>,
@@ -165,12 +164,17 @@ impl Map {
         let sweeps = LEVELS.iter().map(|&n| spec.level_sweep(&base, tol, n)).collect();
         let grids = LEVELS.iter().map(|&n| Grid { n, values: vec![f64::NAN; n * n], failed: None }).collect();
         let have = LEVELS.iter().map(|&n| vec![false; n * n]).collect();
-        Self { spec, base, tol, grids, have, filled: vec![0; LEVELS.len()], cursor: (0, 0), sweeps, stopped: false }
+        Self { spec, base, grids, have, filled: vec![0; LEVELS.len()], cursor: (0, 0), sweeps, stopped: false }
     }
 
     /// The picture to show: the finest level done (None before the first is).
     pub fn shown(&self) -> Option<&Grid> {
-        (0..LEVELS.len()).rev().find(|&l| self.filled[l] == LEVELS[l] * LEVELS[l]).map(|l| &self.grids[l])
+        self.shown_level().map(|l| &self.grids[l])
+    }
+
+    /// The finest level done, by index.
+    fn shown_level(&self) -> Option<usize> {
+        (0..LEVELS.len()).rev().find(|&l| self.filled[l] == LEVELS[l] * LEVELS[l])
     }
 
     /// Whether every level is done.
@@ -294,8 +298,8 @@ impl Map {
 
     /// The shown grid as CSV, as `sleigh sweep` would write it for the cell centres.
     pub fn csv(&self) -> Option<String> {
-        let g = self.shown()?;
-        let sweep = self.spec.level_sweep(&self.base, self.tol, g.n);
+        let level = self.shown_level()?;
+        let (g, sweep) = (&self.grids[level], &self.sweeps[level]);
         let mut out = sweep.header();
         out.push('\n');
         for (k, v) in g.values.iter().enumerate() {

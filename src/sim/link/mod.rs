@@ -111,6 +111,12 @@ pub fn keys() -> Vec<&'static str> {
     k
 }
 
+/// The text a query gives `key`, as written: for what the app reads apart
+/// from [`Link::from_query`] (the worker count, whether a zoom is given).
+pub fn raw_value<'a>(query: &'a str, key: &str) -> Option<&'a str> {
+    query.strip_prefix('?').unwrap_or(query).split('&').find_map(|p| p.strip_prefix(key)?.strip_prefix('='))
+}
+
 /// Most page workers a link may ask for.
 pub const MAX_WORKERS: usize = 16;
 
@@ -118,8 +124,7 @@ pub const MAX_WORKERS: usize = 16;
 /// [`MAX_WORKERS`]; 0: maps are computed in the frame). Read apart from the
 /// rest of the link, so a bad count only falls back to the default count.
 pub fn workers(query: &str) -> Result<Option<usize>, crate::sim::FieldError> {
-    let query = query.strip_prefix('?').unwrap_or(query);
-    let Some(v) = query.split('&').find_map(|p| p.strip_prefix("workers=")) else { return Ok(None) };
+    let Some(v) = raw_value(query, "workers") else { return Ok(None) };
     v.parse::<usize>().ok().filter(|n| *n <= MAX_WORKERS).map(Some).ok_or_else(|| {
         crate::sim::FieldError::new(
             "workers",

@@ -161,6 +161,12 @@ impl RotorDrive {
         }
     }
 
+    /// The gait, if it drives a rotor that is there (`rotor.J > 0`): what
+    /// a swimmer is steered by when its mass is not actuated.
+    pub fn gait_on(&self, rotor: &Rotor) -> Option<&Gait> {
+        self.gait().filter(|_| rotor.J > 0.0)
+    }
+
     /// Its key in the file and the link: `torque` or `rate`.
     pub fn kind(&self) -> &'static str {
         match self {

@@ -83,6 +83,17 @@ pub enum AdvanceError {
 /// start and end, and the observables anywhere within it.
 pub type StepObserver<'a> = dyn FnMut(f64, f64, &mut dyn FnMut(f64) -> Observables) + 'a;
 
+/// The actuator's target at `t` from the level a path gives there and the
+/// gait: the gait's swing about the path's level (a swimmer steered by its
+/// mean), the gait alone, or the path alone; None for neither.
+fn target_at(level: Option<f64>, gait: &Option<Gait>, t: f64) -> Option<f64> {
+    match (level, gait) {
+        (Some(l), Some(g)) => Some(l + g.wave(t)),
+        (None, Some(g)) => Some(g.at(t)),
+        (l, None) => l,
+    }
+}
+
 impl Simulation {
     /// A scenario's sleigh from t = 0 forward, open-ended: the app's running
     /// sleigh, an ensemble's member, a steering run.
@@ -212,12 +223,8 @@ impl Simulation {
     /// The drive at time `t`: the gait's target, or the target within the
     /// current piece of the path.
     fn drive_at(drive: &Drive, segment: &Option<Segment>, gait: &Option<Gait>, t: f64) -> Drive {
-        match (drive, segment, gait) {
-            (Drive::Actuated { wn, .. }, None, Some(g)) => Drive::Actuated { wn: *wn, r_target: g.at(t) },
-            (Drive::Actuated { wn, .. }, Some(s), Some(g)) => {
-                Drive::Actuated { wn: *wn, r_target: s.at(t) + g.wave(t) }
-            }
-            (Drive::Actuated { wn, .. }, Some(s), None) => Drive::Actuated { wn: *wn, r_target: s.at(t) },
+        match (drive, target_at(segment.map(|s| s.at(t)), gait, t)) {
+            (Drive::Actuated { wn, .. }, Some(r_target)) => Drive::Actuated { wn: *wn, r_target },
             _ => *drive,
         }
     }
@@ -321,15 +328,11 @@ impl Simulation {
         };
         self.t_now = t;
         self.y_now = y;
-        if let Drive::Actuated { r_target, .. } = &mut self.drive {
+        if let Drive::Actuated { r_target, .. } = &mut self.drive
             // What observers see: the target now (closed on the left at a knot).
-            if let (Some(g), Some(p)) = (&self.gait, &self.path) {
-                *r_target = p.target_at(t) + g.wave(t);
-            } else if let Some(g) = &self.gait {
-                *r_target = g.at(t);
-            } else if let Some(p) = &self.path {
-                *r_target = p.target_at(t);
-            }
+            && let Some(r) = target_at(self.path.as_ref().map(|p| p.target_at(t)), &self.gait, t)
+        {
+            *r_target = r;
         }
         Ok(&self.y_now)
     }

@@ -60,7 +60,7 @@ pub fn actuated(scenario: &Scenario) -> Scenario {
 /// Whether a rotor driven by a gait is there to steer by (its mean), so a
 /// free mass is left on its spring.
 pub fn rotor_gait(s: &Scenario) -> bool {
-    s.params.rotor.J > 0.0 && s.rotor_drive.gait().is_some()
+    s.rotor_drive.gait_on(&s.params.rotor).is_some()
 }
 
 /// The limits a scenario is steered within unless told otherwise

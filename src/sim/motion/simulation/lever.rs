@@ -4,6 +4,7 @@
 
 use super::{Direction, Simulation};
 use crate::sim::model::actuator::TargetPath;
+use crate::sim::model::additions::RotorDrive;
 use crate::sim::model::dynamics::Drive;
 
 /// The number a plan's levels set.
@@ -24,7 +25,7 @@ impl Lever {
         match self {
             Lever::Target => "mode.driven.schedule",
             Lever::MassMean => "mode.driven.gait.mean",
-            Lever::RotorMean if sim.model.rotor_drive.kind() == "torque" => "rotor_drive.torque.mean",
+            Lever::RotorMean if matches!(sim.model.rotor_drive, RotorDrive::Torque(_)) => "rotor_drive.torque.mean",
             Lever::RotorMean => "rotor_drive.rate.mean",
         }
     }
@@ -46,7 +47,7 @@ impl Simulation {
         match (&self.drive, &self.gait) {
             (Drive::Actuated { .. }, Some(_)) => Some(Lever::MassMean),
             (Drive::Actuated { .. }, None) => Some(Lever::Target),
-            _ if self.model.params.rotor.J > 0.0 && self.model.rotor_drive.gait().is_some() => Some(Lever::RotorMean),
+            _ if self.model.rotor_drive.gait_on(&self.model.params.rotor).is_some() => Some(Lever::RotorMean),
             _ => None,
         }
     }
@@ -70,8 +71,10 @@ impl Simulation {
             None => {}
             Some(Lever::Target) => self.set_target_path(path),
             Some(Lever::MassMean) => {
-                if let (Drive::Actuated { r_target, .. }, Some(g)) = (&mut self.drive, &self.gait) {
-                    *r_target = path.target_at(self.t_now) + g.wave(self.t_now);
+                if let (Drive::Actuated { r_target, .. }, Some(r)) =
+                    (&mut self.drive, super::target_at(Some(path.target_at(self.t_now)), &self.gait, self.t_now))
+                {
+                    *r_target = r;
                 }
                 self.path = Some(path);
                 self.restart_here();
