@@ -1,8 +1,10 @@
-// A map's cells off the main thread: the simulation core alone (sleigh_worker.wasm,
-// no egui, no wgpu) runs the jobs the page posts, { id, job } with job a CellJob as
-// JSON, and posts back { id, answer } (CellResults as JSON) or { id, error }.
-// Loading fails loudly: the first message then answers { id, error }, and the page
-// falls back to computing in the frame.
+// Work off the main thread: the simulation core alone (sleigh_worker.wasm, no
+// egui, no wgpu) runs the jobs the page posts, { id, job } with job a cells::Job
+// as JSON (a batch of a map's cells, an orbit's column, or a step of the
+// ensemble members it keeps), and posts back { id, answer } (an ArrayBuffer,
+// handed over, not copied) or { id, error }. Jobs run in the order they come.
+// Loading fails loudly: the first message then answers { id, error }, and the
+// page falls back to computing in the frame.
 const ready = fetch('sleigh_worker.wasm')
   .then((r) => (r.ok ? r.arrayBuffer() : Promise.reject(new Error(`sleigh_worker.wasm: HTTP ${r.status}`))))
   .then((b) => WebAssembly.instantiate(b, {}))
@@ -23,10 +25,14 @@ self.onmessage = async (e) => {
     const bytes = utf8.encode(job);
     const ptr = x.alloc(bytes.length);
     new Uint8Array(x.memory.buffer, ptr, bytes.length).set(bytes);
-    x.run(ptr, bytes.length);
+    const failed = x.run(ptr, bytes.length);
     x.dealloc(ptr, bytes.length);
-    const answer = text.decode(new Uint8Array(x.memory.buffer, x.answer_ptr(), x.answer_len()));
-    self.postMessage({ id, answer });
+    const answer = new Uint8Array(x.memory.buffer, x.answer_ptr(), x.answer_len()).slice();
+    if (failed) {
+      self.postMessage({ id, error: text.decode(answer) });
+    } else {
+      self.postMessage({ id, answer: answer.buffer }, [answer.buffer]);
+    }
   } catch (err) {
     self.postMessage({ id, error: `the worker failed: ${err}` });
   }

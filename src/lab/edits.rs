@@ -273,7 +273,7 @@ impl Lab {
         spec.validate(&self.scenario)?;
         self.map = Some(crate::sim::explore::map::Map::new(self.scenario.clone(), spec, self.tol));
         self.map_clock = Some(web_time::Instant::now());
-        if let Some(w) = &mut self.map_work {
+        if let Some(w) = &mut self.work {
             // A new map (a zoom box too) cancels the old one's jobs.
             w.forget();
         }
@@ -282,7 +282,7 @@ impl Lab {
 
     pub fn close_map(&mut self) {
         self.map = None;
-        if let Some(w) = &mut self.map_work {
+        if let Some(w) = &mut self.work {
             w.forget();
         }
     }
@@ -301,7 +301,7 @@ impl Lab {
     pub fn open_orbit(&mut self, spec: crate::sim::explore::orbit::OrbitSpec) -> Result<(), FieldError> {
         spec.validate()?;
         self.orbit = Some(crate::sim::explore::orbit::Orbit::new(self.scenario.clone(), spec, self.tol));
-        if let Some(w) = &mut self.map_work {
+        if let Some(w) = &mut self.work {
             w.forget_orbit();
         }
         Ok(())
@@ -309,7 +309,7 @@ impl Lab {
 
     pub fn close_orbit(&mut self) {
         self.orbit = None;
-        if let Some(w) = &mut self.map_work {
+        if let Some(w) = &mut self.work {
             w.forget_orbit();
         }
     }
@@ -369,16 +369,16 @@ impl Lab {
     /// An ensemble from the scenario: the lab resets so every member starts at
     /// t = 0 with the sleigh (a member is then `sleigh run` of its scenario).
     pub fn start_ensemble(&mut self, spec: crate::sim::explore::ensemble::EnsembleSpec) -> Result<(), FieldError> {
-        let ens = crate::lab::ensemble::Ensemble::new(&self.scenario, spec, self.tol)?;
-        self.ensemble = None;
+        let ens = crate::lab::ensemble::Ensemble::new(&self.scenario, spec, self.tol, self.ensemble_workers())?;
+        self.replace_ensemble(None);
         self.reset();
-        self.ensemble = Some(ens);
+        self.replace_ensemble(Some(ens));
         self.record();
         Ok(())
     }
 
     pub fn stop_ensemble(&mut self) {
-        self.ensemble = None;
+        self.replace_ensemble(None);
     }
 
     /// A new goal ring for the "steer by hand" challenge near the sleigh.

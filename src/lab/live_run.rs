@@ -7,7 +7,7 @@ use std::collections::VecDeque;
 
 use crate::lab::live_section::{SectionPoints, SectionSpec};
 use crate::lab::trail::{SharedTrail, Trail};
-use crate::sim::{Observables, Params, Simulation, Tolerance};
+use crate::sim::{Observables, Simulation};
 
 /// One row of the live plots.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,28 +26,7 @@ pub struct HistoryPoint {
     pub omega: f64,
 }
 
-/// A live change the user makes, applied to every run (the twin adapts it to its
-/// own change first, see `twin::adapt`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-// One edit per user action: the parameters' size (the additions beyond the
-// ideal fluid) costs nothing worth a box.
-#[allow(clippy::large_enum_variant)]
-pub enum Edit {
-    /// New parameters, velocities kept.
-    Params(Params),
-    /// The mass to r: held there while `hold` (free mode), else its target.
-    PlaceMass {
-        r: f64,
-        hold: bool,
-    },
-    /// A held mass goes back to its spring.
-    Release,
-    Tolerance(Tolerance),
-    /// The mass gets an actuator of this rate (free mode becomes driven).
-    Actuate(f64),
-    /// The mass's gait from now on (swimming by hand).
-    Gait(crate::sim::model::additions::Gait),
-}
+pub use crate::sim::motion::edit::Edit;
 
 pub struct Run {
     sim: Simulation,
@@ -137,13 +116,6 @@ impl Run {
     }
 
     pub fn edit(&mut self, e: Edit) {
-        match e {
-            Edit::Params(p) => self.sim.set_params(p),
-            Edit::PlaceMass { r, hold } => self.sim.place_mass(r, hold),
-            Edit::Release => self.sim.release_mass(),
-            Edit::Tolerance(t) => self.sim.set_tolerance(t),
-            Edit::Actuate(wn) => self.sim.actuate(wn),
-            Edit::Gait(g) => self.sim.set_gait(g),
-        }
+        self.sim.edit(e);
     }
 }

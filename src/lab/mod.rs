@@ -78,8 +78,9 @@ pub struct Lab {
     pub(super) map: Option<crate::sim::explore::map::Map>,
     /// An orbit diagram being computed (or done).
     pub(super) orbit: Option<crate::sim::explore::orbit::Orbit>,
-    /// The workers that compute maps off the frame (none: the frame does).
-    pub(super) map_work: Option<pool::MapWork>,
+    /// The workers that compute maps, orbit diagrams and large ensembles off
+    /// the frame (none: the frame does).
+    pub(super) work: Option<pool::Work>,
     /// Why the workers were given up, until the app has said so.
     pub(super) pool_failure: Option<String>,
     /// When the map opened and its cells then, for its rate.
@@ -115,7 +116,7 @@ impl Lab {
             hints: Hints::default(),
             map: None,
             orbit: None,
-            map_work: None,
+            work: None,
             pool_failure: None,
             map_clock: None,
             section: None,
@@ -274,8 +275,9 @@ impl Lab {
     /// ensemble's members (each keeping its own spread value).
     pub(super) fn edit(&mut self, e: Edit) {
         self.main.edit(e);
+        let t = self.t();
         if let Some(ens) = &mut self.ensemble {
-            ens.edit(e);
+            ens.edit(e, t);
         }
         if let Some(t) = &mut self.twin
             && let Some(e) = twin::adapt(t.change, e)
@@ -306,7 +308,8 @@ impl Lab {
             self.twin = Twin::new(self.main.sim(), change).ok();
         }
         if let Some(spec) = self.ensemble.as_ref().map(|e| e.spec) {
-            self.ensemble = crate::lab::ensemble::Ensemble::new(&self.scenario, spec, self.tol).ok();
+            let ens = crate::lab::ensemble::Ensemble::new(&self.scenario, spec, self.tol, self.ensemble_workers());
+            self.replace_ensemble(ens.ok());
         }
         self.record();
     }
@@ -364,7 +367,8 @@ impl Lab {
             run.record(HISTORY_SPAN);
         }
         let t = self.t();
-        if let Some(ens) = &mut self.ensemble {
+        // Members in the workers are recorded as their rounds come.
+        if let Some(ens) = self.ensemble.as_mut().filter(|e| e.members().is_some()) {
             ens.record(t, HISTORY_SPAN);
             let trail = self.main.trail();
             ens.record_trail(trail.origin, trail.min_distance);

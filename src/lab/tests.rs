@@ -213,7 +213,7 @@ fn ensemble_members_are_runs_of_their_own_scenarios() {
     }
     let t = lab.t();
     let ens = lab.ensemble().unwrap();
-    assert_eq!(ens.members.len(), 7);
+    assert_eq!(ens.len(), 7);
     assert!(ens.bands.len() > 100 && ens.bands.back().unwrap().spread > 0.0);
     for k in [0, 3, 6] {
         let (mut s, _) = spec.member(lab.scenario(), k);
@@ -221,7 +221,7 @@ fn ensemble_members_are_runs_of_their_own_scenarios() {
         s.t_end = t;
         s.samples = Some(crate::sim::scenario::Samples::Times(vec![t]));
         let run = crate::sim::run(&s, lab.tol()).unwrap();
-        let (want, got) = (run.samples[0].obs, ens.members[k].0.observe());
+        let (want, got) = (run.samples[0].obs, ens.rows()[k]);
         const DENSE: f64 = 1e-7;
         assert!(want.position().distance(got.position()) < DENSE, "member {k}: {want:?} vs {got:?}");
     }
@@ -229,8 +229,9 @@ fn ensemble_members_are_runs_of_their_own_scenarios() {
     let p = Params { A: 2.5, ..lab.scenario().params };
     lab.set_params(p).unwrap();
     let ens = lab.ensemble().unwrap();
-    let alphas: Vec<f64> = ens.members.iter().map(|(r, _)| r.sim().model().params.alpha).collect();
-    assert!(ens.members.iter().all(|(r, _)| r.sim().model().params.A == 2.5), "the edit reached every member");
+    let members = ens.members().expect("7 members run in the frame");
+    let alphas: Vec<f64> = members.iter().map(|m| m.sim.model().params.alpha).collect();
+    assert!(members.iter().all(|m| m.sim.model().params.A == 2.5), "the edit reached every member");
     assert!(
         (alphas[0] - (1.0 - 0.3)).abs() < 1e-12 && (alphas[6] - 1.3).abs() < 1e-12,
         "each kept its alpha: {alphas:?}"

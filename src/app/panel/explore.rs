@@ -148,7 +148,7 @@ pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
         let skipped = if e.skipped > 0 { format!(" ({} out of range, left out)", e.skipped) } else { String::new() };
         ui.label(format!(
             "Ensemble: {} members{skipped}, spread of positions {spread:.4}, growth {growth}; coloured by {} (legend in the scene)",
-            e.members.len(),
+            e.len(),
             e.colour_label()
         ));
     }

@@ -1,7 +1,8 @@
 //! The page's pool: Web Workers, each running the simulation core alone
-//! (`worker/`, loaded by `web/worker.js`), that compute a map's cells off the
-//! main thread. Messages carry text both ways (no SharedArrayBuffer), so any
-//! static host serves it without COOP/COEP headers.
+//! (`worker/`, loaded by `web/worker.js`), that compute a map's cells and
+//! advance an ensemble's members off the main thread. Jobs go as text and
+//! answers come back as bytes (an ArrayBuffer handed over), with no
+//! SharedArrayBuffer, so any static host serves it without COOP/COEP headers.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -9,16 +10,15 @@ use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-use crate::lab::pool::Pool;
+use crate::lab::pool::{Answer, Pool};
 
-type Answers = Rc<RefCell<Vec<(u64, Result<String, String>)>>>;
+type Answers = Rc<RefCell<Vec<(u64, Answer)>>>;
 
 pub struct WebPool {
     workers: Vec<web_sys::Worker>,
     answers: Answers,
     /// Workers whose wasm has loaded.
     ready: Rc<RefCell<usize>>,
-    next: usize,
     _on_message: Vec<Closure<dyn FnMut(web_sys::MessageEvent)>>,
     _on_error: Vec<Closure<dyn FnMut(web_sys::Event)>>,
 }
@@ -43,9 +43,9 @@ impl WebPool {
                     return;
                 }
                 let id = get("id").and_then(|v| v.as_f64()).map_or(u64::MAX, |v| v as u64);
-                let answer = match (get("answer").and_then(|v| v.as_string()), get("error").and_then(|v| v.as_string()))
-                {
-                    (Some(text), _) => Ok(text),
+                let bytes = get("answer").filter(|v| v.is_instance_of::<js_sys::ArrayBuffer>());
+                let answer = match (bytes, get("error").and_then(|v| v.as_string())) {
+                    (Some(buf), _) => Ok(js_sys::Uint8Array::new(&buf).to_vec()),
                     (None, Some(why)) => Err(why),
                     _ => Err("a worker's message had no answer".to_string()),
                 };
@@ -61,7 +61,7 @@ impl WebPool {
             on_message.push(message);
             on_error.push(error);
         }
-        Ok(Self { workers, answers, ready, next: 0, _on_message: on_message, _on_error: on_error })
+        Ok(Self { workers, answers, ready, _on_message: on_message, _on_error: on_error })
     }
 }
 
@@ -74,9 +74,8 @@ impl Pool for WebPool {
         *self.ready.borrow()
     }
 
-    fn submit(&mut self, id: u64, job: String) {
-        let Some(w) = self.workers.get(self.next % self.workers.len().max(1)) else { return };
-        self.next += 1;
+    fn submit_to(&mut self, worker: usize, id: u64, job: String) {
+        let Some(w) = self.workers.get(worker % self.workers.len().max(1)) else { return };
         let msg = js_sys::Object::new();
         let _ = js_sys::Reflect::set(&msg, &JsValue::from_str("id"), &JsValue::from_f64(id as f64));
         let _ = js_sys::Reflect::set(&msg, &JsValue::from_str("job"), &JsValue::from_str(&job));
@@ -85,7 +84,7 @@ impl Pool for WebPool {
         }
     }
 
-    fn poll(&mut self) -> Vec<(u64, Result<String, String>)> {
+    fn poll(&mut self) -> Vec<(u64, Answer)> {
         std::mem::take(&mut *self.answers.borrow_mut())
     }
 }

@@ -141,7 +141,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         "lagging": lab.lagging(),
         // The wasm memory's size, for the soak test (0 natively).
         "wasm_bytes": wasm_bytes(),
-        "ensemble": lab.ensemble().map_or(0, |e| e.members.len()),
+        "ensemble": lab.ensemble().map_or(0, |e| e.len()),
         "present": app.ui.page_mode.present,
         "embed": app.ui.page_mode.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),

@@ -177,7 +177,7 @@ fn legend(painter: &egui::Painter, rect: egui::Rect, ens: &crate::lab::ensemble:
     }
     let font = egui::FontId::proportional(12.0);
     let text = egui::Color32::from_gray(220);
-    let title = format!("ensemble of {}, coloured by {}", ens.members.len(), ens.colour_label());
+    let title = format!("ensemble of {}, coloured by {}", ens.len(), ens.colour_label());
     painter.text(bar.right_top() - egui::vec2(0.0, 3.0), egui::Align2::RIGHT_BOTTOM, title, font.clone(), text);
     painter.text(
         bar.left_bottom() + egui::vec2(0.0, 2.0),

@@ -163,23 +163,16 @@ pub fn scene_frame_in(
         // bodies, many as dots, coloured by each member's value (viridis).
         let Range { lo, hi } = ens.value_range();
         let dot = glam::Vec2::splat((2.5 / camera.zoom) as f32);
-        let bodies = ens.members.len() <= FAINT_BODIES;
-        for (run, v) in &ens.members {
-            let rgb = viridis(colour_value(*v, lo, hi));
-            if bodies {
-                let sim = run.sim();
-                let faint = scene::faint(rgb);
-                let shapes_of =
-                    scene::sleigh_shapes(&sim.model().params, &sim.observe(), false, origin, camera.zoom, &faint);
-                shapes.extend(shapes_of.into_iter().filter(|s| s.color[3] > 0.0));
-            }
-            let [r, g, b] = rgb;
-            shapes.push(ShapeInstance::ellipse(
-                (run.observe().position() - origin).as_vec2(),
-                dot,
-                0.0,
-                [r, g, b, 0.9],
-            ));
+        let bodies = ens.members().filter(|m| m.len() <= FAINT_BODIES).unwrap_or_default();
+        for m in bodies {
+            let faint = scene::faint(viridis(colour_value(m.value, lo, hi)));
+            let shapes_of =
+                scene::sleigh_shapes(&m.sim.model().params, &m.sim.observe(), false, origin, camera.zoom, &faint);
+            shapes.extend(shapes_of.into_iter().filter(|s| s.color[3] > 0.0));
+        }
+        for (row, v) in ens.rows().iter().zip(ens.values()) {
+            let [r, g, b] = viridis(colour_value(*v, lo, hi));
+            shapes.push(ShapeInstance::ellipse((row.position() - origin).as_vec2(), dot, 0.0, [r, g, b, 0.9]));
         }
     }
     let dots = lab.ensemble().map(|e| e.trail_handle());

@@ -11,6 +11,7 @@ use crate::sim::explore::map::{Axis, Batch, Map, cell_value};
 use crate::sim::explore::observable::{Observable, RunColumn};
 use crate::sim::explore::orbit::{Orbit, OrbitSpec, column_values};
 use crate::sim::explore::section::Surface;
+use crate::sim::explore::shard::{ShardJob, Shards};
 use crate::sim::explore::sweep::{Sweep, Vary};
 use crate::sim::scenario::Scenario;
 use crate::sim::scenario::target::Target;
@@ -47,12 +48,32 @@ pub struct ColumnJob {
     pub column: usize,
 }
 
-/// A job as a worker reads it: `{"map": CellJob}` or `{"orbit": ColumnJob}`.
+/// A job as a worker reads it: `{"map": CellJob}`, `{"orbit": ColumnJob}`,
+/// or `{"shard": ShardJob}` for an ensemble's members the worker keeps.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Job {
     Map(CellJob),
     Orbit(ColumnJob),
+    Shard(ShardJob),
+}
+
+/// What a worker keeps between jobs: its shards of ensembles.
+#[derive(Default)]
+pub struct Worker {
+    pub shards: Shards,
+}
+
+impl Worker {
+    /// Runs one job: a map's or an orbit's answer is its text (see
+    /// [`run_text`]), a shard's its rows (`shard::write_rows`); a job the
+    /// worker cannot run is the error.
+    pub fn run(&mut self, job: &str) -> Result<Vec<u8>, String> {
+        match serde_json::from_str::<Job>(job).map_err(|e| format!("the job: {e}"))? {
+            Job::Shard(j) => self.shards.run(j),
+            job => Ok(text_answer(Ok(job)).into_bytes()),
+        }
+    }
 }
 
 impl ColumnJob {
@@ -171,12 +192,17 @@ impl CellResults {
 /// JSON, an orbit column's `{"bits": [...]}` (or its `{"failed": why}`), or
 /// `{"error": "..."}` for a job it cannot read.
 pub fn run_text(job: &str) -> String {
-    let answer = match serde_json::from_str::<Job>(job).map_err(|e| format!("the job: {e}")) {
+    text_answer(serde_json::from_str::<Job>(job).map_err(|e| format!("the job: {e}")))
+}
+
+fn text_answer(job: Result<Job, String>) -> String {
+    let answer = match job {
         Ok(Job::Map(j)) => j.run().map(|r| serde_json::to_value(r).unwrap_or_default()),
         Ok(Job::Orbit(j)) => Ok(match j.run() {
             Ok(bits) => serde_json::json!({ "bits": bits }),
             Err(why) => serde_json::json!({ "failed": why }),
         }),
+        Ok(Job::Shard(_)) => Err("a shard's job needs a worker that keeps it (cells::Worker)".to_string()),
         Err(e) => Err(e),
     };
     match answer {

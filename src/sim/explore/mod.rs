@@ -9,4 +9,5 @@ pub mod map;
 pub mod observable;
 pub mod orbit;
 pub mod section;
+pub mod shard;
 pub mod sweep;

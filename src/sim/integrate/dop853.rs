@@ -12,7 +12,7 @@ use crate::sim::range::Range;
 
 /// Relative and absolute error tolerances, applied per component as
 /// `atol + rtol * max(|y_old|, |y_new|)`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tolerance {
     pub rtol: f64,
     pub atol: f64,
