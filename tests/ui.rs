@@ -680,8 +680,8 @@ fn an_ensemble_starts_from_the_panel_and_runs_with_the_sleigh() {
     h.state_mut().lab.playing = false;
     h.run_steps(2);
     let ens = h.state().lab.ensemble().expect("an ensemble");
-    assert_eq!(ens.members.len(), 100, "the default: 100 members");
-    assert!(ens.members.iter().all(|(r, _)| r.sim().t() == h.state().lab.t()), "in lockstep");
+    assert_eq!(ens.len(), 100, "the default: 100 members");
+    assert!(ens.rows().iter().all(|r| r.t == h.state().lab.t()), "in lockstep");
     assert!(h.query_by_label_contains("Ensemble: 100 members").is_some());
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/ensemble.png")).unwrap();
     h.get_by_label("Stop ensemble").click();

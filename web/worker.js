@@ -1,8 +1,9 @@
 // Work off the main thread: the simulation core alone (sleigh_worker.wasm, no
 // egui, no wgpu) runs the jobs the page posts, { id, job } with job a cells::Job
 // as JSON (a batch of a map's cells, an orbit's column, or a step of the
-// ensemble members it keeps), and posts back { id, answer } (an ArrayBuffer,
-// handed over, not copied) or { id, error }. Jobs run in the order they come.
+// ensemble members it keeps), and posts back { id, answer, memory } (an
+// ArrayBuffer, handed over, not copied, and the worker's wasm memory in bytes)
+// or { id, error }. Jobs run in the order they come.
 // Loading fails loudly: the first message then answers { id, error }, and the
 // page falls back to computing in the frame.
 const ready = fetch('sleigh_worker.wasm')
@@ -31,7 +32,7 @@ self.onmessage = async (e) => {
     if (failed) {
       self.postMessage({ id, error: text.decode(answer) });
     } else {
-      self.postMessage({ id, answer: answer.buffer }, [answer.buffer]);
+      self.postMessage({ id, answer: answer.buffer, memory: x.memory.buffer.byteLength }, [answer.buffer]);
     }
   } catch (err) {
     self.postMessage({ id, error: `the worker failed: ${err}` });

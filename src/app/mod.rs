@@ -137,6 +137,9 @@ pub struct Gpu {
     backend: String,
     /// A screenshot asked for; it arrives here a frame later.
     screenshot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    /// The app's CPU time in the last frame drawn, from the start of its
+    /// logic to the end of the scene's upload.
+    pub clock: crate::render::FrameClock,
 }
 
 impl Gpu {
@@ -149,7 +152,12 @@ impl Gpu {
             }
             None => "none".to_string(),
         };
-        Self { render_state, backend, screenshot: Arc::default() }
+        Self { render_state, backend, screenshot: Arc::default(), clock: Default::default() }
+    }
+
+    /// The app's CPU time in the last frame drawn.
+    pub fn frame_cpu(&self) -> web_time::Duration {
+        web_time::Duration::from_nanos(self.clock.spent.load(std::sync::atomic::Ordering::Relaxed))
     }
 
     /// Whether the scene can be drawn (else it says so in words).
@@ -290,8 +298,9 @@ impl eframe::App for SleighApp {
     /// Input that is not a widget's (keys, files, the screenshot), then the frame's
     /// simulation.
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        self.gpu.clock.started = web_time::Instant::now();
         let mut actions = shortcuts::read(ctx, self);
-        actions.extend(page_controls::take());
+        actions.extend(page_controls::take(ctx));
         actions
             .extend(share::dropped(ctx).into_iter().chain(share::picked()).map(|f| Action::Ui(UiAction::OpenFile(f))));
         if let Some(image) = self.gpu.take_screenshot() {

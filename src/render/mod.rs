@@ -94,6 +94,22 @@ pub struct SceneFrame {
     pub trail: SharedTrail,
     /// An ensemble's trails as tagged points, drawn as dots over the trail.
     pub dots: Option<SharedTrail>,
+    /// When the app's frame began, and where `prepare` leaves the CPU time
+    /// from then to the end of the upload (nanoseconds): the app's own time
+    /// in a frame, the page test's figure.
+    pub clock: Option<FrameClock>,
+}
+
+#[derive(Clone, Debug)]
+pub struct FrameClock {
+    pub started: web_time::Instant,
+    pub spent: std::sync::Arc<std::sync::atomic::AtomicU64>,
+}
+
+impl Default for FrameClock {
+    fn default() -> Self {
+        Self { started: web_time::Instant::now(), spent: Default::default() }
+    }
 }
 
 /// The per-frame paint callback.
@@ -378,6 +394,9 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(r) = resources.get_mut::<SceneRenderer>() {
             r.prepare(device, queue, &self.0);
+        }
+        if let Some(c) = &self.0.clock {
+            c.spent.store(c.started.elapsed().as_nanos() as u64, std::sync::atomic::Ordering::Relaxed);
         }
         Vec::new()
     }

@@ -24,19 +24,24 @@ async function timedMap(page, base, extra = '') {
   // The lab's CPU time in a frame while the finer levels compute: the
   // advance, the hints, and placing answers and handing out jobs (or, with
   // workers=0, the cells themselves), by the frame's own clock.
+  // And the app's whole CPU time in a frame (its logic, the UI, egui's
+  // tessellation and the scene's upload).
   const cpu = [];
+  const app = [];
   for (let k = 0; k < 20; k++) {
     const s = await state(page);
     if (s.map.complete) break;
     cpu.push(s.frame_cpu_ms);
+    app.push(s.app_cpu_ms);
     await page.waitForTimeout(150);
   }
-  cpu.sort((a, b) => a - b);
-  const cpuMedian = cpu.length ? cpu[Math.floor(cpu.length / 2)] : NaN;
+  const median = (v) => (v.length ? v.sort((a, b) => a - b)[v.length >> 1] : NaN);
+  const cpuMedian = median(cpu);
+  const appMedian = median(app);
   await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
   const fine = Date.now() - t0;
   const s = await state(page);
-  return { opened, coarse, fine, s, cpuMedian, cpuSamples: cpu.length };
+  return { opened, coarse, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length };
 }
 
 test('a parameter map in the page', { timeout: 600_000 }, () =>
@@ -49,9 +54,9 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     // 16² + 32² + 64² cells between the window opening and the last level: the
     // page's map throughput while it also draws (SwiftShader shares the cores).
     console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s)`);
-    console.log(`map, the lab's CPU time a frame while it computes on ${workers} worker(s): median ${pooled.cpuMedian.toFixed(2)} ms of ${pooled.cpuSamples} samples (target 4 ms; the UI and the upload are not in it)`);
+    console.log(`map, the CPU time a frame while it computes on ${workers} worker(s): the app's ${pooled.appMedian.toFixed(2)} ms (target 4 ms), the lab's part ${pooled.cpuMedian.toFixed(2)} ms (medians of ${pooled.cpuSamples} samples)`);
     const framed = await timedMap(page, base, '&workers=0');
-    console.log(`map, the same with workers=0: median ${framed.cpuMedian.toFixed(2)} ms`);
+    console.log(`map, the same with workers=0: the app's ${framed.appMedian.toFixed(2)} ms, the lab's part ${framed.cpuMedian.toFixed(2)} ms`);
     assert.equal(framed.s.map.workers, 0, 'workers=0 computes in the frame');
     console.log(`map with workers=0: 16x16 shown ${framed.coarse - framed.opened} ms after the window, 64x64 done after ${framed.fine} ms; with ${workers} worker(s) ${fine} ms: ${(fine / framed.fine).toFixed(2)} of it (target 0.6)`);
     assert.ok(workers >= 1, `the default page has workers (${workers})`);
@@ -116,33 +121,6 @@ test('a map whose workers fail to load is computed in the frame', { timeout: 300
     await page.goto(`${base}?preset=fig-4.2.1&workers=99`);
     await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').notice, null, { timeout: 120_000 });
     assert.match((await state(page)).notice, /^workers: must be a whole number from 0 to 16, got "99"; using \d+/);
-  }));
-
-// Ensemble links: 100, 1,000 and 10,000 members at 1× and 10× run with the
-// sleigh; the CPU time of each frame's advance is sampled for a few seconds
-// (printed: the benchmark figures for the page; the target is 1,000 within 8 ms
-// at 1×).
-test('ensembles in the page', { timeout: 600_000 }, () =>
-  withPage(async (page, base) => {
-    for (const members of [100, 1000, 10000]) {
-      for (const speed of [1, 10]) {
-        await page.goto(`${base}?preset=fig-3.4.15&ensemble=${members}&spread=p1:0.1&speed=${speed}`);
-        await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').frames > 10, null, { timeout: 120_000 });
-        const samples = [];
-        for (let k = 0; k < 20; k++) {
-          const s = await state(page);
-          assert.equal(s.ensemble, members);
-          samples.push(s.advance_ms);
-          await page.waitForTimeout(100);
-        }
-        samples.sort((a, b) => a - b);
-        const median = samples[samples.length >> 1];
-        const target = members === 1000 && speed === 1 ? ' (target: within 8 ms)' : '';
-        console.log(`ensemble of ${members} at ${speed}x: the advance takes ${median.toFixed(2)} ms a frame (median of 20 samples; max ${samples.at(-1).toFixed(2)} ms)${target}`);
-        assert.ok(Number.isFinite(median));
-        if (members === 1000 && speed === 1) await writeFile(join(SHOTS, 'ensemble.png'), await page.screenshot());
-      }
-    }
   }));
 
 // A foil body from a link: the page computes its added masses (the time is

@@ -1,7 +1,7 @@
-// The soak (issue 29): the page open at 1000x with 1,000 ensemble members and a
-// parameter map recomputed on its workers every 30 s. After the first minute
-// (or the first third of a short run), the JS heap and the wasm memory grow by at
-// most 10%, and there are no page errors. `make test` runs 60 s (SOAK_S); `make
+// The soak (issue 29): the page open at 1000x with 1,000 ensemble members (on
+// the workers) and a parameter map recomputed on them every 30 s. After the
+// first minute (or the first third of a short run), the JS heap, the page's wasm
+// memory and the workers' grow by at most 10%, and there are no page errors. `make test` runs 60 s (SOAK_S); `make
 // bench` the ten minutes (SOAK_S=600).
 
 import { test } from 'node:test';
@@ -18,7 +18,7 @@ test(`the page soaks for ${SOAK_S} s at 1000x with 1,000 members and a map every
     const memory = async () => {
       const s = await state(page);
       const heap = await page.evaluate(() => (performance.memory ? performance.memory.usedJSHeapSize : 0));
-      return { heap, wasm: s.wasm_bytes, t: s.t, maps: s.map && s.map.complete };
+      return { heap, wasm: s.wasm_bytes, workers: s.workers_bytes, t: s.t, members: s.members, maps: s.map && s.map.complete };
     };
     // The allocator's high-water mark still rises while the first map and
     // the members' buffers settle: 5.5 to 7.0% after 10 s of a 60-s run.
@@ -47,8 +47,11 @@ test(`the page soaks for ${SOAK_S} s at 1000x with 1,000 members and a map every
     await page.evaluate(() => window.gc && window.gc());
     const end = await memory();
     const grew = (k) => (end[k] - reference[k]) / reference[k];
-    console.log(`soak ${SOAK_S} s: t = ${end.t.toFixed(0)} simulated, ${recomputed} maps recomputed; JS heap ${(reference.heap / 1e6).toFixed(1)} -> ${(end.heap / 1e6).toFixed(1)} MB (${(100 * grew('heap')).toFixed(1)}%), wasm ${(reference.wasm / 1e6).toFixed(1)} -> ${(end.wasm / 1e6).toFixed(1)} MB (${(100 * grew('wasm')).toFixed(1)}%)`);
+    const mb = (k) => `${(reference[k] / 1e6).toFixed(1)} -> ${(end[k] / 1e6).toFixed(1)} MB (${(100 * grew(k)).toFixed(1)}%)`;
+    console.log(`soak ${SOAK_S} s: t = ${end.t.toFixed(0)} simulated, the members at ${end.members.t.toFixed(0)} on ${end.members.workers} worker(s), ${recomputed} maps recomputed; JS heap ${mb('heap')}, wasm ${mb('wasm')}, the workers' wasm ${mb('workers')}`);
     assert.ok(recomputed >= 1, 'the map was recomputed');
+    assert.ok(end.members.workers >= 1, 'the members ran on the workers');
     assert.ok(grew('wasm') <= 0.10, `the wasm memory grew ${(100 * grew('wasm')).toFixed(1)}%`);
+    assert.ok(grew('workers') <= 0.10, `the workers' wasm memory grew ${(100 * grew('workers')).toFixed(1)}%`);
     if (reference.heap > 0) assert.ok(grew('heap') <= 0.10, `the JS heap grew ${(100 * grew('heap')).toFixed(1)}%`);
   }, { args: ['--js-flags=--expose-gc', '--enable-precise-memory-info'] }));

@@ -151,5 +151,21 @@ pub fn ensemble(app: &SleighApp, ui: &mut egui::Ui, out: &mut Vec<Action>) {
             e.len(),
             e.colour_label()
         ));
+        if let Some(line) = where_members_run(e, app.lab.t()) {
+            ui.label(line);
+        }
     }
+}
+
+/// Where the members run, when the workers do, and how far behind the
+/// sleigh their last round is (the frame's members are always with it).
+fn where_members_run(e: &crate::lab::ensemble::Ensemble, t: f64) -> Option<String> {
+    let (workers, _) = e.away()?;
+    let by = if workers == 1 { "1 worker".to_string() } else { format!("{workers} workers") };
+    let behind = t - e.t();
+    Some(if behind > 0.1 {
+        format!("Members run in {by}, shown at t = {:.1} s, {behind:.1} s behind the sleigh", e.t())
+    } else {
+        format!("Members run in {by}, with the sleigh")
+    })
 }

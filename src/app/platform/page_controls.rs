@@ -8,6 +8,7 @@
 use crate::sim::model::limits::Range;
 use std::cell::RefCell;
 
+use eframe::egui;
 use glam::DVec2;
 
 use crate::app::SleighApp;
@@ -19,6 +20,8 @@ use crate::sim::scenario::presets;
 
 thread_local! {
     static QUEUE: RefCell<Vec<Action>> = const { RefCell::new(Vec::new()) };
+    /// The page's context, to wake a paused page that draws no frames.
+    static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
 
 /// A command from the page's controls as actions, or the field's message.
@@ -30,6 +33,7 @@ pub fn command(name: &str, value: &str) -> Result<Vec<Action>, String> {
     Ok(match name {
         "play" => vec![Action::Lab(LabCommand::TogglePlay)],
         "reset" => vec![Action::Lab(LabCommand::Reset)],
+        "step" => vec![Action::Lab(LabCommand::Step)],
         "preset" => match presets::find(value) {
             Some(p) => vec![Action::Ui(UiAction::OpenPreset(p.name))],
             None => return Err(format!("preset: one of the {} presets' names, got {value:?}", presets::all().len())),
@@ -59,11 +63,14 @@ pub fn command(name: &str, value: &str) -> Result<Vec<Action>, String> {
 pub fn push(name: &str, value: &str) -> Result<(), String> {
     let actions = command(name, value)?;
     QUEUE.with(|q| q.borrow_mut().extend(actions));
+    // A paused page draws no frame until something asks: a frame takes these.
+    CONTEXT.with(|c| c.borrow().as_ref().map(egui::Context::request_repaint));
     Ok(())
 }
 
 /// The actions the page's controls asked for since the last frame.
-pub fn take() -> Vec<Action> {
+pub fn take(ctx: &egui::Context) -> Vec<Action> {
+    CONTEXT.with(|c| *c.borrow_mut() = Some(ctx.clone()));
     QUEUE.with(|q| std::mem::take(&mut *q.borrow_mut()))
 }
 
@@ -99,9 +106,13 @@ mod tests {
         assert!(command("goal", "inf,0").unwrap_err().starts_with("goal:"));
         assert!(command("preset", "fig-9").unwrap_err().starts_with("preset:"));
         assert!(command("jump", "").is_err());
+        assert_eq!(command("step", "").unwrap(), vec![Action::Lab(LabCommand::Step)]);
+        let ctx = egui::Context::default();
+        assert!(take(&ctx).is_empty());
         push("play", "").unwrap();
+        assert!(ctx.has_requested_repaint(), "a paused page wakes for the command");
         assert!(push("speed", "x").is_err(), "a bad value queues nothing");
-        assert_eq!(take(), vec![Action::Lab(LabCommand::TogglePlay)]);
-        assert!(take().is_empty());
+        assert_eq!(take(&ctx), vec![Action::Lab(LabCommand::TogglePlay)]);
+        assert!(take(&ctx).is_empty());
     }
 }

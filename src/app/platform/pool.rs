@@ -19,6 +19,8 @@ pub struct WebPool {
     answers: Answers,
     /// Workers whose wasm has loaded.
     ready: Rc<RefCell<usize>>,
+    /// Each worker's wasm memory, as its last answer said.
+    memory: Rc<RefCell<Vec<usize>>>,
     _on_message: Vec<Closure<dyn FnMut(web_sys::MessageEvent)>>,
     _on_error: Vec<Closure<dyn FnMut(web_sys::Event)>>,
 }
@@ -31,10 +33,11 @@ impl WebPool {
     pub fn new(n: usize) -> Result<Self, String> {
         let answers: Answers = Rc::default();
         let ready: Rc<RefCell<usize>> = Rc::default();
+        let memory = Rc::new(RefCell::new(vec![0; n]));
         let (mut workers, mut on_message, mut on_error) = (Vec::new(), Vec::new(), Vec::new());
-        for _ in 0..n {
+        for k in 0..n {
             let w = web_sys::Worker::new(SCRIPT).map_err(|e| format!("{SCRIPT}: {e:?}"))?;
-            let (a, up) = (answers.clone(), ready.clone());
+            let (a, up, mem) = (answers.clone(), ready.clone(), memory.clone());
             let message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
                 let data = e.data();
                 let get = |k: &str| js_sys::Reflect::get(&data, &JsValue::from_str(k)).ok();
@@ -43,6 +46,9 @@ impl WebPool {
                     return;
                 }
                 let id = get("id").and_then(|v| v.as_f64()).map_or(u64::MAX, |v| v as u64);
+                if let Some(bytes) = get("memory").and_then(|v| v.as_f64()) {
+                    mem.borrow_mut()[k] = bytes as usize;
+                }
                 let bytes = get("answer").filter(|v| v.is_instance_of::<js_sys::ArrayBuffer>());
                 let answer = match (bytes, get("error").and_then(|v| v.as_string())) {
                     (Some(buf), _) => Ok(js_sys::Uint8Array::new(&buf).to_vec()),
@@ -61,7 +67,7 @@ impl WebPool {
             on_message.push(message);
             on_error.push(error);
         }
-        Ok(Self { workers, answers, ready, _on_message: on_message, _on_error: on_error })
+        Ok(Self { workers, answers, ready, memory, _on_message: on_message, _on_error: on_error })
     }
 }
 
@@ -86,6 +92,10 @@ impl Pool for WebPool {
 
     fn poll(&mut self) -> Vec<(u64, Answer)> {
         std::mem::take(&mut *self.answers.borrow_mut())
+    }
+
+    fn memory(&self) -> usize {
+        self.memory.borrow().iter().sum()
     }
 }
 

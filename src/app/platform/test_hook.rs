@@ -127,6 +127,8 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     let extra = serde_json::json!({
         "advance_ms": lab.spent().as_secs_f64() * 1e3,
         "frame_cpu_ms": lab.frame_cpu().as_secs_f64() * 1e3,
+        // The app's whole frame on the CPU: logic, UI, tessellation, upload.
+        "app_cpu_ms": app.gpu.frame_cpu().as_secs_f64() * 1e3,
         "psi": o.psi,
         "gait": lab.sim().gait().map(|g| [g.mean, g.amplitude, g.period, g.phase]),
         "swim": lab.hints().swim().map(|s| match s {
@@ -142,6 +144,16 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         // The wasm memory's size, for the soak test (0 natively).
         "wasm_bytes": wasm_bytes(),
         "ensemble": lab.ensemble().map_or(0, |e| e.len()),
+        "members": lab.ensemble().map(|e| serde_json::json!({
+            // The time the members are shown at, the workers they run in (0:
+            // the frame), the rounds of theirs shown, and the rows hashed.
+            "t": e.t(),
+            "workers": e.away().map_or(0, |a| a.0),
+            "rounds": e.away().map_or(0, |a| a.1),
+            "digest": format!("{:016x}", e.digest()),
+        })),
+        // The workers' wasm memory, all together (the soak test).
+        "workers_bytes": lab.pool_memory(),
         "present": app.ui.page_mode.present,
         "embed": app.ui.page_mode.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),

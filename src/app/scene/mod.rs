@@ -399,6 +399,7 @@ pub fn frame(
         trail_width_px: 2.5 * pixels_per_point,
         trail,
         dots,
+        clock: None,
     }
 }
 

@@ -37,7 +37,8 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
         let ppp = ui.ctx().pixels_per_point();
         let size_px = Vec2::new(rect.width() * ppp, rect.height() * ppp);
         let pal = if app.ui.page_mode.present { &scene::BRIGHT } else { &scene::DARK };
-        let frame = scene_frame_in(&app.lab, &app.view.camera, app.view.trail_fade, size_px, ppp, pal);
+        let mut frame = scene_frame_in(&app.lab, &app.view.camera, app.view.trail_fade, size_px, ppp, pal);
+        frame.clock = Some(app.gpu.clock.clone());
         painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, SceneCallback(frame)));
     } else {
         painter.text(

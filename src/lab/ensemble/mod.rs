@@ -163,6 +163,13 @@ impl Ensemble {
         }
     }
 
+    /// The rows shown, hashed by their bits (the page test's check that the
+    /// workers' members are the frame's).
+    pub fn digest(&self) -> u64 {
+        let numbers = |r: &Row| [r.t, r.x, r.y, r.theta, r.energy, r.p1, r.p2, r.r];
+        crate::sim::explore::digest(self.rows.iter().flat_map(numbers))
+    }
+
     /// Whether the workers owe a round.
     pub fn waiting(&self) -> bool {
         matches!(&self.place, Place::Away(a) if a.pending())

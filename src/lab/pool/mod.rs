@@ -42,6 +42,10 @@ pub trait Pool {
     fn submit_to(&mut self, worker: usize, id: u64, job: String);
     /// The answers so far, by job id.
     fn poll(&mut self) -> Vec<(u64, Answer)>;
+    /// The workers' memory in bytes, as they last said (0 where unknown).
+    fn memory(&self) -> usize {
+        0
+    }
 }
 
 /// What a job in flight holds.
@@ -199,6 +203,11 @@ impl Lab {
         {
             self.pool_failure = Some(format!("workers: {why}"));
         }
+    }
+
+    /// The workers' memory in bytes (0 without workers, or natively).
+    pub fn pool_memory(&self) -> usize {
+        self.work.as_ref().map_or(0, |w| w.pool.memory())
     }
 
     /// Why the workers were given up, once (the app shows it as a notice).

@@ -280,9 +280,7 @@ impl Map {
     /// the page's test compares maps computed by workers and in the frame.
     pub fn digest(&self) -> Option<u64> {
         let g = self.shown()?;
-        Some(g.values.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, v| {
-            v.to_bits().to_le_bytes().iter().fold(h, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
-        }))
+        Some(super::digest(g.values.iter().copied()))
     }
 
     /// The scenario of cell (i, j) of the shown grid: what a click loads.

@@ -128,6 +128,8 @@ pub fn read_rows(bytes: &[u8]) -> Result<Vec<Row>, String> {
 /// What a worker is asked about a shard, in the order the lab asks.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+// A job lives only until it is written as text: its size costs nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum ShardJob {
     /// Members `from..to` of the ensemble (its spread as a link writes it) at t = 0.
     Make {
