@@ -81,8 +81,8 @@ pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
                     name(map.spec.x.target),
                     name(map.spec.y.target)
                 ));
-                if let Some(g) = map.shown() {
-                    picture(app, ui, &map.spec, g, out);
+                if let (Some(g), Some(digest)) = (map.shown(), map.digest()) {
+                    picture(app, ui, &map.spec, (g, digest), out);
                     if let Some((why, n)) = &g.failed {
                         ui.label(egui::RichText::new(format!("{n} cells failed (grey): {why}")).small());
                     }
@@ -181,21 +181,36 @@ pub fn scale(g: &Grid) -> ((f64, f64), bool) {
     ((lo, hi), lo < 0.0 && hi > 0.0)
 }
 
-fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, g: &Grid, out: &mut Vec<Action>) {
+/// A level's picture as a texture, made once when the level is done: a
+/// frame then draws one image, not a rectangle a cell (4,096 of them cost the
+/// page's main thread milliseconds a frame, rebuilt and uploaded every frame).
+#[derive(Clone)]
+struct Picture {
+    key: (usize, u64),
+    texture: egui::TextureHandle,
+    range: (f64, f64),
+    diverging: bool,
+}
+
+fn picture(app: &SleighApp, ui: &mut egui::Ui, spec: &MapSpec, (g, digest): (&Grid, u64), out: &mut Vec<Action>) {
     let (rect, response) = ui.allocate_exact_size(egui::vec2(SIDE, SIDE), egui::Sense::click_and_drag());
     crate::app::platform::test_hook::track("map", rect);
-    let (range, diverging) = scale(g);
+    let id = egui::Id::unique("map picture");
+    let key = (g.n, digest);
+    let cached = ui.data(|d| d.get_temp::<Picture>(id)).filter(|p| p.key == key);
+    let Picture { texture, range, diverging, .. } = cached.unwrap_or_else(|| {
+        let (range, diverging) = scale(g);
+        let (w, _, rgba) = image(g, 1);
+        let cells = egui::ColorImage::from_rgba_unmultiplied([w, w], &rgba[..w * w * 4]);
+        let texture = ui.ctx().load_texture("map", cells, egui::TextureOptions::NEAREST);
+        let p = Picture { key, texture, range, diverging };
+        ui.data_mut(|d| d.insert_temp(id, p.clone()));
+        p
+    });
     let cell = SIDE / g.n as f32;
-    let mut mesh = egui::Mesh::default();
-    for j in 0..g.n {
-        for i in 0..g.n {
-            let min = egui::pos2(rect.left() + i as f32 * cell, rect.bottom() - (j + 1) as f32 * cell);
-            let r = egui::Rect::from_min_size(min, egui::vec2(cell, cell));
-            mesh.add_colored_rect(r, colour(g.at(i, j), range, diverging));
-        }
-    }
     let painter = ui.painter_at(rect);
-    painter.add(egui::Shape::mesh(mesh));
+    let whole = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+    painter.image(texture.id(), rect, whole, egui::Color32::WHITE);
     // The running sleigh's place, if it lies on the map.
     let s: &Scenario = app.lab.scenario();
     let value_of = |t: &Target| match t {

@@ -14,14 +14,18 @@ use crate::sim::explore::cells::{CellJob, ColumnJob, Job, read_column, read_text
 use crate::sim::explore::map::{Batch, Map};
 use crate::sim::explore::orbit::Orbit;
 
-/// Cells a job holds, by level: few on the coarse level, so it spreads over
-/// every worker at once; more on the finer ones, so a worker holds work for
-/// longer than the page's slowest frames, which hand it out.
+/// Cells a job holds, by level: few on the coarser levels, so they spread
+/// over every worker at once; more on the finest, so a worker holds work for
+/// longer than the page's slowest frames, which hand it out. (The coarse
+/// level's 16 is for tests and pools that take it.)
 pub const BATCH: [usize; 3] = [16, 32, 64];
 /// Jobs each worker holds at once: one running and the rest waiting, so it
 /// does not idle between the page's frames, which hand out work (SwiftShader's
 /// frames take 100 ms and more; a job of 16 cells at T = 200 about as long).
-pub const IN_FLIGHT: usize = 6;
+pub const IN_FLIGHT: usize = 16;
+/// And a map's cells each worker holds at once: 12 jobs of the 32×32 level,
+/// 6 of the 64×64 (the frame computes the 16×16 level itself).
+pub const CELLS_IN_FLIGHT: usize = 384;
 
 /// A job's answer: its bytes (a map's or an orbit's text, a shard's rows), or
 /// why its worker failed.
@@ -114,7 +118,7 @@ impl Work {
 
     /// Places the answers in and hands out work, the map's cells first, then
     /// the orbit diagram's columns, until every worker holds [`IN_FLIGHT`]
-    /// of them; whether the pool has them (not before a worker is ready), and
+    /// of them or [`CELLS_IN_FLIGHT`] cells; whether the pool has them (not before a worker is ready), and
     /// the shards' rows that came. A worker's failure is returned: the caller
     /// falls back to the frame (what it held is handed out again there).
     pub fn pump(
@@ -147,10 +151,17 @@ impl Work {
         }
         let workers = self.pool.workers().max(1);
         let held = |h: &&Held| matches!(h, Held::Cells(_) | Held::Column(_));
-        while self.in_flight.values().filter(held).count() < IN_FLIGHT * workers {
+        let cells = |w: &Self| {
+            w.in_flight.values().map(|h| if let Held::Cells(b) = h { b.end - b.start } else { 0 }).sum::<usize>()
+        };
+        while self.in_flight.values().filter(held).count() < IN_FLIGHT * workers
+            && cells(self) < CELLS_IN_FLIGHT * workers
+        {
             let (held, job) = match (map.as_deref_mut(), orbit.as_deref_mut()) {
                 (Some(m), _) if m.busy() => {
-                    let Some(b) = m.next_batch(BATCH[m.handing_level().min(BATCH.len() - 1)]) else { break };
+                    // From the 32×32 level: the frame computes the coarse one.
+                    let size = BATCH[m.handing_level().clamp(1, BATCH.len() - 1)];
+                    let Some(b) = m.next_batch_from(1, size) else { break };
                     (Held::Cells(b), Job::Map(CellJob::of(m, b)))
                 }
                 (_, Some(o)) => {
@@ -227,7 +238,8 @@ impl Lab {
     /// them up).
     pub fn waiting_on_pool(&self) -> bool {
         self.work.as_ref().is_some_and(|w| w.pool.ready() > 0)
-            && (self.map.as_ref().is_some_and(|m| m.busy())
+            // The frame computes a map's coarse level itself.
+            && (self.map.as_ref().is_some_and(|m| m.busy() && m.handing_level() > 0)
                 || self.orbit.as_ref().is_some_and(|o| !o.complete())
                 || self.ensemble.as_ref().is_some_and(Ensemble::waiting))
     }

@@ -54,7 +54,8 @@ fn frame_map(spec: MapSpec) -> Map {
 }
 
 /// Jobs in flight stay within the workers' share, answers out of order
-/// fill the map the frame would (the same digest), natively on threads too.
+/// fill the map the frame would (the same digest), natively on threads too;
+/// the pool takes the finer levels, the frame the coarse one.
 #[test]
 fn a_pool_fills_the_frames_map() {
     let spec = MapSpec { t_end: 2.0, ..MapSpec::default() };
@@ -64,13 +65,19 @@ fn a_pool_fills_the_frames_map() {
     let mut work = Work::new(Box::new(Backwards::new(false)));
     while !map.complete() {
         work.pump(Some(&mut map), None).unwrap();
+        assert!(work.in_flight.values().all(|h| !matches!(h, Held::Cells(b) if b.level == 0)), "not the coarse level");
+        map.step_up_to(1, &mut || false);
         assert!(work.in_flight.len() <= IN_FLIGHT * 3);
+        let cells: usize =
+            work.in_flight.values().map(|h| if let Held::Cells(b) = h { b.end - b.start } else { 0 }).sum();
+        assert!(cells <= CELLS_IN_FLIGHT * 3 + BATCH[2], "{cells} cells held");
     }
     assert_eq!(map.digest(), want);
     let mut map = Map::new(base, spec, Tolerance::default());
     let mut work = Work::new(Box::new(Threads::new(2).unwrap()));
     while !map.complete() {
         work.pump(Some(&mut map), None).unwrap();
+        map.step_up_to(1, &mut || false);
         std::thread::yield_now();
     }
     assert_eq!(map.digest(), want);

@@ -142,9 +142,11 @@ pub struct Map {
     grids: Vec<Grid>,
     have: Vec<Vec<bool>>,
     filled: Vec<usize>,
+    /// Each level's digest, once it is done (what the view caches its picture by).
+    digests: Vec<Option<u64>>,
     /// The next cell to hand out: its level and index (cells go out in order,
     /// level after level, to the frame's own loop or to a pool's batches).
-    cursor: (usize, usize),
+    next: Vec<usize>,
     /// Each level's sweep: what its cells are cells of.
     sweeps: Vec<Sweep>,
     /// Cancelled: nothing more is handed out.
@@ -164,7 +166,9 @@ impl Map {
         let sweeps = LEVELS.iter().map(|&n| spec.level_sweep(&base, tol, n)).collect();
         let grids = LEVELS.iter().map(|&n| Grid { n, values: vec![f64::NAN; n * n], failed: None }).collect();
         let have = LEVELS.iter().map(|&n| vec![false; n * n]).collect();
-        Self { spec, base, grids, have, filled: vec![0; LEVELS.len()], cursor: (0, 0), sweeps, stopped: false }
+        let (filled, digests) = (vec![0; LEVELS.len()], vec![None; LEVELS.len()]);
+        let next = vec![0; LEVELS.len()];
+        Self { spec, base, grids, have, filled, digests, next, sweeps, stopped: false }
     }
 
     /// The picture to show: the finest level done (None before the first is).
@@ -210,19 +214,25 @@ impl Map {
 
     /// The level the next batch comes from.
     pub fn handing_level(&self) -> usize {
-        self.cursor.0
+        (0..LEVELS.len()).find(|&l| self.next[l] < LEVELS[l] * LEVELS[l]).unwrap_or(LEVELS.len())
     }
 
     /// The next `max` cells (at most; within one level) in the coarse-to-fine
     /// order, or None once every cell is handed out.
     pub fn next_batch(&mut self, max: usize) -> Option<Batch> {
+        self.next_batch_from(0, max)
+    }
+
+    /// The same from level `lowest` up: the pool's, while the frame computes
+    /// the coarse level.
+    pub fn next_batch_from(&mut self, lowest: usize, max: usize) -> Option<Batch> {
         if self.stopped {
             return None;
         }
-        let (level, k) = self.cursor;
-        let n = *LEVELS.get(level)?;
-        let end = (k + max.max(1)).min(n * n);
-        self.cursor = if end == n * n { (level + 1, 0) } else { (level, end) };
+        let level = (lowest..LEVELS.len()).find(|&l| self.next[l] < LEVELS[l] * LEVELS[l])?;
+        let (k, cells) = (self.next[level], LEVELS[level] * LEVELS[level]);
+        let end = (k + max.max(1)).min(cells);
+        self.next[level] = end;
         Some(Batch { level, start: k, end })
     }
 
@@ -249,14 +259,16 @@ impl Map {
                 }
             };
         }
+        if self.filled[batch.level] == grid.n * grid.n {
+            self.digests[batch.level] = Some(super::digest(grid.values.iter().copied()));
+        }
     }
 
     /// Hands out again, from the first cell not in, what was handed out but
     /// never came back (a worker that failed).
     pub fn rewind(&mut self) {
-        let first = (0..LEVELS.len()).find_map(|l| self.have[l].iter().position(|h| !h).map(|k| (l, k)));
-        if let Some(at) = first {
-            self.cursor = at;
+        for (next, have) in self.next.iter_mut().zip(&self.have) {
+            *next = have.iter().position(|h| !h).unwrap_or(have.len());
         }
     }
 
@@ -264,8 +276,18 @@ impl Map {
     /// asked after each cell, so at least one is done per call); returns how
     /// many were done.
     pub fn step(&mut self, out_of_time: &mut dyn FnMut() -> bool) -> usize {
+        self.step_up_to(LEVELS.len(), out_of_time)
+    }
+
+    /// [`Map::step`] on the levels below `end` only: the frame takes the
+    /// coarse level while a pool takes the finer ones, so it shows as soon as
+    /// the frame alone would show it (a worker just loaded runs slower at
+    /// first, and waits for the frames that hand it work).
+    pub fn step_up_to(&mut self, end: usize, out_of_time: &mut dyn FnMut() -> bool) -> usize {
         let mut done = 0;
-        while let Some(batch) = self.next_batch(1) {
+        while self.handing_level() < end
+            && let Some(batch) = self.next_batch(1)
+        {
             let v = cell_value(&self.sweeps[batch.level], batch.start);
             self.accept(batch, vec![v]);
             done += 1;
@@ -279,8 +301,7 @@ impl Map {
     /// A digest of the finest level shown: FNV-1a over its values' bits, so
     /// the page's test compares maps computed by workers and in the frame.
     pub fn digest(&self) -> Option<u64> {
-        let g = self.shown()?;
-        Some(super::digest(g.values.iter().copied()))
+        self.digests[self.shown_level()?]
     }
 
     /// The scenario of cell (i, j) of the shown grid: what a click loads.
