@@ -182,7 +182,7 @@ test('a keyboard-only walk: a parameter, then steering; the live region follows'
     await page.goto(`${base}?preset=fig-4.2.1`);
     await ready(page);
     const s0 = await state(page);
-    // Tab walks the page's own controls (preset, play, reset, speed, r, goal),
+    // Tab walks the page's own controls (preset, play, step, reset, speed, r, goal),
     // then the scene, whose Tab moves through the app's widgets; Shift+Tab leaves it.
     const focused = () => page.evaluate(() => document.activeElement && document.activeElement.id);
     console.log(`keyboard: focus at the start on ${JSON.stringify(await focused())}`);
@@ -193,7 +193,7 @@ test('a keyboard-only walk: a parameter, then steering; the live region follows'
       for (let k = 0; k < 10 && (await focused()) !== 'ctl-preset'; k++) await page.keyboard.press('Shift+Tab');
     }
     assert.equal(await focused(), 'ctl-preset');
-    for (const id of ['ctl-play', 'ctl-reset', 'ctl-speed']) {
+    for (const id of ['ctl-play', 'ctl-step', 'ctl-reset', 'ctl-speed']) {
       await page.keyboard.press('Tab');
       assert.equal(await focused(), id);
     }
