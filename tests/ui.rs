@@ -689,6 +689,34 @@ fn an_ensemble_starts_from_the_panel_and_runs_with_the_sleigh() {
     assert!(h.state().lab.ensemble().is_none());
 }
 
+/// From 1,000 members the ensemble runs on the app's worker threads, and the
+/// panel says so; the members follow the sleigh, a round behind at most.
+#[test]
+fn a_large_ensemble_runs_on_the_workers_and_the_panel_says_so() {
+    use chaplygin_sleigh::sim::explore::ensemble::EnsembleSpec;
+    let mut h = harness_of_height(1600.0);
+    h.run_steps(2);
+    let spec = EnsembleSpec { n: 1000, spread: EnsembleSpec::spread_from_link("p1:0.1").unwrap() };
+    h.state_mut().lab.start_ensemble(spec).unwrap();
+    assert!(h.state().lab.ensemble().unwrap().away().is_some(), "on the workers");
+    // Waits on the rounds, not on a count of frames (a minute at most).
+    h.state_mut().lab.playing = true;
+    for _ in 0..60_000 {
+        if h.state().lab.ensemble().unwrap().away().is_some_and(|(_, rounds)| rounds >= 3) {
+            break;
+        }
+        h.state_mut().lab.frame(0.02, web_time::Duration::from_millis(5));
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    h.state_mut().lab.playing = false;
+    h.run_steps(2);
+    let ens = h.state().lab.ensemble().unwrap();
+    assert!(ens.away().unwrap().1 >= 3, "rounds came back");
+    assert!(ens.t() > 0.0 && ens.t() <= h.state().lab.t());
+    assert_eq!(ens.rows().len(), 1000);
+    assert!(h.query_by_label_contains("Members run in").is_some(), "the panel says where");
+}
+
 /// The shape picker: a foil from the panel, its sliders change it live, the
 /// sleigh keeps running; "Edit as polygon" and a vertex dragged in the scene
 /// moves that vertex alone; a click on an edge adds one.
