@@ -118,9 +118,10 @@ impl Work {
 
     /// Places the answers in and hands out work, the map's cells first, then
     /// the orbit diagram's columns, until every worker holds [`IN_FLIGHT`]
-    /// of them or [`CELLS_IN_FLIGHT`] cells; whether the pool has them (not before a worker is ready), and
-    /// the shards' rows that came. A worker's failure is returned: the caller
-    /// falls back to the frame (what it held is handed out again there).
+    /// jobs or [`CELLS_IN_FLIGHT`] cells; whether the pool has them (not
+    /// before a worker is ready), and the shards' rows that came. A worker's
+    /// failure is returned: the caller falls back to the frame (what it held
+    /// is handed out again there).
     pub fn pump(
         &mut self,
         mut map: Option<&mut Map>,
@@ -130,16 +131,16 @@ impl Work {
         for (id, answer) in self.pool.poll() {
             // A worker that failed fails the pool, whichever job it held.
             let answer = answer?;
-            let text = || String::from_utf8(answer.clone()).map_err(|e| format!("a worker's answer: {e}"));
+            let text = || std::str::from_utf8(&answer).map_err(|e| format!("a worker's answer: {e}"));
             match self.in_flight.remove(&id) {
                 Some(Held::Cells(b)) => {
                     if let Some(m) = map.as_deref_mut() {
-                        m.accept(b, read_text(&text()?)?.into_results(b.start));
+                        m.accept(b, read_text(text()?)?.into_results(b.start));
                     }
                 }
                 Some(Held::Column(c)) => {
                     if let Some(o) = orbit.as_deref_mut() {
-                        o.accept_column(c, read_column(&text()?)?);
+                        o.accept_column(c, read_column(text()?)?);
                     }
                 }
                 Some(Held::Rows(shard, round)) => rows.push((shard, round, answer)),
