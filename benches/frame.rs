@@ -45,7 +45,8 @@ fn main() {
             sim + ui + upload
         );
     }
-    // Ensembles: every member advanced in lockstep and drawn as a dot.
+    // Ensembles: every member advanced in lockstep and drawn as a dot; from
+    // 1,000 members on the app's worker threads (the frame places their rounds).
     for members in [100, 1_000, 10_000] {
         for speed in [1.0, 10.0] {
             let (sim, ui, upload) = measure(1_000, speed, false, members);
