@@ -65,9 +65,9 @@ test('ensembles in the page keep up', { timeout: 600_000 }, () =>
         const app = [];
         let last = first;
         let lagging = 0;
-        // 4 s of the page's time, however slow its frames (a state read waits
-        // for one).
-        while (Date.now() - wall0 < 4000) {
+        // 4 s, and at least 3 frames and a move of the members, however slow
+        // the page (a state read waits for a frame; the test's timeout bounds it).
+        while (Date.now() - wall0 < 4000 || last.frames < first.frames + 3 || last.members.t <= first.members.t) {
           await page.waitForTimeout(100);
           last = await state(page);
           assert.equal(last.ensemble, members);
