@@ -184,7 +184,7 @@ impl Gpu {
     }
 }
 
-/// The map workers: the page's Web Workers, rayon's threads natively.
+/// The workers: the page's Web Workers, natively threads (as many as rayon's pool has).
 mod pool {
     use crate::lab::pool::Pool;
 
@@ -201,7 +201,7 @@ mod pool {
     }
 
     /// The count without a link's: `navigator.hardwareConcurrency - 1` (at
-    /// least 1) in the page, rayon's pool's size natively.
+    /// least 1) in the page, rayon's pool's size (one a core) natively.
     pub fn default_workers() -> usize {
         #[cfg(target_arch = "wasm32")]
         return crate::app::platform::pool::default_workers();

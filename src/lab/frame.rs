@@ -96,7 +96,7 @@ impl Lab {
             let half_frame = Duration::from_secs_f64((0.5 * real_dt).clamp(0.0, 0.05));
             let deadline = Instant::now() + budget.saturating_sub(report.spent).max(half_frame);
             let mut out_of_time = || Instant::now() >= deadline;
-            if let Some(map) = self.map.as_mut().filter(|m| m.busy() && (!pooled || m.handing_level() == 0)) {
+            if let Some(map) = self.map.as_mut().filter(|m| m.busy()) {
                 // With a pool the frame takes the coarse level only.
                 map.step_up_to(if pooled { 1 } else { usize::MAX }, &mut out_of_time);
             } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete() && !pooled) {

@@ -99,14 +99,19 @@ impl Away {
         self.outbox.push(Post { worker, job, rows });
     }
 
+    /// `job` of each shard, to its worker; their answers are round `round`'s
+    /// rows when one is given.
+    fn to_each(&self, job: impl Fn(u64) -> ShardJob, round: Option<u64>) -> Vec<Post> {
+        let post = |s: &Span| Post { worker: s.worker, job: job(s.id), rows: round.map(|r| (s.id, r)) };
+        self.spans.iter().map(post).collect()
+    }
+
     /// Every shard to `t`, as a round whose rows are shown when all are in.
     fn ask_round(&mut self, t: f64) {
         let number = self.next_round;
         self.next_round += 1;
-        for i in 0..self.spans.len() {
-            let (id, worker) = (self.spans[i].id, self.spans[i].worker);
-            self.post(worker, ShardJob::Advance { shard: id, t }, Some((id, number)));
-        }
+        let posts = self.to_each(|shard| ShardJob::Advance { shard, t }, Some(number));
+        self.outbox.extend(posts);
         self.rounds.push_back(Round { number, t, parts: vec![None; self.spans.len()] });
         self.t_asked = t;
     }
@@ -125,10 +130,8 @@ impl Away {
         if t != self.t_asked {
             self.ask_round(t);
         }
-        for i in 0..self.spans.len() {
-            let (id, worker) = (self.spans[i].id, self.spans[i].worker);
-            self.post(worker, ShardJob::Edit { shard: id, edit: e }, None);
-        }
+        let posts = self.to_each(|shard| ShardJob::Edit { shard, edit: e }, None);
+        self.outbox.extend(posts);
     }
 
     /// The jobs to post now, in order.
@@ -139,7 +142,7 @@ impl Away {
     /// What to post when the ensemble goes: each shard's drop, so the workers
     /// free its members (jobs not yet posted are not needed).
     pub fn retire(self) -> Vec<Post> {
-        self.spans.iter().map(|s| Post { worker: s.worker, job: ShardJob::Drop { shard: s.id }, rows: None }).collect()
+        self.to_each(|shard| ShardJob::Drop { shard }, None)
     }
 
     /// Whether shard `id` is one of these.

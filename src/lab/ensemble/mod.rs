@@ -12,7 +12,7 @@ use glam::DVec2;
 
 use crate::lab::trail::{SharedTrail, Trail};
 use crate::sim::explore::ensemble::{EnsembleSpec, Spread};
-use crate::sim::explore::shard::{Member, Row, member_scenarios};
+use crate::sim::explore::shard::{Member, Row, member_scenarios, members};
 use crate::sim::motion::edit::Edit;
 use crate::sim::{FieldError, Scenario, Tolerance};
 
@@ -92,25 +92,15 @@ impl Ensemble {
     /// the frame, or split over `workers` from [`AWAY_FROM`] members.
     pub fn new(base: &Scenario, spec: EnsembleSpec, tol: Tolerance, workers: usize) -> Result<Self, FieldError> {
         spec.validate()?;
-        let (mut ks, mut values) = (Vec::with_capacity(spec.n), Vec::with_capacity(spec.n));
-        let mut here = Vec::new();
-        for k in 0..spec.n {
-            let (s, value) = spec.member(base, k);
-            if s.validate().is_err() {
-                continue;
-            }
-            if workers == 0 || spec.n < AWAY_FROM {
-                here.push(Member::new(&s, value, tol));
-            }
-            ks.push(k);
-            values.push(value);
-        }
-        if ks.is_empty() {
+        let scenarios = member_scenarios(base, &spec, 0..spec.n);
+        if scenarios.is_empty() {
             return Err(FieldError::new("spread", "no member's scenario is valid"));
         }
+        let ks: Vec<usize> = scenarios.iter().map(|(k, _, _)| *k).collect();
+        let values: Vec<f64> = scenarios.iter().map(|(_, _, v)| *v).collect();
         let skipped = spec.n - ks.len();
         let place = if workers == 0 || spec.n < AWAY_FROM {
-            Place::Here(here)
+            Place::Here(members(&scenarios, tol))
         } else {
             Place::Away(Away::new(base, &spec, tol, &ks, workers, &[], 0.0))
         };
@@ -215,8 +205,7 @@ impl Ensemble {
         if matches!(self.place, Place::Here(_)) {
             return;
         }
-        let scenarios = member_scenarios(&self.base, &self.spec, 0..self.spec.n);
-        let mut members: Vec<Member> = scenarios.iter().map(|(s, v)| Member::new(s, *v, self.tol)).collect();
+        let mut members = members(&member_scenarios(&self.base, &self.spec, 0..self.spec.n), self.tol);
         for &(te, e) in &self.log {
             members.iter_mut().for_each(|m| m.advance_to(te));
             members.iter_mut().for_each(|m| m.edit(self.spec.spread, e));

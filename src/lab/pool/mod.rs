@@ -99,6 +99,11 @@ impl Work {
         self.in_flight.retain(|_, h| !matches!(h, Held::Column(_)));
     }
 
+    /// A map's cells the workers hold.
+    fn cells_in_flight(&self) -> usize {
+        self.in_flight.values().map(|h| if let Held::Cells(b) = h { b.end - b.start } else { 0 }).sum()
+    }
+
     fn submit(&mut self, worker: usize, held: Held, job: &Job) -> Result<(), String> {
         let job = serde_json::to_string(job).map_err(|e| e.to_string())?;
         self.next_id += 1;
@@ -152,11 +157,8 @@ impl Work {
         }
         let workers = self.pool.workers().max(1);
         let held = |h: &&Held| matches!(h, Held::Cells(_) | Held::Column(_));
-        let cells = |w: &Self| {
-            w.in_flight.values().map(|h| if let Held::Cells(b) = h { b.end - b.start } else { 0 }).sum::<usize>()
-        };
         while self.in_flight.values().filter(held).count() < IN_FLIGHT * workers
-            && cells(self) < CELLS_IN_FLIGHT * workers
+            && self.cells_in_flight() < CELLS_IN_FLIGHT * workers
         {
             let (held, job) = match (map.as_deref_mut(), orbit.as_deref_mut()) {
                 (Some(m), _) if m.busy() => {

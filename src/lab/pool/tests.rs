@@ -68,8 +68,7 @@ fn a_pool_fills_the_frames_map() {
         assert!(work.in_flight.values().all(|h| !matches!(h, Held::Cells(b) if b.level == 0)), "not the coarse level");
         map.step_up_to(1, &mut || false);
         assert!(work.in_flight.len() <= IN_FLIGHT * 3);
-        let cells: usize =
-            work.in_flight.values().map(|h| if let Held::Cells(b) = h { b.end - b.start } else { 0 }).sum();
+        let cells = work.cells_in_flight();
         assert!(cells <= CELLS_IN_FLIGHT * 3 + BATCH[2], "{cells} cells held");
     }
     assert_eq!(map.digest(), want);

@@ -1,6 +1,6 @@
 //! Work as text a worker computes: a batch of a map's cells, or a column of
 //! an orbit diagram. The page's Web Workers run the core alone (`worker/`),
-//! and the app's native pool the same jobs on rayon's threads. The values come
+//! and the app's native pool the same jobs on threads of its own. The values come
 //! back as their bits, so they are the frame's own (`map::cell_value`,
 //! `orbit::column_values`) bit for bit, NaN included.
 

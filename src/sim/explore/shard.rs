@@ -22,10 +22,21 @@ pub struct Member {
 }
 
 /// The members of `spec` on `base` numbered in `range` whose scenarios are
-/// valid (a spread can push one out of range), with their colour values.
-/// Both ends of a shard count them the same way.
-pub fn member_scenarios(base: &Scenario, spec: &EnsembleSpec, range: Range<usize>) -> Vec<(Scenario, f64)> {
-    range.map(|k| spec.member(base, k)).filter(|(s, _)| s.validate().is_ok()).collect()
+/// valid (a spread can push one out of range), each with its number and its
+/// colour value. The frame, the lab and a worker's shard count them the same way.
+pub fn member_scenarios(base: &Scenario, spec: &EnsembleSpec, range: Range<usize>) -> Vec<(usize, Scenario, f64)> {
+    range
+        .map(|k| {
+            let (s, value) = spec.member(base, k);
+            (k, s, value)
+        })
+        .filter(|(_, s, _)| s.validate().is_ok())
+        .collect()
+}
+
+/// Those members at t = 0.
+pub fn members(scenarios: &[(usize, Scenario, f64)], tol: Tolerance) -> Vec<Member> {
+    scenarios.iter().map(|(_, s, v)| Member::new(s, *v, tol)).collect()
 }
 
 impl Member {
@@ -177,8 +188,7 @@ impl Shards {
                 let spread = EnsembleSpec::spread_from_link(&spread).map_err(|e| e.to_string())?;
                 let spec = EnsembleSpec { n, spread };
                 spec.validate().map_err(|e| e.to_string())?;
-                let members = member_scenarios(&base, &spec, from..to.min(n));
-                let members = members.iter().map(|(s, v)| Member::new(s, *v, tol)).collect();
+                let members = members(&member_scenarios(&base, &spec, from..to.min(n)), tol);
                 self.0.insert(shard, (spec.spread, members));
                 Ok(Vec::new())
             }
@@ -221,8 +231,7 @@ mod tests {
         let base = presets::find("fig-3.4.15").unwrap().scenario;
         let spec = EnsembleSpec { n: 9, spread: EnsembleSpec::spread_from_link("alpha:0.3").unwrap() };
         let tol = Tolerance::default();
-        let mut here: Vec<Member> =
-            member_scenarios(&base, &spec, 0..9).iter().map(|(s, v)| Member::new(s, *v, tol)).collect();
+        let mut here = members(&member_scenarios(&base, &spec, 0..9), tol);
         let edit = Edit::Params(crate::sim::Params { A: 2.5, ..base.params });
         let mut shards = Shards::default();
         let mut ask = |job: ShardJob| shards.run(serde_json::from_str(&serde_json::to_string(&job).unwrap()).unwrap());
