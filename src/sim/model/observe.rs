@@ -2,7 +2,9 @@
 //! the constraint's residual): the right-hand side's kinematics and rates read
 //! back, on the same compiled path as the run, so a CSV keeps its bytes.
 
-use crate::sim::model::dynamics::{Drive, Kinematics, Model, Observables, RotorNow, Vector, slot};
+use crate::sim::model::dynamics::{Drive, Model, Observables, RotorNow, Vector, slot};
+use crate::sim::model::kinematics::Kinematics;
+use crate::sim::model::paths::Path;
 
 impl Model {
     /// The force the mass needs to move as it does. On its spring this is 0 (the
@@ -11,24 +13,44 @@ impl Model {
         if matches!(drive, Drive::Spring) {
             return 0.0;
         }
-        if self.plain { self.force_of::<false>(t, y, drive) } else { self.force_of::<true>(t, y, drive) }
+        match self.path {
+            Path::Plain => self.force_of::<false, false, false>(t, y, drive),
+            Path::Lossy => self.force_of::<false, false, true>(t, y, drive),
+            Path::Rotor => self.force_of::<false, true, true>(t, y, drive),
+            Path::General => self.force_of::<true, true, true>(t, y, drive),
+        }
     }
 
-    fn force_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> f64 {
-        let kin = self.kinematics::<FULL>(t, y, drive);
-        let d = self.rhs_of::<FULL>(t, y, drive);
-        self.mass_force::<FULL>(&kin, y[slot::R], &self.rates::<FULL>(&kin, &d, drive))
+    fn force_of<const TRACK: bool, const ROTOR: bool, const LOSS: bool>(
+        &self,
+        t: f64,
+        y: &Vector,
+        drive: &Drive,
+    ) -> f64 {
+        let kin = self.kinematics::<TRACK, ROTOR>(t, y, drive);
+        let d = self.rhs_of::<TRACK, ROTOR, LOSS>(t, y, drive);
+        self.mass_force::<TRACK>(&kin, y[slot::R], &self.rates::<TRACK, ROTOR>(&kin, &d, drive))
     }
 
     /// What a sample shows at this state. The ideal fluid's copy keeps its
     /// arithmetic (Cramer's rule by division), so its CSVs keep their bytes.
     pub fn observe(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
-        if self.plain { self.observe_of::<false>(t, y, drive) } else { self.observe_of::<true>(t, y, drive) }
+        match self.path {
+            Path::Plain => self.observe_of::<false, false, false>(t, y, drive),
+            Path::Lossy => self.observe_of::<false, false, true>(t, y, drive),
+            Path::Rotor => self.observe_of::<false, true, true>(t, y, drive),
+            Path::General => self.observe_of::<true, true, true>(t, y, drive),
+        }
     }
 
-    fn observe_of<const FULL: bool>(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
+    fn observe_of<const TRACK: bool, const ROTOR: bool, const LOSS: bool>(
+        &self,
+        t: f64,
+        y: &Vector,
+        drive: &Drive,
+    ) -> Observables {
         let p = &self.params;
-        let kin = self.kinematics::<FULL>(t, y, drive);
+        let kin = self.kinematics::<TRACK, ROTOR>(t, y, drive);
         let Kinematics { i, omega, u, r_dot, psi_dot, rotor, .. } = kin;
         let [g1, g2, g3] = self.g;
         let r = y[slot::R];
@@ -40,11 +62,11 @@ impl Model {
             let spin = omega + psi_dot;
             energy += 0.5 * p.rotor.J * spin * spin + 0.5 * p.rotor.k * y[slot::PSI] * y[slot::PSI];
         }
-        let d = self.rhs_of::<FULL>(t, y, drive);
+        let d = self.rhs_of::<TRACK, ROTOR, LOSS>(t, y, drive);
         let needs_rates = !matches!(drive, Drive::Spring) || matches!(rotor, RotorNow::Rate { .. });
-        let rates = needs_rates.then(|| self.rates::<FULL>(&kin, &d, drive));
+        let rates = needs_rates.then(|| self.rates::<TRACK, ROTOR>(&kin, &d, drive));
         let force = match (drive, &rates) {
-            (Drive::Held | Drive::Actuated { .. }, Some(rates)) => self.mass_force::<FULL>(&kin, r, rates),
+            (Drive::Held | Drive::Actuated { .. }, Some(rates)) => self.mass_force::<TRACK>(&kin, r, rates),
             _ => 0.0,
         };
         let tau = match (rotor, &rates) {
