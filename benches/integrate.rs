@@ -6,7 +6,9 @@
 //! 4. The same core compiled to wasm32 and run under Node, when the target and node
 //!    are at hand.
 //!
-//! Run: `cargo bench --bench integrate` (or `make bench`).
+//! Run: `cargo bench --bench integrate` (or `make bench`); `-- beyond map` runs
+//! the native lines and only the sections named (scipy, beyond, sweep, map,
+//! shapes, wasm, steer, aids).
 
 use std::hint::black_box;
 use std::io::Write;
@@ -50,14 +52,36 @@ fn main() {
         stats.rejected
     );
 
-    let scipy_secs = scipy(s, &y_end, native_secs, stats.evaluations, 3).map(|(best, _)| best);
-    beyond(s, native_rhs);
-    sweep(s, scipy_secs);
-    map();
-    shapes();
-    wasm(native_secs, native_rhs);
-    steer_plans();
-    teaching_aids();
+    // `cargo bench --bench integrate -- beyond map`: the native lines, then
+    // only the sections named (all of them when none is).
+    let named: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let wanted = |section: &str| named.is_empty() || named.iter().any(|n| n == section);
+    let scipy_secs = if wanted("scipy") || wanted("sweep") {
+        scipy(s, &y_end, native_secs, stats.evaluations, 3).map(|(best, _)| best)
+    } else {
+        None
+    };
+    if wanted("beyond") {
+        beyond(s, native_rhs);
+    }
+    if wanted("sweep") {
+        sweep(s, scipy_secs);
+    }
+    if wanted("map") {
+        map();
+    }
+    if wanted("shapes") {
+        shapes();
+    }
+    if wanted("wasm") {
+        wasm(native_secs, native_rhs);
+    }
+    if wanted("steer") {
+        steer_plans();
+    }
+    if wanted("aids") {
+        teaching_aids();
+    }
 }
 
 /// Right-hand-side evaluations per second of `model` (the mass on its spring)
@@ -66,16 +90,21 @@ fn main() {
 /// rest (the heading's sine and cosine among it), which made the ideal fluid's
 /// right-hand side read 3.6 ns, four times too fast.
 fn rhs_rate(model: &Model, t: f64, y: chaplygin_sleigh::sim::model::dynamics::Vector) -> f64 {
-    let n = 10_000_000u32;
-    let (secs, _) = best_of(5, || {
-        let (mut y, mut t) = (y, t);
-        for _ in 0..n {
-            black_box(&model.rhs(t, black_box(&y), &Drive::Spring));
-            y[slot::THETA] += 1e-9;
-            t += 1e-9;
-        }
-    });
+    let n = 10_000_000;
+    let (secs, _) = best_of(5, || rhs_secs(model, t, y, n));
     n as f64 / secs
+}
+
+/// The seconds `n` right-hand sides take, as [`rhs_rate`] runs them.
+fn rhs_secs(model: &Model, t: f64, y: chaplygin_sleigh::sim::model::dynamics::Vector, n: u32) -> f64 {
+    let started = Instant::now();
+    let (mut y, mut t) = (y, t);
+    for _ in 0..n {
+        black_box(&model.rhs(t, black_box(&y), &Drive::Spring));
+        y[slot::THETA] += 1e-9;
+        t += 1e-9;
+    }
+    started.elapsed().as_secs_f64()
 }
 
 /// What the app computes beside the running sleigh: the held-mass heading
@@ -152,12 +181,28 @@ fn beyond(s: &chaplygin_sleigh::sim::Scenario, plain_rhs: f64) {
         ("drag and a torque-driven rotor", Model::with_rotor(p, RotorDrive::Torque(gait))),
         ("drag and a rate-driven rotor", Model::with_rotor(p, RotorDrive::Rate(gait))),
     ];
-    for (what, model) in cases {
-        let rate = rhs_rate(&model, 1.0, y);
+    // Each case against the ideal fluid measured beside it: 40 rounds of a
+    // million evaluations, the cases interleaved, the best round of each (one
+    // slow stretch of this shared machine then misses every case alike).
+    const N: u32 = 1_000_000;
+    let ideal = Model::new(s.params);
+    let mut best = [f64::INFINITY; 5];
+    for _ in 0..40 {
+        best[0] = best[0].min(rhs_secs(&ideal, 1.0, y, N));
+        for (k, (_, model)) in cases.iter().enumerate() {
+            best[k + 1] = best[k + 1].min(rhs_secs(model, 1.0, y, N));
+        }
+    }
+    println!(
+        "beyond: the ideal fluid's right-hand side beside them {:.1} ns (alone, above: {:.1} ns)",
+        best[0] * 1e9 / N as f64,
+        1e9 / plain_rhs
+    );
+    for (k, (what, _)) in cases.iter().enumerate() {
         println!(
             "beyond: one right-hand side with {what} {:.1} ns, {:.2}x the ideal fluid's (target <= 1.3x)",
-            1e9 / rate,
-            plain_rhs / rate
+            best[k + 1] * 1e9 / N as f64,
+            best[k + 1] / best[0]
         );
     }
     let mut drag = s.clone();
