@@ -1,9 +1,9 @@
 // Work off the main thread: the simulation core alone (sleigh_worker.wasm, no
 // egui, no wgpu) runs the jobs the page posts, { id, job } with job a cells::Job
 // as JSON (a batch of a map's cells, an orbit's column, or a step of the
-// ensemble members it keeps), and posts back { id, answer, memory } (an
-// ArrayBuffer, handed over, not copied, and the worker's wasm memory in bytes)
-// or { id, error }. Jobs run in the order they come.
+// ensemble members it keeps), and posts back { id, answer, memory, ms } (an
+// ArrayBuffer, handed over, not copied, the worker's wasm memory in bytes, and
+// the job's milliseconds) or { id, error }. Jobs run in the order they come.
 // Loading fails loudly: the first message then answers { id, error }, and the
 // page falls back to computing in the frame.
 const ready = fetch('sleigh_worker.wasm')
@@ -23,6 +23,7 @@ self.onmessage = async (e) => {
   const { id, job } = e.data;
   try {
     const x = await ready;
+    const started = performance.now();
     const bytes = utf8.encode(job);
     const ptr = x.alloc(bytes.length);
     new Uint8Array(x.memory.buffer, ptr, bytes.length).set(bytes);
@@ -32,7 +33,8 @@ self.onmessage = async (e) => {
     if (failed) {
       self.postMessage({ id, error: text.decode(answer) });
     } else {
-      self.postMessage({ id, answer: answer.buffer, memory: x.memory.buffer.byteLength }, [answer.buffer]);
+      const ms = performance.now() - started;
+      self.postMessage({ id, answer: answer.buffer, memory: x.memory.buffer.byteLength, ms }, [answer.buffer]);
     }
   } catch (err) {
     self.postMessage({ id, error: `the worker failed: ${err}` });

@@ -19,6 +19,7 @@ async function timedMap(page, base, extra = '') {
   await page.goto(`${base}?preset=fig-3.4.15&${MAP}${extra}`);
   await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
   const opened = Date.now() - t0;
+  const first = await state(page);
   await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).shown >= 16, null, { timeout: 120_000 });
   const coarse = Date.now() - t0;
   // The lab's CPU time in a frame while the finer levels compute: the
@@ -41,7 +42,13 @@ async function timedMap(page, base, extra = '') {
   await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
   const fine = Date.now() - t0;
   const s = await state(page);
-  return { opened, coarse, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length };
+  // Between the window and the last level: the page's frames a second and
+  // the workers' share of the time inside their jobs (all of it: they are
+  // never waiting for work; less: they wait for the frames that hand it out).
+  const secs = (fine - opened) / 1000;
+  const fps = (s.frames - first.frames) / secs;
+  const busy = (s.workers_busy_ms - first.workers_busy_ms) / 1000 / secs;
+  return { opened, coarse, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length, fps, busy, busySecs: busy * secs };
 }
 
 test('a parameter map in the page', { timeout: 600_000 }, () =>
@@ -53,7 +60,10 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     console.log(`map of net over alpha x a, T = 200, ${workers} worker(s): window after ${opened} ms, 16x16 shown after ${coarse} ms (${coarse - opened} ms after the window), 64x64 done after ${fine} ms (from navigation)`);
     // 16² + 32² + 64² cells between the window opening and the last level: the
     // page's map throughput while it also draws (SwiftShader shares the cores).
-    console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s)`);
+    console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s), ${pooled.fps.toFixed(1)} frames/s`);
+    // The 32x32 and 64x64 levels' cells over the workers' time inside jobs:
+    // their own pace, against the core's under Node alone (the benchmark).
+    console.log(`map workers: inside jobs ${(100 * pooled.busy / workers).toFixed(0)}% of the time, ${(5120 / pooled.busySecs).toFixed(0)} cells/s of it`);
     console.log(`map, the CPU time a frame while it computes on ${workers} worker(s): the app's ${pooled.appMedian.toFixed(2)} ms (target 4 ms), the lab's part ${pooled.cpuMedian.toFixed(2)} ms (medians of ${pooled.cpuSamples} samples)`);
     const framed = await timedMap(page, base, '&workers=0');
     console.log(`map, the same with workers=0: the app's ${framed.appMedian.toFixed(2)} ms, the lab's part ${framed.cpuMedian.toFixed(2)} ms`);

@@ -10,7 +10,7 @@ use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-use crate::lab::pool::{Answer, Pool};
+use crate::lab::pool::{Answer, Pool, PoolStats};
 
 type Answers = Rc<RefCell<Vec<(u64, Answer)>>>;
 
@@ -21,6 +21,8 @@ pub struct WebPool {
     ready: Rc<RefCell<usize>>,
     /// Each worker's wasm memory, as its last answer said.
     memory: Rc<RefCell<Vec<usize>>>,
+    /// The workers' milliseconds inside jobs, as their answers said.
+    busy_ms: Rc<RefCell<f64>>,
     _on_message: Vec<Closure<dyn FnMut(web_sys::MessageEvent)>>,
     _on_error: Vec<Closure<dyn FnMut(web_sys::Event)>>,
 }
@@ -34,10 +36,11 @@ impl WebPool {
         let answers: Answers = Rc::default();
         let ready: Rc<RefCell<usize>> = Rc::default();
         let memory = Rc::new(RefCell::new(vec![0; n]));
+        let busy_ms: Rc<RefCell<f64>> = Rc::default();
         let (mut workers, mut on_message, mut on_error) = (Vec::new(), Vec::new(), Vec::new());
         for k in 0..n {
             let w = web_sys::Worker::new(SCRIPT).map_err(|e| format!("{SCRIPT}: {e:?}"))?;
-            let (a, up, mem) = (answers.clone(), ready.clone(), memory.clone());
+            let (a, up, mem, busy) = (answers.clone(), ready.clone(), memory.clone(), busy_ms.clone());
             let message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
                 let data = e.data();
                 let get = |k: &str| js_sys::Reflect::get(&data, &JsValue::from_str(k)).ok();
@@ -48,6 +51,9 @@ impl WebPool {
                 let id = get("id").and_then(|v| v.as_f64()).map_or(u64::MAX, |v| v as u64);
                 if let Some(bytes) = get("memory").and_then(|v| v.as_f64()) {
                     mem.borrow_mut()[k] = bytes as usize;
+                }
+                if let Some(ms) = get("ms").and_then(|v| v.as_f64()) {
+                    *busy.borrow_mut() += ms;
                 }
                 let bytes = get("answer").filter(|v| v.is_instance_of::<js_sys::ArrayBuffer>());
                 let answer = match (bytes, get("error").and_then(|v| v.as_string())) {
@@ -67,7 +73,7 @@ impl WebPool {
             on_message.push(message);
             on_error.push(error);
         }
-        Ok(Self { workers, answers, ready, memory, _on_message: on_message, _on_error: on_error })
+        Ok(Self { workers, answers, ready, memory, busy_ms, _on_message: on_message, _on_error: on_error })
     }
 }
 
@@ -94,8 +100,8 @@ impl Pool for WebPool {
         std::mem::take(&mut *self.answers.borrow_mut())
     }
 
-    fn memory(&self) -> usize {
-        self.memory.borrow().iter().sum()
+    fn stats(&self) -> PoolStats {
+        PoolStats { memory: self.memory.borrow().iter().sum(), busy_ms: *self.busy_ms.borrow(), withdrawn: 0 }
     }
 }
 

@@ -152,8 +152,10 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             "rounds": e.away().map_or(0, |a| a.1),
             "digest": format!("{:016x}", e.digest()),
         })),
-        // The workers' wasm memory, all together (the soak test).
-        "workers_bytes": lab.pool_memory(),
+        // The workers' wasm memory, all together (the soak test), and their
+        // time inside jobs (the map test's busy share).
+        "workers_bytes": lab.pool_stats().memory,
+        "workers_busy_ms": lab.pool_stats().busy_ms,
         "present": app.ui.page_mode.present,
         "embed": app.ui.page_mode.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),

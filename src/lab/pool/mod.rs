@@ -21,10 +21,13 @@ use crate::sim::explore::orbit::Orbit;
 pub const BATCH: [usize; 3] = [16, 32, 64];
 /// Jobs each worker holds at once: one running and the rest waiting, so it
 /// does not idle between the page's frames, which hand out work (SwiftShader's
-/// frames take 100 ms and more; a job of 16 cells at T = 200 about as long).
+/// frames take 300 ms and more; a job of 64 cells at T = 200 about 70 ms).
 pub const IN_FLIGHT: usize = 16;
 /// And a map's cells each worker holds at once: 12 jobs of the 32×32 level,
-/// 6 of the 64×64 (the frame computes the 16×16 level itself).
+/// 6 of the 64×64 (the frame computes the 16×16 level itself), about 0.4 s of
+/// a worker's time in the page, which a new map's jobs wait behind there
+/// (natively they are taken back, [`Pool::withdraw`]). Twice as many did not
+/// make the page's map sooner beyond the machine's own spread.
 pub const CELLS_IN_FLIGHT: usize = 384;
 
 /// A job's answer: its bytes (a map's or an orbit's text, a shard's rows), or
@@ -46,10 +49,27 @@ pub trait Pool {
     fn submit_to(&mut self, worker: usize, id: u64, job: String);
     /// The answers so far, by job id.
     fn poll(&mut self) -> Vec<(u64, Answer)>;
-    /// The workers' memory in bytes, as they last said (0 where unknown).
-    fn memory(&self) -> usize {
-        0
+    /// Takes back the jobs `ids` that have not started: they never answer.
+    /// (A map's or an orbit's only: a shard's jobs all run, in order.) The
+    /// page's workers cannot: a Web Worker sees a message only once it has
+    /// run the jobs before it, so their answers are dropped as they come.
+    fn withdraw(&mut self, _ids: &[u64]) {}
+    /// What the workers said of themselves (zeros where they say nothing).
+    fn stats(&self) -> PoolStats {
+        PoolStats::default()
     }
+}
+
+/// What a pool's workers say of themselves, all together.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PoolStats {
+    /// Their memory in bytes, as they last said (the soak test).
+    pub memory: usize,
+    /// Milliseconds spent inside jobs: with the wall time, whether they wait
+    /// for work or share their cores.
+    pub busy_ms: f64,
+    /// Jobs taken back before they started ([`Pool::withdraw`], natively).
+    pub withdrawn: usize,
 }
 
 /// What a job in flight holds.
@@ -89,14 +109,23 @@ impl Work {
         self.pool.ready() > 0
     }
 
-    /// A new map: the answers of jobs for the old one are dropped when they come.
+    /// A new map: the old one's jobs are taken back, and the answers of those
+    /// already started dropped when they come.
     pub fn forget(&mut self) {
-        self.in_flight.retain(|_, h| !matches!(h, Held::Cells(_)));
+        self.forget_where(|h| matches!(h, Held::Cells(_)));
     }
 
     /// A new orbit diagram: the same for the old one's columns.
     pub fn forget_orbit(&mut self) {
-        self.in_flight.retain(|_, h| !matches!(h, Held::Column(_)));
+        self.forget_where(|h| matches!(h, Held::Column(_)));
+    }
+
+    fn forget_where(&mut self, old: impl Fn(&Held) -> bool) {
+        let ids: Vec<u64> = self.in_flight.iter().filter(|(_, h)| old(h)).map(|(&id, _)| id).collect();
+        self.in_flight.retain(|_, h| !old(h));
+        if !ids.is_empty() {
+            self.pool.withdraw(&ids);
+        }
     }
 
     /// A map's cells the workers hold.
@@ -219,9 +248,9 @@ impl Lab {
         }
     }
 
-    /// The workers' memory in bytes (0 without workers, or natively).
-    pub fn pool_memory(&self) -> usize {
-        self.work.as_ref().map_or(0, |w| w.pool.memory())
+    /// What the workers say of themselves (zeros without workers).
+    pub fn pool_stats(&self) -> PoolStats {
+        self.work.as_ref().map_or(PoolStats::default(), |w| w.pool.stats())
     }
 
     /// Why the workers were given up, once (the app shows it as a notice).

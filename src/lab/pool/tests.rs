@@ -14,11 +14,13 @@ struct Backwards {
     /// Shared with the test, which looks at the shards they keep.
     workers: Rc<RefCell<[Worker; 3]>>,
     fail: bool,
+    /// The jobs taken back, shared with the test.
+    withdrawn: Rc<RefCell<Vec<u64>>>,
 }
 
 impl Backwards {
     fn new(fail: bool) -> Self {
-        Self { jobs: Vec::new(), workers: Default::default(), fail }
+        Self { jobs: Vec::new(), workers: Default::default(), fail, withdrawn: Default::default() }
     }
 }
 
@@ -28,6 +30,10 @@ impl Pool for Backwards {
     }
     fn submit_to(&mut self, worker: usize, id: u64, job: String) {
         self.jobs.push((worker, id, job));
+    }
+    fn withdraw(&mut self, ids: &[u64]) {
+        self.jobs.retain(|(_, id, _)| !ids.contains(id));
+        self.withdrawn.borrow_mut().extend(ids);
     }
     fn poll(&mut self) -> Vec<(u64, Answer)> {
         let jobs = std::mem::take(&mut self.jobs);
@@ -80,6 +86,51 @@ fn a_pool_fills_the_frames_map() {
         std::thread::yield_now();
     }
     assert_eq!(map.digest(), want);
+}
+
+/// A new map takes the old one's jobs back, every one not answered, and
+/// fills in as the frame's would; a thread skips a job taken back.
+#[test]
+fn a_new_map_takes_the_old_ones_jobs_back() {
+    let spec = MapSpec { t_end: 2.0, ..MapSpec::default() };
+    let base = presets::find("fig-3.4.15").unwrap().scenario;
+    let pool = Backwards::new(false);
+    let withdrawn = pool.withdrawn.clone();
+    let mut work = Work::new(Box::new(pool));
+    let mut old = Map::new(base.clone(), spec, Tolerance::default());
+    old.step_up_to(1, &mut || false);
+    work.pump(Some(&mut old), None).unwrap();
+    let mut held: Vec<u64> = work.in_flight.keys().copied().collect();
+    assert!(!held.is_empty(), "the old map's jobs are out");
+    work.forget();
+    held.sort();
+    withdrawn.borrow_mut().sort();
+    assert_eq!(*withdrawn.borrow(), held, "every job of the old map is taken back");
+    let other = MapSpec { t_end: 3.0, ..spec };
+    let mut new = Map::new(base, other, Tolerance::default());
+    while !new.complete() {
+        work.pump(Some(&mut new), None).unwrap();
+        new.step_up_to(1, &mut || false);
+    }
+    assert_eq!(new.digest(), frame_map(other).digest());
+
+    // Natively: a job taken back before its thread comes to it never answers
+    // (taken back before it is given, so the thread cannot have started it).
+    let mut threads = Threads::new(1).unwrap();
+    let m = frame_map(spec);
+    let b = Batch { level: 1, start: 0, end: 4 };
+    let job = serde_json::to_string(&Job::Map(CellJob::of(&m, b))).unwrap();
+    threads.withdraw(&[1]);
+    threads.submit_to(0, 1, job.clone());
+    threads.submit_to(0, 2, job);
+    let mut answers = Vec::new();
+    while !answers.iter().any(|(id, _)| *id == 2) {
+        answers.extend(threads.poll());
+        std::thread::yield_now();
+    }
+    assert_eq!(answers.iter().map(|(id, _)| *id).collect::<Vec<_>>(), [2], "the job taken back did not run");
+    assert!(threads.withdrawn.lock().unwrap().is_empty(), "nothing is left to skip");
+    assert_eq!(threads.stats().withdrawn, 1, "the thread says it skipped one");
 }
 
 /// A worker's failure is told, and the map, rewound, finishes in the frame.
