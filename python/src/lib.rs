@@ -16,7 +16,7 @@ use chaplygin_sleigh::sim::explore::section::SectionOn;
 use chaplygin_sleigh::sim::explore::sweep::{DEFAULT_OBSERVE, Observable, Sweep, Target, Vary};
 use chaplygin_sleigh::sim::model::body_report;
 use chaplygin_sleigh::sim::scenario::{presets as preset_list, target};
-use chaplygin_sleigh::sim::steer::{self as steering, Config, Limits};
+use chaplygin_sleigh::sim::steer as steering;
 use chaplygin_sleigh::sim::{self, FieldError, RunError, Scenario, Tolerance, motion::csv};
 use glam::DVec2;
 use numpy::PyArray1;
@@ -365,41 +365,16 @@ fn steer(
 ) -> PyResult<String> {
     let s = load(json)?;
     steering::check_steerable(&s.params, &s.rotor_drive).map_err(field)?;
-    if !(t_max.is_finite() && t_max > 0.0 && t_max <= 1e6) {
-        return Err(bad(format!("t_max: must be a number in (0, 1e6], got {t_max}")));
-    }
-    if let Some(w) = max_work
-        && !(w.is_finite() && w >= 0.0)
-    {
-        return Err(bad(format!("max_work: must be a number >= 0, got {w}")));
-    }
-    let config = Config {
-        limits: {
-            let lever = steering::default_limits(&s);
-            Limits {
-                r_min: r_min.unwrap_or(lever.r_min),
-                r_max: r_max.unwrap_or(lever.r_max),
-                rate: rate.unwrap_or(lever.rate),
-            }
-        },
-        capture,
-        planner: steering::Planner::parse(planner).map_err(|e| bad(format!("planner: {}", e.message)))?,
-        ..Config::default()
-    };
-    config.validate().map_err(field)?;
+    // The core checks what the command line checks; the messages name keywords.
+    let asked = steering::request::Request { t_max, max_work, r_min, r_max, rate, capture, planner };
+    let config = asked.config(&s).map_err(field)?;
     let start = DVec2::new(s.initial.x, s.initial.y);
     let goals: Vec<DVec2> = match goals {
-        Some(g) if g.is_empty() => return Err(bad("goals: give at least one [x, y]")),
         Some(g) => {
-            for (i, &(x, y)) in g.iter().enumerate() {
-                if !(x.is_finite() && y.is_finite() && x.abs() <= 1e6 && y.abs() <= 1e6) {
-                    return Err(bad(format!("goals[{i}]: must be two numbers in [-1e6, 1e6]")));
-                }
-            }
-            g.into_iter().map(|(x, y)| DVec2::new(x, y)).collect()
+            let g: Vec<[f64; 2]> = g.into_iter().map(|(x, y)| [x, y]).collect();
+            steering::request::given_goals("goals", &g).map_err(field)?
         }
-        None if random == 0 => return Err(bad("random: must be at least 1")),
-        None => steering::random_goals(random, seed, start),
+        None => steering::request::seeded_goals(random, seed, start).map_err(field)?,
     };
     let n = goals.len();
     let tol = Tolerance::default();

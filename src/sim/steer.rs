@@ -40,6 +40,7 @@ mod config;
 mod controller;
 mod horizon;
 mod pump;
+pub mod request;
 mod trials;
 mod walk;
 pub use candidates::T_REF;

@@ -4,7 +4,7 @@
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use chaplygin_sleigh::sim::steer::{self, Config, Limits};
+use chaplygin_sleigh::sim::steer::{self, request};
 use chaplygin_sleigh::sim::{FieldError, Tolerance};
 use clap::Args;
 use glam::DVec2;
@@ -81,15 +81,8 @@ fn read_goals(path: &Path, flag: &str) -> Result<Vec<DVec2>, Failure> {
         std::fs::read_to_string(path).map_err(|e| bad(format!("{flag} {}: cannot read: {e}", path.display())))?;
     let goals: Vec<[f64; 2]> = serde_json::from_str(&text)
         .map_err(|e| bad(format!("{flag} {}: expected [[x, y], ...]: {e}", path.display())))?;
-    if goals.is_empty() {
-        return Err(bad(format!("{flag} {}: no goals", path.display())));
-    }
-    for (i, g) in goals.iter().enumerate() {
-        if !g.iter().all(|v| v.is_finite() && v.abs() <= 1e6) {
-            return Err(bad(format!("{flag} {}: goal [{i}] must be two numbers in [-1e6, 1e6]", path.display())));
-        }
-    }
-    Ok(goals.into_iter().map(DVec2::from).collect())
+    let name = if flag == "--route" { "waypoints" } else { "goals" };
+    request::given_goals(name, &goals).map_err(|e| bad(format!("{flag} {}: {e}", path.display())))
 }
 
 /// One goal's line, flushed at once so a long run shows its progress.
@@ -125,35 +118,24 @@ pub fn steer(args: SteerArgs) -> Result<(), Failure> {
         scenario.params.eps = eps;
     }
     scenario.validate().map_err(|e| bad(e.to_string()))?;
-    steer::check_steerable(&scenario.params, &scenario.rotor_drive).map_err(|e| bad(e.to_string()))?;
-    if args.random == Some(0) {
-        return Err(bad("--random: must be at least 1"));
-    }
-    if !(args.t_max.is_finite() && args.t_max > 0.0 && args.t_max <= 1e6) {
-        return Err(bad("--t-max: must be a number in (0, 1e6]"));
-    }
-    let lever = steer::default_limits(&scenario);
-    let config = Config {
-        limits: Limits {
-            r_min: args.r_min.unwrap_or(lever.r_min),
-            r_max: args.r_max.unwrap_or(lever.r_max),
-            rate: args.rate.unwrap_or(lever.rate),
-        },
+    // The core checks what the Python package checks; the messages name flags.
+    let flag = |e: FieldError| bad(format!("--{}: {}", e.field.replace('_', "-"), e.message));
+    let asked = request::Request {
+        t_max: args.t_max,
+        max_work: args.max_work,
+        r_min: args.r_min,
+        r_max: args.r_max,
+        rate: args.rate,
         capture: args.capture,
-        planner: steer::Planner::parse(&args.planner).map_err(|e| bad(format!("--planner: {}", e.message)))?,
-        ..Config::default()
+        planner: &args.planner,
     };
-    config.validate().map_err(|e| bad(format!("--{}: {}", e.field.replace('_', "-"), e.message)))?;
+    steer::check_steerable(&scenario.params, &scenario.rotor_drive).map_err(|e| bad(e.to_string()))?;
+    let config = asked.config(&scenario).map_err(flag)?;
     let start = DVec2::new(scenario.initial.x, scenario.initial.y);
-    if let Some(w) = args.max_work
-        && !(w.is_finite() && w >= 0.0)
-    {
-        return Err(bad("--max-work: must be a number >= 0"));
-    }
     let goals = match (args.goals.as_deref(), args.route.as_deref()) {
         (Some(path), _) => read_goals(path, "--goals")?,
         (None, Some(path)) => read_goals(path, "--route")?,
-        (None, None) => steer::random_goals(args.random.unwrap_or(8), args.seed, start),
+        (None, None) => request::seeded_goals(args.random.unwrap_or(8), args.seed, start).map_err(flag)?,
     };
     let tol = Tolerance::default();
     let failed = |e: FieldError| io::Error::other(e.to_string());
