@@ -90,7 +90,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
 }
 
 fn view() -> impl Strategy<Value = View> {
-    (0.1f64..=1000.0, value(1e9), value(1e9), 0.05f64..=5000.0, any::<bool>())
+    (0.1f64..=1000.0, value(1e9), value(1e9), proptest::option::of(0.05f64..=5000.0), any::<bool>())
         .prop_map(|(speed, cx, cy, zoom, follow)| View { speed, center: glam::DVec2::new(cx, cy), zoom, follow })
 }
 

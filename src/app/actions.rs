@@ -309,10 +309,8 @@ impl SleighApp {
         }
         self.lab.load_scenario(link.scenario, link.preset, link.twin);
         self.lab.set_speed(link.view.speed);
-        self.view.camera = link.view.into();
-        if crate::sim::link::raw_value(query, "zoom").is_none() {
-            self.view.camera.show_body(super::scene::body_extent(&self.lab.scenario().params));
-        }
+        let extent = super::scene::body_extent(&self.lab.scenario().params);
+        self.view.camera = super::scene::Camera::of_view(link.view, extent);
         let mut result = Ok(());
         if let Some(spec) = link.ensemble {
             self.ui.ensemble_form = spec;

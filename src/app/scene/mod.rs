@@ -40,17 +40,20 @@ impl Default for Camera {
     }
 }
 
-/// A link's view is where the camera looks.
-impl From<View> for Camera {
-    fn from(v: View) -> Self {
-        Camera { center: v.center, zoom: v.zoom, follow: v.follow }
-    }
-}
-
 impl Camera {
+    /// Where a link's view looks: at its zoom, or at the default one zoomed in
+    /// on a body (its reach `extent`) too small to see there.
+    pub fn of_view(v: View, extent: f64) -> Self {
+        let mut c = Camera { center: v.center, zoom: v.zoom.unwrap_or(Camera::default().zoom), follow: v.follow };
+        if v.zoom.is_none() {
+            c.show_body(extent);
+        }
+        c
+    }
+
     /// The link's view of this camera at the lab's `speed`.
     pub fn view(self, speed: f64) -> View {
-        View { speed, center: self.center, zoom: self.zoom, follow: self.follow }
+        View { speed, center: self.center, zoom: Some(self.zoom), follow: self.follow }
     }
 
     /// Where the world point `w` is drawn in the scene's `rect`.

@@ -35,13 +35,15 @@ pub const MAX_QUERY: usize = 64 * 1024;
 pub struct View {
     pub speed: f64,
     pub center: glam::DVec2,
-    pub zoom: f64,
+    /// Points per unit length; `None` where the link gives none: the scene
+    /// then fits the body.
+    pub zoom: Option<f64>,
     pub follow: bool,
 }
 
 impl Default for View {
     fn default() -> Self {
-        Self { speed: 1.0, center: glam::DVec2::ZERO, zoom: 40.0, follow: true }
+        Self { speed: 1.0, center: glam::DVec2::ZERO, zoom: None, follow: true }
     }
 }
 
@@ -112,7 +114,7 @@ pub fn keys() -> Vec<&'static str> {
 }
 
 /// The text a query gives `key`, as written: for what the app reads apart
-/// from [`Link::from_query`] (the worker count, whether a zoom is given).
+/// from [`Link::from_query`] (the worker count).
 pub fn raw_value<'a>(query: &'a str, key: &str) -> Option<&'a str> {
     query.strip_prefix('?').unwrap_or(query).split('&').find_map(|p| p.strip_prefix(key)?.strip_prefix('='))
 }

@@ -76,12 +76,13 @@ impl Link {
                 (f.set)(&mut s.initial, number(f.name, v)?);
             }
         }
-        for (k, slot) in
-            [("t_start", &mut s.t_start), ("t_end", &mut s.t_end), ("speed", &mut view.speed), ("zoom", &mut view.zoom)]
-        {
+        for (k, slot) in [("t_start", &mut s.t_start), ("t_end", &mut s.t_end), ("speed", &mut view.speed)] {
             if let Some(v) = get(k) {
                 *slot = number(k, v)?;
             }
+        }
+        if let Some(v) = get("zoom") {
+            view.zoom = Some(number("zoom", v)?);
         }
         for (k, n) in [("cx", 0), ("cy", 1)] {
             if let Some(v) = get(k) {
@@ -253,8 +254,10 @@ fn view_ok(v: &View) -> Result<(), FieldError> {
         return Err(FieldError::new("speed", format!("must be in [{lo}, {hi}], got {}", v.speed)));
     }
     let Range { lo, hi } = ZOOM_RANGE;
-    if !(lo..=hi).contains(&v.zoom) {
-        return Err(FieldError::new("zoom", format!("must be in [{lo}, {hi}], got {}", v.zoom)));
+    if let Some(z) = v.zoom
+        && !(lo..=hi).contains(&z)
+    {
+        return Err(FieldError::new("zoom", format!("must be in [{lo}, {hi}], got {z}")));
     }
     for (k, c) in [("cx", v.center.x), ("cy", v.center.y)] {
         if c.abs() > CENTER_LIMIT {

@@ -60,7 +60,9 @@ impl Link {
         q.push(("speed", num(v.speed)));
         q.push(("cx", num(v.center.x)));
         q.push(("cy", num(v.center.y)));
-        q.push(("zoom", num(v.zoom)));
+        if let Some(z) = v.zoom {
+            q.push(("zoom", num(z)));
+        }
         q.push(("follow", if v.follow { "1" } else { "0" }.into()));
         for (key, on) in [("present", self.page_mode.present), ("embed", self.page_mode.embed)] {
             if on {
