@@ -51,6 +51,7 @@ impl Model {
         if TRACK { self.inertia.track_dir.y } else { 0.0 }
     }
 
+    /// What the rotor's motor does at `t`: its gait's torque or rate now.
     #[inline(always)]
     pub(super) fn rotor_now(&self, t: f64) -> RotorNow {
         match self.rotor_drive {
@@ -73,6 +74,8 @@ impl Model {
         }
     }
 
+    /// The velocities (omega, u, r', psi') at `y` from its momenta, with the
+    /// locked inertia and the solve's matrix, which the rates reuse.
     #[inline(always)]
     pub(super) fn kinematics<const TRACK: bool, const ROTOR: bool>(
         &self,
