@@ -34,13 +34,72 @@ fn thin(points: impl Iterator<Item = egui::Pos2>) -> Vec<egui::Pos2> {
     out
 }
 
+/// A dashed polyline, only where it can be seen: each segment is clipped to
+/// the scene (with a margin) first. egui makes a shape per dash along the
+/// whole length, and a past that runs far out (drag or a damper, integrated
+/// backward, gains energy) once asked it for billions of them.
+fn dashed(painter: &egui::Painter, rect: egui::Rect, pts: &[egui::Pos2], stroke: egui::Stroke, dash: f32, gap: f32) {
+    for run in clipped(pts, rect.expand(dash + gap)) {
+        painter.extend(egui::Shape::dashed_line(&run, stroke, dash, gap));
+    }
+}
+
+/// The parts of the polyline `pts` inside `r`, each a polyline of its own.
+fn clipped(pts: &[egui::Pos2], r: egui::Rect) -> Vec<Vec<egui::Pos2>> {
+    let mut runs: Vec<Vec<egui::Pos2>> = Vec::new();
+    let mut open = false;
+    for w in pts.windows(2) {
+        match clip_segment(w[0], w[1], r) {
+            Some((a, b, left)) => {
+                if !open {
+                    runs.push(vec![a]);
+                }
+                runs.last_mut().expect("a run is open").push(b);
+                // Left the box: the next part starts a run of its own.
+                open = !left;
+            }
+            None => open = false,
+        }
+    }
+    runs
+}
+
+/// The segment from `a` to `b` cut to the box `r` (Liang-Barsky), if any of it
+/// is inside, and whether it leaves the box before `b`. Ends inside are kept
+/// exactly, so a run of segments inside stays one polyline.
+fn clip_segment(a: egui::Pos2, b: egui::Pos2, r: egui::Rect) -> Option<(egui::Pos2, egui::Pos2, bool)> {
+    // In f64: a point a billion pixels out has no pixels left in f32.
+    let wide = |p: egui::Pos2| DVec2::new(p.x as f64, p.y as f64);
+    let (a64, d) = (wide(a), wide(b) - wide(a));
+    let at = |t: f64| egui::pos2((a64.x + t * d.x) as f32, (a64.y + t * d.y) as f32);
+    let (min, max) = (wide(r.min), wide(r.max));
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-d.x, a64.x - min.x), (d.x, max.x - a64.x), (-d.y, a64.y - min.y), (d.y, max.y - a64.y)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    let from = if t0 > 0.0 { at(t0) } else { a };
+    let (to, left) = if t1 < 1.0 { (at(t1), true) } else { (b, false) };
+    (t0 <= t1 && a.is_finite() && b.is_finite()).then_some((from, to, left))
+}
+
 pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rect) {
     let at = |w: DVec2| camera.to_screen(rect, w);
     let px = |d: f64| (d * camera.zoom) as f32;
     let past = lab.hints().past();
     if past.len() > 1 {
         let pts = thin(past.iter().map(|p| at(p.p)));
-        painter.extend(egui::Shape::dashed_line(&pts, egui::Stroke::new(1.5, PAST_COLOUR), 6.0, 5.0));
+        dashed(painter, rect, &pts, egui::Stroke::new(1.5, PAST_COLOUR), 6.0, 5.0);
     }
     if let Some(t) = lab.twin() {
         let mut pts = thin(t.run.trail().points().map(at));
@@ -95,10 +154,10 @@ pub fn draw(lab: &Lab, camera: &Camera, painter: &egui::Painter, rect: egui::Rec
         painter.line_segment([g - egui::vec2(0.0, 6.0), g + egui::vec2(0.0, 6.0)], stroke);
         // The route's waypoints still to come, numbered, joined in order.
         let mut from = g;
-        let dashed = egui::Stroke::new(1.5, GOAL_COLOUR.gamma_multiply(0.6));
+        let route_stroke = egui::Stroke::new(1.5, GOAL_COLOUR.gamma_multiply(0.6));
         for (k, &w) in steering.route.iter().enumerate() {
             let p = at(w);
-            painter.add(egui::Shape::dashed_line(&[from, p], dashed, 6.0, 5.0));
+            dashed(painter, rect, &[from, p], route_stroke, 6.0, 5.0);
             painter.circle_stroke(p, px(capture).max(4.0), stroke);
             let label = format!("{}", k + 2);
             painter.text(
@@ -138,7 +197,7 @@ fn heading(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, at: &dyn 
             let pts: Vec<egui::Pos2> = (0..=180)
                 .map(|k| at(center + radius.abs() * DVec2::from_angle(std::f64::consts::TAU * k as f64 / 180.0)))
                 .collect();
-            painter.extend(egui::Shape::dashed_line(&pts, stroke, 8.0, 6.0));
+            dashed(painter, rect, &pts, stroke, 8.0, 6.0);
             painter.circle_filled(at(center), 2.5, HEADING_COLOUR);
             let label = at(center + DVec2::new(0.0, radius.abs())) - egui::vec2(0.0, 4.0);
             let text = format!("heading: circle R = {:.2}", radius.abs());
@@ -147,7 +206,7 @@ fn heading(painter: &egui::Painter, rect: egui::Rect, camera: &Camera, at: &dyn 
         Limit::Line { point, direction } => {
             let reach = 4.0 * (rect.width() + rect.height()) as f64 / camera.zoom;
             let ends = [at(point - reach * direction), at(point + reach * direction)];
-            painter.extend(egui::Shape::dashed_line(&ends, stroke, 8.0, 6.0));
+            dashed(painter, rect, &ends, stroke, 8.0, 6.0);
             let ahead = at(point + 3.0 * direction);
             painter.text(ahead, egui::Align2::LEFT_BOTTOM, "heading: straight line", font, HEADING_COLOUR);
         }
@@ -229,5 +288,25 @@ fn race_course(painter: &egui::Painter, race: &crate::lab::race::Race, at: &dyn 
         let p = at(g);
         painter.circle_stroke(p, radius, egui::Stroke::new(2.5, colour));
         painter.text(p, egui::Align2::CENTER_CENTER, format!("{}", k + 1), egui::FontId::proportional(14.0), colour);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A path far outside is cut to the box; inside, it stays one polyline.
+    #[test]
+    fn a_dashed_path_is_cut_to_what_can_be_seen() {
+        let r = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(100.0, 100.0));
+        let p = |x: f32, y: f32| egui::pos2(x, y);
+        let inside = [p(10.0, 10.0), p(10.1, 10.3), p(50.0, 50.0)];
+        assert_eq!(clipped(&inside, r), vec![inside.to_vec()]);
+        // Out to 1e9 pixels and back: two runs, each within the box.
+        let runs = clipped(&[p(50.0, 50.0), p(1e9, 50.0), p(1e9, 60.0), p(50.0, 60.0)], r);
+        assert_eq!(runs, vec![vec![p(50.0, 50.0), p(100.0, 50.0)], vec![p(100.0, 60.0), p(50.0, 60.0)]]);
+        assert!(clipped(&[p(-1e9, -5.0), p(1e9, -5.0)], r).is_empty(), "passes outside");
+        assert_eq!(clipped(&[p(-1e9, 5.0), p(1e9, 5.0)], r), vec![vec![p(0.0, 5.0), p(100.0, 5.0)]]);
+        assert!(clipped(&[p(f32::NAN, 5.0), p(5.0, 5.0)], r).is_empty());
     }
 }
