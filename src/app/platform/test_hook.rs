@@ -66,6 +66,7 @@ fn corners(r: egui::Rect) -> [f32; 4] {
 
 pub fn publish(app: &SleighApp, ctx: &egui::Context) {
     let lab = &app.lab;
+    let pool = lab.pool_stats();
     let p = lab.sim().model().params;
     let o = lab.observe();
     let ppp = ctx.pixels_per_point();
@@ -154,8 +155,8 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         })),
         // The workers' wasm memory, all together (the soak test), and their
         // time inside jobs (the map test's busy share).
-        "workers_bytes": lab.pool_stats().memory,
-        "workers_busy_ms": lab.pool_stats().busy_ms,
+        "workers_bytes": pool.memory,
+        "workers_busy_ms": pool.busy_ms,
         "present": app.ui.page_mode.present,
         "embed": app.ui.page_mode.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),

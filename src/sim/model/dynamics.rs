@@ -14,7 +14,7 @@ use crate::sim::model::actuator::Segment;
 use crate::sim::model::additions::RotorDrive;
 use crate::sim::model::kinematics::Kinematics;
 use crate::sim::model::params::{Inertia, Params};
-use crate::sim::model::paths::Path;
+use crate::sim::model::paths::{Path, on_path};
 pub use crate::sim::model::state::{Motion, Observables};
 
 /// Length of the state vector.
@@ -140,12 +140,7 @@ impl Model {
     /// ideal-fluid sleigh on the blade line keeps its arithmetic to the bit.
     #[inline]
     pub fn rhs(&self, t: f64, y: &Vector, drive: &Drive) -> Vector {
-        match self.path {
-            Path::Plain => self.rhs_of::<false, false, false>(t, y, drive),
-            Path::Lossy => self.rhs_of::<false, false, true>(t, y, drive),
-            Path::Rotor => self.rhs_of::<false, true, true>(t, y, drive),
-            Path::General => self.rhs_of::<true, true, true>(t, y, drive),
-        }
+        on_path!(self, rhs_of(t, y, drive))
     }
 
     /// `TRACK`: any track (else the blade line); `ROTOR`: a rotor; `LOSS`: drag

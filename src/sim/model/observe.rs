@@ -4,7 +4,7 @@
 
 use crate::sim::model::dynamics::{Drive, Model, Observables, RotorNow, Vector, slot};
 use crate::sim::model::kinematics::Kinematics;
-use crate::sim::model::paths::Path;
+use crate::sim::model::paths::on_path;
 
 impl Model {
     /// The force the mass needs to move as it does. On its spring this is 0 (the
@@ -13,12 +13,7 @@ impl Model {
         if matches!(drive, Drive::Spring) {
             return 0.0;
         }
-        match self.path {
-            Path::Plain => self.force_of::<false, false, false>(t, y, drive),
-            Path::Lossy => self.force_of::<false, false, true>(t, y, drive),
-            Path::Rotor => self.force_of::<false, true, true>(t, y, drive),
-            Path::General => self.force_of::<true, true, true>(t, y, drive),
-        }
+        on_path!(self, force_of(t, y, drive))
     }
 
     fn force_of<const TRACK: bool, const ROTOR: bool, const LOSS: bool>(
@@ -35,12 +30,7 @@ impl Model {
     /// What a sample shows at this state. The ideal fluid's copy keeps its
     /// arithmetic (Cramer's rule by division), so its CSVs keep their bytes.
     pub fn observe(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
-        match self.path {
-            Path::Plain => self.observe_of::<false, false, false>(t, y, drive),
-            Path::Lossy => self.observe_of::<false, false, true>(t, y, drive),
-            Path::Rotor => self.observe_of::<false, true, true>(t, y, drive),
-            Path::General => self.observe_of::<true, true, true>(t, y, drive),
-        }
+        on_path!(self, observe_of(t, y, drive))
     }
 
     fn observe_of<const TRACK: bool, const ROTOR: bool, const LOSS: bool>(

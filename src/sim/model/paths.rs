@@ -32,6 +32,20 @@ impl Path {
     }
 }
 
+/// Calls `model.f::<TRACK, ROTOR, LOSS>(args)` with the flags of its
+/// [`Path`]: the one place a path is turned into its copy's flags.
+macro_rules! on_path {
+    ($model:expr, $f:ident($($arg:expr),*)) => {
+        match $model.path {
+            $crate::sim::model::paths::Path::Plain => $model.$f::<false, false, false>($($arg),*),
+            $crate::sim::model::paths::Path::Lossy => $model.$f::<false, false, true>($($arg),*),
+            $crate::sim::model::paths::Path::Rotor => $model.$f::<false, true, true>($($arg),*),
+            $crate::sim::model::paths::Path::General => $model.$f::<true, true, true>($($arg),*),
+        }
+    };
+}
+pub(super) use on_path;
+
 #[cfg(test)]
 mod tests {
     use super::Path;
