@@ -259,19 +259,32 @@ impl<const N: usize> Dop853<N> {
     }
 
     /// Hairer's combined 5th/3rd-order error norm (below 1 means accept).
+    /// Each component's sums run over the stages in order, as in dop853.f;
+    /// the stages are the outer loop so the components' loop vectorises, and
+    /// zero weights are skipped (adding `0 k`, k finite, leaves a sum as it
+    /// was up to the sign of a zero, which the squares drop). This was a
+    /// sixth of a drag run's time with the components outside.
     fn error_norm(&self, k: &[[f64; N]; STAGES_EXTENDED], y_new: &[f64; N], h: f64) -> f64 {
+        let mut s5 = [0.0; N];
+        let mut s3 = [0.0; N];
+        for j in 0..=STAGES {
+            if E5[j] != 0.0 {
+                for i in 0..N {
+                    s5[i] += E5[j] * k[j][i];
+                }
+            }
+            if E3[j] != 0.0 {
+                for i in 0..N {
+                    s3[i] += E3[j] * k[j][i];
+                }
+            }
+        }
         let mut e5 = 0.0;
         let mut e3 = 0.0;
         for i in 0..N {
             let scale = self.tol.atol + self.y[i].abs().max(y_new[i].abs()) * self.tol.rtol;
-            let mut s5 = 0.0;
-            let mut s3 = 0.0;
-            for j in 0..=STAGES {
-                s5 += E5[j] * k[j][i];
-                s3 += E3[j] * k[j][i];
-            }
-            e5 += (s5 / scale).powi(2);
-            e3 += (s3 / scale).powi(2);
+            e5 += (s5[i] / scale).powi(2);
+            e3 += (s3[i] / scale).powi(2);
         }
         if e5 == 0.0 && e3 == 0.0 {
             return 0.0;
