@@ -10,6 +10,12 @@ WASM_BENCH_DIR := $(or $(CARGO_TARGET_DIR),target)/wasm-bench
 # is compiled once for both.
 WASM_WORKER := worker/Cargo.toml
 WORKER_WASM := $(WASM_BENCH_DIR)/$(WASM_TARGET)/release/sleigh_worker.wasm
+# Both are built with wasm's 128-bit SIMD: the integrator's stage sums run two
+# components at a time, each rounded as before, so a cell keeps its bits (the
+# map test compares the workers' digest with the frame's and the CLI's). Every
+# browser since 2023 runs it; one that cannot load the worker computes in the
+# frame, as when a worker fails, so the app itself stays without it.
+WASM_CORE := --config 'target.$(WASM_TARGET).rustflags=["-C", "target-feature=+simd128"]'
 
 PORT ?= 8080
 TARGET_DIR := $(or $(CARGO_TARGET_DIR),target)
@@ -55,7 +61,7 @@ unit:
 
 ## The simulation core compiled to wasm32 and run once under Node.
 wasm-smoke:
-	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_BENCH) --target-dir $(WASM_BENCH_DIR)
+	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_BENCH) --target-dir $(WASM_BENCH_DIR) $(WASM_CORE)
 	node bench/wasm/run.mjs $(WASM_BENCH_DIR)/$(WASM_TARGET)/release/sleigh_wasm_bench.wasm --smoke
 
 ## Figures (docs/BENCHMARKS.md): the long steering trials; the integrator
@@ -109,7 +115,7 @@ web:
 	$(CARGO) build --lib --profile web --target $(WASM_TARGET) $(FEATURES)
 	rm -rf dist && mkdir -p dist
 	wasm-bindgen --target web --no-typescript --out-dir dist $(WASM_WEB)
-	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_WORKER) --target-dir $(WASM_BENCH_DIR)
+	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_WORKER) --target-dir $(WASM_BENCH_DIR) $(WASM_CORE)
 	cp index.html web/* $(WORKER_WASM) dist/
 
 ## The deploy bundle in dist/: the release profile, no test hook, optimised
@@ -121,7 +127,7 @@ dist:
 	rm -rf dist && mkdir -p dist
 	wasm-bindgen --target web --no-typescript --out-dir dist $(WASM_DIST)
 	node_modules/.bin/wasm-opt $(WASM_OPT) --enable-reference-types --enable-multivalue --enable-mutable-globals --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext dist/chaplygin_sleigh_bg.wasm -o dist/chaplygin_sleigh_bg.wasm
-	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_WORKER) --target-dir $(WASM_BENCH_DIR)
+	$(CARGO) build --release --target $(WASM_TARGET) --manifest-path $(WASM_WORKER) --target-dir $(WASM_BENCH_DIR) $(WASM_CORE)
 	cp index.html web/* $(WORKER_WASM) dist/
 
 ## The page in headless Chromium (needs dist/ from `make web`); the share test

@@ -426,6 +426,8 @@ fn wasm(native_secs: f64, native_rhs: f64) {
         .arg(format!("{root}/bench/wasm/Cargo.toml"))
         .arg("--target-dir")
         .arg(&target_dir)
+        // As the Makefile builds it for the page's worker (WASM_CORE).
+        .args(["--config", r#"target.wasm32-unknown-unknown.rustflags=["-C", "target-feature=+simd128"]"#])
         .stderr(Stdio::null())
         .status();
     if !matches!(build, Ok(s) if s.success()) {

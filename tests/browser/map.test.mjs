@@ -20,7 +20,14 @@ async function timedMap(page, base, extra = '') {
   await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
   const opened = Date.now() - t0;
   const first = await state(page);
-  await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).shown >= 16, null, { timeout: 120_000 });
+  // When the first worker has loaded, from navigation (the page's clock at
+  // the polls that see it first).
+  const seen = () => {
+    const s = JSON.parse(window.sleigh.test_state());
+    if (s.workers_ready > 0 && !window.__ready) window.__ready = Date.now();
+    return s;
+  };
+  await page.waitForFunction(`(${seen})().map?.shown >= 16`, null, { timeout: 120_000 });
   const coarse = Date.now() - t0;
   // The lab's CPU time in a frame while the finer levels compute: the
   // advance, the hints, and placing answers and handing out jobs (or, with
@@ -30,7 +37,7 @@ async function timedMap(page, base, extra = '') {
   const cpu = [];
   const app = [];
   for (let k = 0; k < 20; k++) {
-    const s = await state(page);
+    const s = await page.evaluate(`(${seen})()`);
     if (s.map.complete) break;
     cpu.push(s.frame_cpu_ms);
     app.push(s.app_cpu_ms);
@@ -39,8 +46,10 @@ async function timedMap(page, base, extra = '') {
   const median = (v) => (v.length ? v.sort((a, b) => a - b)[v.length >> 1] : NaN);
   const cpuMedian = median(cpu);
   const appMedian = median(app);
-  await page.waitForFunction(() => (JSON.parse(window.sleigh.test_state()).map || {}).complete, null, { timeout: 240_000, polling: 200 });
+  await page.waitForFunction(`(${seen})().map?.complete`, null, { timeout: 240_000, polling: 200 });
   const fine = Date.now() - t0;
+  const loaded = await page.evaluate(() => window.__ready || null);
+  const ready = loaded === null ? null : loaded - t0;
   const s = await state(page);
   // Between the window and the last level: the page's frames a second and
   // the workers' share of the time inside their jobs (all of it: they are
@@ -48,16 +57,16 @@ async function timedMap(page, base, extra = '') {
   const secs = (fine - opened) / 1000;
   const fps = (s.frames - first.frames) / secs;
   const busy = (s.workers_busy_ms - first.workers_busy_ms) / 1000 / secs;
-  return { opened, coarse, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length, fps, busy, busySecs: busy * secs };
+  return { opened, ready, coarse, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length, fps, busy, busySecs: busy * secs };
 }
 
 test('a parameter map in the page', { timeout: 600_000 }, () =>
   withPage(async (page, base) => {
     // The default pool first, then the frame alone (workers=0), on one page.
     const pooled = await timedMap(page, base);
-    const { opened, coarse, fine } = pooled;
+    const { opened, ready, coarse, fine } = pooled;
     const workers = pooled.s.map.workers;
-    console.log(`map of net over alpha x a, T = 200, ${workers} worker(s): window after ${opened} ms, 16x16 shown after ${coarse} ms (${coarse - opened} ms after the window), 64x64 done after ${fine} ms (from navigation)`);
+    console.log(`map of net over alpha x a, T = 200, ${workers} worker(s): window after ${opened} ms, a worker loaded after ${ready ?? '(none)'} ms, 16x16 shown after ${coarse} ms (${coarse - opened} ms after the window), 64x64 done after ${fine} ms (from navigation)`);
     // 16² + 32² + 64² cells between the window opening and the last level: the
     // page's map throughput while it also draws (SwiftShader shares the cores).
     console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s), ${pooled.fps.toFixed(1)} frames/s`);

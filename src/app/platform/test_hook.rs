@@ -157,6 +157,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
         // time inside jobs (the map test's busy share).
         "workers_bytes": pool.memory,
         "workers_busy_ms": pool.busy_ms,
+        "workers_ready": lab.workers_ready(),
         "present": app.ui.page_mode.present,
         "embed": app.ui.page_mode.embed,
         "body": p.body.shaped().map_or("ellipse", |s| s.body.kind()),

@@ -232,6 +232,11 @@ impl Lab {
         self.work.as_ref().map_or(0, Work::workers)
     }
 
+    /// How many workers have loaded (the map test's timeline).
+    pub fn workers_ready(&self) -> usize {
+        self.work.as_ref().map_or(0, |w| w.pool.ready())
+    }
+
     /// Workers a new ensemble from [`crate::lab::ensemble::AWAY_FROM`]
     /// members goes to: none until one has loaded.
     pub(super) fn ensemble_workers(&self) -> usize {
