@@ -9,6 +9,7 @@ pub mod clock;
 pub mod explore;
 pub mod integrate;
 pub mod link;
+pub mod math;
 pub mod model;
 pub mod motion;
 pub mod range;

@@ -15,10 +15,9 @@ import { BACKENDS, COMMON, SHOTS as OUT, census, serve, state } from './common.m
 
 const SLEIGH = process.env.SLEIGH_BIN || join(process.env.CARGO_TARGET_DIR || 'target', 'debug', 'sleigh');
 const ARGS = [...COMMON, ...BACKENDS.webgl2.args];
-// Numbers from the page (wasm32, Rust's own libm) and from the native CLI (the
-// system's libm) may differ in the last bits of sin/cos/exp; the integration then
-// carries that along. Agreement is required to this relative error.
-const CSV_AGREEMENT = 1e-12;
+// The page (wasm32) and the native CLI compute with the same libm (sim::math),
+// so the CSV is the CLI's, byte for byte; the largest difference is printed
+// too, to say how far off a failure is.
 
 async function open(page, url) {
   await page.goto(url);
@@ -101,7 +100,7 @@ test('links and files in the page', { timeout: 300_000 }, async () => {
     assert.deepEqual(reopened.params, s.params);
     assert.deepEqual(reopened.initial, s.initial);
 
-    // JSON and CSV downloads: `sleigh run` on the JSON gives the CSV's numbers.
+    // JSON and CSV downloads: `sleigh run` on the JSON gives the CSV.
     s = await state(page);
     const json = await download(page, s, 'JSON');
     const csv = await download(page, s, 'CSV');
@@ -121,7 +120,7 @@ test('links and files in the page', { timeout: 300_000 }, async () => {
       }
     }
     console.log(`CSV: ${a.rows.length} rows, ${identical} identical to sleigh run's, largest relative difference ${worst.toExponential(2)}`);
-    assert.ok(worst <= CSV_AGREEMENT, `the page's CSV agrees with sleigh run (${worst})`);
+    assert.equal(csv.body.toString(), cli, `the page's CSV is sleigh run's, byte for byte (largest relative difference ${worst})`);
 
     // PNG: the scene, as an image.
     const png = await download(page, s, 'PNG');

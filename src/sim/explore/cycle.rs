@@ -11,6 +11,7 @@ use nalgebra::DMatrix;
 
 use crate::sim::FieldError;
 use crate::sim::integrate::dop853::{Dop853, Tolerance};
+use crate::sim::math;
 use crate::sim::model::additions::{Gait, RotorDrive};
 use crate::sim::model::dynamics::{Drive, N, Observables, Vector, slot};
 use crate::sim::motion::simulation::{AdvanceError, Direction, Simulation};
@@ -298,7 +299,7 @@ pub fn find_within(
     let start = on.observe();
     let means = sample_cycle(&mut on, t0, period)?;
     let mut floquet: Vec<[f64; 2]> = m.complex_eigenvalues().iter().map(|z| [z.re, z.im]).collect();
-    floquet.sort_by(|a, b| b[0].hypot(b[1]).total_cmp(&a[0].hypot(a[1])));
+    floquet.sort_by(|a, b| math::hypot(b[0], b[1]).total_cmp(&math::hypot(a[0], a[1])));
     // Each trivial coordinate takes away the multiplier nearest 1.
     let mut rest = floquet.clone();
     let mut trivial = Vec::new();
@@ -309,7 +310,7 @@ pub fn find_within(
             trivial.push(Trivial { multiplier: rest.remove(i), why });
         }
     }
-    let stable = rest.iter().all(|z| z[0].hypot(z[1]) < 1.0);
+    let stable = rest.iter().all(|z| math::hypot(z[0], z[1]) < 1.0);
     let state = coords
         .iter()
         .map(|&(name, slot_k, _)| {
@@ -344,7 +345,7 @@ pub fn find_within(
 }
 
 fn dist1(z: [f64; 2]) -> f64 {
-    (z[0] - 1.0).hypot(z[1])
+    math::hypot(z[0] - 1.0, z[1])
 }
 
 struct Means {

@@ -5,6 +5,7 @@
 
 use crate::sim::FieldError;
 use crate::sim::explore::sweep::Target;
+use crate::sim::math;
 use crate::sim::model::params::{ALPHA, EPS, MASS, OFFSET_A, OFFSET_B};
 use crate::sim::scenario::{P1, P2, R_DOT0, R0, Scenario, THETA0};
 
@@ -97,8 +98,8 @@ impl EnsembleSpec {
                 let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
                 let rho = radius * ((k as f64 + 0.5) / n as f64).sqrt();
                 let a = golden * k as f64;
-                s.initial.p1 += rho * a.cos();
-                s.initial.p2 += rho * a.sin();
+                s.initial.p1 += rho * math::cos(a);
+                s.initial.p2 += rho * math::sin(a);
                 (s, a.rem_euclid(std::f64::consts::TAU))
             }
         }

@@ -6,6 +6,7 @@
 
 use crate::sim::FieldError;
 pub use crate::sim::explore::observable::{DEFAULT_OBSERVE, Observable, RunColumn};
+use crate::sim::math;
 use crate::sim::model::held_mass::{Heading, heading};
 use crate::sim::motion::simulation::{Direction, Simulation};
 use crate::sim::motion::trajectory::MAX_STEPS;
@@ -241,7 +242,7 @@ impl Sweep {
             if !(d.is_finite() && d > 0.0) {
                 return Err(format!("ftle: the neighbour's distance became {d} at t = {t}"));
             }
-            sum += (d / FTLE_OFFSET).ln();
+            sum += math::ln(d / FTLE_OFFSET);
             for k in REDUCED {
                 yb[k] = ya[k] + (yb[k] - ya[k]) * FTLE_OFFSET / d;
             }

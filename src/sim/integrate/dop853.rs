@@ -8,6 +8,7 @@
 //! Hairer's, as in `dop853.f` and SciPy's `DOP853`, so step counts are comparable.
 
 use crate::sim::integrate::tableau::{A, B, C, D, E3, E5, STAGES, STAGES_EXTENDED};
+use crate::sim::math;
 use crate::sim::range::Range;
 
 /// Relative and absolute error tolerances, applied per component as
@@ -183,7 +184,8 @@ impl<const N: usize> Dop853<N> {
             diff[i] = f1[i] - f0[i];
         }
         let d2 = rms_norm(&diff, &scale) / h0;
-        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(1.0 / 8.0) };
+        let h1 =
+            if d1 <= 1e-15 && d2 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { math::pow(0.01 / d1.max(d2), 1.0 / 8.0) };
         (100.0 * h0).min(h1).min(span)
     }
 
@@ -236,7 +238,7 @@ impl<const N: usize> Dop853<N> {
                 if f_new.iter().all(|v| v.is_finite()) { self.error_norm(&k, &y_new, h_used) } else { f64::INFINITY };
             if err <= 1.0 {
                 let mut factor =
-                    if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * err.powf(ERROR_EXPONENT)) };
+                    if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * math::pow(err, ERROR_EXPONENT)) };
                 if rejected {
                     factor = factor.min(1.0);
                 }
@@ -252,7 +254,8 @@ impl<const N: usize> Dop853<N> {
                 return Ok(t_new);
             }
             self.stats.rejected += 1;
-            let factor = if err.is_finite() { MIN_FACTOR.max(SAFETY * err.powf(ERROR_EXPONENT)) } else { MIN_FACTOR };
+            let factor =
+                if err.is_finite() { MIN_FACTOR.max(SAFETY * math::pow(err, ERROR_EXPONENT)) } else { MIN_FACTOR };
             h_abs = h_used * factor;
             rejected = true;
         }

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::sim::FieldError;
+use crate::sim::math;
 
 /// The mass's track in the blade frame: it sits at
 /// `P + (d1 + r cos beta) e1 + (d2 + r sin beta) e2` (MODEL.md's d1, d2, beta).
@@ -108,13 +109,13 @@ impl Gait {
     /// moves the mean.
     #[inline]
     pub fn wave(&self, t: f64) -> f64 {
-        self.amplitude * self.angle(t).sin()
+        self.amplitude * math::sin(self.angle(t))
     }
 
     /// Its rate of change at `t`.
     #[inline]
     pub fn rate(&self, t: f64) -> f64 {
-        self.amplitude * std::f64::consts::TAU / self.period * self.angle(t).cos()
+        self.amplitude * std::f64::consts::TAU / self.period * math::cos(self.angle(t))
     }
 
     /// Checks each number, naming it under `prefix` (`mode.driven.gait.period`).

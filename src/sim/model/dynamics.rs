@@ -10,6 +10,7 @@
 //! work and the dissipated energy are integrated alongside, so the energy balance
 //! `E - E0 = work - dissipated` can be checked at every sample.
 
+use crate::sim::math;
 use crate::sim::model::actuator::Segment;
 use crate::sim::model::additions::RotorDrive;
 use crate::sim::model::kinematics::Kinematics;
@@ -115,7 +116,7 @@ impl Model {
             inertia,
             rotor_drive,
             g: inertia.track_g(),
-            blade: params.alpha.sin_cos(),
+            blade: math::sin_cos(params.alpha),
             has_rotor: params.rotor.J > 0.0,
             has_drag: !params.drag.is_zero(),
             inv_m: if params.m > 0.0 { 1.0 / params.m } else { 0.0 },
@@ -160,7 +161,7 @@ impl Model {
         if TRACK && self.g[2] != 0.0 {
             p3 += m * self.g[2] * r_dot;
         }
-        let (s, c) = y[slot::THETA].sin_cos();
+        let (s, c) = math::sin_cos(y[slot::THETA]);
         let mut d = [0.0; N];
         d[slot::X] = u * c;
         d[slot::Y] = u * s;

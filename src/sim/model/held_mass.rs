@@ -5,6 +5,7 @@
 
 use glam::{DMat2, DVec2};
 
+use crate::sim::math;
 use crate::sim::model::dynamics::Model;
 
 /// Where a motion with the mass held at r ends up as t -> +inf.
@@ -87,7 +88,7 @@ impl HeldMotion {
             return xi;
         }
         let z = self.kappa * (t - self.t0);
-        self.s * self.x_perp / z.cosh() + self.x_inf * z.tanh()
+        self.s * self.x_perp / math::cosh(z) + self.x_inf * math::tanh(z)
     }
 }
 

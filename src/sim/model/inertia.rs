@@ -5,6 +5,7 @@
 
 use glam::{DMat3, DVec2, DVec3};
 
+use crate::sim::math;
 use crate::sim::model::params::Params;
 use crate::sim::model::shape::Shape;
 
@@ -65,9 +66,9 @@ impl Inertia {
         let plate = DMat3::from_diagonal(DVec3::new(I_C, p.M, p.M));
         // J takes (omega, u, v) at P along the blade to the centroid's twist.
         let d = plate + DMat3::from_cols_array_2d(&f);
-        let (s, c) = p.alpha.sin_cos();
+        let (s, c) = math::sin_cos(p.alpha);
         let j = DMat3::from_cols_array_2d(&[[1.0, 0.0, 0.0], [-p.b, c, -s], [p.a, s, c]]).transpose();
-        let (sb, cb) = p.track.angle.sin_cos();
+        let (sb, cb) = math::sin_cos(p.track.angle);
         Self {
             I_C,
             mA,

@@ -5,6 +5,7 @@
 
 use glam::DVec2;
 
+use crate::sim::math;
 use crate::sim::model::additions::RotorDrive;
 use crate::sim::model::dynamics::{Drive, Model, RotorNow, Vector, slot};
 use crate::sim::model::params::{Locked, solve2};
@@ -61,10 +62,10 @@ impl Model {
             // and the rate's sine and cosine come from one sin_cos.
             RotorDrive::Torque(g) => {
                 let mean = self.rotor_mean.map_or(g.mean, |m| m.at(t));
-                RotorNow::Torque(mean + g.amplitude * (self.rotor_w * t + g.phase).sin())
+                RotorNow::Torque(mean + g.amplitude * math::sin(self.rotor_w * t + g.phase))
             }
             RotorDrive::Rate(g) => {
-                let (s, c) = (self.rotor_w * t + g.phase).sin_cos();
+                let (s, c) = math::sin_cos(self.rotor_w * t + g.phase);
                 let psi_ddot = g.amplitude * self.rotor_w * c;
                 match self.rotor_mean {
                     None => RotorNow::Rate { psi_dot: g.mean + g.amplitude * s, psi_ddot },

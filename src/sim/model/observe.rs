@@ -2,6 +2,7 @@
 //! the constraint's residual): the right-hand side's kinematics and rates read
 //! back, on the same compiled path as the run, so a CSV keeps its bytes.
 
+use crate::sim::math;
 use crate::sim::model::dynamics::{Drive, Model, Observables, RotorNow, Vector, slot};
 use crate::sim::model::kinematics::Kinematics;
 use crate::sim::model::paths::on_path;
@@ -64,7 +65,7 @@ impl Model {
             (RotorNow::Rate { psi_ddot, .. }, Some(rates)) => self.rate_torque(y, rates, psi_ddot),
             _ => 0.0,
         };
-        let (s, c) = y[slot::THETA].sin_cos();
+        let (s, c) = math::sin_cos(y[slot::THETA]);
         Observables {
             x: y[slot::X],
             y: y[slot::Y],

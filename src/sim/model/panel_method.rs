@@ -16,6 +16,7 @@
 //! The dense solve is hand-written Gaussian elimination with partial pivoting: at
 //! these sizes (a few hundred unknowns, three right-hand sides) a linear-algebra
 //! crate is no faster and would add to the page's download.
+use crate::sim::math;
 use glam::DVec2;
 
 /// Panels at the default resolution (Richardson with half as many).
@@ -35,7 +36,7 @@ pub fn tensor_of_panels(outline: &[DVec2], centroid: DVec2) -> [[f64; 3]; 3] {
         .map(|i| {
             let (a, b) = seg(i);
             let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let len = dx.hypot(dy).max(f64::MIN_POSITIVE);
+            let len = math::hypot(dx, dy).max(f64::MIN_POSITIVE);
             let t = [dx / len, dy / len];
             ([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])], t, [t[1], -t[0]], len)
         })
@@ -62,7 +63,7 @@ pub fn tensor_of_panels(outline: &[DVec2], centroid: DVec2) -> [[f64; 3]; 3] {
             // ∫ ln|x − y| ds over the panel, and ∫ ∂/∂n_y ln|x − y| ds (the angle
             // the panel subtends, zero on its own line).
             let single = log_integral(s1, h) - log_integral(s2, h);
-            let double = if i == j || h.abs() < 1e-300 { 0.0 } else { -((s1 / h).atan() - (s2 / h).atan()) };
+            let double = if i == j || h.abs() < 1e-300 { 0.0 } else { -(math::atan(s1 / h) - math::atan(s2 / h)) };
             a[i * n + j] += double / two_pi;
             for k in 0..3 {
                 rhs[i][k] += single / two_pi * normals[j][k];
@@ -91,8 +92,8 @@ pub fn tensor_of_panels(outline: &[DVec2], centroid: DVec2) -> [[f64; 3]; 3] {
 /// `∫ ln sqrt(w² + h²) dw` at `w` (an antiderivative).
 fn log_integral(w: f64, h: f64) -> f64 {
     let r2 = w * w + h * h;
-    let log = if r2 > 0.0 { 0.5 * r2.ln() } else { 0.0 };
-    let angle = if h.abs() > 1e-300 { h * (w / h).atan() } else { 0.0 };
+    let log = if r2 > 0.0 { 0.5 * math::ln(r2) } else { 0.0 };
+    let angle = if h.abs() > 1e-300 { h * math::atan(w / h) } else { 0.0 };
     w * log - w + angle
 }
 
@@ -163,7 +164,7 @@ pub fn added_mass(sample: impl Fn(usize) -> Vec<DVec2>, centroid: DVec2, n: usiz
 pub fn graded(vertices: &[DVec2], n: usize) -> Vec<DVec2> {
     let len = |i: usize| {
         let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
-        (b[0] - a[0]).hypot(b[1] - a[1])
+        math::hypot(b[0] - a[0], b[1] - a[1])
     };
     let total: f64 = (0..vertices.len()).map(len).sum();
     let mut out = Vec::with_capacity(n + 4 * vertices.len());
@@ -171,7 +172,7 @@ pub fn graded(vertices: &[DVec2], n: usize) -> Vec<DVec2> {
         let (a, b) = (vertices[i], vertices[(i + 1) % vertices.len()]);
         let k = ((n as f64 * len(i) / total).round() as usize).max(4);
         for q in 0..k {
-            let s = 0.5 - 0.5 * (std::f64::consts::PI * q as f64 / k as f64).cos();
+            let s = 0.5 - 0.5 * math::cos(std::f64::consts::PI * q as f64 / k as f64);
             out.push(DVec2::new(a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])));
         }
     }

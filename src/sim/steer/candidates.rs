@@ -6,6 +6,7 @@ use super::walk::Circles;
 use glam::DVec2;
 
 use super::{Controller, Prediction, position, speed_scale, swim_period, swims, zero_i13};
+use crate::sim::math;
 use crate::sim::model::actuator::TargetPath;
 use crate::sim::motion::simulation::Simulation;
 
@@ -186,7 +187,7 @@ impl Controller {
             let across = g.perp_dot(dir).abs();
             if along < 0.0 {
                 // Heading away: a second turn, in proportion to the angle beyond 90 degrees.
-                let beyond = across.atan2(along) / std::f64::consts::FRAC_PI_2 - 1.0;
+                let beyond = math::atan2(across, along) / std::f64::consts::FRAC_PI_2 - 1.0;
                 return miss(d) + TURN_TIME * pace * beyond;
             }
             (across, along / u.abs())

@@ -5,6 +5,7 @@
 use glam::DVec2;
 
 use super::{Limits, locked_kinetic_energy};
+use crate::sim::math;
 use crate::sim::model::dynamics::Model;
 use crate::sim::model::held_mass::{self, Heading};
 use crate::sim::motion::simulation::Simulation;
@@ -54,7 +55,7 @@ impl Circles {
                 let (ht, hw) = (rt.abs() / c.speed(rt, 1.0), rw.abs() / c.speed(rw, 1.0));
                 for k in 1..=WALK_PHIS {
                     let phi = std::f64::consts::FRAC_PI_2 * k as f64 / WALK_PHIS as f64;
-                    let rate = 2.0 * (rw.abs() - rt.abs()) * phi.sin()
+                    let rate = 2.0 * (rw.abs() - rt.abs()) * math::sin(phi)
                         / (2.0 * phi * hw + (std::f64::consts::TAU - 2.0 * phi) * ht);
                     if rate > best {
                         best = rate;

@@ -3,6 +3,7 @@
 //! formulas, self-crossing, inside or out).
 
 use super::Body;
+use crate::sim::math;
 use crate::sim::model::panel_method;
 use glam::DVec2;
 
@@ -55,14 +56,14 @@ impl Body {
         let n = n.max(8);
         let ring = |f: &dyn Fn(f64) -> DVec2| (0..n).map(|k| f(k as f64 / n as f64)).collect::<Vec<_>>();
         let pts = match self {
-            Body::Ellipse { A, B } => ring(&|s| DVec2::new(A * (TAU * s).cos(), B * (TAU * s).sin())),
+            Body::Ellipse { A, B } => ring(&|s| DVec2::new(A * math::cos(TAU * s), B * math::sin(TAU * s))),
             Body::Polygon(v) => panel_method::graded(&counter_clockwise(v), n),
             Body::Naca4(foil) => {
                 let (t, m, p) = foil.numbers().ok()?;
                 let c = foil.chord;
                 let half = n / 2;
                 let surface = |beta: f64, upper: bool| {
-                    let x = 0.5 * (1.0 - beta.cos());
+                    let x = 0.5 * (1.0 - math::cos(beta));
                     let yt = 5.0
                         * t
                         * (0.2969 * x.sqrt() - 0.1260 * x - 0.3516 * x * x + 0.2843 * x.powi(3) - 0.1036 * x.powi(4));
@@ -76,9 +77,9 @@ impl Body {
                             2.0 * m / (1.0 - p).powi(2) * (p - x),
                         )
                     };
-                    let th = slope.atan();
+                    let th = math::atan(slope);
                     let s = if upper { 1.0 } else { -1.0 };
-                    DVec2::new(c * (x - s * yt * th.sin() - 0.5), c * (yc + s * yt * th.cos()))
+                    DVec2::new(c * (x - s * yt * math::sin(th) - 0.5), c * (yc + s * yt * math::cos(th)))
                 };
                 // From the trailing edge over the top to the nose, then under it back.
                 let mut v: Vec<DVec2> = (0..half).map(|k| surface(PI * (1.0 - k as f64 / half as f64), true)).collect();
@@ -87,11 +88,11 @@ impl Body {
             }
             Body::Joukowski { a, thickness, camber } => {
                 let (mx, my) = (-a * thickness, a * camber);
-                let r = (a - mx).hypot(my);
-                let start = (-my).atan2(a - mx);
+                let r = math::hypot(a - mx, my);
+                let start = math::atan2(-my, a - mx);
                 ring(&|s| {
                     let t = start + TAU * s;
-                    let (zx, zy) = (mx + r * t.cos(), my + r * t.sin());
+                    let (zx, zy) = (mx + r * math::cos(t), my + r * math::sin(t));
                     let d = zx * zx + zy * zy;
                     DVec2::new(zx + a * a * zx / d, zy - a * a * zy / d)
                 })
@@ -101,9 +102,9 @@ impl Body {
             Body::Fish { length, thickness } => {
                 let half = n / 2;
                 // Half-width: a round head (sqrt), widest a quarter along, a slender tail.
-                let w = |x: f64| x.sqrt() * (1.0 - x).powf(1.5) / (0.25f64.sqrt() * 0.75f64.powf(1.5));
+                let w = |x: f64| x.sqrt() * math::pow(1.0 - x, 1.5) / (0.25f64.sqrt() * math::pow(0.75, 1.5));
                 let at = |beta: f64, s: f64| {
-                    let x = 0.5 * (1.0 - beta.cos());
+                    let x = 0.5 * (1.0 - math::cos(beta));
                     DVec2::new(length * (0.5 - x), s * 0.5 * thickness * length * w(x))
                 };
                 // Nose at +f1: from the nose over the top (+f2) to the tail, then back under it.
@@ -147,12 +148,12 @@ fn rounded_rectangle(w: f64, h: f64, r: f64, n: usize) -> Vec<DVec2> {
                     let f = s / len.max(1e-300);
                     let base = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
                     let out = FRAC_PI_2 * q as f64;
-                    return DVec2::new(base[0] + r * out.cos(), base[1] + r * out.sin());
+                    return DVec2::new(base[0] + r * math::cos(out), base[1] + r * math::sin(out));
                 }
                 s -= len;
                 if s < arc {
                     let angle = FRAC_PI_2 * q as f64 + s / r.max(1e-300);
-                    return DVec2::new(b[0] + r * angle.cos(), b[1] + r * angle.sin());
+                    return DVec2::new(b[0] + r * math::cos(angle), b[1] + r * math::sin(angle));
                 }
                 s -= arc;
             }
