@@ -74,6 +74,47 @@ impl Drag {
     }
 }
 
+/// Drag as the sleigh's velocities (omega, u) feel it: the twist at the
+/// centroid is `w = J (omega, u)`, J's rows (1, 0), (-b, cos alpha),
+/// (a, sin alpha), and the momenta's rates gain `J^T f`. Formed once a model:
+/// the linear part as the 2x2 matrix `J^T L J`, the quadratic weights with J
+/// in them, so the right-hand side's chain from the velocities to the rates is
+/// short (with a fast sine, the drag's time was that chain's latency).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BladeDrag {
+    /// J's rows 2 and 3 (row 1 is (1, 0)).
+    j: [[f64; 2]; 2],
+    /// `J^T L J`.
+    linear: [[f64; 2]; 2],
+    /// Row k of `J^T diag(q)`'s columns: the weights of `|w_k| w_k` in each rate.
+    quad: [[f64; 3]; 2],
+}
+
+impl BladeDrag {
+    pub fn new(drag: &Drag, a: f64, b: f64, (sa, ca): (f64, f64)) -> Self {
+        let rows = [[1.0, 0.0], [-b, ca], [a, sa]];
+        let (l, q) = (drag.linear, drag.quadratic);
+        let linear = [0, 1].map(|i| [0, 1].map(|j| (0..3).map(|k| rows[k][i] * l[k] * rows[k][j]).sum()));
+        let quad = [0, 1].map(|i| [0, 1, 2].map(|k| rows[k][i] * q[k]));
+        Self { j: [rows[1], rows[2]], linear, quad }
+    }
+
+    /// The rates `J^T f` it adds to p1 and p2 at (omega, u). The power it
+    /// takes is `-(omega, u) . J^T f` (= -w . f).
+    #[inline(always)]
+    pub fn rates(&self, omega: f64, u: f64) -> (f64, f64) {
+        let [j1, j2] = self.j;
+        let w1 = j1[0] * omega + j1[1] * u;
+        let w2 = j2[0] * omega + j2[1] * u;
+        let s = [omega.abs() * omega, w1.abs() * w1, w2.abs() * w2];
+        let [l1, l2] = self.linear;
+        let [q1, q2] = self.quad;
+        let f1 = -(l1[0] * omega + l1[1] * u) - (q1[0] * s[0] + q1[1] * s[1] + q1[2] * s[2]);
+        let f2 = -(l2[0] * omega + l2[1] * u) - (q2[1] * s[1] + q2[2] * s[2]);
+        (f1, f2)
+    }
+}
+
 /// A periodic command: `mean + amplitude sin(2 pi t / period + phase)`, the
 /// mass's target or the rotor's torque or rate.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -181,6 +222,24 @@ impl RotorDrive {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The folded drag is MODEL.md's: `J^T f(J xi)` with the twist at the
+    /// centroid, and its power `-w . f`, for a blade off the axis and turned.
+    #[test]
+    fn the_folded_drag_is_the_twists() {
+        let drag = Drag { linear: [0.05, 0.1, 0.3], quadratic: [0.02, 0.07, 0.05] };
+        let (a, b, alpha) = (0.4, -0.3, 0.7_f64);
+        let folded = BladeDrag::new(&drag, a, b, (alpha.sin(), alpha.cos()));
+        for (omega, u) in [(0.3, 1.2), (-0.8, 0.4), (0.0, -2.0), (1.5, 0.0)] {
+            let w = [omega, -b * omega + alpha.cos() * u, a * omega + alpha.sin() * u];
+            let f = drag.force(w);
+            let want = (f[0] - b * f[1] + a * f[2], alpha.cos() * f[1] + alpha.sin() * f[2]);
+            let (f1, f2) = folded.rates(omega, u);
+            assert!((f1 - want.0).abs() < 1e-14 && (f2 - want.1).abs() < 1e-14, "{:?} against {want:?}", (f1, f2));
+            let power = -(w[0] * f[0] + w[1] * f[1] + w[2] * f[2]);
+            assert!((-(omega * f1 + u * f2) - power).abs() < 1e-14);
+        }
+    }
 
     #[test]
     fn a_gait_and_its_rate() {

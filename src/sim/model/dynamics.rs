@@ -12,7 +12,7 @@
 
 use crate::sim::math;
 use crate::sim::model::actuator::Segment;
-use crate::sim::model::additions::RotorDrive;
+use crate::sim::model::additions::{BladeDrag, RotorDrive};
 use crate::sim::model::kinematics::Kinematics;
 use crate::sim::model::params::{Inertia, Params};
 use crate::sim::model::paths::{Path, on_path};
@@ -86,8 +86,8 @@ pub struct Model {
     pub rotor_drive: RotorDrive,
     /// MODEL.md's g for the track.
     pub(super) g: [f64; 3],
-    /// sin and cos of alpha, for the drag's twist at the centroid.
-    blade: (f64, f64),
+    /// The drag in the velocities' terms.
+    drag: BladeDrag,
     pub(super) has_rotor: bool,
     has_drag: bool,
     /// 1 / m and 1 / J_r (0 where they are 0), so the solve with a rotor or a
@@ -116,7 +116,7 @@ impl Model {
             inertia,
             rotor_drive,
             g: inertia.track_g(),
-            blade: math::sin_cos(params.alpha),
+            drag: BladeDrag::new(&params.drag, params.a, params.b, math::sin_cos(params.alpha)),
             has_rotor: params.rotor.J > 0.0,
             has_drag: !params.drag.is_zero(),
             inv_m: if params.m > 0.0 { 1.0 / params.m } else { 0.0 },
@@ -154,6 +154,9 @@ impl Model {
         drive: &Drive,
     ) -> Vector {
         let p = &self.params;
+        // The heading's sine and cosine first: a call, across which little is
+        // yet live (later, the drag's copy spilled its velocities around it).
+        let (s, c) = math::sin_cos(y[slot::THETA]);
         let kin = self.kinematics::<TRACK, ROTOR>(t, y, drive);
         let Kinematics { i, omega, u, r_dot, psi_dot, rotor, .. } = kin;
         let (m, r) = (p.m, y[slot::R]);
@@ -161,7 +164,6 @@ impl Model {
         if TRACK && self.g[2] != 0.0 {
             p3 += m * self.g[2] * r_dot;
         }
-        let (s, c) = math::sin_cos(y[slot::THETA]);
         let mut d = [0.0; N];
         d[slot::X] = u * c;
         d[slot::Y] = u * s;
@@ -171,13 +173,10 @@ impl Model {
         d[slot::P2] = p3 * omega;
         let mut dissipated = 0.0;
         if LOSS && self.has_drag {
-            // The twist at the centroid w = J xi and its generalized force J^T f.
-            let (sa, ca) = self.blade;
-            let w = [omega, -p.b * omega + ca * u, p.a * omega + sa * u];
-            let f = p.drag.force(w);
-            d[slot::P1] += f[0] - p.b * f[1] + p.a * f[2];
-            d[slot::P2] += ca * f[1] + sa * f[2];
-            dissipated -= w[0] * f[0] + w[1] * f[1] + w[2] * f[2];
+            let (f1, f2) = self.drag.rates(omega, u);
+            d[slot::P1] += f1;
+            d[slot::P2] += f2;
+            dissipated -= omega * f1 + u * f2;
         }
         let sb = self.sin_beta::<TRACK>();
         match *drive {
