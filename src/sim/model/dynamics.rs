@@ -154,9 +154,6 @@ impl Model {
         drive: &Drive,
     ) -> Vector {
         let p = &self.params;
-        // The heading's sine and cosine first: a call, across which little is
-        // yet live (later, the drag's copy spilled its velocities around it).
-        let (s, c) = math::sin_cos(y[slot::THETA]);
         let kin = self.kinematics::<TRACK, ROTOR>(t, y, drive);
         let Kinematics { i, omega, u, r_dot, psi_dot, rotor, .. } = kin;
         let (m, r) = (p.m, y[slot::R]);
@@ -164,6 +161,7 @@ impl Model {
         if TRACK && self.g[2] != 0.0 {
             p3 += m * self.g[2] * r_dot;
         }
+        let (s, c) = math::sin_cos(y[slot::THETA]);
         let mut d = [0.0; N];
         d[slot::X] = u * c;
         d[slot::Y] = u * s;
