@@ -23,12 +23,14 @@ pub const BATCH: [usize; 3] = [16, 32, 64];
 /// does not idle between the page's frames, which hand out work (SwiftShader's
 /// frames take 300 ms and more; a job of 64 cells at T = 200 about 70 ms).
 pub const IN_FLIGHT: usize = 16;
-/// And a map's cells each worker holds at once: 12 jobs of the 32×32 level,
-/// 6 of the 64×64 (the frame computes the 16×16 level itself), about 0.4 s of
-/// a worker's time in the page, which a new map's jobs wait behind there
-/// (natively they are taken back, [`Pool::withdraw`]). Twice as many did not
-/// make the page's map sooner beyond the machine's own spread.
-pub const CELLS_IN_FLIGHT: usize = 384;
+/// And a map's cells each worker holds at once: 24 jobs of the 32×32 level,
+/// 12 of the 64×64, about 0.7 s of a worker's time in the page, which a new
+/// map's jobs wait behind there (natively they are taken back,
+/// [`Pool::withdraw`]; the frame computes a new map's coarse level itself, so
+/// its first picture does not wait). Half as many left the faster core (libm's
+/// sine, wasm SIMD) waiting for the frames a third of the time: the page's map
+/// took 8.1-8.4 s, against 7.7 s with these.
+pub const CELLS_IN_FLIGHT: usize = 768;
 
 /// A job's answer: its bytes (a map's or an orbit's text, a shard's rows), or
 /// why its worker failed.
