@@ -23,14 +23,18 @@ pub const BATCH: [usize; 3] = [16, 32, 64];
 /// does not idle between the page's frames, which hand out work (SwiftShader's
 /// frames take 300 ms and more; a job of 64 cells at T = 200 about 70 ms).
 pub const IN_FLIGHT: usize = 16;
-/// And a map's cells each worker holds at once: 24 jobs of the 32×32 level,
-/// 12 of the 64×64, about 0.7 s of a worker's time in the page, which a new
-/// map's jobs wait behind there (natively they are taken back,
-/// [`Pool::withdraw`]; the frame computes a new map's coarse level itself, so
-/// its first picture does not wait). Half as many left the faster core (libm's
-/// sine, wasm SIMD) waiting for the frames a third of the time: the page's map
-/// took 8.1-8.4 s, against 7.7 s with these.
+/// And a map's cells each worker holds at once. In the page: 24 jobs of the
+/// 32×32 level, 12 of the 64×64, about 0.7 s of a worker's time, which a new
+/// map's jobs wait behind there (the frame computes a new map's coarse level
+/// itself, so its first picture does not wait). Half as many left the faster
+/// core (libm's sine, wasm SIMD) waiting for SwiftShader's frames a third of
+/// the time: the page's map took 8.1-8.4 s, against 7.7 s with these.
+/// Natively frames come every few milliseconds and jobs are taken back
+/// ([`Pool::withdraw`]), so half as many keep the threads busy.
+#[cfg(target_arch = "wasm32")]
 pub const CELLS_IN_FLIGHT: usize = 768;
+#[cfg(not(target_arch = "wasm32"))]
+pub const CELLS_IN_FLIGHT: usize = 384;
 
 /// A job's answer: its bytes (a map's or an orbit's text, a shard's rows), or
 /// why its worker failed.
