@@ -12,7 +12,7 @@ WASM_WORKER := worker/Cargo.toml
 WORKER_WASM := $(WASM_BENCH_DIR)/$(WASM_TARGET)/release/sleigh_worker.wasm
 # Both are built with wasm's 128-bit SIMD: the integrator's stage sums run two
 # components at a time, each rounded as before, so a cell keeps its bits (the
-# map test compares the workers' digest with the frame's and the CLI's). Every
+# map and ensemble tests compare the workers' digests with the frame's). Every
 # browser since 2023 runs it; one that cannot load the worker computes in the
 # frame, as when a worker fails, so the app itself stays without it.
 WASM_CORE := --config 'target.$(WASM_TARGET).rustflags=["-C", "target-feature=+simd128"]'
