@@ -65,13 +65,6 @@ impl Drag {
     pub fn is_zero(&self) -> bool {
         *self == Drag::default()
     }
-
-    /// The force and torque on the twist `w` (body axes at the centroid).
-    #[inline]
-    pub fn force(&self, w: [f64; 3]) -> [f64; 3] {
-        let (l, q) = (self.linear, self.quadratic);
-        [0, 1, 2].map(|k| -(l[k] * w[k] + q[k] * w[k].abs() * w[k]))
-    }
 }
 
 /// Drag as the sleigh's velocities (omega, u) feel it: the twist at the
@@ -80,7 +73,7 @@ impl Drag {
 /// the linear part as the 2x2 matrix `J^T L J`, the quadratic weights with J
 /// in them, so the right-hand side's chain from the velocities to the rates is
 /// short (with a fast sine, the drag's time was that chain's latency).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BladeDrag {
     /// J's rows 2 and 3 (row 1 is (1, 0)).
     j: [[f64; 2]; 2],
@@ -223,6 +216,12 @@ impl RotorDrive {
 mod tests {
     use super::*;
 
+    /// MODEL.md's drag on the twist `w` at the centroid, component by component.
+    fn twist_force(drag: &Drag, w: [f64; 3]) -> [f64; 3] {
+        let (l, q) = (drag.linear, drag.quadratic);
+        [0, 1, 2].map(|k| -(l[k] * w[k] + q[k] * w[k].abs() * w[k]))
+    }
+
     /// The folded drag is MODEL.md's: `J^T f(J xi)` with the twist at the
     /// centroid, and its power `-w . f`, for a blade off the axis and turned.
     #[test]
@@ -232,7 +231,7 @@ mod tests {
         let folded = BladeDrag::new(&drag, a, b, (alpha.sin(), alpha.cos()));
         for (omega, u) in [(0.3, 1.2), (-0.8, 0.4), (0.0, -2.0), (1.5, 0.0)] {
             let w = [omega, -b * omega + alpha.cos() * u, a * omega + alpha.sin() * u];
-            let f = drag.force(w);
+            let f = twist_force(&drag, w);
             let want = (f[0] - b * f[1] + a * f[2], alpha.cos() * f[1] + alpha.sin() * f[2]);
             let (f1, f2) = folded.rates(omega, u);
             assert!((f1 - want.0).abs() < 1e-14 && (f2 - want.1).abs() < 1e-14, "{:?} against {want:?}", (f1, f2));

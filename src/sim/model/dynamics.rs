@@ -21,8 +21,8 @@ pub use crate::sim::model::state::{Motion, Observables};
 /// Length of the state vector.
 pub const N: usize = 11;
 /// The slots the ideal-fluid sleigh uses (pose, r, p1, p2, z, work). When nothing
-/// beyond it is switched on, the stepper's error norm counts only these, so every
-/// earlier run takes the same steps, to the bit.
+/// beyond it is switched on, the stepper's error norm counts only these, so the
+/// additions leave every ideal-fluid run's steps as they were, to the bit.
 pub const N_IDEAL: usize = 8;
 pub type Vector = [f64; N];
 

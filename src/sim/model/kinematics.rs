@@ -136,7 +136,7 @@ impl Model {
         let m = self.params.m;
         if !TRACK && !ROTOR {
             // The ideal fluid on the blade line, g = (0, 1, 0): Cramer's rule as
-            // it always was, so every earlier run keeps its bits.
+            // it always was, so the additions change no ideal-fluid run's bits.
             return match drive {
                 Drive::Spring if m > 0.0 => {
                     let DVec2 { x: omega, y: u } = solve2(i.I11, i.I12, i.I22 - m, DVec2::new(b1, b2 - z));

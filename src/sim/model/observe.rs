@@ -29,7 +29,8 @@ impl Model {
     }
 
     /// What a sample shows at this state. The ideal fluid's copy keeps its
-    /// arithmetic (Cramer's rule by division), so its CSVs keep their bytes.
+    /// arithmetic (Cramer's rule by division), so the additions leave its
+    /// CSVs' bytes as they were.
     pub fn observe(&self, t: f64, y: &Vector, drive: &Drive) -> Observables {
         on_path!(self, observe_of(t, y, drive))
     }
