@@ -61,8 +61,16 @@ pub enum StepError {
 const SAFETY: f64 = 0.9;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
-/// `-1 / (order of the error estimator + 1)`.
-const ERROR_EXPONENT: f64 = -1.0 / 8.0;
+
+/// `err^(-1/8)`, Hairer's step factor before its safety margin (the exponent is
+/// `-1 / (order of the error estimator + 1)`), as three square roots: they
+/// round exactly alike natively and in wasm, within 2 ulp of `pow`, and take a
+/// third of libm's `pow` time (23 against 70-80 ns in a chain here). That call
+/// sat between every step and the next: 8% of a drag run.
+#[inline]
+fn step_factor(err: f64) -> f64 {
+    1.0 / err.sqrt().sqrt().sqrt()
+}
 
 /// Counters that benchmarks and tests read.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -238,7 +246,7 @@ impl<const N: usize> Dop853<N> {
                 if f_new.iter().all(|v| v.is_finite()) { self.error_norm(&k, &y_new, h_used) } else { f64::INFINITY };
             if err <= 1.0 {
                 let mut factor =
-                    if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * math::pow(err, ERROR_EXPONENT)) };
+                    if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * step_factor(err)) };
                 if rejected {
                     factor = factor.min(1.0);
                 }
@@ -255,7 +263,7 @@ impl<const N: usize> Dop853<N> {
             }
             self.stats.rejected += 1;
             let factor =
-                if err.is_finite() { MIN_FACTOR.max(SAFETY * math::pow(err, ERROR_EXPONENT)) } else { MIN_FACTOR };
+                if err.is_finite() { MIN_FACTOR.max(SAFETY * step_factor(err)) } else { MIN_FACTOR };
             h_abs = h_used * factor;
             rejected = true;
         }
