@@ -245,8 +245,7 @@ impl<const N: usize> Dop853<N> {
             let err =
                 if f_new.iter().all(|v| v.is_finite()) { self.error_norm(&k, &y_new, h_used) } else { f64::INFINITY };
             if err <= 1.0 {
-                let mut factor =
-                    if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * step_factor(err)) };
+                let mut factor = if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * step_factor(err)) };
                 if rejected {
                     factor = factor.min(1.0);
                 }
@@ -262,8 +261,7 @@ impl<const N: usize> Dop853<N> {
                 return Ok(t_new);
             }
             self.stats.rejected += 1;
-            let factor =
-                if err.is_finite() { MIN_FACTOR.max(SAFETY * step_factor(err)) } else { MIN_FACTOR };
+            let factor = if err.is_finite() { MIN_FACTOR.max(SAFETY * step_factor(err)) } else { MIN_FACTOR };
             h_abs = h_used * factor;
             rejected = true;
         }
