@@ -106,16 +106,35 @@ pub struct Dop853<const N: usize> {
     stats: Stats,
 }
 
+/// `y + h sum_j a_j k_j`, the sums in the stages' order; the newest stage is
+/// read one number at a time ([`settled`]).
+#[inline(always)]
 fn axpy<const N: usize>(y: &[f64; N], h: f64, k: &[[f64; N]], a: &[f64]) -> [f64; N] {
     let mut out = *y;
-    for (kj, &aj) in k.iter().zip(a) {
+    for (j, (kj, &aj)) in k.iter().zip(a).enumerate() {
         if aj != 0.0 {
+            let kj = if j + 1 == k.len() { settled(kj) } else { *kj };
             for i in 0..N {
                 out[i] += h * aj * kj[i];
             }
         }
     }
     out
+}
+
+/// `v`, read one number at a time. A right-hand side's result is stored one
+/// number at a time, and a load of two of them at once (what the vectorised
+/// loops here would issue) cannot be forwarded from those stores: the
+/// processor then waits until they retire, which exposes every stage's whole
+/// latency (the heading's sine and cosine among it). Volatile reads keep these
+/// loads single. They read a valid reference, so this is sound, and the
+/// arithmetic is the same to the bit. A drag run's process: 8.06 against
+/// 7.06 ms (docs/BENCHMARKS.md).
+/// `M` may be below `N`: the first `M` numbers (a stepper on some slots).
+#[inline(always)]
+pub(crate) fn settled<const N: usize, const M: usize>(v: &[f64; N]) -> [f64; M] {
+    // SAFETY: `&v[i]` is a valid, aligned reference to an initialised f64.
+    std::array::from_fn(|i| unsafe { std::ptr::read_volatile(&v[i]) })
 }
 
 fn rms_norm<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
@@ -197,6 +216,18 @@ impl<const N: usize> Dop853<N> {
         (100.0 * h0).min(h1).min(span)
     }
 
+    /// Stage `S` of a step of size `h` from `(t, y)`: `k[S]` from the stages before it.
+    #[inline(always)]
+    fn stage<const S: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+        &mut self,
+        f: &mut F,
+        k: &mut [[f64; N]; STAGES_EXTENDED],
+        h: f64,
+    ) {
+        let ys = axpy(&self.y, h, &k[..S], &A[S][..S]);
+        k[S] = settled(&self.eval(f, self.t + C[S] * h, &ys));
+    }
+
     /// Takes one accepted step towards `t_bound`, never past it; returns the new time.
     /// Stepping in either direction of time is allowed (`t_bound < t` runs backward).
     pub fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(&mut self, f: &mut F, t_bound: f64) -> Result<f64, StepError> {
@@ -234,12 +265,23 @@ impl<const N: usize> Dop853<N> {
 
             let mut k = [[0.0; N]; STAGES_EXTENDED];
             k[0] = f0;
-            for s in 1..STAGES {
-                let ys = axpy(&self.y, h, &k[..s], &A[s][..s]);
-                k[s] = self.eval(f, self.t + C[s] * h, &ys);
-            }
+            // Written out stage by stage: each one's weights are then constants,
+            // so its zero weights and the loop over the stages compile away.
+            self.stage::<1, F>(f, &mut k, h);
+            self.stage::<2, F>(f, &mut k, h);
+            self.stage::<3, F>(f, &mut k, h);
+            self.stage::<4, F>(f, &mut k, h);
+            self.stage::<5, F>(f, &mut k, h);
+            self.stage::<6, F>(f, &mut k, h);
+            self.stage::<7, F>(f, &mut k, h);
+            self.stage::<8, F>(f, &mut k, h);
+            self.stage::<9, F>(f, &mut k, h);
+            self.stage::<10, F>(f, &mut k, h);
+            self.stage::<11, F>(f, &mut k, h);
+            const _: () = assert!(STAGES == 12, "one line above for each stage after the first");
             let y_new = axpy(&self.y, h, &k[..STAGES], &B);
-            let f_new = if y_new.iter().all(|v| v.is_finite()) { self.eval(f, t_new, &y_new) } else { [f64::NAN; N] };
+            let f_new =
+                if y_new.iter().all(|v| v.is_finite()) { settled(&self.eval(f, t_new, &y_new)) } else { [f64::NAN; N] };
             k[STAGES] = f_new;
 
             let err =
@@ -360,88 +402,5 @@ impl<const N: usize> Dop853<N> {
             l.k = k;
         }
         coeffs
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Each row of `a` sums to its node: the stages are consistent.
-    #[test]
-    fn tableau_rows_sum_to_nodes() {
-        for s in 0..STAGES_EXTENDED {
-            let sum: f64 = A[s].iter().sum();
-            assert!((sum - C[s]).abs() < 1e-13, "stage {s}: {sum} vs {}", C[s]);
-        }
-        assert!((B.iter().sum::<f64>() - 1.0).abs() < 1e-14);
-    }
-
-    /// y' = y on [0, 1] and back: the stepper and its interpolant match exp.
-    #[test]
-    fn exponential_forward_backward_and_dense() {
-        let mut f = |_t: f64, y: &[f64; 1]| [y[0]];
-        let tol = Tolerance::new(1e-12, 1e-14);
-        let mut s = Dop853::new(0.0, [1.0], tol);
-        let mut worst: f64 = 0.0;
-        while s.t() < 1.0 {
-            s.step(&mut f, 1.0).unwrap();
-            let (a, b) = s.last_step().unwrap();
-            let mid = 0.5 * (a + b);
-            let y = s.dense(&mut f, mid).unwrap()[0];
-            worst = worst.max((y / mid.exp() - 1.0).abs());
-        }
-        assert_eq!(s.t(), 1.0);
-        assert!((s.y()[0] - 1f64.exp()).abs() < 1e-11);
-        assert!(worst < 1e-11, "dense error {worst}");
-        let mut b = Dop853::new(0.0, [1.0], tol);
-        while b.t() > -1.0 {
-            b.step(&mut f, -1.0).unwrap();
-        }
-        assert!((b.y()[0] - (-1f64).exp()).abs() < 1e-12);
-    }
-
-    /// The interpolant's own error, against the exact solution from each step's
-    /// start, in units of the step's error scale: measured 1.81 here, the same as
-    /// SciPy's DOP853 on this problem, so it is *not* below the tolerance.
-    #[test]
-    fn dense_output_error_is_near_the_tolerance() {
-        let mut f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
-        let tol = Tolerance::new(1e-8, 1e-10);
-        let mut s = Dop853::new(0.0, [1.0, 0.0], tol);
-        let mut worst: f64 = 0.0;
-        while s.t() < 50.0 {
-            let y_old = *s.y();
-            s.step(&mut f, 50.0).unwrap();
-            let (a, b) = s.last_step().unwrap();
-            for k in 1..10 {
-                let t = a + (b - a) * k as f64 / 10.0;
-                let (sn, cs) = (t - a).sin_cos();
-                let exact = [cs * y_old[0] + sn * y_old[1], -sn * y_old[0] + cs * y_old[1]];
-                let y = s.dense(&mut f, t).unwrap();
-                for i in 0..2 {
-                    // The stepper's own error scale for this step.
-                    let scale = tol.atol + tol.rtol * y_old[i].abs().max(s.y()[i].abs());
-                    worst = worst.max((y[i] - exact[i]).abs() / scale);
-                }
-            }
-        }
-        println!("dense output error: {worst:.3} of the tolerance");
-        assert!(worst < 2.0, "interpolation error {worst} tolerances");
-    }
-
-    /// A right-hand side that blows up in finite time ends in an error, not a hang.
-    #[test]
-    fn blow_up_is_an_error() {
-        let mut f = |_t: f64, y: &[f64; 1]| [y[0] * y[0]];
-        let mut s = Dop853::new(0.0, [1.0], Tolerance::default());
-        let mut result = Ok(0.0);
-        for _ in 0..100_000 {
-            result = s.step(&mut f, 2.0);
-            if result.is_err() {
-                break;
-            }
-        }
-        assert!(result.is_err(), "y' = y^2 from 1 blows up at t = 1");
     }
 }

@@ -2,3 +2,5 @@
 
 pub mod dop853;
 mod tableau;
+#[cfg(test)]
+mod tests;

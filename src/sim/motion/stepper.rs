@@ -3,7 +3,7 @@
 //! them. The ideal fluid is what every figure and the steering planner run, and
 //! stepping three idle numbers through twelve stages cost it time for nothing.
 
-use crate::sim::integrate::dop853::{Dop853, Stats, StepError, Tolerance};
+use crate::sim::integrate::dop853::{Dop853, Stats, StepError, Tolerance, settled};
 use crate::sim::model::dynamics::{N, N_IDEAL, Vector};
 
 type Ideal = [f64; N_IDEAL];
@@ -33,10 +33,10 @@ fn join(a: &Ideal, b: &Rest) -> Vector {
     y
 }
 
+/// The ideal fluid's slots of a right-hand side's result, read as the stepper
+/// reads its own ([`settled`]).
 fn head(d: &Vector) -> Ideal {
-    let mut a = [0.0; N_IDEAL];
-    a.copy_from_slice(&d[..N_IDEAL]);
-    a
+    settled(d)
 }
 
 impl Stepper {
