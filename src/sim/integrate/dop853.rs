@@ -80,13 +80,13 @@ pub struct Stats {
     pub rejected: u64,
 }
 
-/// The last accepted step, kept so that any time inside it can be interpolated.
+/// The last accepted step, kept so that any time inside it can be interpolated
+/// (its stages are [`Dop853::k`]).
 #[derive(Clone, Debug)]
 struct LastStep<const N: usize> {
     t_old: f64,
     y_old: [f64; N],
     h: f64,
-    k: [[f64; N]; STAGES_EXTENDED],
     /// Interpolant coefficients, computed on the first dense request only
     /// (three extra evaluations), since whole steps often contain no sample.
     dense: Option<[[f64; N]; 7]>,
@@ -102,6 +102,9 @@ pub struct Dop853<const N: usize> {
     /// Magnitude of the next step to try; 0 until the first step chooses one.
     h_abs: f64,
     tol: Tolerance,
+    /// The stages of the step being tried, then of the last accepted one:
+    /// held here, not copied into [`LastStep`] at every step.
+    k: [[f64; N]; STAGES_EXTENDED],
     last: Option<LastStep<N>>,
     stats: Stats,
 }
@@ -130,6 +133,20 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, k: &[[f64; N]], a: &[f64]) -> [f64
 /// loads single. They read a valid reference, so this is sound, and the
 /// arithmetic is the same to the bit. A drag run's process: 8.06 against
 /// 7.06 ms (docs/BENCHMARKS.md).
+/// Stage `S` of a step of size `h` from `(t, y)`: `k[S]` from the stages
+/// before it (the caller counts the evaluation).
+#[inline(always)]
+fn stage<const S: usize, const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    f: &mut F,
+    t: f64,
+    y: &[f64; N],
+    k: &mut [[f64; N]; STAGES_EXTENDED],
+    h: f64,
+) {
+    let ys = axpy(y, h, &k[..S], &A[S][..S]);
+    k[S] = settled(&f(t + C[S] * h, &ys));
+}
+
 /// `M` may be below `N`: the first `M` numbers (a stepper on some slots).
 #[inline(always)]
 pub(crate) fn settled<const N: usize, const M: usize>(v: &[f64; N]) -> [f64; M] {
@@ -144,7 +161,7 @@ fn rms_norm<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
 
 impl<const N: usize> Dop853<N> {
     pub fn new(t: f64, y: [f64; N], tol: Tolerance) -> Self {
-        Self { t, y, f: None, h_abs: 0.0, tol, last: None, stats: Stats::default() }
+        Self { t, y, f: None, h_abs: 0.0, tol, k: [[0.0; N]; STAGES_EXTENDED], last: None, stats: Stats::default() }
     }
 
     pub fn t(&self) -> f64 {
@@ -216,18 +233,6 @@ impl<const N: usize> Dop853<N> {
         (100.0 * h0).min(h1).min(span)
     }
 
-    /// Stage `S` of a step of size `h` from `(t, y)`: `k[S]` from the stages before it.
-    #[inline(always)]
-    fn stage<const S: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
-        &mut self,
-        f: &mut F,
-        k: &mut [[f64; N]; STAGES_EXTENDED],
-        h: f64,
-    ) {
-        let ys = axpy(&self.y, h, &k[..S], &A[S][..S]);
-        k[S] = settled(&self.eval(f, self.t + C[S] * h, &ys));
-    }
-
     /// Takes one accepted step towards `t_bound`, never past it; returns the new time.
     /// Stepping in either direction of time is allowed (`t_bound < t` runs backward).
     pub fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(&mut self, f: &mut F, t_bound: f64) -> Result<f64, StepError> {
@@ -255,6 +260,8 @@ impl<const N: usize> Dop853<N> {
         let min_step = 10.0 * f64::EPSILON * self.t.abs().max(1.0);
         let mut h_abs = self.h_abs;
         let mut rejected = false;
+        // The stages tried below overwrite the last step's.
+        self.last = None;
         loop {
             if h_abs < min_step {
                 return Err(StepError::StepTooSmall { t: self.t, h: min_step });
@@ -263,29 +270,33 @@ impl<const N: usize> Dop853<N> {
                 if h_abs >= span { (t_bound - self.t, t_bound) } else { (dir * h_abs, self.t + dir * h_abs) };
             let h_used = (t_new - self.t).abs();
 
-            let mut k = [[0.0; N]; STAGES_EXTENDED];
+            let k = &mut self.k;
             k[0] = f0;
             // Written out stage by stage: each one's weights are then constants,
             // so its zero weights and the loop over the stages compile away.
-            self.stage::<1, F>(f, &mut k, h);
-            self.stage::<2, F>(f, &mut k, h);
-            self.stage::<3, F>(f, &mut k, h);
-            self.stage::<4, F>(f, &mut k, h);
-            self.stage::<5, F>(f, &mut k, h);
-            self.stage::<6, F>(f, &mut k, h);
-            self.stage::<7, F>(f, &mut k, h);
-            self.stage::<8, F>(f, &mut k, h);
-            self.stage::<9, F>(f, &mut k, h);
-            self.stage::<10, F>(f, &mut k, h);
-            self.stage::<11, F>(f, &mut k, h);
+            stage::<1, N, F>(f, self.t, &self.y, k, h);
+            stage::<2, N, F>(f, self.t, &self.y, k, h);
+            stage::<3, N, F>(f, self.t, &self.y, k, h);
+            stage::<4, N, F>(f, self.t, &self.y, k, h);
+            stage::<5, N, F>(f, self.t, &self.y, k, h);
+            stage::<6, N, F>(f, self.t, &self.y, k, h);
+            stage::<7, N, F>(f, self.t, &self.y, k, h);
+            stage::<8, N, F>(f, self.t, &self.y, k, h);
+            stage::<9, N, F>(f, self.t, &self.y, k, h);
+            stage::<10, N, F>(f, self.t, &self.y, k, h);
+            stage::<11, N, F>(f, self.t, &self.y, k, h);
             const _: () = assert!(STAGES == 12, "one line above for each stage after the first");
-            let y_new = axpy(&self.y, h, &k[..STAGES], &B);
+            self.stats.evaluations += STAGES as u64 - 1;
+            let y_new = axpy(&self.y, h, &self.k[..STAGES], &B);
             let f_new =
                 if y_new.iter().all(|v| v.is_finite()) { settled(&self.eval(f, t_new, &y_new)) } else { [f64::NAN; N] };
-            k[STAGES] = f_new;
+            self.k[STAGES] = f_new;
 
-            let err =
-                if f_new.iter().all(|v| v.is_finite()) { self.error_norm(&k, &y_new, h_used) } else { f64::INFINITY };
+            let err = if f_new.iter().all(|v| v.is_finite()) {
+                self.error_norm(&self.k, &y_new, h_used)
+            } else {
+                f64::INFINITY
+            };
             if err <= 1.0 {
                 let mut factor = if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * step_factor(err)) };
                 if rejected {
@@ -296,7 +307,7 @@ impl<const N: usize> Dop853<N> {
                 // that was planned: keep that one if the error allows no more.
                 let truncated = h_used < h_abs;
                 self.h_abs = if truncated { (h_used * factor).max(h_abs) } else { h_used * factor };
-                self.last = Some(LastStep { t_old: self.t, y_old: self.y, h, k, dense: None });
+                self.last = Some(LastStep { t_old: self.t, y_old: self.y, h, dense: None });
                 self.t = t_new;
                 self.y = y_new;
                 self.f = Some(f_new);
@@ -382,11 +393,11 @@ impl<const N: usize> Dop853<N> {
             return [[0.0; N]; 7];
         };
         let (t_old, y_old, h) = (last.t_old, last.y_old, last.h);
-        let mut k = last.k;
         for s in STAGES + 1..STAGES_EXTENDED {
-            let ys = axpy(&y_old, h, &k[..s], &A[s][..s]);
-            k[s] = self.eval(f, t_old + C[s] * h, &ys);
+            let ys = axpy(&y_old, h, &self.k[..s], &A[s][..s]);
+            self.k[s] = settled(&self.eval(f, t_old + C[s] * h, &ys));
         }
+        let k = &self.k;
         let y_new = self.y;
         let mut coeffs = [[0.0; N]; 7];
         for i in 0..N {
@@ -397,9 +408,6 @@ impl<const N: usize> Dop853<N> {
             for (row, d) in D.iter().enumerate() {
                 coeffs[3 + row][i] = h * (0..STAGES_EXTENDED).map(|s| d[s] * k[s][i]).sum::<f64>();
             }
-        }
-        if let Some(l) = self.last.as_mut() {
-            l.k = k;
         }
         coeffs
     }
