@@ -131,8 +131,15 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, k: &[[f64; N]], a: &[f64]) -> [f64
 /// processor then waits until they retire, which exposes every stage's whole
 /// latency (the heading's sine and cosine among it). Volatile reads keep these
 /// loads single. They read a valid reference, so this is sound, and the
-/// arithmetic is the same to the bit. A drag run's process: 8.06 against
-/// 7.06 ms (docs/BENCHMARKS.md).
+/// arithmetic is the same to the bit. It took a seventh off a drag run's
+/// process (docs/BENCHMARKS.md). `M` may be below `N`: the first `M` numbers
+/// (a stepper on some of a state's slots).
+#[inline(always)]
+pub(crate) fn settled<const N: usize, const M: usize>(v: &[f64; N]) -> [f64; M] {
+    // SAFETY: `&v[i]` is a valid, aligned reference to an initialised f64.
+    std::array::from_fn(|i| unsafe { std::ptr::read_volatile(&v[i]) })
+}
+
 /// Stage `S` of a step of size `h` from `(t, y)`: `k[S]` from the stages
 /// before it (the caller counts the evaluation).
 #[inline(always)]
@@ -145,13 +152,6 @@ fn stage<const S: usize, const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
 ) {
     let ys = axpy(y, h, &k[..S], &A[S][..S]);
     k[S] = settled(&f(t + C[S] * h, &ys));
-}
-
-/// `M` may be below `N`: the first `M` numbers (a stepper on some slots).
-#[inline(always)]
-pub(crate) fn settled<const N: usize, const M: usize>(v: &[f64; N]) -> [f64; M] {
-    // SAFETY: `&v[i]` is a valid, aligned reference to an initialised f64.
-    std::array::from_fn(|i| unsafe { std::ptr::read_volatile(&v[i]) })
 }
 
 fn rms_norm<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
@@ -260,7 +260,8 @@ impl<const N: usize> Dop853<N> {
         let min_step = 10.0 * f64::EPSILON * self.t.abs().max(1.0);
         let mut h_abs = self.h_abs;
         let mut rejected = false;
-        // The stages tried below overwrite the last step's.
+        // The stages tried below overwrite the last step's (so a step that
+        // fails leaves none to interpolate).
         self.last = None;
         loop {
             if h_abs < min_step {
