@@ -35,10 +35,11 @@ export VK_ICD_FILENAMES ?= $(if $(wildcard $(LAVAPIPE)),$(LAVAPIPE),)
 # Headless: give the window-system libraries a runtime directory to find.
 export XDG_RUNTIME_DIR ?= /tmp/xdg-runtime-$(shell id -u)
 
-## Everything: set-up, formatting, clippy (native and wasm32), all Rust tests (physics,
-## CLI, UI through egui_kittest), the core as wasm32 under Node, the built page
-## in headless Chromium on WebGPU and on WebGL2, and the Python package (pytest,
-## Dask on a LocalCluster, the example notebook).
+## Everything: set-up, formatting, clippy (native and wasm32), the doc comments'
+## links (rustdoc), all Rust tests (physics, CLI, UI through egui_kittest), the
+## core as wasm32 under Node, the built page in headless Chromium on WebGPU and
+## on WebGL2, and the Python package (pytest, Dask on a LocalCluster, the example
+## notebook).
 test: setup lint unit wasm-smoke web browser python
 
 ## Idempotent set-up (scripts/setup.sh): wasm32 target, wasm-bindgen CLI, Debian
@@ -51,6 +52,7 @@ lint:
 	$(CARGO) clippy --all-targets $(FEATURES) -- -D warnings
 	$(CARGO) clippy --lib -- -D warnings
 	$(CARGO) clippy --lib --target $(WASM_TARGET) $(FEATURES) -- -D warnings
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --lib
 
 ## The Rust tests, then the core alone: `sim` and `lab` (and the CLI) build
 ## without egui, eframe or wgpu.

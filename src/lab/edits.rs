@@ -214,7 +214,7 @@ impl Lab {
     }
 
     /// Race mode: a course of gates from here, to pass by hand; then the
-    /// controller flies it from the same start (see [`Lab::after_race_sample`]).
+    /// controller flies it from the same start (see `Lab::after_race_sample`).
     pub fn start_race(&mut self) -> Result<(), FieldError> {
         steer::check_steerable(&self.sim().model().params, &self.sim().model().rotor_drive)?;
         self.actuate_and_play();

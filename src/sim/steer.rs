@@ -59,7 +59,7 @@ use walk::Circles;
 pub struct Prediction {
     /// The command sequence `[[t, r], ...]` (rate-limited when played).
     pub commands: Vec<[f64; 2]>,
-    /// Predicted contact points every [`SAMPLE_DT`], from now.
+    /// Predicted contact points every `SAMPLE_DT`, from now.
     pub points: Vec<DVec2>,
     /// Estimated seconds to the goal (lower is better).
     pub cost: f64,

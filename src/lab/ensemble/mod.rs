@@ -2,7 +2,7 @@
 //! scenarios, advanced in lockstep with the sleigh at its tolerance, reached by
 //! live edits (a member keeps its own value of a spread parameter), summarised
 //! per sample as percentile bands of E, p1, p2 and r and the spread of their
-//! positions. From [`AWAY_FROM`] members they run in the workers ([`away`]),
+//! positions. From [`AWAY_FROM`] members they run in the workers (`away`),
 //! shown a round behind the sleigh, and summarised per round.
 
 use crate::sim::model::limits::Range;

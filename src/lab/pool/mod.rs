@@ -5,6 +5,8 @@
 //! the coarse-to-fine order and places the answers as they come, so the frame
 //! only draws. Where there is no pool (`workers=0`), before a worker is ready,
 //! or once one fails, the frame computes them.
+//!
+//! [`ShardJob`]: crate::sim::explore::shard::ShardJob
 
 use std::collections::HashMap;
 

@@ -107,7 +107,7 @@ impl Surface {
 }
 
 /// The times in the step [t0, t1] where the run crosses `surface` in `direction`,
-/// from the step's dense output `at`: probed at [`PROBES`] inner points (so two
+/// from the step's dense output `at`: probed at `PROBES` inner points (so two
 /// crossings in one step are both seen) and bisected to the last bit.
 pub fn crossings_in_step(
     surface: Surface,

@@ -137,7 +137,7 @@ impl Model {
     }
 
     /// The right-hand side `y' = f(t, y)`; t enters only through the rotor's gait
-    /// (the mass's target is in `drive`). It runs the copy of its [`Path`]: the
+    /// (the mass's target is in `drive`). It runs the copy of its `Path`: the
     /// ideal-fluid sleigh on the blade line keeps its arithmetic to the bit.
     #[inline]
     pub fn rhs(&self, t: f64, y: &Vector, drive: &Drive) -> Vector {

@@ -1,6 +1,6 @@
 //! From momenta to velocities, and from the momenta's rates to the velocities'
 //! rates: MODEL.md's linear system, solved once per right-hand side on the
-//! copy of its [`Path`](crate::sim::model::paths::Path) (what a path lacks is
+//! copy of its `Path` (`sim::model::paths`; what a path lacks is
 //! compiled out, by the const flags `TRACK` and `ROTOR`).
 
 use glam::DVec2;

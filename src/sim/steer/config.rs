@@ -52,8 +52,8 @@ impl Limits {
 
     /// The default limits for what `sim`'s plans move ([`Lever`]): the
     /// mass's ([`Limits::default`]) for its target or its gait's mean; for a
-    /// rotor gait's mean, [`ROTOR_SPAN`] amplitudes either side of the
-    /// scenario's mean, moved at [`ROTOR_RATE`] amplitudes per second (on
+    /// rotor gait's mean, `ROTOR_SPAN` amplitudes either side of the
+    /// scenario's mean, moved at `ROTOR_RATE` amplitudes per second (on
     /// rotor-sleigh +-1000 rad/s at 200 rad/s^2: each change of the mean
     /// turns the body, about 0.2 degrees per rad/s, while its drag takes the
     /// angular momentum the rotor gives up).
@@ -107,24 +107,20 @@ pub enum Planner {
     /// (on fig-4.4.1 ten times over in 150 s). At the first update the
     /// controller plays candidate swings ahead with the integrator and, for
     /// each pumping time, estimates the time still to go from where the swing
-    /// leaves the sleigh with the held-mass closed form ([`Circles`]; a
+    /// leaves the sleigh with the held-mass closed form (`walk::Circles`; a
     /// straight-line sleigh by distance over speed); it pumps for the best
     /// total, or not at all. The steering's weights were tuned at the
     /// chapter-4 presets' start energy ([`T_REF`]): a faster sleigh runs the
     /// same path in less time, so its horizon and turn allowance shrink by the
     /// ratio of the speeds. On a rotated blade every re-plan also tries the
     /// closed form's walk to the goal as a multi-switch candidate, and a grid
-    /// of two-switch plans ([`SWITCH_DELAYS`], scaled like the horizon once
+    /// of two-switch plans (`candidates::SWITCH_DELAYS`, scaled like the horizon once
     /// pumped); where the circles turn both ways the walk scores the
-    /// predictions ([`Controller::walks`]). Every re-plan ends with a search
-    /// over the switch times and levels of a two-switch plan ([`PlanSearch`]),
+    /// predictions (`Controller::walks`). Every re-plan ends with a search
+    /// over the switch times and levels of a two-switch plan (`search::PlanSearch`),
     /// warm-started from the plan being played.
     ///
-    /// [`Circles`]: super::walk::Circles
     /// [`T_REF`]: super::T_REF
-    /// [`SWITCH_DELAYS`]: super::candidates::SWITCH_DELAYS
-    /// [`Controller::walks`]: super::Controller::walks
-    /// [`PlanSearch`]: super::search::PlanSearch
     #[default]
     Pump,
     /// Steer at once with the fixed weights: the controller of earlier
