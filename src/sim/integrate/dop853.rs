@@ -293,11 +293,7 @@ impl<const N: usize> Dop853<N> {
                 if y_new.iter().all(|v| v.is_finite()) { settled(&self.eval(f, t_new, &y_new)) } else { [f64::NAN; N] };
             self.k[STAGES] = f_new;
 
-            let err = if f_new.iter().all(|v| v.is_finite()) {
-                self.error_norm(&self.k, &y_new, h_used)
-            } else {
-                f64::INFINITY
-            };
+            let err = if f_new.iter().all(|v| v.is_finite()) { self.error_norm(&y_new, h_used) } else { f64::INFINITY };
             if err <= 1.0 {
                 let mut factor = if err == 0.0 { MAX_FACTOR } else { MAX_FACTOR.min(SAFETY * step_factor(err)) };
                 if rejected {
@@ -321,13 +317,15 @@ impl<const N: usize> Dop853<N> {
         }
     }
 
-    /// Hairer's combined 5th/3rd-order error norm (below 1 means accept).
+    /// Hairer's combined 5th/3rd-order error norm of the stages tried (below 1
+    /// means accept).
     /// Each component's sums run over the stages in order, as in dop853.f;
     /// the stages are the outer loop so the components' loop vectorises, and
     /// zero weights are skipped (adding `0 k`, k finite, leaves a sum as it
     /// was up to the sign of a zero, which the squares drop). This was a
     /// sixth of a drag run's time with the components outside.
-    fn error_norm(&self, k: &[[f64; N]; STAGES_EXTENDED], y_new: &[f64; N], h: f64) -> f64 {
+    fn error_norm(&self, y_new: &[f64; N], h: f64) -> f64 {
+        let k = &self.k;
         let mut s5 = [0.0; N];
         let mut s3 = [0.0; N];
         for j in 0..=STAGES {
