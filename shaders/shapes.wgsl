@@ -8,7 +8,8 @@ struct Shape {
     // kind 3 grid: unused
     // kind 4 triangle: (x0, y0, x1, y1), corner 2 in extra.xy
     @location(0) geom: vec4<f32>,
-    // kind 0/1: (angle of axis 1, outline width px, -, -); kind 2: (width px, -, -, -)
+    // kind 0/1: (angle of axis 1, outline width px, -, -); kind 2: (width px, -, -, -);
+    // kind 3: the background under the grid (rgba, not premultiplied)
     @location(1) extra: vec4<f32>,
     @location(2) color: vec4<f32>,
     @location(3) kind: f32,
@@ -91,6 +92,10 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
         let minor = min(grid_line(w.x, cam.grid), grid_line(w.y, cam.grid));
         let major = min(grid_line(w.x, 5.0 * cam.grid), grid_line(w.y, 5.0 * cam.grid));
         a = max(0.35 * coverage(minor - 0.5), coverage(major - 0.7));
+        // The lines over the background, premultiplied.
+        let line = in.color.a * a;
+        let under = in.extra.a * (1.0 - line);
+        return vec4<f32>(in.color.rgb * line + in.extra.rgb * under, line + under);
     }
     // Premultiplied alpha, as egui blends.
     return vec4<f32>(in.color.rgb * in.color.a * a, in.color.a * a);

@@ -140,6 +140,12 @@ pub struct Gpu {
     /// The app's CPU time in the last frame drawn, from the start of its
     /// logic to the end of the scene's upload.
     pub clock: crate::render::FrameClock,
+    /// Whether eframe clears each frame to the panels' colour (it has asked
+    /// [`eframe::App::clear_color`]): the panels then fill nothing. A software
+    /// renderer (SwiftShader, a machine without a GPU driver) spends its frame
+    /// filling pixels, the panels' among the most; a clear costs it next to
+    /// nothing. A test harness that clears to nothing never asks.
+    pub cleared: std::cell::Cell<bool>,
 }
 
 impl Gpu {
@@ -152,7 +158,13 @@ impl Gpu {
             }
             None => "none".to_string(),
         };
-        Self { render_state, backend, screenshot: Arc::default(), clock: Default::default() }
+        Self {
+            render_state,
+            backend,
+            screenshot: Arc::default(),
+            clock: Default::default(),
+            cleared: Default::default(),
+        }
     }
 
     /// The app's CPU time in the last frame drawn.
@@ -295,6 +307,12 @@ impl SleighApp {
 }
 
 impl eframe::App for SleighApp {
+    /// The panels' colour, so the frame's clear paints their background.
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        self.gpu.cleared.set(true);
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     /// Input that is not a widget's (keys, files, the screenshot), then the frame's
     /// simulation.
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
@@ -347,12 +365,19 @@ impl eframe::App for SleighApp {
         lessons::begin_frame();
         let mut actions = Vec::new();
         use layout::Layout;
+        // The panels' usual frame, unfilled where the frame's clear paints them.
+        let mut panel_frame = egui::Frame::side_top_panel(ui.style());
+        if self.gpu.cleared.get() {
+            panel_frame = panel_frame.fill(egui::Color32::TRANSPARENT);
+        }
         if self.ui.page_mode.embed {
-            egui::Panel::top("embed bar").show(ui, |ui| actions.extend(presenter::embed_bar(self, ui)));
+            egui::Panel::top("embed bar")
+                .frame(panel_frame)
+                .show(ui, |ui| actions.extend(presenter::embed_bar(self, ui)));
         } else {
             match self.ui.layout {
                 Layout::Narrow => {
-                    let mut drawer = egui::Panel::bottom("drawer").resizable(false);
+                    let mut drawer = egui::Panel::bottom("drawer").frame(panel_frame).resizable(false);
                     if self.ui.drawer.is_some() {
                         drawer = drawer.exact_size(ctx.content_rect().height() * layout::DRAWER_SHARE);
                     }
@@ -361,15 +386,19 @@ impl eframe::App for SleighApp {
                 Layout::Tablet if self.ui.panel_folded => {}
                 Layout::Tablet | Layout::Wide => {
                     let width = if self.ui.layout == Layout::Wide { 300.0 } else { 280.0 };
-                    egui::Panel::left("controls").resizable(false).exact_size(width).show(ui, |ui| {
-                        egui::ScrollArea::vertical().show(ui, |ui| actions.extend(panel::panel(self, ui)));
-                    });
+                    egui::Panel::left("controls").frame(panel_frame).resizable(false).exact_size(width).show(
+                        ui,
+                        |ui| {
+                            egui::ScrollArea::vertical().show(ui, |ui| actions.extend(panel::panel(self, ui)));
+                        },
+                    );
                 }
             }
         }
         if self.plots_shown() && !self.ui.page_mode.embed {
             let height = if self.ui.layout == Layout::Narrow { 150.0 } else { 220.0 };
             egui::Panel::bottom("plots")
+                .frame(panel_frame)
                 .resizable(true)
                 .default_size(height)
                 .show(ui, |ui| plots::panel(&self.lab, ui));

@@ -73,10 +73,12 @@ impl ShapeInstance {
         Self { geom: [a.x, a.y, b.x, b.y], extra: [c.x, c.y, 0.0, 0.0], color, kind: Self::TRIANGLE }
     }
 
-    /// The background grid; `origin` is the world point the camera's coordinates
+    /// The background grid over `background` (which the scene paints no other
+    /// way: a software renderer spends its frame filling pixels, so the scene
+    /// is filled once); `origin` is the world point the camera's coordinates
     /// are relative to, so lines sit on round world coordinates.
-    pub fn grid(origin: Vec2, color: [f32; 4]) -> Self {
-        Self { geom: [origin.x, origin.y, 0.0, 0.0], extra: [0.0; 4], color, kind: Self::GRID }
+    pub fn grid(origin: Vec2, color: [f32; 4], background: [f32; 4]) -> Self {
+        Self { geom: [origin.x, origin.y, 0.0, 0.0], extra: background, color, kind: Self::GRID }
     }
 }
 

@@ -139,7 +139,13 @@ pub struct Palette {
     pub com: [f32; 4],
     pub grid: [f32; 4],
     pub trail: [f32; 4],
+    /// Under the grid: the scene's own background, drawn in the grid's pass
+    /// (none for the palettes drawn over another's scene).
+    pub background: [f32; 4],
 }
+
+/// The scene's background (14, 17, 24), opaque.
+const BACKGROUND: [f32; 4] = [14.0 / 255.0, 17.0 / 255.0, 24.0 / 255.0, 1.0];
 
 pub const DARK: Palette = Palette {
     body: [0.25, 0.45, 0.75, 0.55],
@@ -151,6 +157,7 @@ pub const DARK: Palette = Palette {
     com: [0.3, 1.0, 0.5, 1.0],
     grid: [0.6, 0.65, 0.7, 0.25],
     trail: [0.35, 0.85, 1.0, 0.9],
+    background: BACKGROUND,
 };
 
 /// Presenter mode: saturated, opaque colours and a stronger grid, which survive
@@ -165,6 +172,7 @@ pub const BRIGHT: Palette = Palette {
     com: [0.2, 1.0, 0.3, 1.0],
     grid: [0.8, 0.85, 0.9, 0.45],
     trail: [0.2, 1.0, 1.0, 1.0],
+    background: BACKGROUND,
 };
 
 /// The "what if" twin: the same shapes in warm colours, lighter.
@@ -178,6 +186,7 @@ pub const TWIN: Palette = Palette {
     com: [1.0, 0.9, 0.4, 0.9],
     grid: [0.0; 4],
     trail: [1.0, 0.6, 0.25, 0.9],
+    background: [0.0; 4],
 };
 
 /// An ensemble member's faint body, tinted by its colour value's `rgb`.
@@ -193,6 +202,7 @@ pub fn faint(rgb: [f32; 3]) -> Palette {
         com: [0.0; 4],
         grid: [0.0; 4],
         trail: [0.0; 4],
+        background: [0.0; 4],
     }
 }
 
@@ -396,7 +406,7 @@ pub fn frame(
             fade: fade as f32,
             grid: grid_spacing(camera.zoom, 24.0) as f32,
         },
-        background: vec![ShapeInstance::grid(origin.as_vec2(), pal.grid)],
+        background: vec![ShapeInstance::grid(origin.as_vec2(), pal.grid, pal.background)],
         shapes,
         trail_color: pal.trail,
         trail_width_px: 2.5 * pixels_per_point,

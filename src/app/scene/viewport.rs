@@ -23,6 +23,10 @@ fn from_center(rect: egui::Rect, p: egui::Pos2) -> DVec2 {
     scene::to_dvec2(p - rect.center())
 }
 
+/// The scene's background where it cannot be drawn (the scene's own pass
+/// paints it otherwise, [`scene::Palette::background`]).
+const BACKGROUND: egui::Color32 = egui::Color32::from_rgb(14, 17, 24);
+
 /// Draws the scene into `rect` and returns what the pointer asked for.
 pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action> {
     let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
@@ -32,7 +36,6 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
         actions.push(Action::Ui(UiAction::FoldFigureNote(true)));
     }
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 17, 24));
     if app.gpu.available() {
         let ppp = ui.ctx().pixels_per_point();
         let size_px = Vec2::new(rect.width() * ppp, rect.height() * ppp);
@@ -41,6 +44,7 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
         frame.clock = Some(app.gpu.clock.clone());
         painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, SceneCallback(frame)));
     } else {
+        painter.rect_filled(rect, 0.0, BACKGROUND);
         painter.text(
             rect.center(),
             egui::Align2::CENTER_CENTER,
