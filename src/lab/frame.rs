@@ -7,6 +7,24 @@ use web_time::{Duration, Instant};
 
 use super::{FRAME_BUDGET, Lab, SAMPLE_DT, steering};
 
+/// Frames further apart than this are slow (20 a second: a software renderer):
+/// a map's coarse level may then take up to a frame's whole interval.
+const SLOW_FRAME: f64 = 0.05;
+/// The most a slow frame spends on a map's coarse level, its first picture.
+/// In the software-rendered page its 256 cells took three frames of 50 ms
+/// (half an interval, capped), shown 0.6 s after the window's frame; the
+/// issue asks for 0.5 s.
+const COARSE_SLICE: f64 = 0.25;
+
+/// The least a frame `real_dt` after the last gives maps and orbit diagrams:
+/// half its interval, at most 50 ms, or for a map's coarse level on a slow
+/// frame the whole interval, at most [`COARSE_SLICE`].
+fn background_slice(real_dt: f64, coarse: bool) -> Duration {
+    let secs =
+        if coarse && real_dt > SLOW_FRAME { real_dt.min(COARSE_SLICE) } else { (0.5 * real_dt).clamp(0.0, 0.05) };
+    Duration::from_secs_f64(secs)
+}
+
 /// What the frames' steering re-plans took, for the page test: whether the
 /// planning spread over frames keeps to its budget in a real browser.
 #[cfg(any(test, feature = "test-hook"))]
@@ -93,12 +111,15 @@ impl Lab {
             // What the sleigh left of the budget, or half the frame's interval where
             // frames are slow anyway (a software-rendered page), at most 50 ms:
             // maps and orbit diagrams fill in at the page's own pace, the map first.
-            let half_frame = Duration::from_secs_f64((0.5 * real_dt).clamp(0.0, 0.05));
-            let deadline = Instant::now() + budget.saturating_sub(report.spent).max(half_frame);
+            // Where frames are slower still, a map's coarse level (its first
+            // picture) may take a whole interval ([`background_slice`]).
+            let coarse = self.map.as_ref().is_some_and(|m| m.busy() && m.handing_level() == 0);
+            let deadline = Instant::now() + budget.saturating_sub(report.spent).max(background_slice(real_dt, coarse));
             let mut out_of_time = || Instant::now() >= deadline;
             if let Some(map) = self.map.as_mut().filter(|m| m.busy()) {
-                // With a pool the frame takes the coarse level only.
-                map.step_up_to(if pooled { 1 } else { usize::MAX }, &mut out_of_time);
+                // With a pool the frame takes the coarse level only; the coarse
+                // level's longer slice is for it alone.
+                map.step_up_to(if pooled || coarse { 1 } else { usize::MAX }, &mut out_of_time);
             } else if let Some(orbit) = self.orbit.as_mut().filter(|o| !o.complete() && !pooled) {
                 orbit.step(&mut out_of_time);
             }
@@ -151,5 +172,24 @@ impl Lab {
         self.spent = report.spent;
         self.lagging = report.lagging;
         report
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fast frames give the coarse level what they give any cells; slow ones
+    /// their whole interval, capped, where others get half of it, capped lower.
+    #[test]
+    fn a_slow_frame_gives_the_coarse_level_its_interval() {
+        let ms = |dt, coarse| background_slice(dt, coarse).as_secs_f64() * 1e3;
+        // A Duration holds whole nanoseconds.
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-5;
+        assert!(close(ms(1.0 / 60.0, true), ms(1.0 / 60.0, false)));
+        assert!(close(ms(1.0 / 60.0, false), 500.0 / 60.0));
+        assert!(close(ms(0.2, false), 50.0) && close(ms(0.2, true), 200.0));
+        assert!(close(ms(2.0, true), COARSE_SLICE * 1e3) && close(ms(2.0, false), 50.0));
+        assert!(close(ms(-1.0, true), 0.0), "a clock that went back gives nothing");
     }
 }

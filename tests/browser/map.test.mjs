@@ -12,9 +12,33 @@ import { SHOTS, state, withPage } from './common.mjs';
 
 const MAP = 'view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
 
+// In the page, at every animation frame: the first frame whose state has the
+// map (the window is drawn in it) and the first with its 16x16 level, by the
+// page's clock (performance.now()). It stops there.
+function watchFirstPicture() {
+  const seen = {};
+  window.__picture = seen;
+  const tick = () => {
+    let s;
+    try {
+      s = window.sleigh && JSON.parse(window.sleigh.test_state() || '{}');
+    } catch {
+      // The app is not running yet.
+    }
+    if (s?.map && seen.window === undefined) seen.window = performance.now();
+    if (s?.map?.shown >= 16) seen.coarse = performance.now();
+    else requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+
 // The map's time from navigation to map.complete, its 16x16 level's from the
 // window opening, and its digest: `workers=N` in the link, or the page's default.
 async function timedMap(page, base, extra = '') {
+  if (!page.__watched) {
+    page.__watched = true;
+    await page.addInitScript(watchFirstPicture);
+  }
   const t0 = Date.now();
   await page.goto(`${base}?preset=fig-3.4.15&${MAP}${extra}`);
   await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
@@ -29,6 +53,11 @@ async function timedMap(page, base, extra = '') {
   };
   await page.waitForFunction(`(${seen})().map?.shown >= 16`, null, { timeout: 120_000 });
   const coarse = Date.now() - t0;
+  // The same by the page's clock, as each frame published it (the polls above
+  // add two or three of the page's frames, each a round trip to a main thread
+  // busy drawing).
+  const frames = await page.evaluate(() => window.__picture);
+  const picture = frames.coarse - frames.window;
   // The lab's CPU time in a frame while the finer levels compute: the
   // advance, the hints, and placing answers and handing out jobs (or, with
   // workers=0, the cells themselves), by the frame's own clock.
@@ -57,16 +86,18 @@ async function timedMap(page, base, extra = '') {
   const secs = (fine - opened) / 1000;
   const fps = (s.frames - first.frames) / secs;
   const busy = (s.workers_busy_ms - first.workers_busy_ms) / 1000 / secs;
-  return { opened, ready, coarse, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length, fps, busy, busySecs: busy * secs };
+  return { opened, ready, coarse, picture, frames, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length, fps, busy, busySecs: busy * secs };
 }
 
 test('a parameter map in the page', { timeout: 600_000 }, () =>
   withPage(async (page, base) => {
     // The default pool first, then the frame alone (workers=0), on one page.
     const pooled = await timedMap(page, base);
-    const { opened, ready, coarse, fine } = pooled;
+    const { opened, ready, coarse, picture, frames, fine } = pooled;
     const workers = pooled.s.map.workers;
-    console.log(`map of net over alpha x a, T = 200, ${workers} worker(s): window after ${opened} ms, a worker loaded after ${ready ?? '(none)'} ms, 16x16 shown after ${coarse} ms (${coarse - opened} ms after the window), 64x64 done after ${fine} ms (from navigation)`);
+    console.log(`map of net over alpha x a, T = 200, ${workers} worker(s): window after ${opened} ms, a worker loaded after ${ready ?? '(none)'} ms, 16x16 seen after ${coarse} ms (${coarse - opened} ms after the window), 64x64 done after ${fine} ms (from navigation)`);
+    console.log(`map: the 16x16 level drawn ${picture.toFixed(0)} ms after the frame that opened the window (target 500 ms), by the page's frames: the window at ${frames.window.toFixed(0)} ms, the 16x16 level at ${frames.coarse.toFixed(0)} ms from navigation`);
+    assert.ok(picture >= 0 && picture < coarse, `the first picture's time is the page's (${picture} ms)`);
     // 16² + 32² + 64² cells between the window opening and the last level: the
     // page's map throughput while it also draws (SwiftShader shares the cores).
     console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s), ${pooled.fps.toFixed(1)} frames/s`);
@@ -77,7 +108,7 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     const framed = await timedMap(page, base, '&workers=0');
     console.log(`map, the same with workers=0: the app's ${framed.appMedian.toFixed(2)} ms, the lab's part ${framed.cpuMedian.toFixed(2)} ms`);
     assert.equal(framed.s.map.workers, 0, 'workers=0 computes in the frame');
-    console.log(`map with workers=0: 16x16 shown ${framed.coarse - framed.opened} ms after the window, 64x64 done after ${framed.fine} ms; with ${workers} worker(s) ${fine} ms: ${(fine / framed.fine).toFixed(2)} of it (target 0.6)`);
+    console.log(`map with workers=0: 16x16 seen ${framed.coarse - framed.opened} ms after the window (drawn ${framed.picture.toFixed(0)} ms after the window's frame), 64x64 done after ${framed.fine} ms; with ${workers} worker(s) ${fine} ms: ${(fine / framed.fine).toFixed(2)} of it (target 0.6)`);
     assert.ok(workers >= 1, `the default page has workers (${workers})`);
     assert.equal(pooled.s.map.digest, framed.s.map.digest, 'the workers\' map is the frame\'s, bit for bit');
     const s = await state(page);
