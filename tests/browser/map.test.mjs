@@ -10,12 +10,15 @@ import { gzipSync } from 'node:zlib';
 import { join } from 'node:path';
 import { SHOTS, state, withPage } from './common.mjs';
 
+// The map's cells: its 16x16, 32x32 and 64x64 levels.
+const CELLS = 16 * 16 + 32 * 32 + 64 * 64;
 const MAP = 'view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
 
-// In the page, at every animation frame: the first frame whose state has the
-// map (the window is drawn in it) and the first with its 16x16 level, by the
-// page's clock (performance.now()). It stops there.
-function watchFirstPicture() {
+// In the page, at every animation frame, by the page's clock (performance.now()):
+// the first frame whose state has the map (the window is drawn in it), the first
+// with its 16x16 level, the first after a worker has loaded (with the cells then
+// done) and the first with the map complete. It stops there.
+function watchMap() {
   const seen = {};
   window.__picture = seen;
   const tick = () => {
@@ -25,8 +28,11 @@ function watchFirstPicture() {
     } catch {
       // The app is not running yet.
     }
-    if (s?.map && seen.window === undefined) seen.window = performance.now();
-    if (s?.map?.shown >= 16) seen.coarse = performance.now();
+    const now = performance.now();
+    if (s?.map && seen.window === undefined) seen.window = now;
+    if (s?.map?.shown >= 16 && seen.coarse === undefined) seen.coarse = now;
+    if (s?.map && s.workers_ready > 0 && seen.ready === undefined) seen.ready = { t: now, cells: Math.round(s.map.progress * CELLS) };
+    if (s?.map?.complete) seen.done = now;
     else requestAnimationFrame(tick);
   };
   requestAnimationFrame(tick);
@@ -37,7 +43,7 @@ function watchFirstPicture() {
 async function timedMap(page, base, extra = '') {
   if (!page.__watched) {
     page.__watched = true;
-    await page.addInitScript(watchFirstPicture);
+    await page.addInitScript(`const CELLS = ${CELLS}; (${watchMap})()`);
   }
   const t0 = Date.now();
   await page.goto(`${base}?preset=fig-3.4.15&${MAP}${extra}`);
@@ -56,8 +62,7 @@ async function timedMap(page, base, extra = '') {
   // The same by the page's clock, as each frame published it (the polls above
   // add two or three of the page's frames, each a round trip to a main thread
   // busy drawing).
-  const frames = await page.evaluate(() => window.__picture);
-  const picture = frames.coarse - frames.window;
+  const picture = await page.evaluate(() => window.__picture.coarse - window.__picture.window);
   // The lab's CPU time in a frame while the finer levels compute: the
   // advance, the hints, and placing answers and handing out jobs (or, with
   // workers=0, the cells themselves), by the frame's own clock.
@@ -79,6 +84,7 @@ async function timedMap(page, base, extra = '') {
   const fine = Date.now() - t0;
   const loaded = await page.evaluate(() => window.__ready || null);
   const ready = loaded === null ? null : loaded - t0;
+  const frames = await page.evaluate(() => window.__picture);
   const s = await state(page);
   // Between the window and the last level: the page's frames a second and
   // the workers' share of the time inside their jobs (all of it: they are
@@ -100,10 +106,15 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     assert.ok(picture >= 0 && picture < coarse, `the first picture's time is the page's (${picture} ms)`);
     // 16² + 32² + 64² cells between the window opening and the last level: the
     // page's map throughput while it also draws (SwiftShader shares the cores).
-    console.log(`map in the page: ${(5376 / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s), ${pooled.fps.toFixed(1)} frames/s`);
+    console.log(`map in the page: ${(CELLS / ((fine - opened) / 1000)).toFixed(0)} cells/s while drawing, ${workers} worker(s), ${pooled.fps.toFixed(1)} frames/s`);
+    // The pool's own pace, by the page's frames: the cells from the frame that
+    // first saw a loaded worker to the frame that completed the map (the
+    // worker's loading apart, which the 8-s target above counts).
+    const pool = (CELLS - frames.ready.cells) / ((frames.done - frames.ready.t) / 1000);
+    console.log(`map, the pool by the page's frames: ${pool.toFixed(0)} cells/s from a worker's loading (${frames.ready.t.toFixed(0)} ms, ${frames.ready.cells} cells done) to the map's end (${frames.done.toFixed(0)} ms), ${workers} worker(s) (target 0.8 × Node's single thread × ${workers})`);
     // The 32x32 and 64x64 levels' cells over the workers' time inside jobs:
     // their own pace, against the core's under Node alone (the benchmark).
-    console.log(`map workers: inside jobs ${(100 * pooled.busy / workers).toFixed(0)}% of the time, ${(5120 / pooled.busySecs).toFixed(0)} cells/s of it`);
+    console.log(`map workers: inside jobs ${(100 * pooled.busy / workers).toFixed(0)}% of the time, ${((CELLS - 16 * 16) / pooled.busySecs).toFixed(0)} cells/s of it`);
     console.log(`map, the CPU time a frame while it computes on ${workers} worker(s): the app's ${pooled.appMedian.toFixed(2)} ms (target 4 ms), the lab's part ${pooled.cpuMedian.toFixed(2)} ms (medians of ${pooled.cpuSamples} samples)`);
     const framed = await timedMap(page, base, '&workers=0');
     console.log(`map, the same with workers=0: the app's ${framed.appMedian.toFixed(2)} ms, the lab's part ${framed.cpuMedian.toFixed(2)} ms`);
