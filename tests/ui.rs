@@ -1256,3 +1256,26 @@ fn a_map_of_the_mean_speed_over_the_gaits_amplitude_and_period() {
     assert!(lo > 0.0 && hi > 2.0 * lo, "the mean speed grows with the stroke: {lo} .. {hi}");
     assert!(h.query_by_label_contains("mean_u over mode.driven.gait.amplitude × mode.driven.gait.period").is_some());
 }
+
+/// Where eframe clears each frame to the panels' colour (it asks the app for
+/// its clear colour), the panels fill nothing and the clear shows through;
+/// where nothing asks (this harness clears to nothing), they fill as always.
+/// The scene paints its own background either way.
+#[test]
+fn the_panels_leave_their_fill_to_the_frames_clear() {
+    use eframe::App;
+    let mut h = harness();
+    h.run_steps(2);
+    // The side panel's margin beside the scroll area, and the scene.
+    let (panel, scene) = ((296, 420), (1100, 420));
+    let filled = h.render().expect("renders");
+    let fill = h.ctx.global_style().visuals.panel_fill;
+    assert_eq!(filled.get_pixel(panel.0, panel.1).0, fill.to_array(), "the panel fills itself");
+    assert_eq!(filled.get_pixel(scene.0, scene.1).0, [14, 17, 24, 255], "the scene's background");
+    let clear = h.state().clear_color(&h.ctx.global_style().visuals);
+    assert_eq!(clear, fill.to_normalized_gamma_f32(), "eframe clears to the panels' colour");
+    h.run_steps(2);
+    let cleared = h.render().expect("renders");
+    assert_eq!(cleared.get_pixel(panel.0, panel.1).0, [0; 4], "the panel leaves it to the clear");
+    assert_eq!(cleared.get_pixel(scene.0, scene.1).0, [14, 17, 24, 255], "the scene still paints its background");
+}
