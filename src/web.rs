@@ -59,7 +59,8 @@ pub fn test_state() -> String {
 }
 
 /// A command from the page's HTML controls (index.html): `play`, `reset`,
-/// `preset NAME`, `speed V`, `r V`, `goal X,Y`. Returns "" when queued, else the
+/// `preset NAME`, `speed V`, `r V`, `goal X,Y` (and the page tests' `plan_budget
+/// MS` in a test-hook build). Returns "" when queued, else the
 /// message naming the field and its range (the page shows it by the control).
 #[wasm_bindgen]
 pub fn page_command(name: &str, value: &str) -> String {

@@ -22,6 +22,10 @@ pub enum LabCommand {
     Step,
     Reset,
     SetSpeed(f64),
+    /// What a frame may spend on steering's re-plans (the rest wait a frame);
+    /// the tests give plans all they need, so a route does not hang on the
+    /// machine's speed.
+    SetPlanBudget(web_time::Duration),
     /// Speed times this factor (the + and − keys).
     SpeedBy(f64),
     /// The integrator's relative tolerance.
@@ -115,6 +119,7 @@ impl Lab {
             C::Step => return self.single_step().failure.map_or(Ok(()), |e| Err(LabError::Failed(e))),
             C::Reset => self.reset(),
             C::SetSpeed(s) => self.set_speed(s),
+            C::SetPlanBudget(b) => self.set_plan_budget(b),
             C::SpeedBy(f) => self.set_speed(self.speed() * f),
             C::SetTolerance(rtol) => self.set_tolerance(rtol),
             C::LoadPreset(name) => self.load_preset(&name),

@@ -234,6 +234,11 @@ test('a route of three waypoints, shift-clicked, is visited in order', { timeout
     // At 1x while clicking, so the sleigh is where the route was laid out from.
     await page.goto(`${base}?preset=fig-4.2.1&follow=0`);
     await ready(page);
+    // Each re-plan made whole within its sample, as the native UI tests make
+    // them: spread over the page's frames (page.test.mjs times that), a plan
+    // fell late on a loaded machine and the route took t = 212 to 477, once
+    // more than 1,200.
+    assert.equal(await page.evaluate(() => window.sleigh.page_command('plan_budget', '5000')), '');
     let s = await state(page);
     const at = worldToPage(s);
     const start = [s.x, s.y];
@@ -252,10 +257,9 @@ test('a route of three waypoints, shift-clicked, is visited in order', { timeout
     for (let k = 0; k < 6; k++) await page.keyboard.press('+');
     await writeFile(join(SHOTS, 'route.png'), await page.screenshot());
     // Polled on simulated time, not only the clock: a loaded machine runs 64x
-    // slower (one local run needed more than 150 s of wall clock), and its
-    // re-plans, spread over slow frames, fall late and skip the search, so the
-    // route took t = 212 to 477 over the runs. The wait ends when the route is
-    // done or t passes 1200; the wall-clock cap only ends a stuck page.
+    // slower (one local run needed more than 150 s of wall clock). The wait
+    // ends when the route is done or t passes 1200; the wall-clock cap only
+    // ends a stuck page.
     await page.waitForFunction(() => {
       const s = JSON.parse(window.sleigh.test_state());
       return s.route.reached >= 3 || s.t > 1200;

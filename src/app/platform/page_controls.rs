@@ -52,6 +52,13 @@ pub fn command(name: &str, value: &str) -> Result<Vec<Action>, String> {
                 _ => return Err(format!("goal: two numbers x, y within ±1e6, got {value:?}")),
             }
         }
+        // The page tests' own: plans made whole within their sample (as the
+        // native UI tests make them), so a route's outcome is the machine's
+        // speed's no more.
+        #[cfg(feature = "test-hook")]
+        "plan_budget" => vec![Action::Lab(LabCommand::SetPlanBudget(web_time::Duration::from_secs_f64(
+            number("plan_budget", Range::new(0.0, 60_000.0))? / 1e3,
+        )))],
         "map" if value == "compute" => vec![Action::Ui(UiAction::ComputeMap)],
         "map" => return Err(format!("map: \"compute\", got {value:?}")),
         _ => return Err(format!("unknown page control {name:?}")),
@@ -107,6 +114,12 @@ mod tests {
         assert!(command("preset", "fig-9").unwrap_err().starts_with("preset:"));
         assert!(command("jump", "").is_err());
         assert_eq!(command("step", "").unwrap(), vec![Action::Lab(LabCommand::Step)]);
+        #[cfg(feature = "test-hook")]
+        {
+            let whole = Action::Lab(LabCommand::SetPlanBudget(web_time::Duration::from_secs(5)));
+            assert_eq!(command("plan_budget", "5000").unwrap(), vec![whole]);
+            assert!(command("plan_budget", "-1").unwrap_err().starts_with("plan_budget: a number from 0 to 60000"));
+        }
         let ctx = egui::Context::default();
         assert!(take(&ctx).is_empty());
         push("play", "").unwrap();
