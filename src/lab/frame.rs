@@ -12,7 +12,7 @@ use super::{FRAME_BUDGET, Lab, SAMPLE_DT, steering};
 const SLOW_FRAME: f64 = 0.05;
 /// The most a slow frame spends on a map's coarse level, its first picture.
 /// In the software-rendered page its 256 cells took three frames of 50 ms
-/// (half an interval, capped), shown 0.6 s after the window's frame; the
+/// (half an interval, capped), drawn 0.6-1.1 s after the window's frame; the
 /// issue asks for 0.5 s.
 const COARSE_SLICE: f64 = 0.25;
 
