@@ -144,8 +144,11 @@ pub struct Palette {
     pub background: [f32; 4],
 }
 
-/// The scene's background (14, 17, 24), opaque.
-const BACKGROUND: [f32; 4] = [14.0 / 255.0, 17.0 / 255.0, 24.0 / 255.0, 1.0];
+/// The scene's background: its grid pass paints it ([`Palette::background`]),
+/// and the viewport fills it where the scene cannot be drawn.
+pub const BACKGROUND_RGB: [u8; 3] = [14, 17, 24];
+const BACKGROUND: [f32; 4] =
+    [BACKGROUND_RGB[0] as f32 / 255.0, BACKGROUND_RGB[1] as f32 / 255.0, BACKGROUND_RGB[2] as f32 / 255.0, 1.0];
 
 pub const DARK: Palette = Palette {
     body: [0.25, 0.45, 0.75, 0.55],

@@ -23,10 +23,6 @@ fn from_center(rect: egui::Rect, p: egui::Pos2) -> DVec2 {
     scene::to_dvec2(p - rect.center())
 }
 
-/// The scene's background where it cannot be drawn (the scene's own pass
-/// paints it otherwise, [`scene::Palette::background`]).
-const BACKGROUND: egui::Color32 = egui::Color32::from_rgb(14, 17, 24);
-
 /// Draws the scene into `rect` and returns what the pointer asked for.
 pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action> {
     let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
@@ -44,7 +40,8 @@ pub fn show(app: &SleighApp, ui: &mut egui::Ui, rect: egui::Rect) -> Vec<Action>
         frame.clock = Some(app.gpu.clock.clone());
         painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, SceneCallback(frame)));
     } else {
-        painter.rect_filled(rect, 0.0, BACKGROUND);
+        let [r, g, b] = scene::BACKGROUND_RGB;
+        painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(r, g, b));
         painter.text(
             rect.center(),
             egui::Align2::CENTER_CENTER,
