@@ -50,13 +50,7 @@ async function timedMap(page, base, extra = '') {
   await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
   const opened = Date.now() - t0;
   const first = await state(page);
-  // When the first worker has loaded, from navigation (the page's clock at
-  // the polls that see it first).
-  const seen = () => {
-    const s = JSON.parse(window.sleigh.test_state());
-    if (s.workers_ready > 0 && !window.__ready) window.__ready = Date.now();
-    return s;
-  };
+  const seen = () => JSON.parse(window.sleigh.test_state());
   await page.waitForFunction(`(${seen})().map?.shown >= 16`, null, { timeout: 120_000 });
   const coarse = Date.now() - t0;
   // The same by the page's clock, as each frame published it (the polls above
@@ -82,9 +76,9 @@ async function timedMap(page, base, extra = '') {
   const appMedian = median(app);
   await page.waitForFunction(`(${seen})().map?.complete`, null, { timeout: 240_000, polling: 200 });
   const fine = Date.now() - t0;
-  const loaded = await page.evaluate(() => window.__ready || null);
-  const ready = loaded === null ? null : loaded - t0;
   const frames = await page.evaluate(() => window.__picture);
+  // When the first worker has loaded, from navigation, by the page's frames.
+  const ready = frames.ready ? Math.round(frames.ready.t) : null;
   const s = await state(page);
   // Between the window and the last level: the page's frames a second and
   // the workers' share of the time inside their jobs (all of it: they are
