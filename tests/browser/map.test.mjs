@@ -81,20 +81,49 @@ async function timedMap(page, base, extra = '') {
   const ready = frames.ready ? Math.round(frames.ready.t) : null;
   const s = await state(page);
   // Between the window and the last level: the page's frames a second and
-  // the workers' share of the time inside their jobs (all of it: they are
-  // never waiting for work; less: they wait for the frames that hand it out).
+  // the workers' seconds inside their jobs.
   const secs = (fine - opened) / 1000;
   const fps = (s.frames - first.frames) / secs;
-  const busy = (s.workers_busy_ms - first.workers_busy_ms) / 1000 / secs;
-  return { opened, ready, coarse, picture, frames, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length, fps, busy, busySecs: busy * secs };
+  const busySecs = (s.workers_busy_ms - first.workers_busy_ms) / 1000;
+  return { opened, ready, coarse, picture, frames, fine, s, cpuMedian, appMedian, cpuSamples: cpu.length, fps, busySecs };
 }
 
-test('a parameter map in the page', { timeout: 600_000 }, () =>
-  withPage(async (page, base) => {
+// The wasm core's own pace on one thread under Node, in this run, while no
+// browser runs: the same map's 16×16 level (`bench/wasm`, which make test's
+// wasm smoke test builds), the best of three passes after a warm run (a fresh
+// engine runs new code at about half speed until it has compiled it again).
+// Null where that module is not built. The test takes it before the page and
+// after, and keeps the best: this machine's pace drifts by a third in minutes.
+async function nodeCellsPerSecond() {
+  const target = process.env.CARGO_TARGET_DIR || new URL('../../target', import.meta.url).pathname;
+  let bytes;
+  try {
+    bytes = await readFile(join(target, 'wasm-bench/wasm32-unknown-unknown/release/sleigh_wasm_bench.wasm'));
+  } catch {
+    return null;
+  }
+  const { instance } = await WebAssembly.instantiate(bytes, {});
+  const { map_cells, run_fig_3_4_14 } = instance.exports;
+  run_fig_3_4_14();
+  let best = 0;
+  for (let k = 0; k < 3; k++) {
+    const t0 = performance.now();
+    const cells = map_cells();
+    assert.ok(cells > 0, `the core's map under Node (${cells})`);
+    best = Math.max(best, cells / ((performance.now() - t0) / 1000));
+  }
+  return best;
+}
+
+test('a parameter map in the page', { timeout: 600_000 }, async () => {
+  const before = await nodeCellsPerSecond();
+  let pool = null;
+  let workers = 0;
+  await withPage(async (page, base) => {
     // The default pool first, then the frame alone (workers=0), on one page.
     const pooled = await timedMap(page, base);
     const { opened, ready, coarse, picture, frames, fine } = pooled;
-    const workers = pooled.s.map.workers;
+    workers = pooled.s.map.workers;
     console.log(`map of net over alpha x a, T = 200, ${workers} worker(s): window after ${opened} ms, a worker loaded after ${ready ?? '(none)'} ms, 16x16 seen after ${coarse} ms (${coarse - opened} ms after the window), 64x64 done after ${fine} ms (from navigation)`);
     console.log(`map: the 16x16 level drawn ${picture.toFixed(0)} ms after the frame that opened the window (target 500 ms), by the page's frames: the window at ${frames.window.toFixed(0)} ms, the 16x16 level at ${frames.coarse.toFixed(0)} ms from navigation`);
     assert.ok(picture >= 0 && picture < coarse, `the first picture's time is the page's (${picture} ms)`);
@@ -104,11 +133,16 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     // The pool's own pace, by the page's frames: the cells from the frame that
     // first saw a loaded worker to the frame that completed the map (the
     // worker's loading apart, which the 8-s target above counts).
-    const pool = (CELLS - frames.ready.cells) / ((frames.done - frames.ready.t) / 1000);
-    console.log(`map, the pool by the page's frames: ${pool.toFixed(0)} cells/s from a worker's loading (${frames.ready.t.toFixed(0)} ms, ${frames.ready.cells} cells done) to the map's end (${frames.done.toFixed(0)} ms), ${workers} worker(s) (target 0.8 × Node's single thread × ${workers})`);
-    // The 32x32 and 64x64 levels' cells over the workers' time inside jobs:
-    // their own pace, against the core's under Node alone (the benchmark).
-    console.log(`map workers: inside jobs ${(100 * pooled.busy / workers).toFixed(0)}% of the time, ${((CELLS - 16 * 16) / pooled.busySecs).toFixed(0)} cells/s of it`);
+    const loaded = (frames.done - frames.ready.t) / 1000;
+    pool = (CELLS - frames.ready.cells) / loaded;
+    console.log(`map, the pool by the page's frames: ${pool.toFixed(0)} cells/s from a worker's loading (${frames.ready.t.toFixed(0)} ms, ${frames.ready.cells} cells done) to the map's end (${frames.done.toFixed(0)} ms), ${workers} worker(s)`);
+    // The workers' cells (the frame's are those done when the first one
+    // loaded) over their time inside jobs: their own pace, against the core's
+    // under Node alone (below). And their share of the time from that loading
+    // to the map's end (before it they run nothing): all of it, they never
+    // wait for the frames that hand out work; less, they do. The page's frames
+    // see the loading up to a frame late, so this may read above 100%.
+    console.log(`map workers: inside jobs ${(100 * pooled.busySecs / (workers * loaded)).toFixed(0)}% of the time from the first one's loading to the map's end, ${((CELLS - frames.ready.cells) / pooled.busySecs).toFixed(0)} cells/s of it`);
     console.log(`map, the CPU time a frame while it computes on ${workers} worker(s): the app's ${pooled.appMedian.toFixed(2)} ms (target 4 ms), the lab's part ${pooled.cpuMedian.toFixed(2)} ms (medians of ${pooled.cpuSamples} samples)`);
     const framed = await timedMap(page, base, '&workers=0');
     console.log(`map, the same with workers=0: the app's ${framed.appMedian.toFixed(2)} ms, the lab's part ${framed.cpuMedian.toFixed(2)} ms`);
@@ -142,7 +176,13 @@ test('a parameter map in the page', { timeout: 600_000 }, () =>
     assert.ok(Math.abs(zoomed.x_range[0]) < 0.1 && Math.abs(zoomed.x_range[1] - 3.14) < 0.1, JSON.stringify(zoomed));
     assert.ok(Math.abs(zoomed.y_range[0]) < 0.05 && Math.abs(zoomed.y_range[1] - 1) < 0.05, JSON.stringify(zoomed));
     assert.ok(!zoomed.complete, 'the box is being computed');
-  }));
+  });
+  const after = await nodeCellsPerSecond();
+  const node = before === null ? null : Math.max(before, after);
+  console.log(node === null
+    ? 'map, the pool against the core under Node: not measured (bench/wasm is not built: make wasm-smoke)'
+    : `map, the pool against the core under Node on one thread, in this run: ${(pool / (node * workers)).toFixed(2)} × ${node.toFixed(0)} cells/s × ${workers} worker(s) (target 0.8; Node before the page ${before.toFixed(0)}, after ${after.toFixed(0)})`);
+});
 
 // The worker's wasm, the core alone: its size (the goal is 400 kB gzip).
 test('the map worker is small', async () => {
