@@ -86,6 +86,7 @@ bench: setup bench-venv py-venv dist bench-steer
 	node bench/page.mjs
 	$(MAKE) web
 	node bench/frame-profile.mjs
+	node bench/apptime.mjs
 	SOAK_S=600 SLEIGH_BIN=$(abspath $(SLEIGH_BIN)) node --test tests/browser/soak.test.mjs
 	$(CARGO) bench --bench steer_bound
 	$(CARGO) build --release --bin sleigh
