@@ -6,9 +6,7 @@
 // SwiftShader; so the same map is timed on a fresh load, again once the page
 // has run (V8 keeps the optimised code for the same module), and on a fresh
 // load with V8 told to optimise everything up front (a flag no user sets).
-import { withPage } from '../tests/browser/common.mjs';
-
-const MAP = 'preset=fig-3.4.15&view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
+import { MAP_LINK, withPage } from '../tests/browser/common.mjs';
 
 /// `app_cpu_ms` of each new frame: on the map from its 16x16 level to its
 /// completion, or on any page for `ms`.
@@ -35,7 +33,7 @@ const quantile = (v, f) => [...v].sort((a, b) => a - b)[Math.floor((v.length - 1
 const line = (what, v, target = ' (target 4 ms)') => console.log(`apptime: ${what}: median ${quantile(v, 0.5).toFixed(2)} ms, q25 ${quantile(v, 0.25).toFixed(2)}, q75 ${quantile(v, 0.75).toFixed(2)}, ${v.length} frames${target}`);
 
 async function map(page, base) {
-  await page.goto(`${base}?${MAP}`);
+  await page.goto(`${base}?${MAP_LINK}`);
   await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
   return page.evaluate(`(${collect})(true, 0)`);
 }

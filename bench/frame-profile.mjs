@@ -6,9 +6,8 @@
 // frames drawn meanwhile. The target is the app's whole frame within 4 ms.
 
 import { chromium } from 'playwright-core';
-import { BACKENDS, COMMON, serve } from '../tests/browser/common.mjs';
+import { BACKENDS, COMMON, MAP_LINK, serve } from '../tests/browser/common.mjs';
 
-const MAP = '?preset=fig-3.4.15&view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
 const PARTS = {
   "all of the app's wasm": /^eframe::web::events::paint_and_schedule/,
   "the UI pass (egui, the app's panels and windows)": /^egui::context::Context::run_pass_dyn/,
@@ -25,7 +24,7 @@ const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', arg
 const frames = (page) => page.evaluate(() => JSON.parse(window.sleigh.test_state()).frames);
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  await page.goto(base + MAP);
+  await page.goto(`${base}?${MAP_LINK}`);
   await page.waitForFunction(() => window.sleigh && (JSON.parse(window.sleigh.test_state() || '{}').map || {}).shown >= 16, null, { timeout: 120_000 });
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Profiler.enable');

@@ -10,6 +10,9 @@ import { chromium } from 'playwright-core';
 
 export const DIST = new URL('../../dist/', import.meta.url).pathname;
 export const SHOTS = process.env.SLEIGH_SHOTS || join(tmpdir(), 'sleigh-shots');
+/// Issue 29's map, the link its targets are timed on: the map test and the
+/// frame benchmarks open it.
+export const MAP_LINK = 'preset=fig-3.4.15&view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml', '.css': 'text/css' };
 export const COMMON = ['--headless', '--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking',
   '--disable-component-update', '--disable-sync', '--window-size=1280,800'];

@@ -8,11 +8,10 @@ import assert from 'node:assert/strict';
 import { readFile, writeFile } from 'node:fs/promises';
 import { gzipSync } from 'node:zlib';
 import { join } from 'node:path';
-import { SHOTS, state, withPage } from './common.mjs';
+import { MAP_LINK, SHOTS, state, withPage } from './common.mjs';
 
 // The map's cells: its 16x16, 32x32 and 64x64 levels.
 const CELLS = 16 * 16 + 32 * 32 + 64 * 64;
-const MAP = 'view=map&map_x=alpha:-3.14:3.14&map_y=a:-1:1&map_observe=net&map_t=200';
 
 // In the page, at every animation frame, by the page's clock (performance.now()):
 // the first frame whose state has the map (the window is drawn in it), the first
@@ -46,7 +45,7 @@ async function timedMap(page, base, extra = '') {
     await page.addInitScript(`const CELLS = ${CELLS}; (${watchMap})()`);
   }
   const t0 = Date.now();
-  await page.goto(`${base}?preset=fig-3.4.15&${MAP}${extra}`);
+  await page.goto(`${base}?${MAP_LINK}${extra}`);
   await page.waitForFunction(() => window.sleigh && JSON.parse(window.sleigh.test_state() || '{}').map, null, { timeout: 120_000 });
   const opened = Date.now() - t0;
   const first = await state(page);
