@@ -1,7 +1,25 @@
 //! The web entry: starts the app on the page's canvas; a failure to start (no
 //! WebGPU and no WebGL2, say) is shown on the page in words.
 
+use std::cell::RefCell;
+
 use eframe::wasm_bindgen::{self, JsCast, prelude::*};
+
+use crate::app::SleighApp;
+use crate::app::platform::{page_controls, test_hook};
+
+thread_local! {
+    /// The running app's runner, so the page's reads see the app between frames.
+    static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
+}
+
+/// `f` of the app as it stands between frames; `None` before it has started,
+/// after a panic, or while a frame holds it.
+fn with_app<R>(f: impl FnOnce(Option<&SleighApp>) -> R) -> R {
+    let runner = RUNNER.with(|r| r.borrow().clone());
+    let app = runner.as_ref().and_then(|r| r.app_mut::<SleighApp>());
+    f(app.as_deref())
+}
 
 /// Shows a panic's text on the page instead of leaving a frozen canvas.
 fn show_panics_on_the_page() {
@@ -30,9 +48,9 @@ pub fn start() {
             return;
         };
         let options = eframe::WebOptions::default();
-        let result = eframe::WebRunner::new()
-            .start(canvas, options, Box::new(|cc| Ok(Box::new(crate::app::SleighApp::new(cc)))))
-            .await;
+        let runner = eframe::WebRunner::new();
+        RUNNER.with(|r| *r.borrow_mut() = Some(runner.clone()));
+        let result = runner.start(canvas, options, Box::new(|cc| Ok(Box::new(SleighApp::new(cc))))).await;
         let status = document.get_element_by_id("status");
         match result {
             Ok(()) => {
@@ -52,10 +70,11 @@ pub fn start() {
     });
 }
 
-/// The app's state as JSON, for the browser tests (see `app::platform::test_hook`).
+/// The app's state as JSON, for the browser tests (see `app::platform::test_hook`),
+/// built now: the app spends nothing on it in its frames.
 #[wasm_bindgen]
 pub fn test_state() -> String {
-    crate::app::platform::test_hook::state()
+    with_app(test_hook::state)
 }
 
 /// A command from the page's HTML controls (index.html): `play`, `reset`,
@@ -67,8 +86,9 @@ pub fn page_command(name: &str, value: &str) -> String {
     crate::app::platform::page_controls::push(name, value).err().unwrap_or_default()
 }
 
-/// What the page's HTML controls show (JSON; see `app::page_controls::state`).
+/// What the page's HTML controls show (JSON; see `app::page_controls::state`;
+/// "" before the app has started).
 #[wasm_bindgen]
 pub fn page_controls_state() -> String {
-    crate::app::platform::test_hook::controls_state()
+    with_app(|app| app.map(page_controls::state).unwrap_or_default())
 }

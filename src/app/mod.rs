@@ -345,7 +345,7 @@ impl eframe::App for SleighApp {
         }
         self.frame_writes(ctx);
         let now = ctx.input(|i| i.time);
-        if let Some(sentence) = self.ui.narrator.next(narrate::describe(&self.lab), now) {
+        if let Some(sentence) = self.ui.narrator.next(|| narrate::describe(&self.lab), now) {
             share::announce(&sentence);
             test_hook::spoken(&sentence);
         }
@@ -361,7 +361,7 @@ impl eframe::App for SleighApp {
     /// Layout: every view reads the app and returns actions, applied after.
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        test_hook::begin_frame();
+        test_hook::begin_frame(&ctx);
         lessons::begin_frame();
         let mut actions = Vec::new();
         use layout::Layout;
@@ -421,8 +421,6 @@ impl eframe::App for SleighApp {
         lessons::highlight(self, &ctx);
         shortcuts::focus_ring(&ctx);
         self.apply_all(actions, &ctx);
-        #[cfg(target_arch = "wasm32")]
-        test_hook::publish(self, &ctx);
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -61,9 +61,15 @@ pub struct Narrator {
 }
 
 impl Narrator {
-    /// The sentence to say now, if it changed and the last one is old enough.
-    pub fn next(&mut self, sentence: String, now: f64) -> Option<String> {
-        if sentence == self.last || self.at.is_some_and(|t| now - t < EVERY) {
+    /// The sentence to say now, if the last one is old enough and it changed;
+    /// `describe` is asked only then (a frame would otherwise format a
+    /// sentence it drops).
+    pub fn next(&mut self, describe: impl FnOnce() -> String, now: f64) -> Option<String> {
+        if self.at.is_some_and(|t| now - t < EVERY) {
+            return None;
+        }
+        let sentence = describe();
+        if sentence == self.last {
             return None;
         }
         self.last = sentence.clone();
@@ -94,10 +100,11 @@ mod tests {
     #[test]
     fn a_sentence_is_said_once_and_not_more_often_than_every_two_seconds() {
         let mut n = Narrator::default();
-        assert_eq!(n.next("a".into(), 0.0).as_deref(), Some("a"));
-        assert_eq!(n.next("a".into(), 5.0), None, "unchanged");
-        assert_eq!(n.next("b".into(), 5.5).as_deref(), Some("b"));
-        assert_eq!(n.next("c".into(), 6.0), None, "too soon");
-        assert_eq!(n.next("c".into(), 7.6).as_deref(), Some("c"));
+        assert_eq!(n.next(|| "a".into(), 0.0).as_deref(), Some("a"));
+        assert_eq!(n.next(|| "a".into(), 5.0), None, "unchanged");
+        assert_eq!(n.next(|| "b".into(), 5.5).as_deref(), Some("b"));
+        assert_eq!(n.next(|| "c".into(), 6.0), None, "too soon");
+        assert_eq!(n.next(|| panic!("described too soon"), 6.5), None);
+        assert_eq!(n.next(|| "c".into(), 7.6).as_deref(), Some("c"));
     }
 }

@@ -1,8 +1,9 @@
 //! A small window into the app for the browser tests and the page benchmark:
 //! eframe builds no accessibility tree on the web, so the page cannot find
-//! widgets in the DOM. Each frame the app publishes its state as JSON, which
-//! the page reads through `test_state()` (the map's progress, the run, the
-//! steering). With the `test-hook` feature (the page `make test` and `make
+//! widgets in the DOM. The page reads the app's state as JSON through
+//! `test_state()` (the map's progress, the run, the steering), built when it
+//! asks, between frames: building it in every frame cost the frame time for a
+//! reader that polls a few times a second at most. With the `test-hook` feature (the page `make test` and `make
 //! serve` build, and the UI tests) it also says where the panel's tracked
 //! controls are ([`track`]), what the narration said and what the frames'
 //! planning took; without it (`make dist`, native release) that is compiled out.
@@ -22,9 +23,10 @@ struct Probe {
     #[cfg(feature = "test-hook")]
     spoken: String,
     frames: u64,
+    /// The context the frames run in, to read the windows' places between frames.
+    ctx: Option<egui::Context>,
+    /// The state last built, for a read the app cannot answer (no frame yet).
     json: String,
-    /// What the page's HTML controls show (`page_controls::state`).
-    controls: String,
 }
 
 thread_local! {
@@ -47,10 +49,17 @@ pub fn rect(name: &str) -> Option<egui::Rect> {
     PROBE.with(|p| p.borrow().rects.iter().find(|(n, _)| *n == name).map(|(_, r)| *r))
 }
 
-/// A new frame: the panel reports its controls again.
-pub fn begin_frame() {
-    #[cfg(feature = "test-hook")]
-    PROBE.with(|p| p.borrow_mut().rects.clear());
+/// A new frame: counted, and the panel reports its controls again.
+pub fn begin_frame(ctx: &egui::Context) {
+    PROBE.with(|p| {
+        let mut p = p.borrow_mut();
+        p.frames += 1;
+        if p.ctx.is_none() {
+            p.ctx = Some(ctx.clone());
+        }
+        #[cfg(feature = "test-hook")]
+        p.rects.clear();
+    });
 }
 
 /// What the narration said, for the page test.
@@ -64,17 +73,23 @@ fn corners(r: egui::Rect) -> [f32; 4] {
     [r.min.x, r.min.y, r.max.x, r.max.y]
 }
 
-pub fn publish(app: &SleighApp, ctx: &egui::Context) {
+/// The app's state as JSON, as it stands after the last frame; without the
+/// app (no frame has run yet, or one holds it) the state last built.
+pub fn state(app: Option<&SleighApp>) -> String {
+    let ctx = PROBE.with(|p| p.borrow().ctx.clone());
+    let (Some(app), Some(ctx)) = (app, ctx) else { return PROBE.with(|p| p.borrow().json.clone()) };
+    let json = build(app, &ctx);
+    PROBE.with(|p| p.borrow_mut().json.clone_from(&json));
+    json
+}
+
+fn build(app: &SleighApp, ctx: &egui::Context) -> String {
     let lab = &app.lab;
     let pool = lab.pool_stats();
     let p = lab.sim().model().params;
     let o = lab.observe();
     let ppp = ctx.pixels_per_point();
-    let frames = PROBE.with(|probe| {
-        let mut probe = probe.borrow_mut();
-        probe.frames += 1;
-        probe.frames
-    });
+    let frames = PROBE.with(|probe| probe.borrow().frames);
     let s = lab.scenario();
     let camera = &app.view.camera;
     let mut json = serde_json::json!({
@@ -195,12 +210,7 @@ pub fn publish(app: &SleighApp, ctx: &egui::Context) {
             all.extend(more);
         }
     }
-    let controls = crate::app::platform::page_controls::state(app);
-    PROBE.with(|probe| {
-        let mut probe = probe.borrow_mut();
-        probe.json = json.to_string();
-        probe.controls = controls;
-    });
+    json.to_string()
 }
 
 /// The state only the tests read: the tracked controls' rectangles, the last
@@ -230,16 +240,6 @@ fn test_only(app: &SleighApp) -> serde_json::Value {
 #[cfg(not(feature = "test-hook"))]
 fn test_only(_app: &SleighApp) -> serde_json::Value {
     serde_json::json!({})
-}
-
-/// The page controls' state, as published last.
-pub fn controls_state() -> String {
-    PROBE.with(|p| p.borrow().controls.clone())
-}
-
-/// The last published state (JSON).
-pub fn state() -> String {
-    PROBE.with(|p| p.borrow().json.clone())
 }
 
 /// The wasm memory's size in bytes (0 natively).
