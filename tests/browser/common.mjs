@@ -61,7 +61,7 @@ export async function withPage(body, { args = [] } = {}) {
   }
 }
 
-/// The app's state as its test hook publishes it each frame.
+/// The app's state as its test hook builds it when asked, between frames.
 export async function state(page) {
   return JSON.parse(await page.evaluate(() => (window.sleigh ? window.sleigh.test_state() : '{}')) || '{}');
 }

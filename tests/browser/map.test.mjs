@@ -52,7 +52,7 @@ async function timedMap(page, base, extra = '') {
   const seen = () => JSON.parse(window.sleigh.test_state());
   await page.waitForFunction(`(${seen})().map?.shown >= 16`, null, { timeout: 120_000 });
   const coarse = Date.now() - t0;
-  // The same by the page's clock, as each frame published it (the polls above
+  // The same by the page's clock, as an rAF loop in the page read it (the polls above
   // add two or three of the page's frames, each a round trip to a main thread
   // busy drawing).
   const picture = await page.evaluate(() => window.__picture.coarse - window.__picture.window);

@@ -2,11 +2,11 @@
 //! eframe builds no accessibility tree on the web, so the page cannot find
 //! widgets in the DOM. The page reads the app's state as JSON through
 //! `test_state()` (the map's progress, the run, the steering), built when it
-//! asks, between frames: building it in every frame cost the frame time for a
-//! reader that polls a few times a second at most. With the `test-hook` feature (the page `make test` and `make
-//! serve` build, and the UI tests) it also says where the panel's tracked
-//! controls are ([`track`]), what the narration said and what the frames'
-//! planning took; without it (`make dist`, native release) that is compiled out.
+//! asks, between frames: the frames spend nothing on it. With the `test-hook`
+//! feature (the page `make test` and `make serve` build, and the UI tests) it
+//! also says where the panel's tracked controls are ([`track`]), what the
+//! narration said and what the frames' planning took; without it (`make dist`,
+//! native release) that is compiled out.
 
 use std::cell::RefCell;
 
