@@ -564,7 +564,8 @@ fn a_parameter_map_fills_in_and_a_click_loads_its_cell() {
     assert_eq!(h.state().ui.map_form, zoomed, "the form shows the box");
     // While it computes, a progress bar says how far; Zoom out shows with the
     // box's first level (waited for: how many cells a frame does is the machine's).
-    assert!(h.query_by_label_contains("cells · ").is_some(), "the progress bar");
+    assert!(h.query_by_label_contains("/5376 cells").is_some(), "the progress bar");
+    assert!(h.query_by_label_contains("cells/s").is_some(), "the pace under it");
     h.render().unwrap().save(concat!(env!("CARGO_TARGET_TMPDIR"), "/map-progress.png")).unwrap();
     for _ in 0..200 {
         if h.state().lab.map().is_some_and(|m| m.shown().is_some()) {

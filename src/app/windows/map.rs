@@ -48,9 +48,11 @@ fn progress(app: &SleighApp, ui: &mut egui::Ui, map: &crate::sim::explore::map::
         1 => "1 worker".to_string(),
         n => format!("{n} workers"),
     };
-    let text = format!("{done}/{total} cells · {:.0}/s{left} · {by}", rate.unwrap_or(0.0));
+    // The bar as wide as the picture with the count, the pace on a line of its
+    // own: beside the button, all of it in the bar was cut off ("· 2 work").
+    ui.add(egui::ProgressBar::new(map.progress() as f32).text(format!("{done}/{total} cells")).desired_width(SIDE));
     ui.horizontal(|ui| {
-        ui.add(egui::ProgressBar::new(map.progress() as f32).text(text).desired_width(SIDE - 70.0));
+        ui.label(format!("{:.0} cells/s{left} · {by}", rate.unwrap_or(0.0)));
         if ui.button("Cancel map").on_hover_text("Stop computing; the finest level done stays").clicked() {
             out.push(Action::Lab(LabCommand::CancelMap));
         }
