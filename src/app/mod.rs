@@ -361,7 +361,7 @@ impl eframe::App for SleighApp {
     /// Layout: every view reads the app and returns actions, applied after.
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        test_hook::begin_frame(&ctx);
+        test_hook::begin_frame();
         lessons::begin_frame();
         let mut actions = Vec::new();
         use layout::Layout;

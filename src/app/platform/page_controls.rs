@@ -20,7 +20,8 @@ use crate::sim::scenario::presets;
 
 thread_local! {
     static QUEUE: RefCell<Vec<Action>> = const { RefCell::new(Vec::new()) };
-    /// The page's context, to wake a paused page that draws no frames.
+    /// The page's context, to wake a paused page that draws no frames (and
+    /// for the test hook, to read the windows' places between frames).
     static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
 
@@ -79,6 +80,11 @@ pub fn push(name: &str, value: &str) -> Result<(), String> {
 pub fn take(ctx: &egui::Context) -> Vec<Action> {
     CONTEXT.with(|c| *c.borrow_mut() = Some(ctx.clone()));
     QUEUE.with(|q| std::mem::take(&mut *q.borrow_mut()))
+}
+
+/// The context the frames run in, once a frame has run.
+pub fn context() -> Option<egui::Context> {
+    CONTEXT.with(|c| c.borrow().clone())
 }
 
 /// What the page's controls show: the presets, the one loaded, playing, the

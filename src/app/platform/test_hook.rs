@@ -23,8 +23,6 @@ struct Probe {
     #[cfg(feature = "test-hook")]
     spoken: String,
     frames: u64,
-    /// The context the frames run in, to read the windows' places between frames.
-    ctx: Option<egui::Context>,
     /// The state last built, for a read the app cannot answer (no frame yet).
     json: String,
 }
@@ -50,13 +48,10 @@ pub fn rect(name: &str) -> Option<egui::Rect> {
 }
 
 /// A new frame: counted, and the panel reports its controls again.
-pub fn begin_frame(ctx: &egui::Context) {
+pub fn begin_frame() {
     PROBE.with(|p| {
         let mut p = p.borrow_mut();
         p.frames += 1;
-        if p.ctx.is_none() {
-            p.ctx = Some(ctx.clone());
-        }
         #[cfg(feature = "test-hook")]
         p.rects.clear();
     });
@@ -76,7 +71,7 @@ fn corners(r: egui::Rect) -> [f32; 4] {
 /// The app's state as JSON, as it stands after the last frame; without the
 /// app (no frame has run yet, or one holds it) the state last built.
 pub fn state(app: Option<&SleighApp>) -> String {
-    let ctx = PROBE.with(|p| p.borrow().ctx.clone());
+    let ctx = crate::app::platform::page_controls::context();
     let (Some(app), Some(ctx)) = (app, ctx) else { return PROBE.with(|p| p.borrow().json.clone()) };
     let json = build(app, &ctx);
     PROBE.with(|p| p.borrow_mut().json.clone_from(&json));
