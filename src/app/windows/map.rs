@@ -48,15 +48,19 @@ fn progress(app: &SleighApp, ui: &mut egui::Ui, map: &crate::sim::explore::map::
         1 => "1 worker".to_string(),
         n => format!("{n} workers"),
     };
-    // The bar as wide as the picture with the count, the pace on a line of its
-    // own: beside the button, all of it in the bar was cut off ("· 2 work").
-    ui.add(egui::ProgressBar::new(map.progress() as f32).text(format!("{done}/{total} cells")).desired_width(SIDE));
-    ui.horizontal(|ui| {
-        ui.label(format!("{:.0} cells/s{left} · {by}", rate.unwrap_or(0.0)));
+    // The bar holds the count and the button's row the rest of the picture's
+    // width; the pace goes under them in small type (all of it in the bar was
+    // cut off, "· 2 work", and a row of its own pushed the window over a
+    // phone's drawer tabs).
+    let row = egui::Layout::right_to_left(egui::Align::Center);
+    ui.allocate_ui_with_layout(egui::vec2(SIDE, 0.0), row, |ui| {
         if ui.button("Cancel map").on_hover_text("Stop computing; the finest level done stays").clicked() {
             out.push(Action::Lab(LabCommand::CancelMap));
         }
+        let bar = egui::ProgressBar::new(map.progress() as f32).text(format!("{done}/{total} cells"));
+        ui.add(bar.desired_width(ui.available_width()));
     });
+    ui.label(egui::RichText::new(format!("{:.0} cells/s{left} · {by}", rate.unwrap_or(0.0))).small());
 }
 
 pub fn show(app: &SleighApp, ctx: &egui::Context) -> Vec<Action> {
